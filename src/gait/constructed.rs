@@ -1,0 +1,142 @@
+//! The gait construction algorithm (spec 01 §4.4, Assumption 2.20, Example 2.21).
+//!
+//! A T-periodic cycle of N steps of length T/N; in step k the mode A_k is a
+//! block of `a` cyclically consecutive points. The algorithm turns each mode
+//! into symbolic rates r_j(k) ∈ {−1, 0, 1} (steps 1–3 of the algorithm) and
+//! smooths them into bumps that integrate to exactly ε l0 per step (step 4,
+//! (2.44)/(2.45)).
+
+use crate::theory::thresholds::{Bump, ConstructedGaitData};
+use crate::theory::{LinkProgram, LinkState};
+use std::f64::consts::PI;
+
+/// Direction in which the block of resting points travels along the body.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Wave {
+    /// A_k = {k−1, …, k+a−2} mod N (Example 2.21): a contraction wave head → tail.
+    HeadToTail,
+    /// The reversed cycle of Exercise 2.24(a): A_k = {1−k, …, a−k} mod N.
+    TailToHead,
+}
+
+/// A constructed gait: N points, a resting, wave direction, stroke ε l0, period T.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConstructedGait {
+    data: ConstructedGaitData,
+    /// `rates[k][j]` = r_{j+1}(k+1), the symbolic rate of link j+1 in step k+1.
+    rates: Vec<Vec<i8>>,
+    /// `before[k][j]` = Σ_{k' < k+1} r_{j+1}(k'): the link's offset (in ε l0) when step k+1 starts.
+    before: Vec<Vec<i8>>,
+}
+
+impl ConstructedGait {
+    /// Builds the gait. The caller guarantees 2 ≤ N and 1 ≤ a ≤ N − 1 (the scene validates it).
+    pub fn new(data: ConstructedGaitData, wave: Wave) -> Self {
+        let n = data.points;
+        let rates: Vec<Vec<i8>> = (0..n)
+            .map(|k| symbolic_rates(&mode(n, data.resting, k, wave)))
+            .collect();
+        let mut before = vec![vec![0i8; n - 1]; n];
+        for k in 1..n {
+            for j in 0..n - 1 {
+                before[k][j] = before[k - 1][j] + rates[k - 1][j];
+            }
+        }
+        Self {
+            data,
+            rates,
+            before,
+        }
+    }
+
+    /// The parameters of the gait.
+    pub fn data(&self) -> &ConstructedGaitData {
+        &self.data
+    }
+
+    /// The mode A_k (0-based step `k`) as a membership mask over the N points.
+    pub fn mode(&self, k: usize, wave: Wave) -> Vec<bool> {
+        mode(self.data.points, self.data.resting, k, wave)
+    }
+
+    /// The symbolic rate table r_j(k): `rates()[k][j]` for step k+1, link j+1.
+    pub fn rates(&self) -> &[Vec<i8>] {
+        &self.rates
+    }
+
+    /// The range [min, max] of link `j` (0-based) over a period; the bumps are
+    /// monotone, so the extremes sit at step boundaries.
+    pub fn length_range(&self, j: usize) -> (f64, f64) {
+        let offsets = self.before.iter().map(|b| b[j]);
+        let (lo, hi) = offsets.fold((0i8, 0i8), |(lo, hi), o| (lo.min(o), hi.max(o)));
+        let scale = self.data.amplitude * self.data.rest_length;
+        (
+            self.data.rest_length + scale * lo as f64,
+            self.data.rest_length + scale * hi as f64,
+        )
+    }
+}
+
+/// A_k for 0-based step k: a consecutive block of `a` labels starting at the wave's offset.
+fn mode(n: usize, a: usize, k: usize, wave: Wave) -> Vec<bool> {
+    let first = match wave {
+        Wave::HeadToTail => k % n,
+        Wave::TailToHead => (n - k % n) % n,
+    };
+    let mut resting = vec![false; n];
+    for i in 0..a {
+        resting[(first + i) % n] = true;
+    }
+    resting
+}
+
+/// Steps 1–3 of the construction algorithm (spec 01 §4.4) for one mode.
+fn symbolic_rates(resting: &[bool]) -> Vec<i8> {
+    let v0: i8 = if resting[0] { 0 } else { 1 };
+    let s_rate: Vec<i8> = (0..resting.len())
+        .map(|i| match i {
+            0 => 0,
+            _ if resting[i] => v0,
+            _ => v0 - 1,
+        })
+        .collect();
+    s_rate.windows(2).map(|w| w[1] - w[0]).collect()
+}
+
+impl LinkProgram for ConstructedGait {
+    fn link_count(&self) -> usize {
+        self.data.points - 1
+    }
+
+    fn link(&self, j: usize, t: f64) -> LinkState {
+        let n = self.data.points as f64;
+        let step_time = self.data.period / n;
+        let phase = (t / self.data.period).rem_euclid(1.0) * n;
+        let k = (phase.floor() as usize).min(self.data.points - 1);
+        let theta = phase - k as f64;
+        // Integrated bump B(θ) ∈ [0, 1] and its derivatives in θ (spec 01 §4.4 (d)).
+        let (b, db, ddb) = match self.data.bump {
+            Bump::D2 => (
+                theta - (2.0 * PI * theta).sin() / (2.0 * PI),
+                1.0 - (2.0 * PI * theta).cos(),
+                2.0 * PI * (2.0 * PI * theta).sin(),
+            ),
+            Bump::D1 => (
+                (1.0 - (PI * theta).cos()) / 2.0,
+                PI / 2.0 * (PI * theta).sin(),
+                PI * PI / 2.0 * (PI * theta).cos(),
+            ),
+        };
+        let stroke = self.data.amplitude * self.data.rest_length;
+        let r = self.rates[k][j] as f64;
+        LinkState {
+            length: self.data.rest_length + stroke * (self.before[k][j] as f64 + r * b),
+            rate: stroke * r * db / step_time,
+            accel: stroke * r * ddb / (step_time * step_time),
+        }
+    }
+
+    fn period(&self) -> f64 {
+        self.data.period
+    }
+}

@@ -1,0 +1,58 @@
+//! Link programs l_j(t) (spec 01 §4): the book's constructed gaits and
+//! per-link harmonic programs.
+//!
+//! - [`constructed`]: the gait construction algorithm of spec 01 §4.4 for any
+//!   N ≥ 2 and 1 ≤ a ≤ N − 1, a wave of resting points head→tail or back,
+//!   with D¹ (|sin|) or D² (sin²) bumps.
+//! - [`harmonic`]: l_j(t) = mean + amplitude·sin^p(2π(t − delay)/T + phase)
+//!   per link, held before its onset delay (Examples 2.13–2.15, the 2-point
+//!   worm of §4.5).
+//!
+//! Both implement [`LinkProgram`], which is all the theory and the drives read.
+
+pub mod constructed;
+pub mod harmonic;
+
+pub use constructed::{ConstructedGait, Wave};
+pub use harmonic::{HarmonicGait, Sine};
+
+use crate::theory::{LinkProgram, LinkState};
+
+/// Any gait the scene can name.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Gait {
+    Constructed(ConstructedGait),
+    Harmonic(HarmonicGait),
+}
+
+impl Gait {
+    fn program(&self) -> &dyn LinkProgram {
+        match self {
+            Gait::Constructed(g) => g,
+            Gait::Harmonic(g) => g,
+        }
+    }
+
+    /// The range [min, max] that link `j` (0-based) sweeps over a period.
+    pub fn length_range(&self, j: usize) -> (f64, f64) {
+        match self {
+            Gait::Constructed(g) => g.length_range(j),
+            Gait::Harmonic(g) => g.links[j].range(),
+        }
+    }
+}
+
+impl LinkProgram for Gait {
+    fn link_count(&self) -> usize {
+        self.program().link_count()
+    }
+    fn link(&self, j: usize, t: f64) -> LinkState {
+        self.program().link(j, t)
+    }
+    fn period(&self) -> f64 {
+        self.program().period()
+    }
+    fn periodic_from(&self) -> f64 {
+        self.program().periodic_from()
+    }
+}

@@ -1,0 +1,198 @@
+//! The `vermis` command (DESIGN.md "CLI" contract).
+//!
+//! Exit codes: 0 ok, 1 bad input (scene file, arguments, output directory),
+//! 2 simulation failure (blow-up detected).
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use vermis::plugin::headless::run_headless;
+use vermis::report::prediction::predict;
+use vermis::report::write::{write_report, write_trajectory};
+use vermis::scene::Scene;
+use vermis::scene::validate::validate;
+
+#[derive(Parser)]
+#[command(
+    name = "vermis",
+    version,
+    about = "Worm-like locomotion on rapier, checked against the theory"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scene headless: summary table, report.json and trajectory.csv.
+    Run {
+        scene: PathBuf,
+        /// Simulated time, overriding the scene's `duration`.
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Output directory (default: out/<scene name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Validate scene files; exit 1 with the errors.
+    Check {
+        #[arg(required = true)]
+        scenes: Vec<PathBuf>,
+    },
+    /// Print the analytic prediction for a scene, without simulating it.
+    Theory {
+        scene: PathBuf,
+        /// Time over which to integrate the central equation (default: the scene's duration).
+        #[arg(long)]
+        duration: Option<f64>,
+    },
+}
+
+/// A failure and the exit code it maps to.
+enum Failure {
+    BadInput(String),
+    Simulation(String),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() {
+                ExitCode::from(1)
+            } else {
+                ExitCode::SUCCESS
+            };
+        }
+    };
+    let result = match cli.command {
+        Command::Run {
+            scene,
+            duration,
+            out,
+        } => run(&scene, duration, out),
+        Command::Check { scenes } => check(&scenes),
+        Command::Theory { scene, duration } => load(&scene, duration).map(|scene| {
+            emit(
+                &predict(&scene)
+                    .iter()
+                    .map(|w| w.to_string())
+                    .collect::<String>(),
+            )
+        }),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::BadInput(message)) => {
+            eprintln!("error: {message}");
+            ExitCode::from(1)
+        }
+        Err(Failure::Simulation(message)) => {
+            eprintln!("error: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Loads a scene, with the `--duration` override validated like the file.
+fn load(path: &Path, duration: Option<f64>) -> Result<Scene, Failure> {
+    let mut scene = Scene::load(path).map_err(|e| Failure::BadInput(e.to_string()))?;
+    if let Some(duration) = duration {
+        scene.duration = duration;
+        validate(&scene).map_err(|issue| {
+            Failure::BadInput(format!(
+                "--duration {duration}: {}: {}",
+                issue.field, issue.reason
+            ))
+        })?;
+    }
+    Ok(scene)
+}
+
+fn run(path: &Path, duration: Option<f64>, out: Option<PathBuf>) -> Result<(), Failure> {
+    let scene = load(path, duration)?;
+    let out = out.unwrap_or_else(|| Path::new("out").join(slug(&scene.name)));
+    std::fs::create_dir_all(&out).map_err(|e| {
+        Failure::BadInput(format!(
+            "{}: cannot create the output directory: {e}",
+            out.display()
+        ))
+    })?;
+    let bar = if std::io::stderr().is_terminal() {
+        ProgressBar::new(0)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} steps {per_sec} ETA {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let run = run_headless(scene, |done, total| {
+        bar.set_length(total);
+        bar.set_position(done);
+    });
+    bar.finish_and_clear();
+    let run = run.map_err(|e| Failure::Simulation(e.to_string()))?;
+    let report = run.session.report(run.wall_seconds);
+    let write_error =
+        |file: &Path, e: std::io::Error| Failure::BadInput(format!("{}: {e}", file.display()));
+    let report_path = out.join("report.json");
+    write_report(&report, &report_path).map_err(|e| write_error(&report_path, e))?;
+    let csv_path = out.join("trajectory.csv");
+    write_trajectory(&run.session.recorder, &csv_path).map_err(|e| write_error(&csv_path, e))?;
+    emit(&report.table());
+    emit(&format!(
+        "wrote {} and {}\n",
+        report_path.display(),
+        csv_path.display()
+    ));
+    Ok(())
+}
+
+fn check(paths: &[PathBuf]) -> Result<(), Failure> {
+    let mut failed = 0;
+    for path in paths {
+        match Scene::load(path) {
+            Ok(_) => emit(&format!("ok: {}\n", path.display())),
+            Err(e) => {
+                eprintln!("{e}");
+                failed += 1;
+            }
+        }
+    }
+    match failed {
+        0 => Ok(()),
+        n => Err(Failure::BadInput(format!(
+            "{n} of {} scene files are invalid",
+            paths.len()
+        ))),
+    }
+}
+
+/// Writes to stdout; a closed pipe (`vermis run … | head`) is not an error.
+fn emit(text: &str) {
+    use std::io::Write;
+    let _ = std::io::stdout().write_all(text.as_bytes());
+}
+
+/// A directory name from a scene name: lowercase letters, digits and dashes.
+fn slug(name: &str) -> String {
+    let mut slug = String::new();
+    for c in name.chars().flat_map(char::to_lowercase) {
+        if c.is_ascii_alphanumeric() {
+            slug.push(c);
+        } else if !slug.ends_with('-') && !slug.is_empty() {
+            slug.push('-');
+        }
+    }
+    match slug.trim_end_matches('-') {
+        "" => "scene".to_string(),
+        s => s.to_string(),
+    }
+}

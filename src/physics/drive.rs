@@ -1,0 +1,61 @@
+//! Per-step actuation: kinematic link drive, loads Γ_i and Stokes drag k0.
+//!
+//! **Kinematic drive (spec 01 §4).** Each link's prismatic joint has a
+//! velocity motor with position feedback: every step its target velocity is
+//! (L_j(t + dt) − l_j(t)) / dt, with l_j(t) the *measured* length. Rapier
+//! integrates positions with the post-solve velocity (symplectic Euler), so a
+//! rigid motor lands the link exactly on L_j(t + dt) and tracking errors do
+//! not accumulate. The motor is a velocity constraint with compliance
+//! 1/(dt · [`MOTOR_GAIN`](super::worm::MOTOR_GAIN)) and unlimited force, so
+//! the link force μ_j is a reaction, as the book's kinematic drive has it.
+//! (Soft position motors lag and cost 1–9 % of the speed; stiff position
+//! motors with substeps overshoot.)
+//!
+//! **Loads and drag.** Γ_i and −k0 ẋ_i are explicit forces, reset every step.
+//! The explicit drag is stable while k0 dt / m < 2; the scene's values are far
+//! below that (k0 dt/m = 0.01 at k0 = 10, dt = 1e-3).
+
+use rapier2d::prelude::*;
+
+use super::worm::{MOTOR_GAIN, WormBodies};
+use crate::theory::LinkProgram;
+
+/// Sets the link motors of one worm so that l_j reaches L_j(`t_next`) after a step of `dt`.
+pub fn drive_links(
+    worm: &WormBodies,
+    program: &dyn LinkProgram,
+    t_next: f64,
+    dt: f64,
+    bodies: &RigidBodySet,
+    joints: &mut ImpulseJointSet,
+) {
+    for (j, &handle) in worm.links.iter().enumerate() {
+        let length = x_of(bodies, worm.points[j]) - x_of(bodies, worm.points[j + 1]);
+        let target = program.link(j, t_next).length;
+        if let Some(joint) = joints.get_mut(handle, false) {
+            joint.data.set_motor_velocity(
+                JointAxis::LinX,
+                ((target - length) / dt) as f32,
+                MOTOR_GAIN,
+            );
+        }
+    }
+}
+
+/// Applies Γ_i (backward) and Stokes drag −k0 ẋ_i to every point of a worm.
+pub fn apply_loads(worm: &WormBodies, loads: &[f64], drag: f64, bodies: &mut RigidBodySet) {
+    for (&handle, &load) in worm.points.iter().zip(loads) {
+        if let Some(body) = bodies.get_mut(handle) {
+            let v = body.linvel().x as f64;
+            body.reset_forces(false);
+            body.add_force(Vector::new((-load - drag * v) as f32, 0.0), false);
+        }
+    }
+}
+
+/// x of a body's centre, in f64.
+pub fn x_of(bodies: &RigidBodySet, handle: RigidBodyHandle) -> f64 {
+    bodies
+        .get(handle)
+        .map_or(f64::NAN, |b| b.translation().x as f64)
+}

@@ -1,0 +1,239 @@
+//! A rapier world built from a scene, with the solver set-up the accuracy
+//! targets need.
+
+use std::sync::Arc;
+
+use rapier2d::prelude::*;
+
+use super::drive::{apply_loads, drive_links};
+use super::ground::GroundHooks;
+use super::measure::{WormMeasurement, measure};
+use super::worm::{WormBodies, WormLayout, build, build_ground};
+use crate::gait::Gait;
+use crate::scene::Scene;
+use crate::theory::LinkProgram;
+
+/// Contact stiffness against the fixed ground: natural frequency (Hz) and
+/// damping ratio. Rapier's default (60 Hz, ζ = 10) lets a loaded spike creep
+/// back 2–5e-3 l0 per period (−2 % speed at any dt); at 1e4 Hz, ζ = 1 the
+/// back-slip drops to ~1e-7 l0.
+const GROUND_CONTACT_HZ: f32 = 1e4;
+const GROUND_CONTACT_DAMPING: f32 = 1.0;
+
+/// How far a point may leave its support height or a link its program
+/// before the run counts as blown up, relative to the rest length.
+const BLOW_UP_TOLERANCE: f64 = 0.5;
+
+/// Why a simulation stopped early.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PhysicsError {
+    #[error("the simulation blew up at t = {t:.4}: worm `{worm}`: {what}")]
+    BlowUp { t: f64, worm: String, what: String },
+}
+
+/// One worm in the world: its bodies and what drives them.
+pub struct SimWorm {
+    pub name: String,
+    pub bodies: WormBodies,
+    pub gait: Arc<Gait>,
+    pub rest_length: f64,
+    /// Γ_i from the scene (the slope's share comes from tilted gravity).
+    pub loads: Vec<f64>,
+    pub drag: f64,
+    /// Height of a point's centre when it rests on the ground.
+    pub support_height: f64,
+}
+
+/// A rapier world with worms on the ground and the Vermis hooks.
+pub struct PhysicsWorld {
+    pub bodies: RigidBodySet,
+    pub colliders: ColliderSet,
+    pub joints: ImpulseJointSet,
+    pub narrow_phase: NarrowPhase,
+    pub params: IntegrationParameters,
+    pub gravity: Vector,
+    pub ground: ColliderHandle,
+    pub worms: Vec<SimWorm>,
+    pipeline: PhysicsPipeline,
+    islands: IslandManager,
+    broad_phase: BroadPhaseBvh,
+    multibody_joints: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    ccd: CCDSolver,
+    hooks: GroundHooks,
+    dt: f64,
+    steps: u64,
+}
+
+impl PhysicsWorld {
+    /// Builds the world of a validated scene at t = 0.
+    pub fn from_scene(scene: &Scene) -> Self {
+        let mut bodies = RigidBodySet::new();
+        let mut colliders = ColliderSet::new();
+        let mut joints = ImpulseJointSet::new();
+        let ground = build_ground(&mut bodies, &mut colliders);
+        let worms = scene
+            .worms
+            .iter()
+            .map(|spec| {
+                let gait = Arc::new(spec.gait());
+                let mut positions = vec![spec.start];
+                for j in 0..gait.link_count() {
+                    positions.push(positions[j] - gait.link(j, 0.0).length);
+                }
+                let spiked = spec.spike_mask();
+                let layout = WormLayout {
+                    mass: spec.mass as f32,
+                    rest_length: spec.rest_length as f32,
+                    positions: &positions,
+                    spiked: &spiked,
+                };
+                let worm_bodies = build(&layout, &mut bodies, &mut colliders, &mut joints);
+                let support_height = bodies
+                    .get(worm_bodies.points[0])
+                    .map_or(0.0, |b| b.translation().y as f64);
+                SimWorm {
+                    name: spec.name.clone(),
+                    bodies: worm_bodies,
+                    gait,
+                    rest_length: spec.rest_length,
+                    loads: spec.loads(),
+                    drag: spec.drag,
+                    support_height,
+                }
+            })
+            .collect::<Vec<_>>();
+        let beta = scene.terrain.shape.inclination();
+        let g = scene.physics.gravity;
+        let length_unit = worms.iter().map(|w| w.rest_length).fold(0.0, f64::max) as f32;
+        let params = IntegrationParameters {
+            dt: scene.physics.dt as f32,
+            num_solver_iterations: 1,
+            num_internal_pgs_iterations: scene.physics.solver_iterations,
+            static_contact_softness: SpringCoefficients::new(
+                GROUND_CONTACT_HZ,
+                GROUND_CONTACT_DAMPING,
+            ),
+            length_unit,
+            ..IntegrationParameters::default()
+        };
+        Self {
+            bodies,
+            colliders,
+            joints,
+            narrow_phase: NarrowPhase::new(),
+            params,
+            gravity: Vector::new((-g * beta.sin()) as f32, (-g * beta.cos()) as f32),
+            ground,
+            worms,
+            pipeline: PhysicsPipeline::new(),
+            islands: IslandManager::new(),
+            broad_phase: BroadPhaseBvh::new(),
+            multibody_joints: MultibodyJointSet::new(),
+            soft_bodies: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+            hooks: GroundHooks,
+            dt: scene.physics.dt,
+            steps: 0,
+        }
+    }
+
+    /// The fixed step.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Steps taken so far.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Simulated time, steps · dt (no accumulated rounding).
+    pub fn time(&self) -> f64 {
+        self.steps as f64 * self.dt
+    }
+
+    /// Drive: motor targets for t + dt, loads and drag (DESIGN.md data flow, step 1–2).
+    pub fn apply_drives(&mut self) {
+        let t_next = (self.steps + 1) as f64 * self.dt;
+        for worm in &self.worms {
+            drive_links(
+                &worm.bodies,
+                worm.gait.as_ref(),
+                t_next,
+                self.dt,
+                &self.bodies,
+                &mut self.joints,
+            );
+            apply_loads(&worm.bodies, &worm.loads, worm.drag, &mut self.bodies);
+        }
+    }
+
+    /// Step: one rapier step with the ground hooks.
+    pub fn step(&mut self) {
+        self.pipeline.step(
+            self.gravity,
+            &self.params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.joints,
+            &mut self.multibody_joints,
+            &mut self.soft_bodies,
+            &mut self.ccd,
+            &self.hooks,
+            &(),
+        );
+        self.steps += 1;
+    }
+
+    /// Measure: the state of worm `w` after the last step.
+    pub fn measure(&self, w: usize) -> WormMeasurement {
+        let worm = &self.worms[w].bodies;
+        measure(
+            worm,
+            self.ground,
+            self.dt,
+            &self.bodies,
+            &self.joints,
+            &self.narrow_phase,
+        )
+    }
+
+    /// Fails if any worm has left the ground, broken a link or gone non-finite.
+    pub fn check_health(&self, w: usize, m: &WormMeasurement) -> Result<(), PhysicsError> {
+        let worm = &self.worms[w];
+        let fail = |what: String| {
+            Err(PhysicsError::BlowUp {
+                t: self.time(),
+                worm: worm.name.clone(),
+                what,
+            })
+        };
+        let all = m.positions.iter().chain(&m.velocities).chain(&m.heights);
+        if all.clone().any(|v| !v.is_finite()) {
+            return fail("a position or velocity is not finite".into());
+        }
+        let limit = BLOW_UP_TOLERANCE * worm.rest_length;
+        if let Some((i, h)) = m
+            .heights
+            .iter()
+            .enumerate()
+            .find(|(_, h)| (**h - worm.support_height).abs() > limit)
+        {
+            return fail(format!("point {i} left the ground (height {h:.4})"));
+        }
+        for (j, l) in m.lengths().iter().enumerate() {
+            let target = worm.gait.link(j, self.time()).length;
+            if (l - target).abs() > limit {
+                return fail(format!(
+                    "link {} has length {l:.4}, its program says {target:.4}",
+                    j + 1
+                ));
+            }
+        }
+        Ok(())
+    }
+}

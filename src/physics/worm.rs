@@ -1,0 +1,118 @@
+//! Builds one worm in a rapier world: a dynamic body per mass point, a
+//! prismatic joint per link, support and spike colliders.
+
+use rapier2d::prelude::*;
+
+use super::ground::SPIKE_TAG;
+
+/// Collision group of the ground.
+pub const GROUND_GROUP: Group = Group::GROUP_1;
+/// Collision group of all worm colliders: they touch the ground, never each other.
+pub const WORM_GROUP: Group = Group::GROUP_2;
+
+/// Support ball radius, relative to the rest length.
+const SUPPORT_RADIUS: f32 = 0.05;
+/// Spike ball radius, relative to the rest length.
+const SPIKE_RADIUS: f32 = 0.0125;
+/// How far the spike reaches below the support, relative to the rest length:
+/// enough that it never loses contact, far too little to matter otherwise.
+const SPIKE_DEPTH: f32 = 1e-3;
+
+/// Motor damping gain of the kinematic drive. With a velocity-only motor the
+/// constraint's compliance is 1/(dt · gain): at 1e9 the motor is rigid to
+/// 1e-6 of the velocity it is asked for, at any dt the scenes use.
+pub const MOTOR_GAIN: f32 = 1e9;
+
+/// The rapier handles of one worm, head (point 0) first.
+#[derive(Clone, Debug)]
+pub struct WormBodies {
+    pub points: Vec<RigidBodyHandle>,
+    /// The spike collider of each point in K, `None` for points without spikes.
+    pub spikes: Vec<Option<ColliderHandle>>,
+    /// Link j (0-based) joins body `points[j + 1]` (rear, body 1) to `points[j]`
+    /// (front, body 2), so the joint coordinate is l_j = x_{j−1} − x_j.
+    pub links: Vec<ImpulseJointHandle>,
+}
+
+/// What the builder needs to know about a worm.
+pub struct WormLayout<'a> {
+    pub mass: f32,
+    pub rest_length: f32,
+    /// Initial x of every point, head first.
+    pub positions: &'a [f64],
+    pub spiked: &'a [bool],
+}
+
+/// Inserts a worm into the sets; points rest on the ground at y = 0.
+pub fn build(
+    layout: &WormLayout,
+    bodies: &mut RigidBodySet,
+    colliders: &mut ColliderSet,
+    joints: &mut ImpulseJointSet,
+) -> WormBodies {
+    let l0 = layout.rest_length;
+    let radius = SUPPORT_RADIUS * l0;
+    let groups = InteractionGroups::new(WORM_GROUP, GROUND_GROUP, InteractionTestMode::And);
+    let mut points = Vec::new();
+    let mut spikes = Vec::new();
+    for (&x, &spiked) in layout.positions.iter().zip(layout.spiked) {
+        let body = RigidBodyBuilder::dynamic()
+            .translation(Vector::new(x as f32, radius))
+            .lock_rotations()
+            .additional_mass(layout.mass)
+            .can_sleep(false)
+            .build();
+        let handle = bodies.insert(body);
+        let support = ColliderBuilder::ball(radius)
+            .density(0.0)
+            .friction(0.0)
+            .friction_combine_rule(CoefficientCombineRule::Min)
+            .restitution(0.0)
+            .collision_groups(groups);
+        colliders.insert_with_parent(support, handle, bodies);
+        let spike = spiked.then(|| {
+            let r = SPIKE_RADIUS * l0;
+            let spike = ColliderBuilder::ball(r)
+                .translation(Vector::new(0.0, -(radius - r) - SPIKE_DEPTH * l0))
+                .density(0.0)
+                .friction(0.0)
+                .collision_groups(groups)
+                .active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS)
+                .user_data(SPIKE_TAG);
+            colliders.insert_with_parent(spike, handle, bodies)
+        });
+        points.push(handle);
+        spikes.push(spike);
+    }
+    let links = points
+        .windows(2)
+        .map(|pair| {
+            let joint = PrismaticJointBuilder::new(Vector::X)
+                .contacts_enabled(false)
+                .motor_model(MotorModel::AccelerationBased)
+                .motor_velocity(0.0, MOTOR_GAIN)
+                .build();
+            joints.insert(pair[1], pair[0], joint, true)
+        })
+        .collect();
+    WormBodies {
+        points,
+        spikes,
+        links,
+    }
+}
+
+/// The ground: a fixed half-space below y = 0, frictionless for everything
+/// but what the hooks make of spike contacts.
+pub fn build_ground(bodies: &mut RigidBodySet, colliders: &mut ColliderSet) -> ColliderHandle {
+    let ground = bodies.insert(RigidBodyBuilder::fixed());
+    let collider = ColliderBuilder::halfspace(rapier2d::na::Unit::new_unchecked(Vector::Y))
+        .friction(0.0)
+        .restitution(0.0)
+        .collision_groups(InteractionGroups::new(
+            GROUND_GROUP,
+            WORM_GROUP,
+            InteractionTestMode::And,
+        ));
+    colliders.insert_with_parent(collider, ground, bodies)
+}

@@ -1,0 +1,75 @@
+//! The Bevy plugin: a [`Session`] as a resource, advanced in `FixedUpdate`
+//! by three public, ordered system sets (DESIGN.md "Data flow of one fixed
+//! step"):
+//!
+//! 1. [`VermisSet::Drive`]: motor targets for t + dt, loads and drag;
+//! 2. [`VermisSet::Step`]: one rapier step with the ground hooks;
+//! 3. [`VermisSet::Measure`]: read-back, blow-up check, theory advanced to
+//!    the same t, recorder.
+//!
+//! A user system can run between them (`.after(VermisSet::Measure)
+//! .before(VermisSet::Drive)` for a controller). The plugin renders nothing
+//! and runs under `MinimalPlugins`; [`headless`] drives such an app to the
+//! end of a scene.
+
+pub mod headless;
+
+use bevy::prelude::*;
+
+use crate::scene::Scene;
+use crate::session::Session;
+
+/// The simulation resource: one scene's world, theory and recorder.
+#[derive(Resource)]
+pub struct Simulation(pub Session);
+
+/// The ordered phases of one fixed step.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum VermisSet {
+    Drive,
+    Step,
+    Measure,
+}
+
+/// Simulates a scene in `FixedUpdate` at the scene's dt.
+pub struct VermisPlugin {
+    scene: Scene,
+}
+
+impl VermisPlugin {
+    /// The plugin for a validated scene.
+    pub fn new(scene: Scene) -> Self {
+        Self { scene }
+    }
+}
+
+impl Plugin for VermisPlugin {
+    fn build(&self, app: &mut App) {
+        app.insert_resource(Time::<Fixed>::from_seconds(self.scene.physics.dt))
+            .insert_resource(Simulation(Session::new(self.scene.clone())))
+            .configure_sets(
+                FixedUpdate,
+                (VermisSet::Drive, VermisSet::Step, VermisSet::Measure).chain(),
+            )
+            .add_systems(
+                FixedUpdate,
+                (
+                    drive.in_set(VermisSet::Drive),
+                    step.in_set(VermisSet::Step),
+                    measure.in_set(VermisSet::Measure),
+                ),
+            );
+    }
+}
+
+fn drive(mut sim: ResMut<Simulation>) {
+    sim.0.drive();
+}
+
+fn step(mut sim: ResMut<Simulation>) {
+    sim.0.step();
+}
+
+fn measure(mut sim: ResMut<Simulation>) {
+    sim.0.measure();
+}

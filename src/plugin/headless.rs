@@ -1,0 +1,86 @@
+//! Headless Bevy runs: `MinimalPlugins`, the Vermis plugin, and a fixed
+//! number of fixed steps per `App::update`, so a run is deterministic and
+//! independent of the wall clock.
+
+use std::time::{Duration, Instant};
+
+use bevy::app::{FixedFirst, FixedLast, FixedMain, FixedPostUpdate, FixedPreUpdate};
+use bevy::ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
+use bevy::prelude::*;
+use bevy::time::TimeUpdateStrategy;
+
+use super::{Simulation, VermisPlugin};
+use crate::physics::PhysicsError;
+use crate::scene::Scene;
+use crate::session::{Session, Status};
+
+/// Fixed steps per app update: small enough for a smooth progress bar,
+/// large enough that Bevy's per-update cost is negligible.
+const STEPS_PER_UPDATE: u32 = 100;
+
+/// A finished headless run.
+pub struct HeadlessRun {
+    pub session: Session,
+    /// Wall-clock time of the stepping loop.
+    pub wall_seconds: f64,
+}
+
+/// A headless app for `scene`: `MinimalPlugins` plus [`VermisPlugin`], each
+/// update running exactly `steps_per_update` fixed steps.
+pub fn headless_app(scene: Scene, steps_per_update: u32) -> App {
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, VermisPlugin::new(scene)))
+        .insert_resource(TimeUpdateStrategy::FixedTimesteps(steps_per_update));
+    // Virtual time is clamped to 250 ms per update by default, which would
+    // silently drop fixed steps from a large batch.
+    app.world_mut()
+        .resource_mut::<Time<Virtual>>()
+        .set_max_delta(Duration::MAX);
+    // The fixed schedules run once per physics step and hold a chain of
+    // systems with nothing to parallelise; the multi-threaded executor's
+    // wake-ups cost ~125 µs per step on 2 cores, 5× the step itself.
+    single_threaded(&mut app, FixedMain);
+    single_threaded(&mut app, FixedFirst);
+    single_threaded(&mut app, FixedPreUpdate);
+    single_threaded(&mut app, FixedUpdate);
+    single_threaded(&mut app, FixedPostUpdate);
+    single_threaded(&mut app, FixedLast);
+    app.finish();
+    app.cleanup();
+    app
+}
+
+fn single_threaded(app: &mut App, label: impl ScheduleLabel) {
+    app.edit_schedule(label, |schedule| {
+        schedule.set_executor(SingleThreadedExecutor::new());
+    });
+}
+
+/// Runs `scene` to its end in a headless app; `progress(done, total)` is
+/// called after every update.
+pub fn run_headless(
+    scene: Scene,
+    mut progress: impl FnMut(u64, u64),
+) -> Result<HeadlessRun, PhysicsError> {
+    let mut app = headless_app(scene, STEPS_PER_UPDATE);
+    let started = Instant::now();
+    loop {
+        app.update();
+        let session = &app.world().resource::<Simulation>().0;
+        progress(session.world.steps(), session.total_steps());
+        if !session.is_running() {
+            break;
+        }
+    }
+    let wall_seconds = started.elapsed().as_secs_f64();
+    let Some(Simulation(session)) = app.world_mut().remove_resource::<Simulation>() else {
+        unreachable!("the plugin inserts the simulation resource");
+    };
+    match &session.status {
+        Status::Failed(error) => Err(error.clone()),
+        _ => Ok(HeadlessRun {
+            session,
+            wall_seconds,
+        }),
+    }
+}

@@ -1,0 +1,19 @@
+//! Simulation against theory: per-step comparison statistics, trajectory
+//! samples, and the `report.json` / `trajectory.csv` writers of DESIGN.md's
+//! contracts. No Bevy: the plugin feeds it, tests read it directly.
+//!
+//! - [`track`]: the per-worm accumulators updated every step (mean speed over
+//!   whole periods, back-slip, tracking error, resting set, spike forces).
+//! - [`recorder`]: samples every `output.sample_every` for the CSV.
+//! - [`summary`]: the report types (serde) built from the tracks.
+//! - [`write`]: the files.
+
+pub mod prediction;
+pub mod recorder;
+pub mod summary;
+pub mod track;
+pub mod write;
+
+pub use recorder::Recorder;
+pub use summary::{Report, WormReport};
+pub use track::WormTrack;

@@ -1,0 +1,54 @@
+//! Trajectory samples for `trajectory.csv` and the app's plots.
+
+use crate::physics::WormMeasurement;
+use crate::theory::CentralEquation;
+
+/// One sample of one worm.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WormSample {
+    pub sim: WormMeasurement,
+    pub theory_positions: Vec<f64>,
+    pub sigma: f64,
+    pub w: f64,
+}
+
+/// Samples at a fixed stride of steps, starting with t = 0.
+#[derive(Clone, Debug)]
+pub struct Recorder {
+    /// Worm names, in scene order.
+    pub names: Vec<String>,
+    stride: u64,
+    /// (t, one sample per worm).
+    pub samples: Vec<(f64, Vec<WormSample>)>,
+}
+
+impl Recorder {
+    /// A recorder that keeps every `stride`-th step (at least every step).
+    pub fn new(names: Vec<String>, sample_every: f64, dt: f64) -> Self {
+        let stride = ((sample_every / dt).round() as u64).max(1);
+        Self {
+            names,
+            stride,
+            samples: Vec::new(),
+        }
+    }
+
+    /// Whether step number `step` is sampled.
+    pub fn wants(&self, step: u64) -> bool {
+        step % self.stride == 0
+    }
+
+    /// Adds a sample at `t` from every worm's measurement and theory.
+    pub fn push(&mut self, t: f64, worms: &[(WormMeasurement, &CentralEquation)]) {
+        let row = worms
+            .iter()
+            .map(|(m, theory)| WormSample {
+                sim: m.clone(),
+                theory_positions: theory.positions(),
+                sigma: theory.state().sigma,
+                w: theory.state().w,
+            })
+            .collect();
+        self.samples.push((t, row));
+    }
+}

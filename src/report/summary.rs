@@ -1,0 +1,177 @@
+//! The `report.json` contract (DESIGN.md) and the summary table.
+
+use serde::Serialize;
+
+use super::track::WormTrack;
+use crate::theory::thresholds::PeriodScan;
+
+/// The whole run.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Report {
+    pub scene: String,
+    /// Simulated time.
+    pub duration: f64,
+    pub dt: f64,
+    pub steps: u64,
+    pub wall_seconds: f64,
+    /// Simulated time per wall-clock time.
+    pub real_time_factor: f64,
+    pub worms: Vec<WormReport>,
+}
+
+/// One worm: simulation, theory and their difference.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct WormReport {
+    pub name: String,
+    pub points: usize,
+    pub sim: SimSummary,
+    pub theory: TheorySummary,
+    /// |sim.mean_speed − theory.mean_speed| / |theory.mean_speed|.
+    pub relative_error: f64,
+}
+
+/// What the rapier simulation did.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct SimSummary {
+    /// Centre-of-mass speed averaged over whole gait periods after the first.
+    pub mean_speed: f64,
+    /// Centre-of-mass displacement over the run.
+    pub distance: f64,
+    /// Largest per-period sum of backward displacements of one spiked point.
+    pub max_backslip: f64,
+    /// Largest |l_j − L_j(t)| over the run, relative to l0.
+    pub link_tracking_error: f64,
+    /// Fraction of steps whose resting set equals the theory's.
+    pub resting_set_agreement: f64,
+    /// RMS of Σλ − N λ* over the RMS of N λ* after the first period; only in
+    /// the kinematic regime (null when the theory predicts skidding, where
+    /// N λ* vanishes on whole intervals and a relative error means nothing).
+    pub spike_force_rms_error: Option<f64>,
+    /// Largest Σλ.
+    pub max_spike_force_sum: f64,
+    /// Fraction of steps with no resting spiked point.
+    pub skid_fraction: f64,
+}
+
+/// What the theory predicts for the same worm and gait.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct TheorySummary {
+    /// `spiky-kinematic` when σ ≥ 0 throughout (the kinematical theory holds),
+    /// `spiky-skidding` when the central equation predicts skidding phases.
+    pub model: String,
+    pub mean_speed: f64,
+    pub distance: f64,
+    /// Mean speed of the kinematical theory (w ≡ 0), the speed without skidding.
+    pub kinematic_mean_speed: f64,
+    /// Γ* including the slope.
+    pub mean_load: f64,
+    /// min σ over a period (2.34); < 0 means skidding.
+    pub sigma_min: f64,
+    /// Γ* at which σ_min = 0 (2.49).
+    pub no_skid_load: f64,
+    /// Smallest spike strength that holds every mode (2.39)/(2.50).
+    pub spike_strength_bound: f64,
+    /// Fraction of the run spent skidding.
+    pub skid_fraction: f64,
+}
+
+impl WormReport {
+    /// Summarises a finished track; `scan` is σ over one period at load Γ* = `mean_load`.
+    pub fn new(name: &str, track: &WormTrack, scan: &PeriodScan, mean_load: f64) -> Self {
+        let (sim_speed, theory_speed) = track.mean_speeds().unwrap_or((f64::NAN, f64::NAN));
+        let (sim_skid, theory_skid) = track.skid_fractions();
+        let l0 = track.setup().rest_length;
+        Self {
+            name: name.to_string(),
+            points: track.setup().spiked.len(),
+            sim: SimSummary {
+                mean_speed: sim_speed,
+                distance: track.last.0 - track.first.0,
+                max_backslip: track.max_backslip,
+                link_tracking_error: track.max_tracking_error / l0,
+                resting_set_agreement: track.resting_agreement(),
+                spike_force_rms_error: track
+                    .spike_force_rms_error()
+                    .filter(|_| scan.sigma_min >= 0.0),
+                max_spike_force_sum: track.max_spike_force_sum,
+                skid_fraction: sim_skid,
+            },
+            theory: TheorySummary {
+                model: if scan.sigma_min >= 0.0 {
+                    "spiky-kinematic"
+                } else {
+                    "spiky-skidding"
+                }
+                .to_string(),
+                mean_speed: theory_speed,
+                distance: track.last.1 - track.first.1,
+                kinematic_mean_speed: scan.kinematic_mean_speed,
+                mean_load,
+                sigma_min: scan.sigma_min,
+                no_skid_load: scan.no_skid_load,
+                spike_strength_bound: scan.spike_strength_bound,
+                skid_fraction: theory_skid,
+            },
+            relative_error: ((sim_speed - theory_speed) / theory_speed).abs(),
+        }
+    }
+}
+
+impl Report {
+    /// The summary table printed after a run.
+    pub fn table(&self) -> String {
+        let mut out = format!(
+            "scene `{}`: {} steps of dt = {} ({} s simulated) in {:.2} s wall, {:.1}× real time\n",
+            self.scene,
+            self.steps,
+            self.dt,
+            self.duration,
+            self.wall_seconds,
+            self.real_time_factor
+        );
+        out += &format!(
+            "{:<12} {:>12} {:>12} {:>10} {:>11} {:>10} {:>9} {:>10} {:>10}\n",
+            "worm",
+            "sim speed",
+            "theory",
+            "rel err",
+            "backslip",
+            "tracking",
+            "rest set",
+            "Σλ rms",
+            "regime"
+        );
+        for w in &self.worms {
+            out += &format!(
+                "{:<12} {:>12.6} {:>12.6} {:>10.2e} {:>11.2e} {:>10.2e} {:>8.1}% {:>10} {:>10}\n",
+                w.name,
+                w.sim.mean_speed,
+                w.theory.mean_speed,
+                w.relative_error,
+                w.sim.max_backslip,
+                w.sim.link_tracking_error,
+                100.0 * w.sim.resting_set_agreement,
+                w.sim
+                    .spike_force_rms_error
+                    .map_or("-".to_string(), |e| format!("{:.2}%", 100.0 * e)),
+                w.theory.model.trim_start_matches("spiky-"),
+            );
+        }
+        for w in &self.worms {
+            out += &format!(
+                "{}: Γ* = {:.4}, no-skid threshold Γ0 = {:.4} ({}), spike strength needed λ̂ ≥ {:.4}, max Σλ = {:.4}\n",
+                w.name,
+                w.theory.mean_load,
+                w.theory.no_skid_load,
+                if w.theory.sigma_min >= 0.0 {
+                    "σ ≥ 0: no skidding"
+                } else {
+                    "σ < 0: skids"
+                },
+                w.theory.spike_strength_bound,
+                w.sim.max_spike_force_sum,
+            );
+        }
+        out
+    }
+}

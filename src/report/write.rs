@@ -1,0 +1,68 @@
+//! `report.json` and `trajectory.csv` (DESIGN.md contracts).
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::Path;
+
+use super::recorder::Recorder;
+use super::summary::Report;
+
+/// Writes `report.json`.
+pub fn write_report(report: &Report, path: &Path) -> std::io::Result<()> {
+    let json = serde_json::to_string_pretty(report).map_err(std::io::Error::other)?;
+    std::fs::write(path, json + "\n")
+}
+
+/// The CSV header: `t`, every worm's positions `<worm>.x<i>`, then per worm
+/// velocities `v<i>`, spike forces `lambda<i>`, link forces `mu<j>` (j = 1..n),
+/// theory positions `theory_x<i>`, `sigma` and the theory's skid speed `w`.
+pub fn csv_header(recorder: &Recorder) -> String {
+    let mut cols = vec!["t".to_string()];
+    let first = recorder
+        .samples
+        .first()
+        .map(|(_, row)| row.as_slice())
+        .unwrap_or_default();
+    for (name, s) in recorder.names.iter().zip(first) {
+        cols.extend((0..s.sim.positions.len()).map(|i| format!("{name}.x{i}")));
+    }
+    for (name, s) in recorder.names.iter().zip(first) {
+        let n = s.sim.positions.len();
+        cols.extend((0..n).map(|i| format!("{name}.v{i}")));
+        cols.extend((0..n).map(|i| format!("{name}.lambda{i}")));
+        cols.extend((1..n).map(|j| format!("{name}.mu{j}")));
+        cols.extend((0..n).map(|i| format!("{name}.theory_x{i}")));
+        cols.push(format!("{name}.sigma"));
+        cols.push(format!("{name}.w"));
+    }
+    cols.join(",")
+}
+
+/// Writes `trajectory.csv`, one row per sample.
+pub fn write_trajectory(recorder: &Recorder, path: &Path) -> std::io::Result<()> {
+    let mut file = std::io::BufWriter::new(std::fs::File::create(path)?);
+    writeln!(file, "{}", csv_header(recorder))?;
+    for (t, row) in &recorder.samples {
+        let mut line = format!("{t}");
+        let mut put = |v: f64| {
+            let _ = write!(line, ",{v}");
+        };
+        for s in row {
+            s.sim.positions.iter().for_each(|v| put(*v));
+        }
+        for s in row {
+            for column in [
+                &s.sim.velocities,
+                &s.sim.spike_forces,
+                &s.sim.link_forces,
+                &s.theory_positions,
+            ] {
+                column.iter().for_each(|v| put(*v));
+            }
+            put(s.sigma);
+            put(s.w);
+        }
+        writeln!(file, "{line}")?;
+    }
+    file.flush()
+}

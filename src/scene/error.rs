@@ -1,0 +1,88 @@
+//! Scene errors: every one names the file, and where it can, line, column and field.
+
+use std::path::{Path, PathBuf};
+
+use super::locate::{FieldIndex, line_column, offset_of};
+
+/// Why a scene file was refused.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    #[error("{}: cannot read the scene file: {source}", file.display())]
+    Io {
+        file: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{}:{line}:{column}: {field}: {reason}", file.display())]
+    Invalid {
+        file: PathBuf,
+        line: usize,
+        column: usize,
+        field: String,
+        reason: String,
+    },
+}
+
+/// A value that breaks a rule of the model, by field path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Issue {
+    /// Path of the field, e.g. `worms[0].gait.resting`.
+    pub field: String,
+    pub reason: String,
+}
+
+impl Issue {
+    pub fn new(field: impl Into<String>, reason: impl Into<String>) -> Self {
+        Self {
+            field: field.into(),
+            reason: reason.into(),
+        }
+    }
+}
+
+/// Locates a semantic issue: at its field if spelled out, else at its
+/// nearest spelled-out parent (a defaulted field has no text of its own).
+pub fn from_issue(issue: Issue, text: &str, index: &FieldIndex, file: &Path) -> SceneError {
+    let mut path = issue.field.as_str();
+    let offset = loop {
+        if let Some(offset) = index.find(path) {
+            break offset;
+        }
+        match path.rfind(['.', '[']) {
+            Some(cut) => path = &path[..cut],
+            None => break 0,
+        }
+    };
+    let (line, column) = line_column(text, offset);
+    SceneError::Invalid {
+        file: file.to_path_buf(),
+        line,
+        column,
+        field: issue.field,
+        reason: issue.reason,
+    }
+}
+
+/// A syntax or type error from ron, with the field it sits in.
+pub fn from_ron(
+    error: ron::error::SpannedError,
+    text: &str,
+    index: &FieldIndex,
+    file: &Path,
+) -> SceneError {
+    let position = error.span.start;
+    let offset = offset_of(text, position.line, position.col);
+    let field = match &error.code {
+        // ron reports a missing field at the end of its struct; name the field itself.
+        ron::Error::MissingStructField { field, .. } => field.to_string(),
+        _ => index
+            .at(offset)
+            .map_or_else(|| "(scene)".to_string(), |(p, _)| p.to_string()),
+    };
+    SceneError::Invalid {
+        file: file.to_path_buf(),
+        line: position.line,
+        column: position.col,
+        field,
+        reason: error.code.to_string(),
+    }
+}

@@ -1,0 +1,243 @@
+//! Serde types of the scene file. Field names and variants are the public
+//! contract (DESIGN.md "Scene file"); every struct refuses unknown fields.
+
+use serde::Deserialize;
+
+fn default_zero() -> f64 {
+    0.0
+}
+
+/// A whole scene: terrain, worms, physics settings and output sampling.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    pub name: String,
+    /// Simulated time to run (time units of the scene).
+    pub duration: f64,
+    #[serde(default)]
+    pub physics: PhysicsSettings,
+    #[serde(default)]
+    pub terrain: Terrain,
+    pub worms: Vec<WormSpec>,
+    #[serde(default)]
+    pub output: Output,
+}
+
+/// Time step and solver settings.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct PhysicsSettings {
+    /// Fixed step dt. Default 1e-3: the accuracy targets of the product hold
+    /// there (kinematic regime 1e-4 relative, skidding ~0.2 %); 1/60 runs
+    /// 17× faster with a skidding-regime error of a few percent.
+    pub dt: f64,
+    /// Projected Gauss–Seidel iterations per step (rapier's internal PGS
+    /// iterations in one solver iteration: substeps would put the whole motor
+    /// velocity jump into the first substep and let the worm skid inside a step).
+    pub solver_iterations: usize,
+    /// Gravity g (acceleration, > 0 points down into the ground).
+    pub gravity: f64,
+}
+
+impl Default for PhysicsSettings {
+    fn default() -> Self {
+        Self {
+            dt: 1e-3,
+            solver_iterations: 32,
+            gravity: 9.81,
+        }
+    }
+}
+
+/// The ground: its shape and its law.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Terrain {
+    #[serde(default)]
+    pub shape: Shape,
+    #[serde(default)]
+    pub ground: GroundLaw,
+}
+
+/// Shape of the terrain along the worm's path.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub enum Shape {
+    #[default]
+    Flat,
+    /// A straight incline; positive degrees go uphill in the worm's forward
+    /// direction and add Γ = m g sin β to every point (spec 01 §7).
+    Slope { degrees: f64 },
+}
+
+/// The contact law between spiked points and the ground.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+pub enum GroundLaw {
+    /// Ideal spikes: one-way ratchets, ẋ ≥ 0 with a reaction λ ≥ 0 (spec 01 (2.2), (2.12)).
+    #[default]
+    Spikes,
+    /// No tangential force at all.
+    Frictionless,
+}
+
+/// One worm: a straight chain of `points` equal masses.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct WormSpec {
+    /// Name used in reports and as the CSV column prefix.
+    pub name: String,
+    /// N = n + 1 mass points.
+    pub points: usize,
+    /// Mass m of every point.
+    pub mass: f64,
+    /// Rest length l0 of a link.
+    pub rest_length: f64,
+    /// x of the head at t = 0.
+    #[serde(default = "default_zero")]
+    pub start: f64,
+    /// Which points touch the ground law (the set K).
+    #[serde(default)]
+    pub spikes: Spikes,
+    /// Stokes drag k0 on every point (force per speed).
+    #[serde(default = "default_zero")]
+    pub drag: f64,
+    /// Γ_i: constant backward force on the points.
+    #[serde(default)]
+    pub load: Load,
+    pub gait: GaitSpec,
+    #[serde(default)]
+    pub drive: Drive,
+}
+
+/// The spike set K.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+pub enum Spikes {
+    #[default]
+    All,
+    Points(Vec<usize>),
+}
+
+/// Γ_i: one number for every point, or `Loads([Γ_0, …, Γ_n])`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Load {
+    Uniform(f64),
+    Loads(Vec<f64>),
+}
+
+impl Default for Load {
+    fn default() -> Self {
+        Load::Uniform(0.0)
+    }
+}
+
+impl<'de> Deserialize<'de> for Load {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct LoadVisitor;
+        impl<'de> serde::de::Visitor<'de> for LoadVisitor {
+            type Value = Load;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a number (the same load on every point) or Loads([Γ_0, ..., Γ_n])")
+            }
+            fn visit_f64<E>(self, v: f64) -> Result<Load, E> {
+                Ok(Load::Uniform(v))
+            }
+            fn visit_i64<E>(self, v: i64) -> Result<Load, E> {
+                Ok(Load::Uniform(v as f64))
+            }
+            fn visit_u64<E>(self, v: u64) -> Result<Load, E> {
+                Ok(Load::Uniform(v as f64))
+            }
+            fn visit_newtype_struct<D: serde::Deserializer<'de>>(
+                self,
+                d: D,
+            ) -> Result<Load, D::Error> {
+                Vec::<f64>::deserialize(d).map(Load::Loads)
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Load, A::Error> {
+                let mut loads = Vec::new();
+                while let Some(v) = seq.next_element::<f64>()? {
+                    loads.push(v);
+                }
+                Ok(Load::Loads(loads))
+            }
+        }
+        deserializer.deserialize_any(LoadVisitor)
+    }
+}
+
+/// The link program.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+pub enum GaitSpec {
+    /// The gait construction of spec 01 §4.4.
+    Constructed {
+        /// a: number of resting points per step, 1 ≤ a ≤ N − 1.
+        resting: usize,
+        #[serde(default)]
+        wave: WaveSpec,
+        /// ε: relative stroke per step, 0 < ε < 1.
+        amplitude: f64,
+        /// T: period of the cycle of N steps.
+        period: f64,
+        #[serde(default)]
+        smoothness: Smoothness,
+    },
+    /// One harmonic program per link, head link first.
+    Links(Vec<SineSpec>),
+}
+
+/// Direction of the resting-point wave.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+pub enum WaveSpec {
+    #[default]
+    HeadToTail,
+    TailToHead,
+}
+
+/// Bump shape of a constructed gait.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+pub enum Smoothness {
+    D1,
+    #[default]
+    D2,
+}
+
+/// l(t) = mean + amplitude · sin^power(2π (t − delay)/period + phase), held before `delay`.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, rename = "Sine")]
+pub struct SineSpec {
+    pub mean: f64,
+    pub amplitude: f64,
+    pub period: f64,
+    #[serde(default = "default_zero")]
+    pub delay: f64,
+    #[serde(default = "default_zero")]
+    pub phase: f64,
+    #[serde(default = "default_power")]
+    pub power: u32,
+}
+
+fn default_power() -> u32 {
+    1
+}
+
+/// How the links are actuated.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+pub enum Drive {
+    /// Joint motors track the gait's lengths (spec 01 §4, kinematic drive).
+    #[default]
+    Kinematic,
+}
+
+/// What the recorder keeps.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Output {
+    /// Interval between trajectory samples.
+    pub sample_every: f64,
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Self { sample_every: 0.01 }
+    }
+}

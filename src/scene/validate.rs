@@ -1,0 +1,223 @@
+//! The model's limits on scene values (spec 01 §0, §4.4): everything a scene
+//! can say that the theory or the physics cannot honour is refused here.
+
+use super::error::Issue;
+use super::schema::*;
+
+/// The first value in `scene` that breaks a rule, with its field path.
+pub fn validate(scene: &Scene) -> Result<(), Issue> {
+    positive("duration", scene.duration)?;
+    let physics = &scene.physics;
+    positive("physics.dt", physics.dt)?;
+    if physics.dt >= scene.duration {
+        return Err(Issue::new(
+            "physics.dt",
+            format!("must be smaller than the duration {}", scene.duration),
+        ));
+    }
+    if physics.solver_iterations == 0 {
+        return Err(Issue::new(
+            "physics.solver_iterations",
+            "must be at least 1",
+        ));
+    }
+    non_negative("physics.gravity", physics.gravity)?;
+    if let Shape::Slope { degrees } = scene.terrain.shape
+        && !(degrees.is_finite() && degrees.abs() < 90.0)
+    {
+        return Err(Issue::new(
+            "terrain.shape.degrees",
+            format!("must lie strictly between -90 and 90, got {degrees}"),
+        ));
+    }
+    positive("output.sample_every", scene.output.sample_every)?;
+    if scene.worms.is_empty() {
+        return Err(Issue::new("worms", "a scene needs at least one worm"));
+    }
+    for (w, worm) in scene.worms.iter().enumerate() {
+        validate_worm(&format!("worms[{w}]"), worm, scene.duration)?;
+        if scene.worms[..w].iter().any(|other| other.name == worm.name) {
+            return Err(Issue::new(
+                format!("worms[{w}].name"),
+                format!(
+                    "`{}` is used by another worm; names must be unique",
+                    worm.name
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn validate_worm(at: &str, worm: &WormSpec, duration: f64) -> Result<(), Issue> {
+    let field = |name: &str| format!("{at}.{name}");
+    if worm.name.is_empty() || worm.name.contains([',', '"', '\n', '\r']) {
+        return Err(Issue::new(
+            field("name"),
+            "must be non-empty and free of commas, quotes and line breaks (it heads CSV columns)",
+        ));
+    }
+    if worm.points < 2 {
+        return Err(Issue::new(
+            field("points"),
+            format!("a worm needs at least 2 points, got {}", worm.points),
+        ));
+    }
+    positive(&field("mass"), worm.mass)?;
+    positive(&field("rest_length"), worm.rest_length)?;
+    finite(&field("start"), worm.start)?;
+    non_negative(&field("drag"), worm.drag)?;
+    match &worm.load {
+        Load::Uniform(load) => finite(&field("load"), *load)?,
+        Load::Loads(loads) => {
+            if loads.len() != worm.points {
+                return Err(Issue::new(
+                    field("load"),
+                    format!(
+                        "Loads needs one value per point ({}), got {}",
+                        worm.points,
+                        loads.len()
+                    ),
+                ));
+            }
+            for (i, load) in loads.iter().enumerate() {
+                finite(&format!("{at}.load[{i}]"), *load)?;
+            }
+        }
+    }
+    if let Spikes::Points(points) = &worm.spikes {
+        if points.is_empty() {
+            return Err(Issue::new(
+                field("spikes"),
+                "at least one point must carry a spike",
+            ));
+        }
+        for (k, &p) in points.iter().enumerate() {
+            if p >= worm.points {
+                return Err(Issue::new(
+                    format!("{at}.spikes[{k}]"),
+                    format!(
+                        "point {p} does not exist: points are 0..{}",
+                        worm.points - 1
+                    ),
+                ));
+            }
+            if points[..k].contains(&p) {
+                return Err(Issue::new(
+                    format!("{at}.spikes[{k}]"),
+                    format!("point {p} is listed twice"),
+                ));
+            }
+        }
+    }
+    validate_gait(&field("gait"), worm, duration)
+}
+
+fn validate_gait(at: &str, worm: &WormSpec, duration: f64) -> Result<(), Issue> {
+    let field = |name: &str| format!("{at}.{name}");
+    let period = match &worm.gait {
+        GaitSpec::Constructed {
+            resting,
+            amplitude,
+            period,
+            ..
+        } => {
+            if *resting < 1 || *resting >= worm.points {
+                return Err(Issue::new(
+                    field("resting"),
+                    format!(
+                        "must be between 1 and points − 1 = {} (a = N would mean no motion), got {resting}",
+                        worm.points - 1
+                    ),
+                ));
+            }
+            if !(amplitude.is_finite() && *amplitude > 0.0 && *amplitude < 1.0) {
+                return Err(Issue::new(
+                    field("amplitude"),
+                    format!(
+                        "must lie strictly between 0 and 1: links sweep l0 (1 ± ε) and must stay longer than 0, got {amplitude}"
+                    ),
+                ));
+            }
+            positive(&field("period"), *period)?;
+            *period
+        }
+        GaitSpec::Links(links) => {
+            if links.len() != worm.points - 1 {
+                return Err(Issue::new(
+                    at,
+                    format!(
+                        "Links needs one program per link ({}), got {}",
+                        worm.points - 1,
+                        links.len()
+                    ),
+                ));
+            }
+            for (j, link) in links.iter().enumerate() {
+                let f = |name: &str| format!("{at}[{j}].{name}");
+                positive(&f("period"), link.period)?;
+                finite(&f("mean"), link.mean)?;
+                finite(&f("amplitude"), link.amplitude)?;
+                finite(&f("phase"), link.phase)?;
+                non_negative(&f("delay"), link.delay)?;
+                if link.power == 0 {
+                    return Err(Issue::new(f("power"), "must be at least 1"));
+                }
+                let spec = crate::gait::Sine::from(*link);
+                let (shortest, _) = spec.range();
+                if shortest <= 0.0 || spec.state(0.0).length <= 0.0 {
+                    return Err(Issue::new(
+                        f("amplitude"),
+                        format!(
+                            "makes link {} as short as {shortest}: lengths must stay > 0",
+                            j + 1
+                        ),
+                    ));
+                }
+            }
+            links.iter().map(|l| l.period).fold(0.0, f64::max)
+        }
+    };
+    let settle = worm.gait_settle_time();
+    if duration < settle + period {
+        return Err(Issue::new(
+            "duration",
+            format!(
+                "must cover at least {} (the first gait period, discarded as transient, and one more) for worm `{}`",
+                settle + period,
+                worm.name
+            ),
+        ));
+    }
+    Ok(())
+}
+
+fn finite(field: &str, value: f64) -> Result<(), Issue> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(Issue::new(
+            field,
+            format!("must be a finite number, got {value}"),
+        ))
+    }
+}
+
+fn positive(field: &str, value: f64) -> Result<(), Issue> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(Issue::new(field, format!("must be positive, got {value}")))
+    }
+}
+
+fn non_negative(field: &str, value: f64) -> Result<(), Issue> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(Issue::new(
+            field,
+            format!("must not be negative, got {value}"),
+        ))
+    }
+}

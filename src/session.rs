@@ -1,0 +1,171 @@
+//! One simulation run: the rapier world, the theory beside it and the
+//! recorder, advanced together one fixed step at a time (DESIGN.md "Data flow
+//! of one fixed step"). The Bevy plugin calls the three phases from its
+//! system sets; tests and benchmarks may call [`Session::advance`] directly.
+
+use std::sync::Arc;
+
+use crate::physics::{PhysicsError, PhysicsWorld};
+use crate::report::track::TrackSetup;
+use crate::report::{Recorder, Report, WormReport, WormTrack};
+use crate::scene::Scene;
+use crate::theory::thresholds::{PeriodScan, scan_period};
+use crate::theory::{CentralEquation, LinkProgram};
+
+/// Where a session stands.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Status {
+    Running,
+    Finished,
+    Failed(PhysicsError),
+}
+
+/// A scene being simulated and compared with its theory.
+pub struct Session {
+    pub scene: Scene,
+    pub world: PhysicsWorld,
+    /// The central-equation theory of each worm, advanced in lockstep.
+    pub theories: Vec<CentralEquation>,
+    pub tracks: Vec<WormTrack>,
+    pub recorder: Recorder,
+    /// σ over one period of each worm (thresholds of the theory).
+    pub scans: Vec<PeriodScan>,
+    pub status: Status,
+    total_steps: u64,
+}
+
+impl Session {
+    /// Builds the world and the theory of a validated scene at t = 0.
+    pub fn new(scene: Scene) -> Self {
+        let world = PhysicsWorld::from_scene(&scene);
+        let mut theories = Vec::new();
+        let mut tracks = Vec::new();
+        let mut scans = Vec::new();
+        for (w, spec) in scene.worms.iter().enumerate() {
+            let model = spec.model(&scene.physics, scene.terrain.shape);
+            let gait = Arc::clone(&world.worms[w].gait);
+            scans.push(scan_period(gait.as_ref(), &model));
+            let program: Arc<dyn LinkProgram> = gait.clone();
+            let theory = CentralEquation::new(model, program, spec.start);
+            let setup = TrackSetup::new(
+                &gait,
+                spec.spike_mask(),
+                spec.rest_length,
+                spec.gait_settle_time(),
+            );
+            tracks.push(WormTrack::new(setup, &world.measure(w), &theory));
+            theories.push(theory);
+        }
+        let names = scene.worms.iter().map(|w| w.name.clone()).collect();
+        let mut recorder = Recorder::new(names, scene.output.sample_every, scene.physics.dt);
+        let start: Vec<_> = (0..theories.len())
+            .map(|w| (world.measure(w), &theories[w]))
+            .collect();
+        recorder.push(0.0, &start);
+        let total_steps = (scene.duration / scene.physics.dt).round() as u64;
+        Self {
+            scene,
+            world,
+            theories,
+            tracks,
+            recorder,
+            scans,
+            status: Status::Running,
+            total_steps,
+        }
+    }
+
+    /// True until the duration is reached or the simulation fails.
+    pub fn is_running(&self) -> bool {
+        self.status == Status::Running
+    }
+
+    /// Steps the whole run takes.
+    pub fn total_steps(&self) -> u64 {
+        self.total_steps
+    }
+
+    /// Phase 1: motor targets, loads and drag for the coming step.
+    pub fn drive(&mut self) {
+        if self.is_running() {
+            self.world.apply_drives();
+        }
+    }
+
+    /// Phase 2: one rapier step.
+    pub fn step(&mut self) {
+        if self.is_running() {
+            self.world.step();
+        }
+    }
+
+    /// Phase 3: measure, check for blow-up, advance the theory, record.
+    pub fn measure(&mut self) {
+        if !self.is_running() {
+            return;
+        }
+        let t = self.world.time();
+        let dt = self.world.dt();
+        let mut measurements = Vec::with_capacity(self.theories.len());
+        for w in 0..self.theories.len() {
+            let m = self.world.measure(w);
+            if let Err(error) = self.world.check_health(w, &m) {
+                self.status = Status::Failed(error);
+                return;
+            }
+            self.theories[w].advance(dt);
+            self.tracks[w].record(t, &m, &self.theories[w], &self.world.worms[w].gait);
+            measurements.push(m);
+        }
+        if self.recorder.wants(self.world.steps()) {
+            let rows: Vec<_> = measurements.into_iter().zip(&self.theories).collect();
+            self.recorder.push(t, &rows);
+        }
+        if self.world.steps() >= self.total_steps {
+            self.tracks.iter_mut().for_each(WormTrack::finish);
+            self.status = Status::Finished;
+        }
+    }
+
+    /// All three phases.
+    pub fn advance(&mut self) {
+        self.drive();
+        self.step();
+        self.measure();
+    }
+
+    /// Runs to the end outside Bevy; the error if the simulation blew up.
+    pub fn run_to_end(&mut self) -> Result<(), PhysicsError> {
+        while self.is_running() {
+            self.advance();
+        }
+        match &self.status {
+            Status::Failed(error) => Err(error.clone()),
+            _ => Ok(()),
+        }
+    }
+
+    /// The report of the run so far.
+    pub fn report(&self, wall_seconds: f64) -> Report {
+        let simulated = self.world.time();
+        let worms = self
+            .scene
+            .worms
+            .iter()
+            .enumerate()
+            .map(|(w, spec)| {
+                let mean_load = self.theories[w].worm().mean_load();
+                WormReport::new(&spec.name, &self.tracks[w], &self.scans[w], mean_load)
+            })
+            .collect();
+        Report {
+            scene: self.scene.name.clone(),
+            duration: simulated,
+            dt: self.world.dt(),
+            steps: self.world.steps(),
+            wall_seconds,
+            real_time_factor: simulated / wall_seconds.max(f64::MIN_POSITIVE),
+            worms,
+        }
+    }
+}

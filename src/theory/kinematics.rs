@@ -1,0 +1,106 @@
+//! The kinematical theory (spec 01 §2, §4.1 (2.32), §4.2 (2.34), Theorem 2).
+
+use super::program::LinkProgram;
+
+/// The mechanical data of one worm that the theory needs.
+///
+/// `loads[i]` is Γ_i (force, > 0 opposes forward motion, spec 01 (2.16));
+/// `spiked[i]` says whether point i is in K.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WormModel {
+    /// Mass m of every point.
+    pub mass: f64,
+    /// Stokes drag coefficient k0 ≥ 0 (force per speed) on every point.
+    pub drag: f64,
+    /// Γ_i for every point i = 0..n.
+    pub loads: Vec<f64>,
+    /// Membership of point i in K.
+    pub spiked: Vec<bool>,
+}
+
+impl WormModel {
+    /// Number of mass points N.
+    pub fn points(&self) -> usize {
+        self.loads.len()
+    }
+
+    /// Γ* = (1/N) Σ Γ_i (spec 01 (2.20)).
+    pub fn mean_load(&self) -> f64 {
+        self.loads.iter().sum::<f64>() / self.points() as f64
+    }
+}
+
+/// Relative tolerance under which two rates Ṡ_κ count as equal (a tie in the
+/// max of (2.4)); constructed gaits produce exact ties, smooth gaits none.
+const TIE_TOLERANCE: f64 = 1e-9;
+
+/// Everything the kinematical theory says at one instant (w = 0).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct KinematicState {
+    /// S_i = x_0 − x_i, i = 0..n (S_0 = 0).
+    pub s: Vec<f64>,
+    /// Ṡ_i.
+    pub s_rate: Vec<f64>,
+    /// V_0 = max_{κ∈K} Ṡ_κ (2.4): the head speed when w = 0.
+    pub v0: f64,
+    /// W_0 = V_0 − Ṡ (2.7): the centre-of-mass speed when w = 0.
+    pub w0: f64,
+    /// Right derivative of W_0 (the max makes W_0 only D¹).
+    pub w0_rate: f64,
+    /// The mode A(t) = {κ ∈ K : Ṡ_κ = V_0} (2.36): resting spiked points.
+    pub resting: Vec<bool>,
+}
+
+impl KinematicState {
+    /// Evaluates the kinematical theory of `program` for the spike set `spiked` at `t`.
+    pub fn at(program: &dyn LinkProgram, spiked: &[bool], t: f64) -> Self {
+        let n_points = spiked.len();
+        let mut s = vec![0.0; n_points];
+        let mut s_rate = vec![0.0; n_points];
+        let mut s_accel = vec![0.0; n_points];
+        for i in 1..n_points {
+            let link = program.link(i - 1, t);
+            s[i] = s[i - 1] + link.length;
+            s_rate[i] = s_rate[i - 1] + link.rate;
+            s_accel[i] = s_accel[i - 1] + link.accel;
+        }
+        let v0 = spiked
+            .iter()
+            .zip(&s_rate)
+            .filter(|(k, _)| **k)
+            .map(|(_, r)| *r)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let scale = s_rate.iter().fold(1e-12_f64, |m, r| m.max(r.abs()));
+        let resting: Vec<bool> = spiked
+            .iter()
+            .zip(&s_rate)
+            .map(|(k, r)| *k && v0 - r <= TIE_TOLERANCE * scale)
+            .collect();
+        // d/dt max(Ṡ_κ) from the right is the largest S̈ among the tied κ.
+        let v0_rate = resting
+            .iter()
+            .zip(&s_accel)
+            .filter(|(r, _)| **r)
+            .map(|(_, a)| *a)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / n_points as f64;
+        Self {
+            w0: v0 - mean(&s_rate),
+            w0_rate: v0_rate - mean(&s_accel),
+            v0,
+            s,
+            s_rate,
+            resting,
+        }
+    }
+
+    /// σ = m Ẇ_0 + k0 W_0 + Γ* (2.34): the worm needs no skidding iff σ ≥ 0.
+    pub fn sigma(&self, worm: &WormModel) -> f64 {
+        worm.mass * self.w0_rate + worm.drag * self.w0 + worm.mean_load()
+    }
+
+    /// Point velocities ẋ_i = V_0 + w − Ṡ_i (2.6) for a rigid part `w`.
+    pub fn velocities(&self, w: f64) -> Vec<f64> {
+        self.s_rate.iter().map(|r| self.v0 + w - r).collect()
+    }
+}

@@ -1,0 +1,29 @@
+//! The analytic theory of the spiked worm (spec 01, "SPIKY").
+//!
+//! Everything here is plain Rust over `f64`: no engine types, so every formula
+//! can be tested against the book's numbers directly.
+//!
+//! - [`program`]: what the theory needs to know about a gait: the link
+//!   lengths l_j(t) and their first two derivatives.
+//! - [`kinematics`]: the kinematical theory (spec 01 §2 and §4.1, (2.32)):
+//!   V_0, W_0, the resting set A(t) and the driving function σ(t) (2.34).
+//! - [`central`]: the dynamics under kinematic drive (spec 01 §4.2): the
+//!   central equation (2.33)–(2.34) with its complementarity w ≥ 0, λ* ≥ 0,
+//!   w·λ* = 0, integrated in time. It predicts skidding phases and the motion
+//!   of every point for any mass, Stokes drag and load.
+//! - [`thresholds`]: closed forms of spec 01 §4.4–§4.5: no-skid load (2.49),
+//!   spike-strength bound (2.50), mean speed (2.53), maximal speed
+//!   (2.54)–(2.56), and the two-point worm.
+//!
+//! Conventions (spec 01 §0): point 0 is the head with the largest x, link j
+//! joins points j−1 and j with l_j = x_{j−1} − x_j, loads Γ_i > 0 oppose
+//! forward motion. Links are indexed 0..n in code: `links[j - 1]` is link j.
+
+pub mod central;
+pub mod kinematics;
+pub mod program;
+pub mod thresholds;
+
+pub use central::{CentralEquation, TheoryState};
+pub use kinematics::{KinematicState, WormModel};
+pub use program::{LinkProgram, LinkState};

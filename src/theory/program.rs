@@ -1,0 +1,32 @@
+//! The link programs l_j(t) that the theory and the drives read.
+
+/// Length of one link and its first two time derivatives at one instant.
+///
+/// Units: length, length per time, length per time². `accel` may jump (the
+/// book's D² class, spec 01 §0); the theory only needs it piecewise.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LinkState {
+    pub length: f64,
+    pub rate: f64,
+    pub accel: f64,
+}
+
+/// A prescribed link program: the kinematic gait (j, t) ↦ l_j(t) of spec 01 §4.1.
+///
+/// Index `j` is 0-based: `link(0, t)` is the book's link 1 between the head
+/// and point 1.
+pub trait LinkProgram: Send + Sync {
+    /// Number of links n = N − 1.
+    fn link_count(&self) -> usize;
+
+    /// l_j(t), l̇_j(t), l̈_j(t) of link `j` (0-based) at time `t`.
+    fn link(&self, j: usize, t: f64) -> LinkState;
+
+    /// The period T of the gait once every link has started.
+    fn period(&self) -> f64;
+
+    /// The time from which the program is T-periodic (0 unless links start late).
+    fn periodic_from(&self) -> f64 {
+        0.0
+    }
+}

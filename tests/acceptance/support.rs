@@ -1,0 +1,122 @@
+//! Helpers shared by the acceptance tests.
+
+use std::sync::Arc;
+
+use vermis::gait::{ConstructedGait, HarmonicGait, Sine, Wave};
+use vermis::theory::thresholds::{Bump, ConstructedGaitData};
+use vermis::theory::{CentralEquation, LinkProgram, WormModel};
+
+pub const TAU: f64 = 2.0 * std::f64::consts::PI;
+
+/// A worm of `points` equal masses, all spiked unless `spiked` says otherwise.
+pub fn worm(points: usize, mass: f64, drag: f64, load: f64) -> WormModel {
+    WormModel {
+        mass,
+        drag,
+        loads: vec![load; points],
+        spiked: vec![true; points],
+    }
+}
+
+/// The constructed gait of spec 01 §4.4 with l0 = 1.
+pub fn constructed(
+    points: usize,
+    resting: usize,
+    amplitude: f64,
+    period: f64,
+    bump: Bump,
+    wave: Wave,
+) -> ConstructedGait {
+    let data = ConstructedGaitData {
+        points,
+        resting,
+        amplitude,
+        rest_length: 1.0,
+        period,
+        bump,
+    };
+    ConstructedGait::new(data, wave)
+}
+
+/// Example 2.13 (power 1) / 2.14 (power 3): five points, delays 0.2 (j − 1).
+pub fn example_2_13(power: u32) -> HarmonicGait {
+    let links = (0..4)
+        .map(|j| Sine {
+            mean: 1.0,
+            amplitude: 0.25,
+            period: 1.0,
+            delay: 0.2 * j as f64,
+            phase: 0.0,
+            power,
+        })
+        .collect();
+    HarmonicGait { links }
+}
+
+/// The two-point worm of spec 01 §4.5: l = l0 [1 + ε (1 − cos ωt)], l0 = 1, T = 1.
+pub fn two_point(amplitude: f64) -> HarmonicGait {
+    let link = Sine {
+        mean: 1.0 + amplitude,
+        amplitude,
+        period: 1.0,
+        delay: 0.0,
+        phase: -std::f64::consts::FRAC_PI_2,
+        power: 1,
+    };
+    HarmonicGait { links: vec![link] }
+}
+
+/// Runs the central equation to `until` in steps of `dt`, returning the integrator.
+pub fn run_theory(
+    worm: WormModel,
+    program: impl LinkProgram + 'static,
+    until: f64,
+    dt: f64,
+) -> CentralEquation {
+    let mut theory = CentralEquation::new(worm, Arc::new(program), 0.0);
+    let steps = (until / dt).round() as usize;
+    for _ in 0..steps {
+        theory.advance(dt);
+    }
+    theory
+}
+
+/// Mean centre-of-mass speed of the theory over [from, to].
+pub fn theory_mean_speed(
+    worm: WormModel,
+    program: impl LinkProgram + 'static,
+    from: f64,
+    to: f64,
+) -> f64 {
+    let dt = 1e-3;
+    let mut theory = CentralEquation::new(worm, Arc::new(program), 0.0);
+    let mut start = None;
+    let steps = (to / dt).round() as usize;
+    for k in 1..=steps {
+        theory.advance(dt);
+        if start.is_none() && (k as f64 * dt - from).abs() < 0.5 * dt {
+            start = Some(theory.centre_of_mass());
+        }
+    }
+    (theory.centre_of_mass() - start.expect("window start inside the run")) / (to - from)
+}
+
+/// |a − b| ≤ tol·|b|, with a readable failure.
+#[track_caller]
+pub fn assert_rel(actual: f64, expected: f64, tol: f64, what: &str) {
+    let err = ((actual - expected) / expected).abs();
+    assert!(
+        err <= tol,
+        "{what}: {actual} vs {expected}, relative error {err:.2e} > {tol:.0e}"
+    );
+}
+
+/// |a − b| ≤ tol.
+#[track_caller]
+pub fn assert_abs(actual: f64, expected: f64, tol: f64, what: &str) {
+    let err = (actual - expected).abs();
+    assert!(
+        err <= tol,
+        "{what}: {actual} vs {expected}, error {err:.2e} > {tol:.0e}"
+    );
+}

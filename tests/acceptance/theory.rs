@@ -1,0 +1,296 @@
+//! The analytic theory against the spec's reference numbers (spec 01 §9).
+//!
+//! Tolerances: the spec's [D] numbers carry 5–6 significant digits, and the
+//! central-equation integrator is first order in a sub-step of T/(N·2000)
+//! (~1e-5 relative), so 1e-4 relative (or 2e-5 absolute on positions of
+//! order 1) separates a correct theory from any formula slip.
+
+use crate::support::*;
+use vermis::gait::Wave;
+use vermis::theory::KinematicState;
+use vermis::theory::thresholds::{self, Bump, ConstructedGaitData, TwoPointWorm};
+
+/// Load large enough that no example below skids: the kinematical theory.
+const HEAVY: f64 = 1e3;
+
+#[test]
+fn v1_example_2_13_head_positions_and_mean_speed() {
+    let theory = |until| run_theory(worm(5, 1.0, 0.0, HEAVY), example_2_13(1), until, 1e-3);
+    for (t, x0) in [
+        (0.6, 0.42432),
+        (1.0, 0.68655),
+        (1.6, 1.67432),
+        (2.6, 2.92432),
+    ] {
+        assert_abs(theory(t).state().head, x0, 2e-5, &format!("x_0({t})"));
+    }
+    let speed = theory(2.6).state().head - theory(1.6).state().head;
+    assert_rel(speed, 1.25, 1e-4, "mean head speed per period");
+}
+
+#[test]
+fn v1_some_spike_rests_at_every_instant_theorem_1() {
+    let gait = example_2_13(1);
+    for i in 0..2000 {
+        let state = KinematicState::at(&gait, &[true; 5], i as f64 * 1.3e-3);
+        assert!(
+            state.resting.iter().any(|r| *r),
+            "no resting spike at t = {}",
+            i as f64 * 1.3e-3
+        );
+    }
+}
+
+#[test]
+fn v3_example_2_14_sin_cubed() {
+    let theory = |until| run_theory(worm(5, 1.0, 0.0, HEAVY), example_2_13(3), until, 1e-3);
+    for (t, x0) in [
+        (0.6, 0.26798),
+        (1.0, 0.55292),
+        (1.6, 1.51798),
+        (2.6, 2.76798),
+    ] {
+        assert_abs(theory(t).state().head, x0, 2e-5, &format!("x_0({t})"));
+    }
+}
+
+#[test]
+fn v4_two_point_worm_kinematic_regime() {
+    let closed = TwoPointWorm {
+        amplitude: 0.25,
+        rest_length: 1.0,
+        omega: TAU,
+    };
+    assert_rel(closed.no_skid_load(1.0), 4.9348, 1e-4, "Γ0");
+    assert_rel(closed.mean_speed(), 0.5, 1e-12, "closed-form speed");
+    let speed = theory_mean_speed(worm(2, 1.0, 0.0, 5.0), two_point(0.25), 1.0, 4.0);
+    assert_rel(speed, 0.5, 1e-4, "mean speed");
+    // Tail rests on (0, T/2) and carries λ_1 = 2Γ + m l̈ = 10 + 9.8696 cos ωt.
+    let mut theory = vermis::theory::CentralEquation::new(
+        worm(2, 1.0, 0.0, 5.0),
+        std::sync::Arc::new(two_point(0.25)),
+        0.0,
+    );
+    for k in 1..1000 {
+        theory.advance(1e-3);
+        let t = k as f64 * 1e-3;
+        let (s, total) = (theory.state(), 2.0 * theory.state().lambda_star);
+        // λ* is the mean over the last step, so compare at its midpoint.
+        let swing = 9.8696 * (TAU * (t - 0.5e-3)).cos();
+        let expected = if t < 0.5 { 10.0 + swing } else { 10.0 - swing };
+        if (t - 0.5).abs() > 2e-3 && t > 2e-3 {
+            assert_eq!(
+                s.kinematics.resting,
+                vec![t >= 0.5, t < 0.5],
+                "mode at t = {t}"
+            );
+            assert_abs(total, expected, 2e-3, &format!("Σλ at t = {t}"));
+        }
+    }
+}
+
+#[test]
+fn v4_just_below_the_threshold_the_two_point_worm_skids() {
+    let mut theory = vermis::theory::CentralEquation::new(
+        worm(2, 1.0, 0.0, 4.9),
+        std::sync::Arc::new(two_point(0.25)),
+        0.0,
+    );
+    let mut skidded = false;
+    for _ in 0..2000 {
+        theory.advance(1e-3);
+        skidded |= theory.state().w > 0.0;
+    }
+    assert!(skidded, "Γ = 4.9 < Γ0 must produce a skidding phase");
+}
+
+#[test]
+fn v5_two_point_worm_skids_uniformly_without_load() {
+    let theory = |until| run_theory(worm(2, 1.0, 0.0, 0.0), two_point(0.25), until, 1e-3);
+    assert_abs(
+        theory(1.0).centre_of_mass() - theory(0.0).centre_of_mass(),
+        0.71405,
+        2e-5,
+        "x*(T) − x*(0)",
+    );
+    let late = theory(3.0);
+    let v_star = late.velocities().iter().sum::<f64>() / 2.0;
+    assert_rel(v_star, 0.785398, 1e-4, "uniform skid speed");
+    assert!(late.state().w > 0.0, "mode ∅ after T/4");
+}
+
+/// Example 2.19 gait 1: cycle {1} → {0} → {2}, the reversed wave for N = 3, a = 1.
+fn gait_1() -> vermis::gait::ConstructedGait {
+    constructed(3, 1, 0.2, 1.0, Bump::D1, Wave::TailToHead)
+}
+
+#[test]
+fn v8_gait_1_thresholds_and_kinematic_speed() {
+    let data = *gait_1().data();
+    assert_rel(data.no_skid_load(1.0, 0.0), 5.9218, 1e-4, "Γ0, k0 = 0");
+    assert_rel(
+        data.no_skid_load(1.0, 10.0),
+        5.9218,
+        1e-4,
+        "Γ0 independent of k0",
+    );
+    let scan = thresholds::scan_period(&gait_1(), &worm(3, 1.0, 5.0, 0.0));
+    assert_rel(scan.no_skid_load, 5.9218, 1e-4, "numerical Γ0");
+    assert_rel(
+        theory_mean_speed(worm(3, 1.0, 0.0, 6.0), gait_1(), 1.0, 5.0),
+        0.4,
+        1e-4,
+        "mean speed",
+    );
+    // One point rests in each third; the single active spike carries λ = 3σ.
+    for k in 0..3 {
+        let state = KinematicState::at(&gait_1(), &[true; 3], (k as f64 + 0.5) / 3.0);
+        assert_eq!(state.resting.iter().filter(|r| **r).count(), 1);
+    }
+    let rho: f64 = 10.0 / TAU;
+    let sigma_max = 2.0 + 0.25 * 0.2 * TAU * TAU * (9.0 + 4.0 * rho * rho).sqrt();
+    let scan = thresholds::scan_period(&gait_1(), &worm(3, 1.0, 10.0, 2.0));
+    assert_rel(scan.sigma_max, sigma_max, 1e-5, "σ_max");
+}
+
+#[test]
+fn v8_gait_1_skidding_runs() {
+    for (k0, load, expected) in [
+        (5.0, 0.0, 0.45935),
+        (10.0, 0.0, 0.42414),
+        (5.0, 2.0, 0.41831),
+        (0.0, 0.0, 0.62832),
+    ] {
+        let speed = theory_mean_speed(worm(3, 1.0, k0, load), gait_1(), 10.0, 20.0);
+        assert_rel(speed, expected, 1e-4, &format!("k0 = {k0}, Γ = {load}"));
+    }
+}
+
+#[test]
+fn v9_gait_2_two_points_rest_and_threshold() {
+    let gait = constructed(3, 2, 0.2, 1.0, Bump::D1, Wave::HeadToTail);
+    assert_rel(gait.data().no_skid_load(1.0, 0.0), 2.9609, 1e-4, "Γ0");
+    assert_rel(
+        theory_mean_speed(worm(3, 1.0, 0.0, 3.0), gait.clone(), 1.0, 5.0),
+        0.2,
+        1e-4,
+        "mean speed",
+    );
+    for k in 0..3 {
+        let state = KinematicState::at(&gait, &[true; 3], (k as f64 + 0.5) / 3.0);
+        assert_eq!(state.resting.iter().filter(|r| **r).count(), 2);
+    }
+}
+
+fn example_2_21() -> ConstructedGaitData {
+    ConstructedGaitData {
+        points: 7,
+        resting: 4,
+        amplitude: 0.1,
+        rest_length: 1.0,
+        period: 1.0,
+        bump: Bump::D2,
+    }
+}
+
+#[test]
+fn v10_n7_a4_thresholds_and_speeds() {
+    let data = example_2_21();
+    assert_rel(data.no_skid_load(1.0, 0.0), 13.1947, 1e-5, "Γ0 (2.49)");
+    assert_rel(
+        data.spike_strength_bound(1.0, 0.0, 13.1947),
+        46.18,
+        1e-4,
+        "λ̂ (2.50)",
+    );
+    assert_rel(data.mean_speed(), 0.3, 1e-12, "(2.53)");
+    assert_rel(
+        data.no_skid_load(1.0, 3.0),
+        12.3253,
+        1e-5,
+        "σ_min with k0 = 3",
+    );
+    let gait = constructed(7, 4, 0.1, 1.0, Bump::D2, Wave::HeadToTail);
+    let scan = thresholds::scan_period(&gait, &worm(7, 1.0, 0.0, 13.1947));
+    assert_rel(scan.no_skid_load, 13.1947, 1e-5, "numerical Γ0");
+    assert_rel(scan.spike_strength_bound, 46.18, 1e-4, "numerical λ̂");
+    for (load, expected) in [(0.0, 0.6), (13.2, 0.3)] {
+        let speed = theory_mean_speed(worm(7, 1.0, 0.0, load), gait.clone(), 1.0, 6.0);
+        assert_rel(speed, expected, 1e-4, &format!("mean speed at Γ* = {load}"));
+    }
+}
+
+#[test]
+fn v11_maximal_no_skid_speed() {
+    let max = thresholds::maximal_speed(7, 4, 0.1, 1.0, 1.0, 5.0);
+    assert_rel(max.omega, 3.86781, 1e-5, "ω_max");
+    assert_rel(max.mean_speed, 0.184674, 1e-5, "v*");
+    assert_rel(max.spike_strength, 17.5, 1e-12, "λ̂");
+    let at = |omega: f64| constructed(7, 4, 0.1, TAU / omega, Bump::D2, Wave::HeadToTail);
+    let below = thresholds::scan_period(&at(0.999 * max.omega), &worm(7, 1.0, 0.0, 5.0));
+    let above = thresholds::scan_period(&at(1.001 * max.omega), &worm(7, 1.0, 0.0, 5.0));
+    assert!(
+        below.sigma_min > 0.0 && above.sigma_min < 0.0,
+        "σ_min changes sign at ω_max"
+    );
+    let v = theory_mean_speed(
+        worm(7, 1.0, 0.0, 5.0),
+        at(0.999 * max.omega),
+        2.0 * TAU / max.omega,
+        6.0 * TAU / max.omega,
+    );
+    assert_rel(v, max.mean_speed, 2e-3, "speed just below ω_max");
+}
+
+#[test]
+fn points_without_spikes_do_not_enter_v0_example_2_15() {
+    let gait = example_2_13(1);
+    let spiked = [false, true, false, true, true];
+    let mut min_v0 = f64::INFINITY;
+    for i in 0..1000 {
+        let state = KinematicState::at(&gait, &spiked, 0.6 + i as f64 * 1e-3);
+        let expected = [1, 3, 4]
+            .iter()
+            .map(|&k| state.s_rate[k])
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert_eq!(state.v0, expected);
+        assert!(!state.resting[0] && !state.resting[2]);
+        min_v0 = min_v0.min(state.v0);
+    }
+    assert!(min_v0 < 0.0, "the unspiked head moves backward at times");
+    let mut model = worm(5, 1.0, 0.0, HEAVY);
+    model.spiked = spiked.to_vec();
+    let fewer = theory_mean_speed(model, gait, 1.0, 5.0);
+    assert!(
+        fewer < 1.25 && fewer > 0.9,
+        "fewer spikes, lower speed: {fewer}"
+    );
+}
+
+#[test]
+fn central_equation_balances_momentum_in_every_mode() {
+    // (2.33): m ẇ + k0 w + σ = λ* over any interval, integrated: Δ(m w) + ∫(k0 w + σ − λ*) = 0.
+    let gait = constructed(7, 4, 0.1, 1.0, Bump::D2, Wave::HeadToTail);
+    let mut theory = vermis::theory::CentralEquation::new(
+        worm(7, 1.0, 2.0, 5.0),
+        std::sync::Arc::new(gait),
+        0.0,
+    );
+    let dt = 1e-4;
+    let (mut residual, mut skid_steps) = (0.0, 0);
+    for _ in 0..20_000 {
+        let w0 = theory.state().w;
+        let sigma0 = theory.state().sigma;
+        theory.advance(dt);
+        let s = theory.state();
+        residual +=
+            (s.w - w0) + dt * (2.0 * 0.5 * (w0 + s.w) + 0.5 * (sigma0 + s.sigma) - s.lambda_star);
+        assert!(s.w >= 0.0 && s.lambda_star >= -1e-9, "w ≥ 0, λ* ≥ 0");
+        skid_steps += usize::from(s.w > 0.0);
+    }
+    assert!(
+        skid_steps > 0,
+        "this load must skid for the test to cover mode ∅"
+    );
+    assert!(residual.abs() < 1e-3, "momentum residual {residual}");
+}
