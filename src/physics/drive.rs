@@ -11,9 +11,12 @@
 //! (Soft position motors lag and cost 1–9 % of the speed; stiff position
 //! motors with substeps overshoot.)
 //!
-//! **Loads and drag.** Γ_i and −k0 ẋ_i are explicit forces, reset every step.
-//! The explicit drag is stable while k0 dt / m < 2; the scene's values are far
-//! below that (k0 dt/m = 0.01 at k0 = 10, dt = 1e-3).
+//! **Loads and drag.** Γ_i and the Stokes drag are forces, reset every step.
+//! The drag is applied in its implicit-Euler form −k0 ẋ_i / (1 + k0 dt/m):
+//! first order like the explicit −k0 ẋ_i, but stable for any k0 dt/m (the
+//! explicit force diverges past k0 dt/m = 2). Rapier's own `linear_damping`
+//! is not used: it scales velocities after the solve, so the drag of a step
+//! would not be in that step's spike impulses.
 
 use rapier2d::prelude::*;
 
@@ -42,13 +45,24 @@ pub fn drive_links(
     }
 }
 
-/// Applies Γ_i (backward) and Stokes drag −k0 ẋ_i to every point of a worm.
-pub fn apply_loads(worm: &WormBodies, loads: &[f64], drag: f64, bodies: &mut RigidBodySet) {
+/// Applies Γ_i (backward) and the Stokes drag to every point of a worm of point mass `mass`.
+pub fn apply_loads(
+    worm: &WormBodies,
+    loads: &[f64],
+    drag: f64,
+    mass: f64,
+    dt: f64,
+    bodies: &mut RigidBodySet,
+) {
+    let implicit = 1.0 / (1.0 + drag * dt / mass);
     for (&handle, &load) in worm.points.iter().zip(loads) {
         if let Some(body) = bodies.get_mut(handle) {
             let v = body.linvel().x as f64;
             body.reset_forces(false);
-            body.add_force(Vector::new((-load - drag * v) as f32, 0.0), false);
+            body.add_force(
+                Vector::new((-load - drag * v * implicit) as f32, 0.0),
+                false,
+            );
         }
     }
 }

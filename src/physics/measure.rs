@@ -47,11 +47,12 @@ pub fn measure(
             .and_then(|s| narrow_phase.contact_pair(s, ground))
             .map_or(0.0, |pair| pair.total_impulse_magnitude() as f64 / dt)
     };
-    // The motor impulse acts on body 1 (the rear point) along +x when it pushes
-    // the points apart, i.e. under compression: tension is its negative.
+    // The motor impulse is positive when it pulls body 1 (rear) forward and
+    // body 2 (front) back: tension, the book's sign (checked against the
+    // two-point worm's μ_1 = −Γ − m l̈ in the tests).
     let link_force = |h: &ImpulseJointHandle| {
         joints.get(*h).map_or(f64::NAN, |j| {
-            -(j.data.motors[JointAxis::LinX as usize].impulse as f64) / dt
+            j.data.motors[JointAxis::LinX as usize].impulse as f64 / dt
         })
     };
     WormMeasurement {

@@ -40,6 +40,8 @@ pub struct SimWorm {
     /// Γ_i from the scene (the slope's share comes from tilted gravity).
     pub loads: Vec<f64>,
     pub drag: f64,
+    /// Mass m of every point.
+    pub mass: f64,
     /// Height of a point's centre when it rests on the ground.
     pub support_height: f64,
 }
@@ -99,6 +101,7 @@ impl PhysicsWorld {
                     rest_length: spec.rest_length,
                     loads: spec.loads(),
                     drag: spec.drag,
+                    mass: spec.mass,
                     support_height,
                 }
             })
@@ -165,7 +168,14 @@ impl PhysicsWorld {
                 &self.bodies,
                 &mut self.joints,
             );
-            apply_loads(&worm.bodies, &worm.loads, worm.drag, &mut self.bodies);
+            apply_loads(
+                &worm.bodies,
+                &worm.loads,
+                worm.drag,
+                worm.mass,
+                self.dt,
+                &mut self.bodies,
+            );
         }
     }
 
@@ -203,6 +213,10 @@ impl PhysicsWorld {
     }
 
     /// Fails if any worm has left the ground, broken a link or gone non-finite.
+    ///
+    /// Rapier contains non-finite state itself: it disables such a body, rolls
+    /// it back to its last valid pose and lists it in its quarantine report,
+    /// so a NaN shows up there, not in the measured positions.
     pub fn check_health(&self, w: usize, m: &WormMeasurement) -> Result<(), PhysicsError> {
         let worm = &self.worms[w];
         let fail = |what: String| {
@@ -212,6 +226,15 @@ impl PhysicsWorld {
                 what,
             })
         };
+        let quarantined = self.pipeline.quarantine().bodies();
+        if let Some(i) = worm
+            .bodies
+            .points
+            .iter()
+            .position(|h| quarantined.contains(h))
+        {
+            return fail(format!("point {i} went non-finite (rapier quarantined it)"));
+        }
         let all = m.positions.iter().chain(&m.velocities).chain(&m.heights);
         if all.clone().any(|v| !v.is_finite()) {
             return fail("a position or velocity is not finite".into());

@@ -1,10 +1,16 @@
-//! The rapier worm against the theory (issue acceptance numbers).
+//! The rapier worm against the theory.
+//!
+//! Tolerances are the product's targets (issue "Foundation", DESIGN.md
+//! "Physics mapping"); the measured values sit 10–1000× inside them (see the
+//! closing note / README table), so a regression in the contact law, the
+//! motor model or the solver set-up fails these tests long before users see it.
 
 use std::path::Path;
 
 use vermis::report::Report;
 use vermis::scene::Scene;
 use vermis::session::Session;
+use vermis::theory::thresholds::scan_period;
 
 /// Parses a scene written inline.
 pub fn scene(text: &str) -> Scene {
@@ -37,116 +43,281 @@ pub fn constructed_scene(
     ))
 }
 
+/// Load 1.5 × the no-skid threshold of a scene's first worm (from the theory's scan).
+fn kinematic_load(
+    points: usize,
+    resting: usize,
+    wave: &str,
+    amplitude: f64,
+    smoothness: &str,
+) -> f64 {
+    let probe = constructed_scene(
+        points, resting, wave, amplitude, smoothness, 0.0, 0.0, 1e-3, 5.0,
+    );
+    let spec = &probe.worms[0];
+    1.5 * scan_period(
+        &spec.gait(),
+        &spec.model(&probe.physics, probe.terrain.shape),
+    )
+    .no_skid_load
+}
+
+const SMALL_WORMS: [(usize, usize); 7] = [(2, 1), (3, 1), (3, 2), (4, 1), (4, 2), (4, 3), (7, 4)];
+
 #[test]
-fn explore() {
-    use vermis::theory::thresholds::scan_period;
-    for dt in [1e-3, 1.0 / 60.0] {
-        for (n, a) in [(2, 1), (3, 1), (3, 2), (4, 1), (4, 2), (4, 3), (7, 4)] {
-            for wave in ["HeadToTail", "TailToHead"] {
-                let probe = constructed_scene(n, a, wave, 0.1, "D2", 0.0, 0.0, dt, 5.0);
-                let spec = &probe.worms[0];
-                let g0 = scan_period(
-                    &spec.gait(),
-                    &spec.model(&probe.physics, probe.terrain.shape),
-                )
-                .no_skid_load;
-                let r = run(constructed_scene(
-                    n,
-                    a,
-                    wave,
-                    0.1,
-                    "D2",
-                    1.5 * g0,
-                    0.0,
-                    dt,
-                    8.0,
-                ));
-                let w = &r.worms[0];
-                println!(
-                    "dt={dt:.4} N={n} a={a} {wave:10} err={:.2e} slip={:.2e} track={:.2e} rest={:.3} force={:?}",
-                    w.relative_error,
-                    w.sim.max_backslip,
-                    w.sim.link_tracking_error,
-                    w.sim.resting_set_agreement,
-                    w.sim.spike_force_rms_error
-                );
-            }
-        }
-        for (k0, load) in [(5.0, 0.0), (10.0, 0.0), (5.0, 2.0), (0.0, 0.0)] {
-            let r = run(constructed_scene(
-                3,
-                1,
-                "TailToHead",
-                0.2,
-                "D1",
-                load,
-                k0,
-                dt,
-                20.0,
+fn kinematic_regime_matches_theory_for_small_worms_in_both_wave_directions() {
+    for (n, a) in SMALL_WORMS {
+        for wave in ["HeadToTail", "TailToHead"] {
+            let load = kinematic_load(n, a, wave, 0.1, "D2");
+            let report = run(constructed_scene(
+                n, a, wave, 0.1, "D2", load, 0.0, 1e-3, 8.0,
             ));
-            let w = &r.worms[0];
-            println!(
-                "dt={dt:.4} V8 k0={k0} G={load} sim={:.5} theory={:.5} err={:.2e} skid sim={:.3} th={:.3}",
-                w.sim.mean_speed,
-                w.theory.mean_speed,
-                w.relative_error,
-                w.sim.skid_fraction,
-                w.theory.skid_fraction
+            let w = &report.worms[0];
+            let case = format!("N={n} a={a} {wave}");
+            assert_eq!(w.theory.model, "spiky-kinematic", "{case}");
+            assert!(
+                w.relative_error <= 1e-3,
+                "{case}: mean speed error {:.2e} > 0.1 %",
+                w.relative_error
             );
-        }
-        for (k0, load) in [(0.0, 0.0), (0.0, 5.0), (5.0, 0.0), (5.0, 5.0)] {
-            let r = run(constructed_scene(
-                7,
-                4,
-                "HeadToTail",
-                0.1,
-                "D2",
-                load,
-                k0,
-                dt,
-                20.0,
-            ));
-            let w = &r.worms[0];
-            println!(
-                "dt={dt:.4} V10 k0={k0} G={load} sim={:.5} theory={:.5} err={:.2e}",
-                w.sim.mean_speed, w.theory.mean_speed, w.relative_error
+            assert!(
+                w.sim.max_backslip <= 1e-5,
+                "{case}: backslip {:.2e} > 1e-5 l0",
+                w.sim.max_backslip
             );
+            assert!(
+                w.sim.link_tracking_error <= 1e-4,
+                "{case}: tracking {:.2e} > 1e-4 l0",
+                w.sim.link_tracking_error
+            );
+            assert!(
+                w.sim.resting_set_agreement >= 0.95,
+                "{case}: resting set {:.3} < 95 %",
+                w.sim.resting_set_agreement
+            );
+            let force = w.sim.spike_force_rms_error.expect("kinematic regime");
+            assert!(force <= 0.02, "{case}: Σλ vs Nσ RMS {force:.3} > 2 %");
         }
     }
 }
 
+/// Skidding cases with the spec's values (V5, V8 skidding runs, V10's Γ = 0 row):
+/// the simulated speed against the central equation's.
+fn skidding_cases(dt: f64) -> Vec<(String, Scene, f64)> {
+    let mut cases = vec![(
+        "V5 two-point, k0 = Γ = 0".to_string(),
+        scene(&format!(
+            "(name: \"V5\", duration: 6.0, physics: (dt: {dt}), worms: [(name: \"duo\", points: 2, mass: 1.0, rest_length: 1.0,
+              gait: Links([Sine(mean: 1.25, amplitude: 0.25, period: 1.0, phase: -1.5707963267948966)]))])"
+        )),
+        0.785398,
+    )];
+    for (k0, load, spec) in [
+        (5.0, 0.0, 0.45935),
+        (10.0, 0.0, 0.42414),
+        (5.0, 2.0, 0.41831),
+        (0.0, 0.0, 0.62832),
+    ] {
+        let s = constructed_scene(3, 1, "TailToHead", 0.2, "D1", load, k0, dt, 20.0);
+        cases.push((format!("V8 gait 1, k0 = {k0}, Γ = {load}"), s, spec));
+    }
+    cases.push((
+        "V10 N=7 a=4, Γ = 0".to_string(),
+        constructed_scene(7, 4, "HeadToTail", 0.1, "D2", 0.0, 0.0, dt, 20.0),
+        0.6,
+    ));
+    cases
+}
+
 #[test]
-fn profile_split() {
-    use std::time::Instant;
-    let s = constructed_scene(7, 4, "HeadToTail", 0.1, "D2", 19.8, 0.0, 1e-3, 5.0);
-    let mut session = Session::new(s.clone());
-    let t = Instant::now();
-    for _ in 0..5000 {
-        session.world.apply_drives();
-        session.world.step();
+fn skidding_regime_matches_the_central_equation_within_half_a_percent_at_1ms() {
+    for (case, scene, spec_value) in skidding_cases(1e-3) {
+        let w = &run(scene).worms[0];
+        assert_eq!(w.theory.model, "spiky-skidding", "{case}");
+        assert!(
+            w.relative_error <= 5e-3,
+            "{case}: sim {} vs theory {}: {:.2e}",
+            w.sim.mean_speed,
+            w.theory.mean_speed,
+            w.relative_error
+        );
+        // The theory itself reproduces the spec's steady speed (window from T on, so 2e-3).
+        let theory_error = (w.theory.mean_speed - spec_value).abs() / spec_value;
+        assert!(
+            theory_error <= 2e-3,
+            "{case}: theory {} vs spec {spec_value}",
+            w.theory.mean_speed
+        );
     }
-    println!(
-        "physics only: {:.1} us/step",
-        t.elapsed().as_secs_f64() / 5000.0 * 1e6
+}
+
+#[test]
+fn skidding_regime_stays_within_5_percent_at_60_hz() {
+    for (case, scene, _) in skidding_cases(1.0 / 60.0) {
+        let w = &run(scene).worms[0];
+        assert!(w.relative_error <= 0.05, "{case}: {:.2e}", w.relative_error);
+    }
+}
+
+#[test]
+fn two_point_worm_rests_alternately_and_its_link_force_is_the_reaction() {
+    // V4 with Γ = 5: tail rests on (0, T/2). There the head moves with the
+    // link, m ẍ_0 = −Γ − μ_1, so μ_1 = −Γ − m l̈ = −5 − 9.8696 cos ωt.
+    let mut session = Session::new(scene(
+        &std::fs::read_to_string("scenes/two_point.ron").expect("scene file"),
+    ));
+    session.run_to_end().expect("no blow-up");
+    let mut checked = 0;
+    for (t, row) in &session.recorder.samples {
+        let phase = t.fract();
+        let sample = &row[0].sim;
+        if (0.05..0.45).contains(&phase) {
+            assert!(
+                sample.velocities[1].abs() < 1e-4 && sample.velocities[0] > 1e-2,
+                "tail rests at t = {t}"
+            );
+            // The impulse of a step ending at t is the reaction at t − dt (see report::track).
+            let expected = -5.0 - 9.8696 * (std::f64::consts::TAU * (t - 1e-3)).cos();
+            // f32 positions quantise a step's velocity to ulp(x)/dt, so forces carry
+            // noise up to m ulp(x)/dt² (0.12 at x ≈ 1): allow three times that.
+            let floor = 3.0 * f32::EPSILON as f64 * sample.positions[0].abs().max(1.0) / 1e-6;
+            let error = (sample.link_forces[0] - expected).abs();
+            assert!(
+                error < 0.02 + floor,
+                "μ_1({t}) = {} vs {expected}",
+                sample.link_forces[0]
+            );
+            checked += 1;
+        }
+        if (0.55..0.95).contains(&phase) {
+            assert!(
+                sample.velocities[0].abs() < 1e-4 && sample.velocities[1] > 1e-2,
+                "head rests at t = {t}"
+            );
+        }
+    }
+    assert!(checked > 100);
+    let w = &session.report(1.0).worms[0];
+    assert!(
+        (w.sim.mean_speed - 0.5).abs() < 5e-4,
+        "V4 mean speed {}",
+        w.sim.mean_speed
     );
-    let mut theory = vermis::theory::CentralEquation::new(
-        s.worms[0].model(&s.physics, s.terrain.shape),
-        std::sync::Arc::new(s.worms[0].gait()),
+}
+
+#[test]
+fn points_without_spikes_behave_as_the_theory_says_example_2_15() {
+    let mut session =
+        Session::new(Scene::load(Path::new("scenes/harmonic_n5_spikes_134.ron")).expect("scene"));
+    session.run_to_end().expect("no blow-up");
+    let min_head_speed = session
+        .recorder
+        .samples
+        .iter()
+        .map(|(_, r)| r[0].sim.velocities[0])
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        min_head_speed < -0.1,
+        "the unspiked head must move backward at times: min ẋ_0 = {min_head_speed}"
+    );
+    let w = &session.report(1.0).worms[0];
+    assert!(
+        w.relative_error <= 1e-3,
+        "mean speed {} vs {}",
+        w.sim.mean_speed,
+        w.theory.mean_speed
+    );
+    assert!(
+        w.sim.mean_speed < 1.2,
+        "fewer spikes, lower speed than Example 2.13's 1.25"
+    );
+    assert!(w.sim.resting_set_agreement >= 0.95);
+}
+
+#[test]
+fn a_slope_adds_m_g_sin_beta_to_the_load() {
+    let w = &run(Scene::load(Path::new("scenes/slope_n7_a4.ron")).expect("scene")).worms[0];
+    assert!((w.theory.mean_load - (15.0 + 9.81 * 0.5)).abs() < 1e-9);
+    assert!(
+        w.relative_error <= 1e-3 && w.sim.max_backslip <= 1e-5,
+        "{w:?}"
+    );
+    // Without the payload gravity alone (4.9) is below Γ0 = 13.19: the worm skids.
+    let text = std::fs::read_to_string("scenes/slope_n7_a4.ron")
+        .expect("scene")
+        .replace("load: 15.0", "load: 0.0");
+    let w = &run(scene(&text)).worms[0];
+    assert_eq!(w.theory.model, "spiky-skidding");
+    assert!(w.relative_error <= 5e-3);
+}
+
+#[test]
+fn same_scene_gives_the_same_trajectory_bit_for_bit() {
+    let make = || constructed_scene(4, 2, "HeadToTail", 0.1, "D2", 3.0, 1.0, 1e-3, 3.0);
+    let (mut a, mut b) = (Session::new(make()), Session::new(make()));
+    a.run_to_end().expect("run a");
+    b.run_to_end().expect("run b");
+    assert_eq!(a.recorder.samples, b.recorder.samples);
+}
+
+#[test]
+fn an_exploding_simulation_stops_and_says_why() {
+    // Validated scenes do not blow up (the ratchet holds any load, the drag is
+    // implicit), so corrupt the state the way a numerical failure would.
+    let mut session = Session::new(constructed_scene(
+        3,
+        1,
+        "HeadToTail",
+        0.1,
+        "D2",
+        9.0,
         0.0,
-    );
-    let t = Instant::now();
-    for _ in 0..5000 {
-        theory.advance(1e-3);
+        1e-3,
+        3.0,
+    ));
+    for _ in 0..100 {
+        session.advance();
     }
-    println!(
-        "theory only: {:.1} us/step",
-        t.elapsed().as_secs_f64() / 5000.0 * 1e6
+    let body = session.world.worms[0].bodies.points[1];
+    session
+        .world
+        .bodies
+        .get_mut(body)
+        .expect("body")
+        .set_linvel(rapier2d::prelude::Vector::new(f32::NAN, 0.0), true);
+    let error = session
+        .run_to_end()
+        .expect_err("a NaN velocity must stop the run");
+    let message = error.to_string();
+    assert!(
+        message.contains("blew up")
+            && message.contains("worm `w`")
+            && message.contains("non-finite"),
+        "{message}"
     );
-    let mut session = Session::new(s);
-    let t = Instant::now();
-    session.run_to_end().unwrap();
-    println!(
-        "session: {:.1} us/step",
-        t.elapsed().as_secs_f64() / 5000.0 * 1e6
+    assert!(
+        (session.world.time() - 0.101).abs() < 1e-9,
+        "stopped at the failing step, not at the end"
+    );
+}
+
+#[test]
+fn stiff_drag_stays_stable_at_60_hz() {
+    // k0 dt / m = 10: an explicit drag force would diverge.
+    let w = &run(constructed_scene(
+        3,
+        1,
+        "TailToHead",
+        0.2,
+        "D1",
+        0.0,
+        600.0,
+        1.0 / 60.0,
+        10.0,
+    ))
+    .worms[0];
+    assert!(
+        w.sim.mean_speed.is_finite() && w.relative_error < 0.05,
+        "{w:?}"
     );
 }
