@@ -82,7 +82,7 @@ pub enum GroundLaw {
 
 /// One worm: a straight chain of `points` equal masses.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, rename = "Worm")]
 pub struct WormSpec {
     /// Name used in reports and as the CSV column prefix.
     pub name: String,
@@ -147,16 +147,13 @@ impl<'de> Deserialize<'de> for Load {
             fn visit_u64<E>(self, v: u64) -> Result<Load, E> {
                 Ok(Load::Uniform(v as f64))
             }
-            fn visit_newtype_struct<D: serde::Deserializer<'de>>(
-                self,
-                d: D,
-            ) -> Result<Load, D::Error> {
-                Vec::<f64>::deserialize(d).map(Load::Loads)
-            }
+            // ron hands `Loads([..])` over as a one-element tuple holding the list.
             fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Load, A::Error> {
-                let mut loads = Vec::new();
-                while let Some(v) = seq.next_element::<f64>()? {
-                    loads.push(v);
+                let loads: Vec<f64> = seq
+                    .next_element()?
+                    .ok_or_else(|| serde::de::Error::invalid_length(0, &self))?;
+                if seq.next_element::<serde::de::IgnoredAny>()?.is_some() {
+                    return Err(serde::de::Error::invalid_length(2, &self));
                 }
                 Ok(Load::Loads(loads))
             }
@@ -167,6 +164,7 @@ impl<'de> Deserialize<'de> for Load {
 
 /// The link program.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(rename = "Gait")]
 pub enum GaitSpec {
     /// The gait construction of spec 01 §4.4.
     Constructed {

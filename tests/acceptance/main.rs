@@ -1,6 +1,9 @@
 //! Vermis acceptance tests: one test binary (Bevy links once), one module per layer.
 
+mod cli;
 mod gait;
 mod physics;
+mod plugin;
+mod scenes;
 mod support;
 mod theory;

@@ -25,6 +25,7 @@ pub fn run(scene: Scene) -> Report {
 }
 
 /// A constructed-gait worm with the data of the spec's cases (m = 1, l0 = 1, T = 1).
+#[allow(clippy::too_many_arguments)]
 pub fn constructed_scene(
     points: usize,
     resting: usize,

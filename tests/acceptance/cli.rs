@@ -1,0 +1,179 @@
+//! The `vermis` command end to end: the CLI contract of DESIGN.md.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn vermis(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vermis"))
+        .args(args)
+        .output()
+        .expect("vermis runs")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+#[test]
+fn run_writes_report_and_trajectory_per_the_contract() {
+    let out = tempfile::tempdir().expect("temp dir");
+    let dir = out.path().to_str().expect("utf-8 path");
+    let result = vermis(&[
+        "run",
+        "scenes/two_point.ron",
+        "--duration",
+        "3",
+        "--out",
+        dir,
+    ]);
+    assert!(result.status.success(), "{}", text(&result.stderr));
+    let stdout = text(&result.stdout);
+    assert!(
+        stdout.contains("sim speed") && stdout.contains("duo") && stdout.contains("real time"),
+        "{stdout}"
+    );
+
+    let report: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.path().join("report.json")).expect("report"),
+    )
+    .expect("json");
+    for key in [
+        "scene",
+        "duration",
+        "dt",
+        "steps",
+        "wall_seconds",
+        "real_time_factor",
+        "worms",
+    ] {
+        assert!(report.get(key).is_some(), "report.json lacks `{key}`");
+    }
+    assert_eq!(report["duration"], 3.0);
+    assert_eq!(report["steps"], 3000);
+    let worm = &report["worms"][0];
+    assert_eq!(worm["name"], "duo");
+    assert_eq!(worm["points"], 2);
+    for key in ["mean_speed", "distance", "max_backslip"] {
+        assert!(worm["sim"][key].is_f64(), "sim.{key}");
+    }
+    for key in ["model", "mean_speed", "distance"] {
+        assert!(!worm["theory"][key].is_null(), "theory.{key}");
+    }
+    assert_eq!(worm["theory"]["model"], "spiky-kinematic");
+    let (sim, theory) = (
+        worm["sim"]["mean_speed"].as_f64().unwrap_or_default(),
+        worm["theory"]["mean_speed"].as_f64().unwrap_or_default(),
+    );
+    assert!(
+        (worm["relative_error"].as_f64().unwrap_or(1.0) - ((sim - theory) / theory).abs()).abs()
+            < 1e-12
+    );
+
+    let csv = std::fs::read_to_string(out.path().join("trajectory.csv")).expect("csv");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    assert_eq!(&header[..3], ["t", "duo.x0", "duo.x1"]);
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().expect("number")).collect())
+        .collect();
+    assert_eq!(rows.len(), 301, "one row per 0.01 from 0 to 3");
+    assert!(rows.iter().all(|r| r.len() == header.len()));
+    assert_eq!(rows[0][0], 0.0);
+    assert!((rows[300][0] - 3.0).abs() < 1e-12);
+    // Head ahead of the tail by the link length l(t) = 1.25 − 0.25 cos 2πt.
+    let l = rows[150][1] - rows[150][2];
+    assert!(
+        (l - (1.25 - 0.25 * (std::f64::consts::TAU * 1.5).cos())).abs() < 1e-5,
+        "l(1.5) = {l}"
+    );
+}
+
+#[test]
+fn run_uses_out_scene_name_by_default() {
+    let work = tempfile::tempdir().expect("temp dir");
+    let scene = std::fs::canonicalize("scenes/two_point.ron").expect("scene");
+    let result = Command::new(env!("CARGO_BIN_EXE_vermis"))
+        .args(["run", scene.to_str().expect("utf-8"), "--duration", "2"])
+        .current_dir(work.path())
+        .output()
+        .expect("runs");
+    assert!(result.status.success(), "{}", text(&result.stderr));
+    assert!(work.path().join("out/two-point-worm/report.json").exists());
+    assert!(
+        work.path()
+            .join("out/two-point-worm/trajectory.csv")
+            .exists()
+    );
+}
+
+#[test]
+fn check_accepts_good_scenes_and_refuses_bad_ones_with_exit_1() {
+    let good = vermis(&["check", "scenes/gait_n7_a4.ron", "scenes/two_point.ron"]);
+    assert!(good.status.success());
+    assert!(text(&good.stdout).contains("ok: scenes/gait_n7_a4.ron"));
+    let bad = vermis(&[
+        "check",
+        "scenes/two_point.ron",
+        "tests/scenes/malformed/negative_mass.ron",
+    ]);
+    assert_eq!(bad.status.code(), Some(1));
+    let stderr = text(&bad.stderr);
+    assert!(
+        stderr.contains(
+            "tests/scenes/malformed/negative_mass.ron:8:9: worms[0].mass: must be positive"
+        ),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("1 of 2 scene files are invalid"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn theory_prints_the_prediction_alone() {
+    let result = vermis(&["theory", "scenes/gait_n7_a4.ron"]);
+    assert!(result.status.success());
+    let stdout = text(&result.stdout);
+    for expected in ["kinematic", "13.194689", "0.300000", "ω_max"] {
+        assert!(
+            stdout.contains(expected),
+            "`{expected}` missing from:\n{stdout}"
+        );
+    }
+    let skidding = text(&vermis(&["theory", "scenes/gait_n7_a4_skidding.ron"]).stdout);
+    assert!(skidding.contains("skidding"), "{skidding}");
+}
+
+#[test]
+fn bad_input_exits_1_with_a_reason() {
+    for (args, reason) in [
+        (
+            vec!["run", "scenes/none.ron"],
+            "scenes/none.ron: cannot read",
+        ),
+        (
+            vec!["run", "scenes/two_point.ron", "--duration", "1.5"],
+            "--duration 1.5: duration: must cover at least 2",
+        ),
+        (
+            vec!["run", "scenes/two_point.ron", "--duration", "abc"],
+            "invalid value 'abc'",
+        ),
+        (vec!["frobnicate"], "unrecognized subcommand"),
+        (
+            vec!["theory", "tests/scenes/malformed/unknown_field.ron"],
+            "masss",
+        ),
+    ] {
+        let result = vermis(&args);
+        assert_eq!(result.status.code(), Some(1), "{args:?}");
+        assert!(
+            text(&result.stderr).contains(reason),
+            "{args:?}: {}",
+            text(&result.stderr)
+        );
+    }
+    assert!(vermis(&["--help"]).status.success(), "help is not an error");
+    assert!(!Path::new("out/none").exists());
+}

@@ -1,0 +1,189 @@
+//! Scene files: every shipped scene loads and runs to its theory; malformed
+//! files are refused with file, line, column, field and reason.
+
+use std::path::{Path, PathBuf};
+
+use vermis::scene::locate::{FieldIndex, line_column};
+use vermis::scene::{Scene, SceneError};
+use vermis::session::Session;
+
+fn shipped_scenes() -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir("scenes")
+        .expect("scenes/ exists")
+        .map(|e| e.expect("dir entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn every_shipped_scene_loads_and_matches_its_theory() {
+    let files = shipped_scenes();
+    assert!(files.len() >= 9, "scenes/ lost files: {files:?}");
+    for file in files {
+        let scene = Scene::load(&file).unwrap_or_else(|e| panic!("{e}"));
+        let mut session = Session::new(scene);
+        session
+            .run_to_end()
+            .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+        for w in session.report(1.0).worms {
+            // 0.1 % in the kinematic regime, 0.5 % when the theory predicts skidding.
+            let tolerance = if w.theory.model == "spiky-kinematic" {
+                1e-3
+            } else {
+                5e-3
+            };
+            assert!(
+                w.relative_error <= tolerance,
+                "{}: {} vs {}",
+                file.display(),
+                w.sim.mean_speed,
+                w.theory.mean_speed
+            );
+            assert!(
+                w.sim.max_backslip <= 1e-5,
+                "{}: backslip {}",
+                file.display(),
+                w.sim.max_backslip
+            );
+        }
+    }
+}
+
+/// (file, line, column, field, words the reason must contain).
+const MALFORMED: [(&str, usize, usize, &str, &str); 18] = [
+    (
+        "unknown_field",
+        8,
+        9,
+        "worms[0].masss",
+        "Unexpected field named `masss`",
+    ),
+    ("wrong_type", 8, 14, "worms[0].mass", "Expected float"),
+    ("missing_field", 11, 5, "mass", "missing field named `mass`"),
+    ("unknown_variant", 11, 15, "worms[0].gait", "`Constructd`"),
+    ("missing_comma", 11, 9, "worms[0].gait", "Expected comma"),
+    (
+        "too_few_points",
+        7,
+        9,
+        "worms[0].points",
+        "at least 2 points",
+    ),
+    (
+        "resting_equals_points",
+        11,
+        27,
+        "worms[0].gait.resting",
+        "between 1 and points − 1 = 3",
+    ),
+    ("resting_zero", 11, 27, "worms[0].gait.resting", "got 0"),
+    ("negative_mass", 8, 9, "worms[0].mass", "must be positive"),
+    (
+        "negative_period",
+        11,
+        55,
+        "worms[0].gait.period",
+        "must be positive",
+    ),
+    (
+        "amplitude_too_large",
+        11,
+        39,
+        "worms[0].gait.amplitude",
+        "strictly between 0 and 1",
+    ),
+    ("negative_dt", 4, 15, "physics.dt", "must be positive"),
+    (
+        "negative_drag",
+        11,
+        9,
+        "worms[0].drag",
+        "must not be negative",
+    ),
+    (
+        "spike_out_of_range",
+        11,
+        31,
+        "worms[0].spikes[2]",
+        "point 9 does not exist",
+    ),
+    (
+        "loads_wrong_length",
+        10,
+        9,
+        "worms[0].load",
+        "one value per point (4), got 3",
+    ),
+    ("duration_too_short", 3, 5, "duration", "at least 2"),
+    (
+        "steep_slope",
+        5,
+        28,
+        "terrain.shape.degrees",
+        "between -90 and 90",
+    ),
+    (
+        "link_length_not_positive",
+        11,
+        29,
+        "worms[0].gait[1].amplitude",
+        "as short as -0.25",
+    ),
+];
+
+#[test]
+fn malformed_scenes_name_file_line_column_field_and_reason() {
+    let dir = Path::new("tests/scenes/malformed");
+    let on_disk = std::fs::read_dir(dir).expect("malformed dir").count();
+    assert_eq!(
+        on_disk,
+        MALFORMED.len(),
+        "every malformed file has an expectation"
+    );
+    for (name, line, column, field, reason) in MALFORMED {
+        let file = dir.join(format!("{name}.ron"));
+        match Scene::load(&file) {
+            Err(SceneError::Invalid {
+                file: f,
+                line: l,
+                column: c,
+                field: fd,
+                reason: r,
+            }) => {
+                assert_eq!(
+                    (f.as_path(), l, c, fd.as_str()),
+                    (file.as_path(), line, column, field),
+                    "{name}: {r}"
+                );
+                assert!(r.contains(reason), "{name}: reason `{r}` lacks `{reason}`");
+            }
+            other => panic!("{name}: expected an Invalid error, got {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn a_missing_file_is_an_error_naming_it() {
+    let error = Scene::load(Path::new("scenes/no_such_scene.ron")).expect_err("no file");
+    assert!(
+        error
+            .to_string()
+            .starts_with("scenes/no_such_scene.ron: cannot read"),
+        "{error}"
+    );
+}
+
+#[test]
+fn field_locator_follows_nesting_and_ignores_comments_and_strings() {
+    let text = "(\n  name: \"a (b: [c\", // worms: [(\n  worms: [(x: 1), /* (y: */ (\n    points: 3, gait: Links([Sine(mean: 1)]))],\n)";
+    let index = FieldIndex::new(text);
+    let at = |path: &str| index.find(path).map(|o| line_column(text, o));
+    assert_eq!(at("name"), Some((2, 3)));
+    assert_eq!(at("worms[0].x"), Some((3, 12)));
+    assert_eq!(at("worms[1].points"), Some((4, 5)));
+    assert_eq!(at("worms[1].gait[0].mean"), Some((4, 34)));
+    assert_eq!(at("worms[1].y"), None, "inside a comment");
+    assert_eq!(at("b"), None, "inside a string");
+}
