@@ -11,6 +11,7 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use vermis::plugin::headless::run_headless;
+use vermis::report::plot::plot_worm;
 use vermis::report::prediction::predict;
 use vermis::report::write::{write_report, write_trajectory};
 use vermis::scene::Scene;
@@ -146,6 +147,10 @@ fn run(path: &Path, duration: Option<f64>, out: Option<PathBuf>) -> Result<(), F
     write_report(&report, &report_path).map_err(|e| write_error(&report_path, e))?;
     let csv_path = out.join("trajectory.csv");
     write_trajectory(&run.session.recorder, &csv_path).map_err(|e| write_error(&csv_path, e))?;
+    for (w, name) in run.session.recorder.names.iter().enumerate() {
+        let png = out.join(format!("trajectory-{}.png", slug(name)));
+        plot_worm(&run.session.recorder, w, &png).map_err(|e| write_error(&png, e))?;
+    }
     emit(&report.table());
     emit(&format!(
         "wrote {} and {}\n",

@@ -8,6 +8,7 @@
 //! - [`summary`]: the report types (serde) built from the tracks.
 //! - [`write`]: the files.
 
+pub mod plot;
 pub mod prediction;
 pub mod recorder;
 pub mod summary;

@@ -8,6 +8,8 @@ use crate::theory::CentralEquation;
 pub struct WormSample {
     pub sim: WormMeasurement,
     pub theory_positions: Vec<f64>,
+    /// The theory's spike resultant N λ* over the last step.
+    pub theory_spike_sum: f64,
     pub sigma: f64,
     pub w: f64,
 }
@@ -45,6 +47,7 @@ impl Recorder {
             .map(|(m, theory)| WormSample {
                 sim: m.clone(),
                 theory_positions: theory.positions(),
+                theory_spike_sum: theory.worm().points() as f64 * theory.state().lambda_star,
                 sigma: theory.state().sigma,
                 w: theory.state().w,
             })

@@ -1,0 +1,124 @@
+//! PNG plots of a run, in the manner of the book's Fig. 2.14: every point's
+//! position over time, simulated (solid) and predicted (dashed), and below it
+//! the spike resultant Σλ against the theory's N λ*.
+
+use std::path::Path;
+use std::sync::Once;
+
+use plotters::prelude::*;
+use plotters::style::{FontStyle, register_font};
+
+use super::recorder::Recorder;
+
+const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+static REGISTER_FONT: Once = Once::new();
+
+fn io_error(e: impl std::fmt::Display) -> std::io::Error {
+    std::io::Error::other(e.to_string())
+}
+
+/// Writes the plot of worm `w` of `recorder` to `path` (PNG, 1200 × 800).
+pub fn plot_worm(recorder: &Recorder, w: usize, path: &Path) -> std::io::Result<()> {
+    REGISTER_FONT.call_once(|| {
+        // The embedded font is valid; a failure would only leave labels blank.
+        let _ = register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+    let samples = &recorder.samples;
+    let (Some(first), Some(last)) = (samples.first(), samples.last()) else {
+        return Err(io_error("no samples to plot"));
+    };
+    let name = &recorder.names[w];
+    let span = |values: &mut dyn Iterator<Item = f64>| {
+        let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+        let pad = 0.05 * (hi - lo).max(1e-9);
+        (lo - pad)..(hi + pad)
+    };
+    let time = first.0..last.0;
+    let positions = span(&mut samples.iter().flat_map(|(_, r)| {
+        r[w].sim
+            .positions
+            .iter()
+            .chain(&r[w].theory_positions)
+            .copied()
+    }));
+    let forces = span(&mut samples.iter().flat_map(|(_, r)| {
+        [
+            r[w].sim.spike_forces.iter().sum::<f64>(),
+            r[w].theory_spike_sum,
+        ]
+    }));
+
+    let root = BitMapBackend::new(path, (1200, 800)).into_drawing_area();
+    root.fill(&WHITE).map_err(io_error)?;
+    let (top, bottom) = root.split_vertically(520);
+
+    let mut chart = ChartBuilder::on(&top)
+        .caption(
+            format!("worm `{name}`: positions x_i(t), simulation (solid) and theory (dashed)"),
+            ("sans-serif", 22),
+        )
+        .margin(12)
+        .x_label_area_size(36)
+        .y_label_area_size(60)
+        .build_cartesian_2d(time.clone(), positions)
+        .map_err(io_error)?;
+    chart
+        .configure_mesh()
+        .x_desc("t")
+        .y_desc("x_i")
+        .draw()
+        .map_err(io_error)?;
+    let points = first.1[w].sim.positions.len();
+    for i in 0..points {
+        let color = Palette99::pick(i).to_rgba();
+        let sim = samples.iter().map(|(t, r)| (*t, r[w].sim.positions[i]));
+        chart
+            .draw_series(LineSeries::new(sim, color.stroke_width(2)))
+            .map_err(io_error)?
+            .label(format!("x{i}"))
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+            });
+        let theory = samples.iter().map(|(t, r)| (*t, r[w].theory_positions[i]));
+        chart
+            .draw_series(DashedLineSeries::new(theory, 5, 5, BLACK.stroke_width(1)))
+            .map_err(io_error)?;
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(io_error)?;
+
+    let mut chart = ChartBuilder::on(&bottom)
+        .caption(
+            "spike resultant: Σλ simulated (solid), N λ* theory (dashed)",
+            ("sans-serif", 18),
+        )
+        .margin(12)
+        .x_label_area_size(36)
+        .y_label_area_size(60)
+        .build_cartesian_2d(time, forces)
+        .map_err(io_error)?;
+    chart
+        .configure_mesh()
+        .x_desc("t")
+        .y_desc("force")
+        .draw()
+        .map_err(io_error)?;
+    let sim = samples
+        .iter()
+        .map(|(t, r)| (*t, r[w].sim.spike_forces.iter().sum::<f64>()));
+    chart
+        .draw_series(LineSeries::new(sim, BLUE.stroke_width(2)))
+        .map_err(io_error)?;
+    let theory = samples.iter().map(|(t, r)| (*t, r[w].theory_spike_sum));
+    chart
+        .draw_series(DashedLineSeries::new(theory, 5, 5, BLACK.stroke_width(1)))
+        .map_err(io_error)?;
+    root.present().map_err(io_error)
+}
