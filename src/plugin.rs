@@ -14,6 +14,8 @@
 
 pub mod headless;
 
+use bevy::app::{FixedFirst, FixedLast, FixedMain, FixedPostUpdate, FixedPreUpdate};
+use bevy::ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
 use bevy::prelude::*;
 
 use crate::scene::Scene;
@@ -72,4 +74,25 @@ fn step(mut sim: ResMut<Simulation>) {
 
 fn measure(mut sim: ResMut<Simulation>) {
     sim.0.measure();
+}
+
+/// Runs the fixed schedules on the single-threaded executor.
+///
+/// They run once per physics step (1000 times per simulated second at the
+/// default dt) and Vermis's systems in them are a chain with nothing to run
+/// in parallel. The multi-threaded executor's wake-ups then dominate: ~125 µs
+/// per fixed step on 2 cores, 5× the step itself (N = 7). Headless runs call
+/// this; an app whose own fixed-step systems profit from parallelism should not.
+pub fn single_threaded_fixed_schedules(app: &mut App) {
+    fn single(app: &mut App, label: impl ScheduleLabel) {
+        app.edit_schedule(label, |schedule| {
+            schedule.set_executor(SingleThreadedExecutor::new());
+        });
+    }
+    single(app, FixedMain);
+    single(app, FixedFirst);
+    single(app, FixedPreUpdate);
+    single(app, FixedUpdate);
+    single(app, FixedPostUpdate);
+    single(app, FixedLast);
 }

@@ -22,7 +22,7 @@
 use rapier2d::prelude::*;
 
 /// Collider `user_data` tag of a spike collider.
-pub const SPIKE_TAG: u128 = 0x5350_494b_45; // "SPIKE"
+pub const SPIKE_TAG: u128 = 0x0053_5049_4b45; // "SPIKE"
 
 /// The contact modifier for all ground laws of a world.
 #[derive(Clone, Copy, Debug, Default)]

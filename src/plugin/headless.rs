@@ -4,12 +4,10 @@
 
 use std::time::{Duration, Instant};
 
-use bevy::app::{FixedFirst, FixedLast, FixedMain, FixedPostUpdate, FixedPreUpdate};
-use bevy::ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 
-use super::{Simulation, VermisPlugin};
+use super::{Simulation, VermisPlugin, single_threaded_fixed_schedules};
 use crate::physics::PhysicsError;
 use crate::scene::Scene;
 use crate::session::{Session, Status};
@@ -36,24 +34,10 @@ pub fn headless_app(scene: Scene, steps_per_update: u32) -> App {
     app.world_mut()
         .resource_mut::<Time<Virtual>>()
         .set_max_delta(Duration::MAX);
-    // The fixed schedules run once per physics step and hold a chain of
-    // systems with nothing to parallelise; the multi-threaded executor's
-    // wake-ups cost ~125 µs per step on 2 cores, 5× the step itself.
-    single_threaded(&mut app, FixedMain);
-    single_threaded(&mut app, FixedFirst);
-    single_threaded(&mut app, FixedPreUpdate);
-    single_threaded(&mut app, FixedUpdate);
-    single_threaded(&mut app, FixedPostUpdate);
-    single_threaded(&mut app, FixedLast);
+    single_threaded_fixed_schedules(&mut app);
     app.finish();
     app.cleanup();
     app
-}
-
-fn single_threaded(app: &mut App, label: impl ScheduleLabel) {
-    app.edit_schedule(label, |schedule| {
-        schedule.set_executor(SingleThreadedExecutor::new());
-    });
 }
 
 /// Runs `scene` to its end in a headless app; `progress(done, total)` is

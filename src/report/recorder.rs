@@ -37,7 +37,7 @@ impl Recorder {
 
     /// Whether step number `step` is sampled.
     pub fn wants(&self, step: u64) -> bool {
-        step % self.stride == 0
+        step.is_multiple_of(self.stride)
     }
 
     /// Adds a sample at `t` from every worm's measurement and theory.

@@ -111,7 +111,7 @@ fn skidding_cases(dt: f64) -> Vec<(String, Scene, f64)> {
             "(name: \"V5\", duration: 6.0, physics: (dt: {dt}), worms: [(name: \"duo\", points: 2, mass: 1.0, rest_length: 1.0,
               gait: Links([Sine(mean: 1.25, amplitude: 0.25, period: 1.0, phase: -1.5707963267948966)]))])"
         )),
-        0.785398,
+        std::f64::consts::FRAC_PI_4, // ε l0 ω / 2 = 0.785398
     )];
     for (k0, load, spec) in [
         (5.0, 0.0, 0.45935),

@@ -115,7 +115,12 @@ fn v5_two_point_worm_skids_uniformly_without_load() {
     );
     let late = theory(3.0);
     let v_star = late.velocities().iter().sum::<f64>() / 2.0;
-    assert_rel(v_star, 0.785398, 1e-4, "uniform skid speed");
+    assert_rel(
+        v_star,
+        std::f64::consts::FRAC_PI_4,
+        1e-4,
+        "uniform skid speed ε l0 ω / 2 = 0.785398",
+    );
     assert!(late.state().w > 0.0, "mode ∅ after T/4");
 }
 
