@@ -64,12 +64,7 @@ impl KinematicState {
             s_rate[i] = s_rate[i - 1] + link.rate;
             s_accel[i] = s_accel[i - 1] + link.accel;
         }
-        let v0 = spiked
-            .iter()
-            .zip(&s_rate)
-            .filter(|(k, _)| **k)
-            .map(|(_, r)| *r)
-            .fold(f64::NEG_INFINITY, f64::max);
+        let v0 = max_where(spiked, &s_rate);
         let scale = s_rate.iter().fold(1e-12_f64, |m, r| m.max(r.abs()));
         let resting: Vec<bool> = spiked
             .iter()
@@ -77,12 +72,7 @@ impl KinematicState {
             .map(|(k, r)| *k && v0 - r <= TIE_TOLERANCE * scale)
             .collect();
         // d/dt max(Ṡ_κ) from the right is the largest S̈ among the tied κ.
-        let v0_rate = resting
-            .iter()
-            .zip(&s_accel)
-            .filter(|(r, _)| **r)
-            .map(|(_, a)| *a)
-            .fold(f64::NEG_INFINITY, f64::max);
+        let v0_rate = max_where(&resting, &s_accel);
         let mean = |v: &[f64]| v.iter().sum::<f64>() / n_points as f64;
         Self {
             w0: v0 - mean(&s_rate),
@@ -103,4 +93,13 @@ impl KinematicState {
     pub fn velocities(&self, w: f64) -> Vec<f64> {
         self.s_rate.iter().map(|r| self.v0 + w - r).collect()
     }
+}
+
+/// max of `values[i]` over the i where `mask[i]` (−∞ for an empty mask).
+fn max_where(mask: &[bool], values: &[f64]) -> f64 {
+    mask.iter()
+        .zip(values)
+        .filter(|(m, _)| **m)
+        .map(|(_, v)| *v)
+        .fold(f64::NEG_INFINITY, f64::max)
 }

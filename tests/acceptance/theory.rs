@@ -13,17 +13,31 @@ use vermis::theory::thresholds::{self, Bump, ConstructedGaitData, TwoPointWorm};
 /// Load large enough that no example below skids: the kinematical theory.
 const HEAVY: f64 = 1e3;
 
+/// Checks x_0(t) of Example 2.13 with sin^`power` links against the spec's table.
+fn assert_head_positions(power: u32, table: [(f64, f64); 4]) {
+    for (t, x0) in table {
+        let theory = run_theory(worm(5, 1.0, 0.0, HEAVY), example_2_13(power), t, 1e-3);
+        assert_abs(
+            theory.state().head,
+            x0,
+            2e-5,
+            &format!("sin^{power}: x_0({t})"),
+        );
+    }
+}
+
 #[test]
 fn v1_example_2_13_head_positions_and_mean_speed() {
+    assert_head_positions(
+        1,
+        [
+            (0.6, 0.42432),
+            (1.0, 0.68655),
+            (1.6, 1.67432),
+            (2.6, 2.92432),
+        ],
+    );
     let theory = |until| run_theory(worm(5, 1.0, 0.0, HEAVY), example_2_13(1), until, 1e-3);
-    for (t, x0) in [
-        (0.6, 0.42432),
-        (1.0, 0.68655),
-        (1.6, 1.67432),
-        (2.6, 2.92432),
-    ] {
-        assert_abs(theory(t).state().head, x0, 2e-5, &format!("x_0({t})"));
-    }
     let speed = theory(2.6).state().head - theory(1.6).state().head;
     assert_rel(speed, 1.25, 1e-4, "mean head speed per period");
 }
@@ -43,15 +57,15 @@ fn v1_some_spike_rests_at_every_instant_theorem_1() {
 
 #[test]
 fn v3_example_2_14_sin_cubed() {
-    let theory = |until| run_theory(worm(5, 1.0, 0.0, HEAVY), example_2_13(3), until, 1e-3);
-    for (t, x0) in [
-        (0.6, 0.26798),
-        (1.0, 0.55292),
-        (1.6, 1.51798),
-        (2.6, 2.76798),
-    ] {
-        assert_abs(theory(t).state().head, x0, 2e-5, &format!("x_0({t})"));
-    }
+    assert_head_positions(
+        3,
+        [
+            (0.6, 0.26798),
+            (1.0, 0.55292),
+            (1.6, 1.51798),
+            (2.6, 2.76798),
+        ],
+    );
 }
 
 #[test]
