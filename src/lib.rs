@@ -12,3 +12,4 @@ pub mod report;
 pub mod scene;
 pub mod session;
 pub mod theory;
+pub mod sweep;

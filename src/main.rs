@@ -45,6 +45,19 @@ enum Command {
         #[arg(required = true)]
         scenes: Vec<PathBuf>,
     },
+    /// Run a scene over a grid of parameter values in parallel: sweep.csv and sweep.png.
+    Sweep {
+        scene: PathBuf,
+        /// A swept field, PATH=FROM:TO:COUNT (evenly spaced, ends included); repeat for a grid.
+        #[arg(long = "param", required = true, value_name = "PATH=FROM:TO:COUNT")]
+        params: Vec<String>,
+        /// Simulated time of every run, overriding the scene's `duration`.
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Output directory (default: out/<scene name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Print the analytic prediction for a scene, without simulating it.
     Theory {
         scene: PathBuf,
@@ -79,6 +92,7 @@ fn main() -> ExitCode {
             out,
         } => run(&scene, duration, out),
         Command::Check { scenes } => check(&scenes),
+        Command::Sweep { scene, params, duration, out } => sweep(&scene, &params, duration, out),
         Command::Theory { scene, duration } => load(&scene, duration).map(|scene| {
             emit(
                 &predict(&scene)
@@ -118,22 +132,8 @@ fn load(path: &Path, duration: Option<f64>) -> Result<Scene, Failure> {
 
 fn run(path: &Path, duration: Option<f64>, out: Option<PathBuf>) -> Result<(), Failure> {
     let scene = load(path, duration)?;
-    let out = out.unwrap_or_else(|| Path::new("out").join(slug(&scene.name)));
-    std::fs::create_dir_all(&out).map_err(|e| {
-        Failure::BadInput(format!(
-            "{}: cannot create the output directory: {e}",
-            out.display()
-        ))
-    })?;
-    let bar = if std::io::stderr().is_terminal() {
-        ProgressBar::new(0)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} steps {per_sec} ETA {eta}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    let out = output_dir(&scene, out)?;
+    let bar = progress_bar(0, "{bar:40} {pos}/{len} steps {per_sec} ETA {eta}");
     let run = run_headless(scene, |done, total| {
         bar.set_length(total);
         bar.set_position(done);
@@ -141,15 +141,13 @@ fn run(path: &Path, duration: Option<f64>, out: Option<PathBuf>) -> Result<(), F
     bar.finish_and_clear();
     let run = run.map_err(|e| Failure::Simulation(e.to_string()))?;
     let report = run.session.report(run.wall_seconds);
-    let write_error =
-        |file: &Path, e: std::io::Error| Failure::BadInput(format!("{}: {e}", file.display()));
     let report_path = out.join("report.json");
-    write_report(&report, &report_path).map_err(|e| write_error(&report_path, e))?;
+    write_report(&report, &report_path).map_err(write_error(&report_path))?;
     let csv_path = out.join("trajectory.csv");
-    write_trajectory(&run.session.recorder, &csv_path).map_err(|e| write_error(&csv_path, e))?;
+    write_trajectory(&run.session.recorder, &csv_path).map_err(write_error(&csv_path))?;
     for (w, name) in run.session.recorder.names.iter().enumerate() {
         let png = out.join(format!("trajectory-{}.png", slug(name)));
-        plot_worm(&run.session.recorder, w, &png).map_err(|e| write_error(&png, e))?;
+        plot_worm(&run.session.recorder, w, &png).map_err(write_error(&png))?;
     }
     emit(&report.table());
     emit(&format!(
@@ -158,6 +156,53 @@ fn run(path: &Path, duration: Option<f64>, out: Option<PathBuf>) -> Result<(), F
         csv_path.display()
     ));
     Ok(())
+}
+
+fn sweep(path: &Path, specs: &[String], duration: Option<f64>, out: Option<PathBuf>) -> Result<(), Failure> {
+    let scene = load(path, duration)?;
+    let text = std::fs::read_to_string(path).map_err(|e| Failure::BadInput(format!("{}: {e}", path.display())))?;
+    let params = specs.iter().map(|s| SweepParam::parse(s)).collect::<Result<Vec<_>, _>>().map_err(Failure::BadInput)?;
+    // A path that names no number is an error of the command, not of one grid point.
+    for p in &params {
+        set_number(&text, &p.path, p.values[0]).map_err(|e| Failure::BadInput(format!("--param {}: {e}", p.path)))?;
+    }
+    let out = output_dir(&scene, out)?;
+    let runs = grid(&params).len() as u64;
+    let bar = progress_bar(runs, "{bar:40} {pos}/{len} runs, ETA {eta}");
+    let rows = run_sweep(&text, path, &params, duration, &|| bar.inc(1));
+    bar.finish_and_clear();
+    let csv_path = out.join("sweep.csv");
+    std::fs::write(&csv_path, sweep_csv(&params, &rows)).map_err(write_error(&csv_path))?;
+    let png_path = out.join("sweep.png");
+    plot_sweep(&text, path, &params, &rows, &png_path).map_err(write_error(&png_path))?;
+    let failed = rows.iter().filter(|r| r.result.is_err()).count();
+    emit(&format!(
+        "{runs} runs ({failed} rows with errors) on {} threads; wrote {} and {}\n",
+        rayon::current_num_threads(),
+        csv_path.display(),
+        png_path.display()
+    ));
+    Ok(())
+}
+
+/// An I/O failure on an output file, naming the file.
+fn write_error(file: &Path) -> impl FnOnce(std::io::Error) -> Failure + '_ {
+    move |e| Failure::BadInput(format!("{}: {e}", file.display()))
+}
+
+/// The output directory (default `out/<scene name>`), created.
+fn output_dir(scene: &Scene, out: Option<PathBuf>) -> Result<PathBuf, Failure> {
+    let out = out.unwrap_or_else(|| Path::new("out").join(slug(&scene.name)));
+    std::fs::create_dir_all(&out)
+        .map_err(|e| Failure::BadInput(format!("{}: cannot create the output directory: {e}", out.display())))?;
+    Ok(out)
+}
+
+/// A progress bar on a terminal, hidden otherwise.
+fn progress_bar(length: u64, template: &str) -> ProgressBar {
+    let bar = if std::io::stderr().is_terminal() { ProgressBar::new(length) } else { ProgressBar::hidden() };
+    bar.set_style(ProgressStyle::with_template(template).unwrap_or_else(|_| ProgressStyle::default_bar()));
+    bar
 }
 
 fn check(paths: &[PathBuf]) -> Result<(), Failure> {

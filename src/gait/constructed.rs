@@ -109,34 +109,58 @@ impl LinkProgram for ConstructedGait {
     }
 
     fn link(&self, j: usize, t: f64) -> LinkState {
+        let bump = self.bump_at(t);
+        self.link_in(j, &bump)
+    }
+
+    fn links(&self, t: f64, out: &mut Vec<LinkState>) {
+        let bump = self.bump_at(t);
+        out.clear();
+        out.extend((0..self.data.points - 1).map(|j| self.link_in(j, &bump)));
+    }
+
+    fn period(&self) -> f64 {
+        self.data.period
+    }
+}
+
+/// Where in the cycle a time falls: step k, and the integrated bump B(θ) ∈ [0, 1]
+/// with its first two time derivatives (per unit stroke).
+struct BumpState {
+    step: usize,
+    value: f64,
+    rate: f64,
+    accel: f64,
+}
+
+impl ConstructedGait {
+    fn bump_at(&self, t: f64) -> BumpState {
         let n = self.data.points as f64;
         let step_time = self.data.period / n;
         let phase = (t / self.data.period).rem_euclid(1.0) * n;
         let k = (phase.floor() as usize).min(self.data.points - 1);
         let theta = phase - k as f64;
-        // Integrated bump B(θ) ∈ [0, 1] and its derivatives in θ (spec 01 §4.4 (d)).
+        // Integrated bump B(θ) and its derivatives in θ (spec 01 §4.4 (d)).
         let (b, db, ddb) = match self.data.bump {
-            Bump::D2 => (
-                theta - (2.0 * PI * theta).sin() / (2.0 * PI),
-                1.0 - (2.0 * PI * theta).cos(),
-                2.0 * PI * (2.0 * PI * theta).sin(),
-            ),
-            Bump::D1 => (
-                (1.0 - (PI * theta).cos()) / 2.0,
-                PI / 2.0 * (PI * theta).sin(),
-                PI * PI / 2.0 * (PI * theta).cos(),
-            ),
+            Bump::D2 => {
+                let (s, c) = (2.0 * PI * theta).sin_cos();
+                (theta - s / (2.0 * PI), 1.0 - c, 2.0 * PI * s)
+            }
+            Bump::D1 => {
+                let (s, c) = (PI * theta).sin_cos();
+                ((1.0 - c) / 2.0, PI / 2.0 * s, PI * PI / 2.0 * c)
+            }
         };
-        let stroke = self.data.amplitude * self.data.rest_length;
-        let r = self.rates[k][j] as f64;
-        LinkState {
-            length: self.data.rest_length + stroke * (self.before[k][j] as f64 + r * b),
-            rate: stroke * r * db / step_time,
-            accel: stroke * r * ddb / (step_time * step_time),
-        }
+        BumpState { step: k, value: b, rate: db / step_time, accel: ddb / (step_time * step_time) }
     }
 
-    fn period(&self) -> f64 {
-        self.data.period
+    fn link_in(&self, j: usize, bump: &BumpState) -> LinkState {
+        let stroke = self.data.amplitude * self.data.rest_length;
+        let r = self.rates[bump.step][j] as f64;
+        LinkState {
+            length: self.data.rest_length + stroke * (self.before[bump.step][j] as f64 + r * bump.value),
+            rate: stroke * r * bump.rate,
+            accel: stroke * r * bump.accel,
+        }
     }
 }

@@ -49,6 +49,9 @@ impl LinkProgram for Gait {
     fn link(&self, j: usize, t: f64) -> LinkState {
         self.program().link(j, t)
     }
+    fn links(&self, t: f64, out: &mut Vec<LinkState>) {
+        self.program().links(t, out)
+    }
     fn period(&self) -> f64 {
         self.program().period()
     }

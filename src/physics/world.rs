@@ -181,6 +181,12 @@ impl PhysicsWorld {
 
     /// Step: one rapier step with the ground hooks.
     pub fn step(&mut self) {
+        let hooks = self.hooks;
+        self.step_with(&hooks);
+    }
+
+    /// One rapier step with other hooks (benchmarks compare with `&()`).
+    pub fn step_with(&mut self, hooks: &dyn PhysicsHooks) {
         self.pipeline.step(
             self.gravity,
             &self.params,
@@ -193,7 +199,7 @@ impl PhysicsWorld {
             &mut self.multibody_joints,
             &mut self.soft_bodies,
             &mut self.ccd,
-            &self.hooks,
+            hooks,
             &(),
         );
         self.steps += 1;

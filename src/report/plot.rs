@@ -13,37 +13,46 @@ use super::recorder::Recorder;
 const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 static REGISTER_FONT: Once = Once::new();
 
-fn io_error(e: impl std::fmt::Display) -> std::io::Error {
-    std::io::Error::other(e.to_string())
-}
-
-/// Writes the plot of worm `w` of `recorder` to `path` (PNG, 1200 × 800).
-pub fn plot_worm(recorder: &Recorder, w: usize, path: &Path) -> std::io::Result<()> {
+/// Registers the embedded font as "sans-serif" (once per process).
+pub fn ensure_font() {
     REGISTER_FONT.call_once(|| {
         // The embedded font is valid; a failure would only leave labels blank.
         let _ = register_font("sans-serif", FontStyle::Normal, FONT);
     });
+}
+
+/// plotters' errors as I/O errors.
+pub fn io_error(e: impl std::fmt::Display) -> std::io::Error {
+    std::io::Error::other(e.to_string())
+}
+
+/// The range of `values` with 5 % padding (a unit range if they are all equal).
+pub fn padded_range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
+    let (lo, hi) = values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    if !lo.is_finite() {
+        return 0.0..1.0;
+    }
+    let pad = if hi > lo { 0.05 * (hi - lo) } else { 0.5 * lo.abs().max(1.0) };
+    (lo - pad)..(hi + pad)
+}
+
+/// Writes the plot of worm `w` of `recorder` to `path` (PNG, 1200 × 800).
+pub fn plot_worm(recorder: &Recorder, w: usize, path: &Path) -> std::io::Result<()> {
+    ensure_font();
     let samples = &recorder.samples;
     let (Some(first), Some(last)) = (samples.first(), samples.last()) else {
         return Err(io_error("no samples to plot"));
     };
     let name = &recorder.names[w];
-    let span = |values: &mut dyn Iterator<Item = f64>| {
-        let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-            (lo.min(v), hi.max(v))
-        });
-        let pad = 0.05 * (hi - lo).max(1e-9);
-        (lo - pad)..(hi + pad)
-    };
     let time = first.0..last.0;
-    let positions = span(&mut samples.iter().flat_map(|(_, r)| {
+    let positions = padded_range(samples.iter().flat_map(|(_, r)| {
         r[w].sim
             .positions
             .iter()
             .chain(&r[w].theory_positions)
             .copied()
     }));
-    let forces = span(&mut samples.iter().flat_map(|(_, r)| {
+    let forces = padded_range(samples.iter().flat_map(|(_, r)| {
         [
             r[w].sim.spike_forces.iter().sum::<f64>(),
             r[w].theory_spike_sum,

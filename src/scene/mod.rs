@@ -11,6 +11,7 @@
 pub mod error;
 pub mod locate;
 pub mod model;
+pub mod overrides;
 pub mod schema;
 pub mod validate;
 

@@ -7,18 +7,22 @@
 //! integrated in time together with the head position x_0 = ∫ (V_0 + w).
 //! With w ≡ 0 this is the kinematical theory (2.32); w > 0 is skidding
 //! (mode ∅). The scheme is the velocity-level time stepping of spec 01 §10:
-//! implicit Euler for the linear part with the projection w ≥ 0 each
-//! sub-step, σ at the sub-step midpoint. It converges to the event-driven
-//! complementarity solution at first order in the sub-step, which is kept
-//! at T/(N·2000) so that its error (~1e-5 relative) is far below every
-//! tolerance the simulation is held to.
+//! the linear part solved exactly over each sub-step with σ frozen at the
+//! sub-step midpoint, then the projection w ≥ 0. It converges to the
+//! event-driven complementarity solution; the sub-step is T/(N·2000), which
+//! keeps its error (~1e-5 relative) far below every tolerance the
+//! simulation is held to.
 
 use std::sync::Arc;
 
 use super::kinematics::{KinematicState, WormModel};
 use super::program::LinkProgram;
 
-/// Sub-steps per gait step (T/N): fine enough for 1e-5 relative accuracy.
+/// Sub-steps per gait step (T/N). The exact exponential update of the
+/// linear part is second order away from mode switches, but where w touches
+/// 0 (uniform skidding touches it tangentially once per step) the projection
+/// is first order: at T/(N·500) that costs 1e-3 in V8's k0 = Γ = 0 speed, at
+/// T/(N·2000) less than 1e-4.
 const SUBSTEPS_PER_GAIT_STEP: f64 = 2000.0;
 
 /// The theory's state at its current time.
@@ -51,6 +55,8 @@ pub struct CentralEquation {
     program: Arc<dyn LinkProgram>,
     max_substep: f64,
     state: TheoryState,
+    /// Reused for the mid-sub-step evaluations.
+    scratch: KinematicState,
 }
 
 impl CentralEquation {
@@ -73,6 +79,7 @@ impl CentralEquation {
             },
             worm,
             program,
+            scratch: KinematicState::default(),
         }
     }
 
@@ -91,15 +98,20 @@ impl CentralEquation {
         let substeps = (dt / self.max_substep).ceil().max(1.0);
         let h = dt / substeps;
         let (m, k0) = (self.worm.mass, self.worm.drag);
+        // m ẇ + k0 w = −σ over a sub-step with σ frozen at its midpoint:
+        // w(h) = a w(0) − φ σ exactly, a = e^{−k0 h/m}, φ = (1 − a)/k0 (→ h/m).
+        let decay = (-k0 * h / m).exp();
+        let gain = if k0 * h / m < 1e-9 { h / m } else { -(-k0 * h / m).exp_m1() / k0 };
         let (mut impulse, mut skidding) = (0.0, 0.0);
         let (mut first_half_impulse, mut first_half_time) = (0.0, 0.0);
         let start = self.state.t;
         for step in 0..substeps as usize {
             let t0 = start + step as f64 * h;
-            let mid = KinematicState::at(self.program.as_ref(), &self.worm.spiked, t0 + 0.5 * h);
+            self.scratch.fill(self.program.as_ref(), &self.worm.spiked, t0 + 0.5 * h);
+            let mid = &self.scratch;
             let sigma = mid.sigma(&self.worm);
             let w0 = self.state.w;
-            let free = (m * w0 - h * sigma) / (m + h * k0);
+            let free = decay * w0 - gain * sigma;
             let w1 = if free > 0.0 {
                 skidding += h;
                 free
@@ -115,8 +127,7 @@ impl CentralEquation {
             self.state.w = w1;
         }
         self.state.t = start + dt;
-        self.state.kinematics =
-            KinematicState::at(self.program.as_ref(), &self.worm.spiked, self.state.t);
+        self.state.kinematics.fill(self.program.as_ref(), &self.worm.spiked, self.state.t);
         self.state.sigma = self.state.kinematics.sigma(&self.worm);
         self.state.lambda_star = impulse / dt;
         let second_half_time = dt - first_half_time;

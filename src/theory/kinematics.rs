@@ -1,6 +1,6 @@
 //! The kinematical theory (spec 01 §2, §4.1 (2.32), §4.2 (2.34), Theorem 2).
 
-use super::program::LinkProgram;
+use super::program::{LinkProgram, LinkState};
 
 /// The mechanical data of one worm that the theory needs.
 ///
@@ -49,39 +49,45 @@ pub struct KinematicState {
     pub w0_rate: f64,
     /// The mode A(t) = {κ ∈ K : Ṡ_κ = V_0} (2.36): resting spiked points.
     pub resting: Vec<bool>,
+    /// S̈_i.
+    pub s_accel: Vec<f64>,
+    /// Scratch for the link states, kept to make [`Self::fill`] allocation-free.
+    links: Vec<LinkState>,
 }
 
 impl KinematicState {
     /// Evaluates the kinematical theory of `program` for the spike set `spiked` at `t`.
     pub fn at(program: &dyn LinkProgram, spiked: &[bool], t: f64) -> Self {
+        let mut state = Self::default();
+        state.fill(program, spiked, t);
+        state
+    }
+
+    /// [`Self::at`] into an existing state, reusing its buffers (the hot path
+    /// of the central equation, which evaluates it several times per step).
+    pub fn fill(&mut self, program: &dyn LinkProgram, spiked: &[bool], t: f64) {
         let n_points = spiked.len();
-        let mut s = vec![0.0; n_points];
-        let mut s_rate = vec![0.0; n_points];
-        let mut s_accel = vec![0.0; n_points];
-        for i in 1..n_points {
-            let link = program.link(i - 1, t);
-            s[i] = s[i - 1] + link.length;
-            s_rate[i] = s_rate[i - 1] + link.rate;
-            s_accel[i] = s_accel[i - 1] + link.accel;
+        program.links(t, &mut self.links);
+        for v in [&mut self.s, &mut self.s_rate, &mut self.s_accel] {
+            v.clear();
+            v.push(0.0);
         }
-        let v0 = max_where(spiked, &s_rate);
-        let scale = s_rate.iter().fold(1e-12_f64, |m, r| m.max(r.abs()));
-        let resting: Vec<bool> = spiked
-            .iter()
-            .zip(&s_rate)
-            .map(|(k, r)| *k && v0 - r <= TIE_TOLERANCE * scale)
-            .collect();
+        for (i, link) in self.links.iter().enumerate() {
+            self.s.push(self.s[i] + link.length);
+            self.s_rate.push(self.s_rate[i] + link.rate);
+            self.s_accel.push(self.s_accel[i] + link.accel);
+        }
+        let v0 = max_where(spiked, &self.s_rate);
+        let scale = self.s_rate.iter().fold(1e-12_f64, |m, r| m.max(r.abs()));
+        self.resting.clear();
+        let tied = |(k, r): (&bool, &f64)| *k && v0 - r <= TIE_TOLERANCE * scale;
+        self.resting.extend(spiked.iter().zip(&self.s_rate).map(tied));
         // d/dt max(Ṡ_κ) from the right is the largest S̈ among the tied κ.
-        let v0_rate = max_where(&resting, &s_accel);
+        let v0_rate = max_where(&self.resting, &self.s_accel);
         let mean = |v: &[f64]| v.iter().sum::<f64>() / n_points as f64;
-        Self {
-            w0: v0 - mean(&s_rate),
-            w0_rate: v0_rate - mean(&s_accel),
-            v0,
-            s,
-            s_rate,
-            resting,
-        }
+        self.w0 = v0 - mean(&self.s_rate);
+        self.w0_rate = v0_rate - mean(&self.s_accel);
+        self.v0 = v0;
     }
 
     /// σ = m Ẇ_0 + k0 W_0 + Γ* (2.34): the worm needs no skidding iff σ ≥ 0.

@@ -22,6 +22,14 @@ pub trait LinkProgram: Send + Sync {
     /// l_j(t), l̇_j(t), l̈_j(t) of link `j` (0-based) at time `t`.
     fn link(&self, j: usize, t: f64) -> LinkState;
 
+    /// Every link at time `t` into `out` (resized to the link count). Programs
+    /// that share work between links (a constructed gait's bump) override it:
+    /// the theory evaluates all links many times per simulation step.
+    fn links(&self, t: f64, out: &mut Vec<LinkState>) {
+        out.clear();
+        out.extend((0..self.link_count()).map(|j| self.link(j, t)));
+    }
+
     /// The period T of the gait once every link has started.
     fn period(&self) -> f64;
 

@@ -6,4 +6,5 @@ mod physics;
 mod plugin;
 mod scenes;
 mod support;
+mod sweep;
 mod theory;

@@ -1,0 +1,103 @@
+//! Step cost of Vermis against bare rapier (issue "Benchmarks"), each group a
+//! ratio measured in one run. Results and the machine: BENCHMARKS.md.
+//!
+//! - `overhead`: one N = 7 step of the full session (drive, hooked step,
+//!   measurement, theory, recorder) against a bare `PhysicsPipeline::step` of
+//!   the same bodies, colliders and joints without hooks or drives.
+//! - `ratchet`: the hooked step against the same world with plain friction
+//!   contacts instead of the ratchet hook.
+//! - `real_time`: full session steps of the real-time targets.
+//! - `scaling`: 1–1000 worms of 7 points, one worm of 8–512 points.
+
+use std::hint::black_box;
+use std::path::Path;
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use rapier2d::prelude::ActiveHooks;
+
+use vermis::physics::PhysicsWorld;
+use vermis::scene::Scene;
+use vermis::session::Session;
+
+/// `worms` constructed worms of `points` points (a = points/2 + 1 or 1), kinematic load.
+fn scene(worms: usize, points: usize, dt: f64) -> Scene {
+    let resting = (points / 2).max(1);
+    let worm = |w: usize| {
+        format!(
+            "(name: \"w{w}\", points: {points}, mass: 1.0, rest_length: 1.0, load: 1000.0,
+              gait: Constructed(resting: {resting}, amplitude: 0.1, period: 1.0))"
+        )
+    };
+    let list: Vec<String> = (0..worms).map(worm).collect();
+    let text = format!("(name: \"bench\", duration: 1e7, physics: (dt: {dt}), worms: [{}])", list.join(","));
+    Scene::parse(&text, Path::new("bench.ron")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A session warmed up past its first steps, so contacts exist.
+fn session(worms: usize, points: usize, dt: f64) -> Session {
+    let mut session = Session::new(scene(worms, points, dt));
+    for _ in 0..100 {
+        session.advance();
+    }
+    session
+}
+
+/// The same world without hooks: spike colliders back to plain contacts with `friction`.
+fn without_hooks(mut world: PhysicsWorld, friction: f32) -> PhysicsWorld {
+    for (_, collider) in world.colliders.iter_mut() {
+        if collider.active_hooks().contains(ActiveHooks::MODIFY_SOLVER_CONTACTS) {
+            collider.set_active_hooks(ActiveHooks::empty());
+            collider.set_friction(friction);
+        }
+    }
+    world
+}
+
+fn overhead(c: &mut Criterion) {
+    let mut group = c.benchmark_group("overhead_n7_dt1e-3");
+    let mut full = session(1, 7, 1e-3);
+    group.bench_function("vermis_session_step", |b| b.iter(|| full.advance()));
+    let mut bare = without_hooks(session(1, 7, 1e-3).world, 0.0);
+    group.bench_function("bare_rapier_step", |b| b.iter(|| bare.step_with(&())));
+    group.finish();
+}
+
+fn ratchet(c: &mut Criterion) {
+    let mut group = c.benchmark_group("ratchet_vs_friction_n7");
+    let mut hooked = session(1, 7, 1e-3).world;
+    group.bench_function("ratchet_hook", |b| b.iter(|| hooked.step()));
+    let mut friction = without_hooks(session(1, 7, 1e-3).world, 1.0);
+    group.bench_function("plain_friction", |b| b.iter(|| friction.step_with(&())));
+    group.finish();
+}
+
+fn real_time(c: &mut Criterion) {
+    let mut group = c.benchmark_group("real_time");
+    for (name, worms, dt) in [("n7_dt1e-3", 1, 1e-3), ("n7_dt1_60", 1, 1.0 / 60.0), ("100x_n7_dt1_60", 100, 1.0 / 60.0)] {
+        let mut s = session(worms, 7, dt);
+        group.bench_function(name, |b| b.iter(|| s.advance()));
+    }
+    group.finish();
+}
+
+fn scaling(c: &mut Criterion) {
+    let mut group = c.benchmark_group("scaling_worms_of_7");
+    group.sample_size(20);
+    for worms in [1, 10, 100, 1000] {
+        let mut s = session(worms, 7, 1e-3);
+        group.throughput(Throughput::Elements((worms * 7) as u64));
+        group.bench_with_input(BenchmarkId::from_parameter(worms), &worms, |b, _| b.iter(|| s.advance()));
+    }
+    group.finish();
+    let mut group = c.benchmark_group("scaling_points_of_one_worm");
+    group.sample_size(20);
+    for points in [8, 64, 512] {
+        let mut s = session(1, points, 1e-3);
+        group.throughput(Throughput::Elements(points as u64));
+        group.bench_with_input(BenchmarkId::from_parameter(points), &points, |b, _| b.iter(|| black_box(&mut s).advance()));
+    }
+    group.finish();
+}
+
+criterion_group!(benches, overhead, ratchet, real_time, scaling);
+criterion_main!(benches);

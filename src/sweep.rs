@@ -1,0 +1,208 @@
+//! Parameter sweeps (`vermis sweep`): the Cartesian product of evenly spaced
+//! values of scene fields, one simulation per grid point, run in parallel on
+//! all cores (rayon), each a plain [`Session`] (bit-for-bit the same as a
+//! headless Bevy run). A grid point whose scene is invalid or whose run blows
+//! up becomes a row with its error; the sweep goes on.
+
+use std::path::Path;
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use crate::report::prediction::predict;
+use crate::scene::Scene;
+use crate::scene::overrides::set_number;
+use crate::session::Session;
+
+/// One swept field: `PATH=FROM:TO:COUNT`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepParam {
+    pub path: String,
+    pub values: Vec<f64>,
+}
+
+impl SweepParam {
+    /// Parses `worms[0].gait.amplitude=0.05:0.4:8` (COUNT evenly spaced values, ends included).
+    pub fn parse(spec: &str) -> Result<Self, String> {
+        let bad = || format!("`{spec}`: expected PATH=FROM:TO:COUNT, e.g. worms[0].gait.amplitude=0.05:0.4:8");
+        let (path, range) = spec.split_once('=').ok_or_else(bad)?;
+        let parts: Vec<&str> = range.split(':').collect();
+        let [from, to, count] = parts[..] else { return Err(bad()) };
+        let (from, to): (f64, f64) = (from.parse().map_err(|_| bad())?, to.parse().map_err(|_| bad())?);
+        let count: usize = count.parse().map_err(|_| bad())?;
+        if count == 0 || !from.is_finite() || !to.is_finite() || path.is_empty() {
+            return Err(bad());
+        }
+        let step = if count > 1 { (to - from) / (count - 1) as f64 } else { 0.0 };
+        let values = (0..count).map(|i| if i + 1 == count { to } else { from + step * i as f64 }).collect();
+        Ok(Self { path: path.to_string(), values })
+    }
+}
+
+/// The outcome of one grid point for one worm.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepRow {
+    /// The swept values, in `--param` order.
+    pub values: Vec<f64>,
+    pub worm: String,
+    pub result: Result<RunSummary, String>,
+}
+
+/// What a sweep keeps of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSummary {
+    pub sim_mean_speed: f64,
+    pub theory_mean_speed: f64,
+    pub relative_error: f64,
+    pub max_backslip: f64,
+    pub skid_fraction: f64,
+    /// Wall-clock dependent: the one column that differs between identical sweeps.
+    pub real_time_factor: f64,
+}
+
+/// Every combination of the parameters' values, first parameter slowest.
+pub fn grid(params: &[SweepParam]) -> Vec<Vec<f64>> {
+    params.iter().fold(vec![vec![]], |acc, p| {
+        acc.iter().flat_map(|prefix| p.values.iter().map(move |v| [prefix.clone(), vec![*v]].concat())).collect()
+    })
+}
+
+/// The scene of one grid point: the text with the values set, parsed and validated.
+pub fn scene_at(text: &str, file: &Path, params: &[SweepParam], values: &[f64]) -> Result<Scene, String> {
+    let mut text = text.to_string();
+    for (p, v) in params.iter().zip(values) {
+        text = set_number(&text, &p.path, *v)?;
+    }
+    Scene::parse(&text, file).map_err(|e| e.to_string())
+}
+
+/// Runs the whole grid in parallel; `done()` is called after each run. Rows
+/// come in grid order whatever order the runs finish in.
+pub fn run_sweep(text: &str, file: &Path, params: &[SweepParam], duration: Option<f64>, done: &(dyn Fn() + Sync)) -> Vec<SweepRow> {
+    let points = grid(params);
+    let per_point: Vec<Vec<SweepRow>> = points
+        .par_iter()
+        .map(|values| {
+            let rows = run_point(text, file, params, values, duration);
+            done();
+            rows
+        })
+        .collect();
+    per_point.into_iter().flatten().collect()
+}
+
+fn run_point(text: &str, file: &Path, params: &[SweepParam], values: &[f64], duration: Option<f64>) -> Vec<SweepRow> {
+    let failed = |worm: &str, error: String| SweepRow { values: values.to_vec(), worm: worm.to_string(), result: Err(error) };
+    let mut scene = match scene_at(text, file, params, values) {
+        Ok(scene) => scene,
+        Err(error) => return vec![failed("", error)],
+    };
+    if let Some(d) = duration {
+        scene.duration = d;
+        if let Err(issue) = crate::scene::validate::validate(&scene) {
+            return vec![failed("", format!("--duration {d}: {}: {}", issue.field, issue.reason))];
+        }
+    }
+    let mut session = Session::new(scene);
+    let started = Instant::now();
+    if let Err(error) = session.run_to_end() {
+        return session.scene.worms.iter().map(|w| failed(&w.name, error.to_string())).collect();
+    }
+    let report = session.report(started.elapsed().as_secs_f64());
+    report
+        .worms
+        .iter()
+        .map(|w| SweepRow {
+            values: values.to_vec(),
+            worm: w.name.clone(),
+            result: Ok(RunSummary {
+                sim_mean_speed: w.sim.mean_speed,
+                theory_mean_speed: w.theory.mean_speed,
+                relative_error: w.relative_error,
+                max_backslip: w.sim.max_backslip,
+                skid_fraction: w.sim.skid_fraction,
+                real_time_factor: report.real_time_factor,
+            }),
+        })
+        .collect()
+}
+
+/// `sweep.csv`: the parameters, the worm, the run's numbers and its error (empty if none).
+pub fn csv(params: &[SweepParam], rows: &[SweepRow]) -> String {
+    let mut out = params.iter().map(|p| p.path.as_str()).collect::<Vec<_>>().join(",");
+    out += ",worm,sim_mean_speed,theory_mean_speed,relative_error,max_backslip,skid_fraction,real_time_factor,error\n";
+    for row in rows {
+        let values: Vec<String> = row.values.iter().map(|v| v.to_string()).collect();
+        out += &format!("{},{},", values.join(","), row.worm);
+        match &row.result {
+            Ok(r) => {
+                out += &format!(
+                    "{},{},{},{},{},{},\n",
+                    r.sim_mean_speed, r.theory_mean_speed, r.relative_error, r.max_backslip, r.skid_fraction, r.real_time_factor
+                )
+            }
+            // Errors may hold commas and quotes: quote them the CSV way.
+            Err(e) => out += &format!(",,,,,,\"{}\"\n", e.replace('"', "\"\"").replace('\n', " ")),
+        }
+    }
+    out
+}
+
+/// The theory's mean speed of the first worm on a fine grid of the first
+/// parameter, the other parameters at `rest`: the curve of `sweep.png`.
+pub fn theory_curve(text: &str, file: &Path, params: &[SweepParam], rest: &[f64], samples: usize) -> Vec<(f64, f64)> {
+    let first = &params[0];
+    let (lo, hi) = first.values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+    (0..samples)
+        .filter_map(|i| {
+            let x = if samples > 1 { lo + (hi - lo) * i as f64 / (samples - 1) as f64 } else { lo };
+            let values: Vec<f64> = std::iter::once(x).chain(rest.iter().copied()).collect();
+            let scene = scene_at(text, file, params, &values).ok()?;
+            predict(&scene).first().map(|p| (x, p.mean_speed))
+        })
+        .collect()
+}
+
+/// `sweep.png`: simulated mean speed (points) and the theory (curve) against
+/// the first parameter, one series per combination of the other parameters.
+pub fn plot(text: &str, file: &Path, params: &[SweepParam], rows: &[SweepRow], path: &Path) -> std::io::Result<()> {
+    use crate::report::plot::{ensure_font, io_error, padded_range};
+    use plotters::prelude::*;
+
+    ensure_font();
+    let first_worm = rows.first().map(|r| r.worm.clone()).unwrap_or_default();
+    let ok: Vec<(&[f64], &RunSummary)> = rows
+        .iter()
+        .filter(|r| r.worm == first_worm || r.worm.is_empty())
+        .filter_map(|r| r.result.as_ref().ok().map(|s| (r.values.as_slice(), s)))
+        .collect();
+    let rests = grid(&params[1..]);
+    let curves: Vec<Vec<(f64, f64)>> = rests.iter().map(|rest| theory_curve(text, file, params, rest, 100)).collect();
+    let xs = padded_range(params[0].values.iter().copied());
+    let ys = padded_range(ok.iter().flat_map(|(_, s)| [s.sim_mean_speed, s.theory_mean_speed]).chain(curves.iter().flatten().map(|p| p.1)));
+
+    let root = BitMapBackend::new(path, (1000, 650)).into_drawing_area();
+    root.fill(&WHITE).map_err(io_error)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(format!("mean speed against {}: simulation (points), theory (lines)", params[0].path), ("sans-serif", 20))
+        .margin(14)
+        .x_label_area_size(40)
+        .y_label_area_size(64)
+        .build_cartesian_2d(xs, ys)
+        .map_err(io_error)?;
+    chart.configure_mesh().x_desc(params[0].path.as_str()).y_desc("mean speed").draw().map_err(io_error)?;
+    for (series, (rest, curve)) in rests.iter().zip(&curves).enumerate() {
+        let color = Palette99::pick(series).to_rgba();
+        let label = params[1..].iter().zip(rest).map(|(p, v)| format!("{} = {v}", p.path)).collect::<Vec<_>>().join(", ");
+        let drawn = chart.draw_series(LineSeries::new(curve.iter().copied(), color.stroke_width(2))).map_err(io_error)?;
+        if !label.is_empty() {
+            drawn.label(label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+        }
+        let points = ok.iter().filter(|(v, _)| &v[1..] == rest.as_slice()).map(|(v, s)| (v[0], s.sim_mean_speed));
+        chart.draw_series(points.map(|p| Circle::new(p, 5, color.filled()))).map_err(io_error)?;
+    }
+    if rests.len() > 1 {
+        chart.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).draw().map_err(io_error)?;
+    }
+    root.present().map_err(io_error)
+}
