@@ -29,7 +29,10 @@ fn scene(worms: usize, points: usize, dt: f64) -> Scene {
         )
     };
     let list: Vec<String> = (0..worms).map(worm).collect();
-    let text = format!("(name: \"bench\", duration: 1e7, physics: (dt: {dt}), worms: [{}])", list.join(","));
+    let text = format!(
+        "(name: \"bench\", duration: 1e7, physics: (dt: {dt}), worms: [{}])",
+        list.join(",")
+    );
     Scene::parse(&text, Path::new("bench.ron")).unwrap_or_else(|e| panic!("{e}"))
 }
 
@@ -45,7 +48,10 @@ fn session(worms: usize, points: usize, dt: f64) -> Session {
 /// The same world without hooks: spike colliders back to plain contacts with `friction`.
 fn without_hooks(mut world: PhysicsWorld, friction: f32) -> PhysicsWorld {
     for (_, collider) in world.colliders.iter_mut() {
-        if collider.active_hooks().contains(ActiveHooks::MODIFY_SOLVER_CONTACTS) {
+        if collider
+            .active_hooks()
+            .contains(ActiveHooks::MODIFY_SOLVER_CONTACTS)
+        {
             collider.set_active_hooks(ActiveHooks::empty());
             collider.set_friction(friction);
         }
@@ -73,7 +79,11 @@ fn ratchet(c: &mut Criterion) {
 
 fn real_time(c: &mut Criterion) {
     let mut group = c.benchmark_group("real_time");
-    for (name, worms, dt) in [("n7_dt1e-3", 1, 1e-3), ("n7_dt1_60", 1, 1.0 / 60.0), ("100x_n7_dt1_60", 100, 1.0 / 60.0)] {
+    for (name, worms, dt) in [
+        ("n7_dt1e-3", 1, 1e-3),
+        ("n7_dt1_60", 1, 1.0 / 60.0),
+        ("100x_n7_dt1_60", 100, 1.0 / 60.0),
+    ] {
         let mut s = session(worms, 7, dt);
         group.bench_function(name, |b| b.iter(|| s.advance()));
     }
@@ -86,7 +96,9 @@ fn scaling(c: &mut Criterion) {
     for worms in [1, 10, 100, 1000] {
         let mut s = session(worms, 7, 1e-3);
         group.throughput(Throughput::Elements((worms * 7) as u64));
-        group.bench_with_input(BenchmarkId::from_parameter(worms), &worms, |b, _| b.iter(|| s.advance()));
+        group.bench_with_input(BenchmarkId::from_parameter(worms), &worms, |b, _| {
+            b.iter(|| s.advance())
+        });
     }
     group.finish();
     let mut group = c.benchmark_group("scaling_points_of_one_worm");
@@ -94,7 +106,9 @@ fn scaling(c: &mut Criterion) {
     for points in [8, 64, 512] {
         let mut s = session(1, points, 1e-3);
         group.throughput(Throughput::Elements(points as u64));
-        group.bench_with_input(BenchmarkId::from_parameter(points), &points, |b, _| b.iter(|| black_box(&mut s).advance()));
+        group.bench_with_input(BenchmarkId::from_parameter(points), &points, |b, _| {
+            b.iter(|| black_box(&mut s).advance())
+        });
     }
     group.finish();
 }

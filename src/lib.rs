@@ -11,5 +11,5 @@ pub mod plugin;
 pub mod report;
 pub mod scene;
 pub mod session;
-pub mod theory;
 pub mod sweep;
+pub mod theory;

@@ -15,7 +15,9 @@ use vermis::report::plot::plot_worm;
 use vermis::report::prediction::predict;
 use vermis::report::write::{write_report, write_trajectory};
 use vermis::scene::Scene;
+use vermis::scene::overrides::set_number;
 use vermis::scene::validate::validate;
+use vermis::sweep::{SweepParam, csv as sweep_csv, grid, plot as plot_sweep, run_sweep};
 
 #[derive(Parser)]
 #[command(
@@ -92,7 +94,12 @@ fn main() -> ExitCode {
             out,
         } => run(&scene, duration, out),
         Command::Check { scenes } => check(&scenes),
-        Command::Sweep { scene, params, duration, out } => sweep(&scene, &params, duration, out),
+        Command::Sweep {
+            scene,
+            params,
+            duration,
+            out,
+        } => sweep(&scene, &params, duration, out),
         Command::Theory { scene, duration } => load(&scene, duration).map(|scene| {
             emit(
                 &predict(&scene)
@@ -158,13 +165,24 @@ fn run(path: &Path, duration: Option<f64>, out: Option<PathBuf>) -> Result<(), F
     Ok(())
 }
 
-fn sweep(path: &Path, specs: &[String], duration: Option<f64>, out: Option<PathBuf>) -> Result<(), Failure> {
+fn sweep(
+    path: &Path,
+    specs: &[String],
+    duration: Option<f64>,
+    out: Option<PathBuf>,
+) -> Result<(), Failure> {
     let scene = load(path, duration)?;
-    let text = std::fs::read_to_string(path).map_err(|e| Failure::BadInput(format!("{}: {e}", path.display())))?;
-    let params = specs.iter().map(|s| SweepParam::parse(s)).collect::<Result<Vec<_>, _>>().map_err(Failure::BadInput)?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Failure::BadInput(format!("{}: {e}", path.display())))?;
+    let params = specs
+        .iter()
+        .map(|s| SweepParam::parse(s))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(Failure::BadInput)?;
     // A path that names no number is an error of the command, not of one grid point.
     for p in &params {
-        set_number(&text, &p.path, p.values[0]).map_err(|e| Failure::BadInput(format!("--param {}: {e}", p.path)))?;
+        set_number(&text, &p.path, p.values[0])
+            .map_err(|e| Failure::BadInput(format!("--param {}: {e}", p.path)))?;
     }
     let out = output_dir(&scene, out)?;
     let runs = grid(&params).len() as u64;
@@ -193,15 +211,25 @@ fn write_error(file: &Path) -> impl FnOnce(std::io::Error) -> Failure + '_ {
 /// The output directory (default `out/<scene name>`), created.
 fn output_dir(scene: &Scene, out: Option<PathBuf>) -> Result<PathBuf, Failure> {
     let out = out.unwrap_or_else(|| Path::new("out").join(slug(&scene.name)));
-    std::fs::create_dir_all(&out)
-        .map_err(|e| Failure::BadInput(format!("{}: cannot create the output directory: {e}", out.display())))?;
+    std::fs::create_dir_all(&out).map_err(|e| {
+        Failure::BadInput(format!(
+            "{}: cannot create the output directory: {e}",
+            out.display()
+        ))
+    })?;
     Ok(out)
 }
 
 /// A progress bar on a terminal, hidden otherwise.
 fn progress_bar(length: u64, template: &str) -> ProgressBar {
-    let bar = if std::io::stderr().is_terminal() { ProgressBar::new(length) } else { ProgressBar::hidden() };
-    bar.set_style(ProgressStyle::with_template(template).unwrap_or_else(|_| ProgressStyle::default_bar()));
+    let bar = if std::io::stderr().is_terminal() {
+        ProgressBar::new(length)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template(template).unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
     bar
 }
 

@@ -24,18 +24,43 @@ pub struct SweepParam {
 impl SweepParam {
     /// Parses `worms[0].gait.amplitude=0.05:0.4:8` (COUNT evenly spaced values, ends included).
     pub fn parse(spec: &str) -> Result<Self, String> {
-        let bad = || format!("`{spec}`: expected PATH=FROM:TO:COUNT, e.g. worms[0].gait.amplitude=0.05:0.4:8");
+        let bad = || {
+            format!(
+                "`{spec}`: expected PATH=FROM:TO:COUNT, e.g. worms[0].gait.amplitude=0.05:0.4:8"
+            )
+        };
         let (path, range) = spec.split_once('=').ok_or_else(bad)?;
         let parts: Vec<&str> = range.split(':').collect();
-        let [from, to, count] = parts[..] else { return Err(bad()) };
-        let (from, to): (f64, f64) = (from.parse().map_err(|_| bad())?, to.parse().map_err(|_| bad())?);
+        let [from, to, count] = parts[..] else {
+            return Err(bad());
+        };
+        let (from, to): (f64, f64) = (
+            from.parse().map_err(|_| bad())?,
+            to.parse().map_err(|_| bad())?,
+        );
         let count: usize = count.parse().map_err(|_| bad())?;
         if count == 0 || !from.is_finite() || !to.is_finite() || path.is_empty() {
             return Err(bad());
         }
-        let step = if count > 1 { (to - from) / (count - 1) as f64 } else { 0.0 };
-        let values = (0..count).map(|i| if i + 1 == count { to } else { from + step * i as f64 }).collect();
-        Ok(Self { path: path.to_string(), values })
+        let step = if count > 1 {
+            (to - from) / (count - 1) as f64
+        } else {
+            0.0
+        };
+        // The last value is `to` exactly, not `from` plus rounded steps.
+        let values = (0..count)
+            .map(|i| {
+                if i > 0 && i + 1 == count {
+                    to
+                } else {
+                    from + step * i as f64
+                }
+            })
+            .collect();
+        Ok(Self {
+            path: path.to_string(),
+            values,
+        })
     }
 }
 
@@ -63,12 +88,23 @@ pub struct RunSummary {
 /// Every combination of the parameters' values, first parameter slowest.
 pub fn grid(params: &[SweepParam]) -> Vec<Vec<f64>> {
     params.iter().fold(vec![vec![]], |acc, p| {
-        acc.iter().flat_map(|prefix| p.values.iter().map(move |v| [prefix.clone(), vec![*v]].concat())).collect()
+        acc.iter()
+            .flat_map(|prefix| {
+                p.values
+                    .iter()
+                    .map(move |v| [prefix.clone(), vec![*v]].concat())
+            })
+            .collect()
     })
 }
 
 /// The scene of one grid point: the text with the values set, parsed and validated.
-pub fn scene_at(text: &str, file: &Path, params: &[SweepParam], values: &[f64]) -> Result<Scene, String> {
+pub fn scene_at(
+    text: &str,
+    file: &Path,
+    params: &[SweepParam],
+    values: &[f64],
+) -> Result<Scene, String> {
     let mut text = text.to_string();
     for (p, v) in params.iter().zip(values) {
         text = set_number(&text, &p.path, *v)?;
@@ -78,7 +114,13 @@ pub fn scene_at(text: &str, file: &Path, params: &[SweepParam], values: &[f64]) 
 
 /// Runs the whole grid in parallel; `done()` is called after each run. Rows
 /// come in grid order whatever order the runs finish in.
-pub fn run_sweep(text: &str, file: &Path, params: &[SweepParam], duration: Option<f64>, done: &(dyn Fn() + Sync)) -> Vec<SweepRow> {
+pub fn run_sweep(
+    text: &str,
+    file: &Path,
+    params: &[SweepParam],
+    duration: Option<f64>,
+    done: &(dyn Fn() + Sync),
+) -> Vec<SweepRow> {
     let points = grid(params);
     let per_point: Vec<Vec<SweepRow>> = points
         .par_iter()
@@ -91,8 +133,18 @@ pub fn run_sweep(text: &str, file: &Path, params: &[SweepParam], duration: Optio
     per_point.into_iter().flatten().collect()
 }
 
-fn run_point(text: &str, file: &Path, params: &[SweepParam], values: &[f64], duration: Option<f64>) -> Vec<SweepRow> {
-    let failed = |worm: &str, error: String| SweepRow { values: values.to_vec(), worm: worm.to_string(), result: Err(error) };
+fn run_point(
+    text: &str,
+    file: &Path,
+    params: &[SweepParam],
+    values: &[f64],
+    duration: Option<f64>,
+) -> Vec<SweepRow> {
+    let failed = |worm: &str, error: String| SweepRow {
+        values: values.to_vec(),
+        worm: worm.to_string(),
+        result: Err(error),
+    };
     let mut scene = match scene_at(text, file, params, values) {
         Ok(scene) => scene,
         Err(error) => return vec![failed("", error)],
@@ -100,13 +152,21 @@ fn run_point(text: &str, file: &Path, params: &[SweepParam], values: &[f64], dur
     if let Some(d) = duration {
         scene.duration = d;
         if let Err(issue) = crate::scene::validate::validate(&scene) {
-            return vec![failed("", format!("--duration {d}: {}: {}", issue.field, issue.reason))];
+            return vec![failed(
+                "",
+                format!("--duration {d}: {}: {}", issue.field, issue.reason),
+            )];
         }
     }
     let mut session = Session::new(scene);
     let started = Instant::now();
     if let Err(error) = session.run_to_end() {
-        return session.scene.worms.iter().map(|w| failed(&w.name, error.to_string())).collect();
+        return session
+            .scene
+            .worms
+            .iter()
+            .map(|w| failed(&w.name, error.to_string()))
+            .collect();
     }
     let report = session.report(started.elapsed().as_secs_f64());
     report
@@ -129,7 +189,11 @@ fn run_point(text: &str, file: &Path, params: &[SweepParam], values: &[f64], dur
 
 /// `sweep.csv`: the parameters, the worm, the run's numbers and its error (empty if none).
 pub fn csv(params: &[SweepParam], rows: &[SweepRow]) -> String {
-    let mut out = params.iter().map(|p| p.path.as_str()).collect::<Vec<_>>().join(",");
+    let mut out = params
+        .iter()
+        .map(|p| p.path.as_str())
+        .collect::<Vec<_>>()
+        .join(",");
     out += ",worm,sim_mean_speed,theory_mean_speed,relative_error,max_backslip,skid_fraction,real_time_factor,error\n";
     for row in rows {
         let values: Vec<String> = row.values.iter().map(|v| v.to_string()).collect();
@@ -138,7 +202,12 @@ pub fn csv(params: &[SweepParam], rows: &[SweepRow]) -> String {
             Ok(r) => {
                 out += &format!(
                     "{},{},{},{},{},{},\n",
-                    r.sim_mean_speed, r.theory_mean_speed, r.relative_error, r.max_backslip, r.skid_fraction, r.real_time_factor
+                    r.sim_mean_speed,
+                    r.theory_mean_speed,
+                    r.relative_error,
+                    r.max_backslip,
+                    r.skid_fraction,
+                    r.real_time_factor
                 )
             }
             // Errors may hold commas and quotes: quote them the CSV way.
@@ -150,12 +219,27 @@ pub fn csv(params: &[SweepParam], rows: &[SweepRow]) -> String {
 
 /// The theory's mean speed of the first worm on a fine grid of the first
 /// parameter, the other parameters at `rest`: the curve of `sweep.png`.
-pub fn theory_curve(text: &str, file: &Path, params: &[SweepParam], rest: &[f64], samples: usize) -> Vec<(f64, f64)> {
+pub fn theory_curve(
+    text: &str,
+    file: &Path,
+    params: &[SweepParam],
+    rest: &[f64],
+    samples: usize,
+) -> Vec<(f64, f64)> {
     let first = &params[0];
-    let (lo, hi) = first.values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+    let (lo, hi) = first
+        .values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
     (0..samples)
         .filter_map(|i| {
-            let x = if samples > 1 { lo + (hi - lo) * i as f64 / (samples - 1) as f64 } else { lo };
+            let x = if samples > 1 {
+                lo + (hi - lo) * i as f64 / (samples - 1) as f64
+            } else {
+                lo
+            };
             let values: Vec<f64> = std::iter::once(x).chain(rest.iter().copied()).collect();
             let scene = scene_at(text, file, params, &values).ok()?;
             predict(&scene).first().map(|p| (x, p.mean_speed))
@@ -165,7 +249,13 @@ pub fn theory_curve(text: &str, file: &Path, params: &[SweepParam], rest: &[f64]
 
 /// `sweep.png`: simulated mean speed (points) and the theory (curve) against
 /// the first parameter, one series per combination of the other parameters.
-pub fn plot(text: &str, file: &Path, params: &[SweepParam], rows: &[SweepRow], path: &Path) -> std::io::Result<()> {
+pub fn plot(
+    text: &str,
+    file: &Path,
+    params: &[SweepParam],
+    rows: &[SweepRow],
+    path: &Path,
+) -> std::io::Result<()> {
     use crate::report::plot::{ensure_font, io_error, padded_range};
     use plotters::prelude::*;
 
@@ -177,32 +267,72 @@ pub fn plot(text: &str, file: &Path, params: &[SweepParam], rows: &[SweepRow], p
         .filter_map(|r| r.result.as_ref().ok().map(|s| (r.values.as_slice(), s)))
         .collect();
     let rests = grid(&params[1..]);
-    let curves: Vec<Vec<(f64, f64)>> = rests.iter().map(|rest| theory_curve(text, file, params, rest, 100)).collect();
+    let curves: Vec<Vec<(f64, f64)>> = rests
+        .iter()
+        .map(|rest| theory_curve(text, file, params, rest, 100))
+        .collect();
     let xs = padded_range(params[0].values.iter().copied());
-    let ys = padded_range(ok.iter().flat_map(|(_, s)| [s.sim_mean_speed, s.theory_mean_speed]).chain(curves.iter().flatten().map(|p| p.1)));
+    let ys = padded_range(
+        ok.iter()
+            .flat_map(|(_, s)| [s.sim_mean_speed, s.theory_mean_speed])
+            .chain(curves.iter().flatten().map(|p| p.1)),
+    );
 
     let root = BitMapBackend::new(path, (1000, 650)).into_drawing_area();
     root.fill(&WHITE).map_err(io_error)?;
     let mut chart = ChartBuilder::on(&root)
-        .caption(format!("mean speed against {}: simulation (points), theory (lines)", params[0].path), ("sans-serif", 20))
+        .caption(
+            format!(
+                "mean speed against {}: simulation (points), theory (lines)",
+                params[0].path
+            ),
+            ("sans-serif", 20),
+        )
         .margin(14)
         .x_label_area_size(40)
         .y_label_area_size(64)
         .build_cartesian_2d(xs, ys)
         .map_err(io_error)?;
-    chart.configure_mesh().x_desc(params[0].path.as_str()).y_desc("mean speed").draw().map_err(io_error)?;
+    chart
+        .configure_mesh()
+        .x_desc(params[0].path.as_str())
+        .y_desc("mean speed")
+        .draw()
+        .map_err(io_error)?;
     for (series, (rest, curve)) in rests.iter().zip(&curves).enumerate() {
         let color = Palette99::pick(series).to_rgba();
-        let label = params[1..].iter().zip(rest).map(|(p, v)| format!("{} = {v}", p.path)).collect::<Vec<_>>().join(", ");
-        let drawn = chart.draw_series(LineSeries::new(curve.iter().copied(), color.stroke_width(2))).map_err(io_error)?;
+        let label = params[1..]
+            .iter()
+            .zip(rest)
+            .map(|(p, v)| format!("{} = {v}", p.path))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let drawn = chart
+            .draw_series(LineSeries::new(
+                curve.iter().copied(),
+                color.stroke_width(2),
+            ))
+            .map_err(io_error)?;
         if !label.is_empty() {
-            drawn.label(label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+            drawn.label(label).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+            });
         }
-        let points = ok.iter().filter(|(v, _)| &v[1..] == rest.as_slice()).map(|(v, s)| (v[0], s.sim_mean_speed));
-        chart.draw_series(points.map(|p| Circle::new(p, 5, color.filled()))).map_err(io_error)?;
+        let points = ok
+            .iter()
+            .filter(|(v, _)| &v[1..] == rest.as_slice())
+            .map(|(v, s)| (v[0], s.sim_mean_speed));
+        chart
+            .draw_series(points.map(|p| Circle::new(p, 5, color.filled())))
+            .map_err(io_error)?;
     }
     if rests.len() > 1 {
-        chart.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).draw().map_err(io_error)?;
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(io_error)?;
     }
     root.present().map_err(io_error)
 }

@@ -119,6 +119,18 @@ impl LinkProgram for ConstructedGait {
         out.extend((0..self.data.points - 1).map(|j| self.link_in(j, &bump)));
     }
 
+    /// Gait-step boundaries k T/N: the bumps' second derivative jumps there (D¹ even the first).
+    fn next_break(&self, t: f64) -> f64 {
+        let step = self.data.period / self.data.points as f64;
+        let next = ((t / step).floor() + 1.0) * step;
+        // Guard against t sitting a rounding error below a boundary it has reached.
+        if next - t > 1e-12 * step {
+            next
+        } else {
+            next + step
+        }
+    }
+
     fn period(&self) -> f64 {
         self.data.period
     }
@@ -151,14 +163,20 @@ impl ConstructedGait {
                 ((1.0 - c) / 2.0, PI / 2.0 * s, PI * PI / 2.0 * c)
             }
         };
-        BumpState { step: k, value: b, rate: db / step_time, accel: ddb / (step_time * step_time) }
+        BumpState {
+            step: k,
+            value: b,
+            rate: db / step_time,
+            accel: ddb / (step_time * step_time),
+        }
     }
 
     fn link_in(&self, j: usize, bump: &BumpState) -> LinkState {
         let stroke = self.data.amplitude * self.data.rest_length;
         let r = self.rates[bump.step][j] as f64;
         LinkState {
-            length: self.data.rest_length + stroke * (self.before[bump.step][j] as f64 + r * bump.value),
+            length: self.data.rest_length
+                + stroke * (self.before[bump.step][j] as f64 + r * bump.value),
             rate: stroke * r * bump.rate,
             accel: stroke * r * bump.accel,
         }

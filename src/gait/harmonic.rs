@@ -73,6 +73,15 @@ impl LinkProgram for HarmonicGait {
         self.links.iter().map(|l| l.period).fold(0.0, f64::max)
     }
 
+    /// The links' onsets: their rates jump from 0 there.
+    fn next_break(&self, t: f64) -> f64 {
+        self.links
+            .iter()
+            .map(|l| l.delay)
+            .filter(|d| *d > t)
+            .fold(f64::INFINITY, f64::min)
+    }
+
     fn periodic_from(&self) -> f64 {
         self.links.iter().map(|l| l.delay).fold(0.0, f64::max)
     }

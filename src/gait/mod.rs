@@ -52,6 +52,9 @@ impl LinkProgram for Gait {
     fn links(&self, t: f64, out: &mut Vec<LinkState>) {
         self.program().links(t, out)
     }
+    fn next_break(&self, t: f64) -> f64 {
+        self.program().next_break(t)
+    }
     fn period(&self) -> f64 {
         self.program().period()
     }

@@ -9,21 +9,23 @@
 //! (mode ∅). The scheme is the velocity-level time stepping of spec 01 §10:
 //! the linear part solved exactly over each sub-step with σ frozen at the
 //! sub-step midpoint, then the projection w ≥ 0. It converges to the
-//! event-driven complementarity solution; the sub-step is T/(N·2000), which
-//! keeps its error (~1e-5 relative) far below every tolerance the
-//! simulation is held to.
+//! event-driven complementarity solution. Sub-steps never straddle a break
+//! point of the program (gait-step boundaries, link onsets), where σ jumps,
+//! so the scheme stays second order; at T/(N·500) its error (~1e-5
+//! relative) is far below every tolerance the simulation is held to.
 
 use std::sync::Arc;
 
 use super::kinematics::{KinematicState, WormModel};
 use super::program::LinkProgram;
 
-/// Sub-steps per gait step (T/N). The exact exponential update of the
-/// linear part is second order away from mode switches, but where w touches
-/// 0 (uniform skidding touches it tangentially once per step) the projection
-/// is first order: at T/(N·500) that costs 1e-3 in V8's k0 = Γ = 0 speed, at
-/// T/(N·2000) less than 1e-4.
-const SUBSTEPS_PER_GAIT_STEP: f64 = 2000.0;
+/// Sub-steps per gait step (T/N). The linear part is solved exactly with σ
+/// at sub-step midpoints, sub-steps end at the program's break points (where
+/// σ jumps), and a sub-step in which w reaches 0 is integrated only up to
+/// that instant. Without the last two the scheme is first order (V8's
+/// k0 = Γ = 0 speed off by 1e-3 at this resolution); with them it reproduces
+/// every spec number to < 1e-4 relative.
+const SUBSTEPS_PER_GAIT_STEP: f64 = 500.0;
 
 /// The theory's state at its current time.
 #[derive(Clone, Debug, PartialEq)]
@@ -47,6 +49,19 @@ pub struct TheoryState {
     pub kinematics: KinematicState,
     /// σ(t) (2.34).
     pub sigma: f64,
+}
+
+/// Where the left limit at a break point is evaluated, relative to the period.
+const BREAK_OFFSET: f64 = 1e-9;
+
+/// Impulses and times summed over one [`CentralEquation::advance`].
+#[derive(Default)]
+struct Accumulator {
+    middle: f64,
+    impulse: f64,
+    first_half_impulse: f64,
+    first_half_time: f64,
+    skidding: f64,
 }
 
 /// Integrator of the central equation for one worm and one link program.
@@ -93,57 +108,111 @@ impl CentralEquation {
         &self.state
     }
 
-    /// Advances the theory by `dt` (in sub-steps of at most T/(N·2000)).
+    /// Advances the theory by `dt`, in sub-steps of at most T/(N·500) that
+    /// never straddle a break point of the program (see [`LinkProgram::next_break`]).
     pub fn advance(&mut self, dt: f64) {
-        let substeps = (dt / self.max_substep).ceil().max(1.0);
-        let h = dt / substeps;
-        let (m, k0) = (self.worm.mass, self.worm.drag);
-        // m ẇ + k0 w = −σ over a sub-step with σ frozen at its midpoint:
-        // w(h) = a w(0) − φ σ exactly, a = e^{−k0 h/m}, φ = (1 − a)/k0 (→ h/m).
-        let decay = (-k0 * h / m).exp();
-        let gain = if k0 * h / m < 1e-9 { h / m } else { -(-k0 * h / m).exp_m1() / k0 };
-        let (mut impulse, mut skidding) = (0.0, 0.0);
-        let (mut first_half_impulse, mut first_half_time) = (0.0, 0.0);
         let start = self.state.t;
-        for step in 0..substeps as usize {
-            let t0 = start + step as f64 * h;
-            self.scratch.fill(self.program.as_ref(), &self.worm.spiked, t0 + 0.5 * h);
-            let mid = &self.scratch;
-            let sigma = mid.sigma(&self.worm);
-            let w0 = self.state.w;
-            let free = decay * w0 - gain * sigma;
-            let w1 = if free > 0.0 {
-                skidding += h;
-                free
-            } else {
-                impulse += h * sigma - m * w0;
-                0.0
-            };
-            if t0 + 0.5 * h < start + 0.5 * dt {
-                first_half_impulse = impulse;
-                first_half_time += h;
+        let end = start + dt;
+        let mut acc = Accumulator {
+            middle: start + 0.5 * dt,
+            ..Accumulator::default()
+        };
+        let mut t = start;
+        while t < end {
+            let brk = self.program.next_break(t);
+            let segment_end = brk.min(end);
+            // At least two, so that each half of the interval has its own λ*.
+            let substeps = ((segment_end - t) / self.max_substep).ceil().max(2.0);
+            let h = (segment_end - t) / substeps;
+            for k in 0..substeps as usize {
+                self.substep(t + k as f64 * h, h, &mut acc);
             }
-            self.state.head += h * (mid.v0 + 0.5 * (w0 + w1));
-            self.state.w = w1;
+            t = segment_end;
+            if brk <= end {
+                self.cross_break(brk, &mut acc);
+            }
         }
-        self.state.t = start + dt;
-        self.state.kinematics.fill(self.program.as_ref(), &self.worm.spiked, self.state.t);
+        self.state.t = end;
+        self.state
+            .kinematics
+            .fill(self.program.as_ref(), &self.worm.spiked, end);
         self.state.sigma = self.state.kinematics.sigma(&self.worm);
-        self.state.lambda_star = impulse / dt;
-        let second_half_time = dt - first_half_time;
+        self.state.lambda_star = acc.impulse / dt;
+        let mean = |impulse: f64, time: f64| {
+            if time > 1e-9 * dt {
+                impulse / time
+            } else {
+                acc.impulse / dt
+            }
+        };
         self.state.lambda_star_halves = (
-            if first_half_time > 0.0 {
-                first_half_impulse / first_half_time
-            } else {
-                impulse / dt
-            },
-            if second_half_time > 0.0 {
-                (impulse - first_half_impulse) / second_half_time
-            } else {
-                impulse / dt
-            },
+            mean(acc.first_half_impulse, acc.first_half_time),
+            mean(
+                acc.impulse - acc.first_half_impulse,
+                dt - acc.first_half_time,
+            ),
         );
-        self.state.skid_fraction = skidding / dt;
+        self.state.skid_fraction = acc.skidding / dt;
+    }
+
+    /// One sub-step [t0, t0 + h]: m ẇ + k0 w = −σ solved exactly with σ frozen
+    /// at the midpoint, w(h) = a w(0) − φ σ with a = e^{−k0 h/m},
+    /// φ = (1 − a)/k0 (→ h/m), then the projection w ≥ 0 (mode (b) takes the rest).
+    fn substep(&mut self, t0: f64, h: f64, acc: &mut Accumulator) {
+        let (m, k0) = (self.worm.mass, self.worm.drag);
+        let decay = (-k0 * h / m).exp();
+        let gain = if k0 * h / m < 1e-9 {
+            h / m
+        } else {
+            -(-k0 * h / m).exp_m1() / k0
+        };
+        self.scratch
+            .fill(self.program.as_ref(), &self.worm.spiked, t0 + 0.5 * h);
+        let sigma = self.scratch.sigma(&self.worm);
+        let w0 = self.state.w;
+        let free = decay * w0 - gain * sigma;
+        // Time spent skidding in this sub-step: all of it, or until w reaches 0
+        // (w0 e^{−cτ} = (σ/k0)(1 − e^{−cτ}), c = k0/m; τ = m w0/σ as k0 → 0).
+        let skid = if free > 0.0 {
+            h
+        } else if w0 <= 0.0 {
+            0.0
+        } else if k0 * w0 < 1e-9 * sigma {
+            m * w0 / sigma
+        } else {
+            (m / k0) * (k0 * w0 / sigma).ln_1p()
+        };
+        let w1 = free.max(0.0);
+        acc.skidding += skid;
+        // Mode (b) for the rest of the sub-step: λ* = σ.
+        acc.impulse += sigma * (h - skid);
+        // Sub-step midpoints sit on either side of the interval's middle (or,
+        // with an odd count, one on it): a rounding-proof test.
+        if t0 + 0.5 * h < acc.middle - 1e-9 * h {
+            acc.first_half_impulse = acc.impulse;
+            acc.first_half_time += h;
+        }
+        self.state.head += h * self.scratch.v0 + 0.5 * skid * (w0 + w1);
+        self.state.w = w1;
+    }
+
+    /// A break point at `t`: if W_0 jumps there, v* = W_0 + w cannot jump down
+    /// (nothing pulls the worm back), so w takes up a fall of W_0; a rise is an
+    /// impulse of the spikes: w ← max(0, w + W_0(t⁻) − W_0(t⁺)).
+    fn cross_break(&mut self, t: f64, acc: &mut Accumulator) {
+        let left = t - BREAK_OFFSET * self.program.period();
+        self.scratch
+            .fill(self.program.as_ref(), &self.worm.spiked, left);
+        let before = self.scratch.w0;
+        self.scratch
+            .fill(self.program.as_ref(), &self.worm.spiked, t);
+        let after = self.scratch.w0;
+        let w = (self.state.w + before - after).max(0.0);
+        acc.impulse += self.worm.mass * (after - before + w - self.state.w);
+        if t < acc.middle {
+            acc.first_half_impulse = acc.impulse;
+        }
+        self.state.w = w;
     }
 
     /// Positions x_i = x_0 − S_i of all points.

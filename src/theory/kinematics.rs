@@ -81,7 +81,8 @@ impl KinematicState {
         let scale = self.s_rate.iter().fold(1e-12_f64, |m, r| m.max(r.abs()));
         self.resting.clear();
         let tied = |(k, r): (&bool, &f64)| *k && v0 - r <= TIE_TOLERANCE * scale;
-        self.resting.extend(spiked.iter().zip(&self.s_rate).map(tied));
+        self.resting
+            .extend(spiked.iter().zip(&self.s_rate).map(tied));
         // d/dt max(Ṡ_κ) from the right is the largest S̈ among the tied κ.
         let v0_rate = max_where(&self.resting, &self.s_accel);
         let mean = |v: &[f64]| v.iter().sum::<f64>() / n_points as f64;

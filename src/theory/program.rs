@@ -30,6 +30,14 @@ pub trait LinkProgram: Send + Sync {
         out.extend((0..self.link_count()).map(|j| self.link(j, t)));
     }
 
+    /// The first time after `t` at which the program may not be smooth (l̈
+    /// or even l̇ jumps: gait-step boundaries, link onsets), or ∞. The
+    /// theory splits its sub-steps there, which keeps its integration second
+    /// order, and applies the velocity jump a rate jump implies.
+    fn next_break(&self, _t: f64) -> f64 {
+        f64::INFINITY
+    }
+
     /// The period T of the gait once every link has started.
     fn period(&self) -> f64;
 

@@ -10,19 +10,41 @@ use vermis::sweep::{SweepParam, grid, run_sweep, scene_at};
 const SCENE: &str = "scenes/two_point.ron";
 
 fn params(specs: &[&str]) -> Vec<SweepParam> {
-    specs.iter().map(|s| SweepParam::parse(s).unwrap_or_else(|e| panic!("{e}"))).collect()
+    specs
+        .iter()
+        .map(|s| SweepParam::parse(s).unwrap_or_else(|e| panic!("{e}")))
+        .collect()
 }
 
 #[test]
 fn parameters_are_evenly_spaced_and_the_grid_is_their_product() {
-    assert_eq!(SweepParam::parse("a=0.05:0.4:8").map(|p| p.values.len()), Ok(8));
-    assert_eq!(SweepParam::parse("a=1:2:3").map(|p| p.values), Ok(vec![1.0, 1.5, 2.0]));
-    assert_eq!(SweepParam::parse("a=4:9:1").map(|p| p.values), Ok(vec![4.0]));
+    assert_eq!(
+        SweepParam::parse("a=0.05:0.4:8").map(|p| p.values.len()),
+        Ok(8)
+    );
+    assert_eq!(
+        SweepParam::parse("a=1:2:3").map(|p| p.values),
+        Ok(vec![1.0, 1.5, 2.0])
+    );
+    assert_eq!(
+        SweepParam::parse("a=4:9:1").map(|p| p.values),
+        Ok(vec![4.0])
+    );
     for bad in ["a", "a=1:2", "a=1:2:0", "a=x:2:3", "=1:2:3", "a=1:2:3:4"] {
         assert!(SweepParam::parse(bad).is_err(), "`{bad}` must be refused");
     }
     let g = grid(&params(&["a=1:2:2", "b=10:30:3"]));
-    assert_eq!(g, vec![vec![1.0, 10.0], vec![1.0, 20.0], vec![1.0, 30.0], vec![2.0, 10.0], vec![2.0, 20.0], vec![2.0, 30.0]]);
+    assert_eq!(
+        g,
+        vec![
+            vec![1.0, 10.0],
+            vec![1.0, 20.0],
+            vec![1.0, 30.0],
+            vec![2.0, 10.0],
+            vec![2.0, 20.0],
+            vec![2.0, 30.0]
+        ]
+    );
 }
 
 #[test]
@@ -30,7 +52,10 @@ fn every_row_equals_a_single_run_and_bad_points_become_error_rows() {
     let text = std::fs::read_to_string(SCENE).expect("scene");
     let file = Path::new(SCENE);
     // Amplitude 1.5 makes the link as short as −0.25: that grid point must fail alone.
-    let p = params(&["worms[0].gait[0].amplitude=0.15:1.5:3", "worms[0].load=3:6:2"]);
+    let p = params(&[
+        "worms[0].gait[0].amplitude=0.15:1.5:3",
+        "worms[0].load=3:6:2",
+    ]);
     let rows = run_sweep(&text, file, &p, Some(3.0), &|| {});
     assert_eq!(rows.len(), 6);
     for row in &rows {
@@ -45,11 +70,18 @@ fn every_row_equals_a_single_run_and_bad_points_become_error_rows() {
         single.run_to_end().expect("no blow-up");
         let expected = &single.report(1.0).worms[0];
         let got = row.result.as_ref().expect("run");
-        assert_eq!((got.sim_mean_speed, got.theory_mean_speed), (expected.sim.mean_speed, expected.theory.mean_speed));
+        assert_eq!(
+            (got.sim_mean_speed, got.theory_mean_speed),
+            (expected.sim.mean_speed, expected.theory.mean_speed)
+        );
         assert_eq!(got.max_backslip, expected.sim.max_backslip);
     }
     // Amplitude 0.15 has Γ0 = m ε l0 ω²/2 = 2.96 < 6: kinematic, speed ε l0 ω/π = 0.3.
-    let speed = rows[1].result.as_ref().map(|r| r.sim_mean_speed).unwrap_or(f64::NAN);
+    let speed = rows[1]
+        .result
+        .as_ref()
+        .map(|r| r.sim_mean_speed)
+        .unwrap_or(f64::NAN);
     assert!((speed - 0.3).abs() < 1e-3, "ε = 0.15, Γ = 6: {speed}");
 }
 
@@ -76,17 +108,47 @@ fn the_same_sweep_gives_the_same_rows_but_for_wall_time() {
 fn cli_sweep_writes_csv_and_png() {
     let out = tempfile::tempdir().expect("temp dir");
     let dir = out.path().to_str().expect("utf-8");
-    let run = |args: &[&str]| Command::new(env!("CARGO_BIN_EXE_vermis")).args(args).output().expect("runs");
-    let ok = run(&["sweep", SCENE, "--param", "worms[0].load=3:6:3", "--duration", "2", "--out", dir]);
-    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_vermis"))
+            .args(args)
+            .output()
+            .expect("runs")
+    };
+    let ok = run(&[
+        "sweep",
+        SCENE,
+        "--param",
+        "worms[0].load=3:6:3",
+        "--duration",
+        "2",
+        "--out",
+        dir,
+    ]);
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
     let csv = std::fs::read_to_string(out.path().join("sweep.csv")).expect("csv");
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 4, "{csv}");
-    assert!(lines[0].starts_with("worms[0].load,worm,sim_mean_speed,theory_mean_speed,relative_error"));
-    assert!(lines[1].starts_with("3,duo,") && lines[3].starts_with("6,duo,"), "{csv}");
+    assert!(
+        lines[0].starts_with("worms[0].load,worm,sim_mean_speed,theory_mean_speed,relative_error")
+    );
+    assert!(
+        lines[1].starts_with("3,duo,") && lines[3].starts_with("6,duo,"),
+        "{csv}"
+    );
     let png = std::fs::read(out.path().join("sweep.png")).expect("png");
     assert_eq!(&png[1..4], b"PNG");
-    let bad = run(&["sweep", SCENE, "--param", "worms[0].masss=1:2:2", "--out", dir]);
+    let bad = run(&[
+        "sweep",
+        SCENE,
+        "--param",
+        "worms[0].masss=1:2:2",
+        "--out",
+        dir,
+    ]);
     assert_eq!(bad.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("`worms[0].masss` is not written out"));
 }

@@ -11,7 +11,10 @@ use vermis::theory::KinematicState;
 use vermis::theory::thresholds::{self, Bump, ConstructedGaitData, TwoPointWorm};
 
 /// Load large enough that no example below skids: the kinematical theory.
-const HEAVY: f64 = 1e3;
+/// Where a link starts (Example 2.13's onsets) W_0 can jump down, and v*
+/// cannot: the worm skids for ΔW_0/(Γ/m) and gains ΔW_0²/(2Γ/m), 4.5e-5 at
+/// Γ = 1e3; the spec's numbers are the w ≡ 0 limit, so Γ = 1e6.
+const HEAVY: f64 = 1e6;
 
 /// Checks x_0(t) of Example 2.13 with sin^`power` links against the spec's table.
 fn assert_head_positions(power: u32, table: [(f64, f64); 4]) {
