@@ -6,8 +6,10 @@
 //!   the same bodies, colliders and joints without hooks or drives.
 //! - `ratchet`: the hooked step against the same world with plain friction
 //!   contacts instead of the ratchet hook.
-//! - `real_time`: full session steps of the real-time targets.
-//! - `scaling`: 1–1000 worms of 7 points, one worm of 8–512 points.
+//! - `real_time_headless_bevy`: the real-time targets through the headless
+//!   Bevy app on the shipped N = 7 scene.
+//! - `scaling`: 1–1000 worms of 7 points, one worm of 8–512 points (same
+//!   gait-step length for all, T = N/7).
 
 use std::hint::black_box;
 use std::path::Path;
@@ -16,16 +18,18 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use rapier2d::prelude::ActiveHooks;
 
 use vermis::physics::PhysicsWorld;
+use vermis::plugin::headless::headless_app;
 use vermis::scene::Scene;
 use vermis::session::Session;
 
-/// `worms` constructed worms of `points` points (a = points/2 + 1 or 1), kinematic load.
-fn scene(worms: usize, points: usize, dt: f64) -> Scene {
+/// `worms` constructed worms of `points` points (a = points/2 or 1), kinematic
+/// load, period `period`.
+fn scene_with_period(worms: usize, points: usize, dt: f64, period: f64) -> Scene {
     let resting = (points / 2).max(1);
     let worm = |w: usize| {
         format!(
             "(name: \"w{w}\", points: {points}, mass: 1.0, rest_length: 1.0, load: 1000.0,
-              gait: Constructed(resting: {resting}, amplitude: 0.1, period: 1.0))"
+              gait: Constructed(resting: {resting}, amplitude: 0.1, period: {period}))"
         )
     };
     let list: Vec<String> = (0..worms).map(worm).collect();
@@ -36,9 +40,18 @@ fn scene(worms: usize, points: usize, dt: f64) -> Scene {
     Scene::parse(&text, Path::new("bench.ron")).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// [`scene_with_period`] with T = 1 (gait steps of T/N).
+fn scene(worms: usize, points: usize, dt: f64) -> Scene {
+    scene_with_period(worms, points, dt, 1.0)
+}
+
 /// A session warmed up past its first steps, so contacts exist.
 fn session(worms: usize, points: usize, dt: f64) -> Session {
-    let mut session = Session::new(scene(worms, points, dt));
+    warmed_up(scene(worms, points, dt))
+}
+
+fn warmed_up(scene: Scene) -> Session {
+    let mut session = Session::new(scene);
     for _ in 0..100 {
         session.advance();
     }
@@ -77,17 +90,40 @@ fn ratchet(c: &mut Criterion) {
     group.finish();
 }
 
+/// Real-time targets through the headless Bevy app, on the shipped N = 7 scene
+/// (and 100 copies of its worm), 100 fixed steps per measured update.
 fn real_time(c: &mut Criterion) {
-    let mut group = c.benchmark_group("real_time");
-    for (name, worms, dt) in [
-        ("n7_dt1e-3", 1, 1e-3),
-        ("n7_dt1_60", 1, 1.0 / 60.0),
-        ("100x_n7_dt1_60", 100, 1.0 / 60.0),
+    let mut group = c.benchmark_group("real_time_headless_bevy");
+    let shipped = Scene::load(Path::new("scenes/gait_n7_a4.ron")).unwrap_or_else(|e| panic!("{e}"));
+    let mut herd = shipped.clone();
+    herd.worms = (0..100)
+        .map(|i| renamed_copy(&shipped.worms[0], i))
+        .collect();
+    for (name, base, dt) in [
+        ("n7_dt1e-3", &shipped, 1e-3),
+        ("n7_dt1_60", &shipped, 1.0 / 60.0),
+        ("100x_n7_dt1_60", &herd, 1.0 / 60.0),
     ] {
-        let mut s = session(worms, 7, dt);
-        group.bench_function(name, |b| b.iter(|| s.advance()));
+        let mut scene = base.clone();
+        scene.physics.dt = dt;
+        scene.duration = 1e7;
+        let mut app = headless_app(scene, STEPS);
+        app.update();
+        group.throughput(Throughput::Elements(STEPS as u64));
+        group.bench_function(name, |b| b.iter(|| app.update()));
     }
     group.finish();
+}
+
+/// Fixed steps per app update in [`real_time`]; criterion's "elements" are steps.
+const STEPS: u32 = 100;
+
+/// The shipped worm under another name (worms need unique names).
+fn renamed_copy(worm: &vermis::scene::WormSpec, i: usize) -> vermis::scene::WormSpec {
+    vermis::scene::WormSpec {
+        name: format!("w{i}"),
+        ..worm.clone()
+    }
 }
 
 fn scaling(c: &mut Criterion) {
@@ -103,8 +139,12 @@ fn scaling(c: &mut Criterion) {
     group.finish();
     let mut group = c.benchmark_group("scaling_points_of_one_worm");
     group.sample_size(20);
+    // The period grows with N so that every worm has gait steps of 1/7 s, as
+    // the N = 7 worm with T = 1: with T = 1 a 512-point worm's gait steps
+    // would last 2 ms, two physics steps each, and the theory's sub-steps
+    // per physics step (it resolves each gait step) would grow with N too.
     for points in [8, 64, 512] {
-        let mut s = session(1, points, 1e-3);
+        let mut s = warmed_up(scene_with_period(1, points, 1e-3, points as f64 / 7.0));
         group.throughput(Throughput::Elements(points as u64));
         group.bench_with_input(BenchmarkId::from_parameter(points), &points, |b, _| {
             b.iter(|| black_box(&mut s).advance())

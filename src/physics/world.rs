@@ -112,7 +112,7 @@ impl PhysicsWorld {
         let params = IntegrationParameters {
             dt: scene.physics.dt as f32,
             num_solver_iterations: 1,
-            num_internal_pgs_iterations: scene.physics.solver_iterations,
+            num_internal_pgs_iterations: scene.physics.pgs_iterations(),
             static_contact_softness: SpringCoefficients::new(
                 GROUND_CONTACT_HZ,
                 GROUND_CONTACT_DAMPING,

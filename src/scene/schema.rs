@@ -7,6 +7,13 @@ fn default_zero() -> f64 {
     0.0
 }
 
+/// An optional field written without `Some(..)`.
+fn plain_some<'de, D: serde::Deserializer<'de>>(
+    deserializer: D,
+) -> Result<Option<usize>, D::Error> {
+    usize::deserialize(deserializer).map(Some)
+}
+
 /// A whole scene: terrain, worms, physics settings and output sampling.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -33,17 +40,35 @@ pub struct PhysicsSettings {
     pub dt: f64,
     /// Projected Gauss–Seidel iterations per step (rapier's internal PGS
     /// iterations in one solver iteration: substeps would put the whole motor
-    /// velocity jump into the first substep and let the worm skid inside a step).
-    pub solver_iterations: usize,
+    /// velocity jump into the first substep and let the worm skid inside a
+    /// step). Default: see [`PhysicsSettings::pgs_iterations`]. Written as a
+    /// plain number (`solver_iterations: 8`), as the scene contract has it.
+    #[serde(deserialize_with = "plain_some")]
+    pub solver_iterations: Option<usize>,
     /// Gravity g (acceleration, > 0 points down into the ground).
     pub gravity: f64,
+}
+
+impl PhysicsSettings {
+    /// The PGS iterations to use: `solver_iterations` if given, else 16 up to
+    /// dt = 2e-3 and 32 above. The motors' velocity change per step grows with
+    /// dt and the sweeps needed to settle it with it. Measured worst cases
+    /// over the acceptance gaits (speed error, rest-set agreement, Σλ RMS,
+    /// skidding error; µs per N = 7 step):
+    /// - dt = 1e-3: 8 → 5.6e-5, 95.2 %, 2.0 %, 1.9e-3, 10.2 µs;
+    ///   16 → 2.4e-5, 98.0 %, 1.1 %, 7.1e-4, 12.2 µs; 32 → 1.7e-5, 98.8 %, 0.7 %, 4.3e-4, 16.9 µs.
+    /// - dt = 1/60: 16 → 1.6e-3, 83.6 %, 7.5 %, 1.8e-2; 32 → 1.2e-3, 91.1 %, 2.2 %, 2.2e-2.
+    pub fn pgs_iterations(&self) -> usize {
+        self.solver_iterations
+            .unwrap_or(if self.dt <= 2e-3 { 16 } else { 32 })
+    }
 }
 
 impl Default for PhysicsSettings {
     fn default() -> Self {
         Self {
             dt: 1e-3,
-            solver_iterations: 32,
+            solver_iterations: None,
             gravity: 9.81,
         }
     }

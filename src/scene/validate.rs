@@ -15,7 +15,7 @@ pub fn validate(scene: &Scene) -> Result<(), Issue> {
             format!("must be smaller than the duration {}", scene.duration),
         ));
     }
-    if physics.solver_iterations == 0 {
+    if physics.solver_iterations == Some(0) {
         return Err(Issue::new(
             "physics.solver_iterations",
             "must be at least 1",

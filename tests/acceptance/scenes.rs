@@ -187,3 +187,31 @@ fn field_locator_follows_nesting_and_ignores_comments_and_strings() {
     assert_eq!(at("worms[1].y"), None, "inside a comment");
     assert_eq!(at("b"), None, "inside a string");
 }
+
+#[test]
+fn solver_iterations_is_a_plain_number_with_a_dt_dependent_default() {
+    let scene = |physics: &str| {
+        let text = format!(
+            "(name: \"s\", duration: 3.0, physics: {physics}, worms: [(name: \"w\", points: 2, mass: 1.0,
+              rest_length: 1.0, gait: Constructed(resting: 1, amplitude: 0.1, period: 1.0))])"
+        );
+        Scene::parse(&text, Path::new("inline.ron"))
+    };
+    let iterations = |physics: &str| {
+        scene(physics)
+            .map(|s| s.physics.pgs_iterations())
+            .map_err(|e| e.to_string())
+    };
+    assert_eq!(
+        iterations("(solver_iterations: 8)"),
+        Ok(8),
+        "the contract's spelling"
+    );
+    assert_eq!(iterations("(dt: 0.001)"), Ok(16));
+    assert_eq!(iterations("(dt: 0.0166667)"), Ok(32));
+    let zero = iterations("(solver_iterations: 0)").expect_err("zero iterations");
+    assert!(
+        zero.contains("physics.solver_iterations: must be at least 1"),
+        "{zero}"
+    );
+}
