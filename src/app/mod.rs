@@ -1,0 +1,99 @@
+//! The desktop app (feature `gui`): the worm on its terrain, the theory's
+//! ghost beside it, egui panels to steer the run and live plots of
+//! simulation against theory.
+//!
+//! The app is a shell around the same [`VermisPlugin`] and [`Session`] as
+//! headless runs: no physics or theory logic lives here.
+//!
+//! - [`scene_asset`]: scene files as Bevy assets, hot reloaded; a broken file
+//!   shows its error and the last good scene keeps running.
+//! - [`view`]: camera (follow, zoom, pan) and the drawing of terrain, worm,
+//!   ghost worm and centre of mass.
+//! - [`panel`]: the side panel: scene picker, editor, play controls, status.
+//! - [`plots`]: the live plots.
+//! - [`controls`]: keyboard, restarts, export, and the `--screenshot` mode.
+//!
+//! [`Session`]: crate::session::Session
+
+pub mod controls;
+pub mod panel;
+pub mod plots;
+pub mod scene_asset;
+pub mod view;
+
+use std::path::PathBuf;
+
+use bevy::asset::AssetPlugin;
+use bevy::prelude::*;
+use bevy::window::WindowResolution;
+use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
+
+use crate::plugin::{VermisPlugin, single_threaded_fixed_schedules};
+use crate::scene::Scene;
+
+/// How the app was asked to start.
+#[derive(Clone, Debug)]
+pub struct AppOptions {
+    /// The scene file to open.
+    pub scene: PathBuf,
+    /// `--screenshot FILE --after SECONDS`: run that long (simulated), save the window, exit.
+    pub screenshot: Option<(PathBuf, f64)>,
+}
+
+/// The app's state of the run (shared by the panels, the view and the controls).
+#[derive(Resource)]
+pub struct AppState {
+    /// The scene file shown; its directory is the scene picker's.
+    pub scene_path: PathBuf,
+    /// The scene running now: the last one that loaded and validated.
+    pub scene: Scene,
+    /// The latest error (a broken scene file, an invalid edit, a blow-up).
+    pub error: Option<String>,
+    pub paused: bool,
+    pub follow: bool,
+    /// Simulated seconds per wall-clock second.
+    pub time_scale: f64,
+    /// The editor's fields, applied on demand.
+    pub edit: panel::EditForm,
+}
+
+/// Opens the app; returns when its window closes.
+pub fn run(options: AppOptions) -> Result<(), String> {
+    let scene = Scene::load(&options.scene).map_err(|e| e.to_string())?;
+    let scene_dir = options.scene.parent().map(PathBuf::from).unwrap_or_else(|| PathBuf::from("."));
+    let mut app = App::new();
+    app.add_plugins(
+        DefaultPlugins
+            .set(WindowPlugin {
+                primary_window: Some(Window {
+                    title: format!("Vermis: {}", scene.name),
+                    resolution: WindowResolution::new(1280, 720),
+                    ..default()
+                }),
+                ..default()
+            })
+            .set(AssetPlugin {
+                file_path: scene_dir.to_string_lossy().into_owned(),
+                watch_for_changes_override: Some(true),
+                ..default()
+            }),
+    )
+    .add_plugins((EguiPlugin::default(), VermisPlugin::new(scene.clone())))
+    .insert_resource(ClearColor(Color::srgb(0.09, 0.10, 0.12)))
+    .insert_resource(AppState {
+        edit: panel::EditForm::from_scene(&scene),
+        scene_path: options.scene.clone(),
+        scene,
+        error: None,
+        paused: false,
+        follow: true,
+        time_scale: 1.0,
+    })
+    .add_plugins((scene_asset::SceneAssetPlugin, view::ViewPlugin, controls::ControlsPlugin::new(options.screenshot)))
+    .add_systems(EguiPrimaryContextPass, (panel::side_panel, plots::bottom_panel).chain());
+    single_threaded_fixed_schedules(&mut app);
+    match app.run() {
+        AppExit::Success => Ok(()),
+        AppExit::Error(code) => Err(format!("the app exited with code {code}")),
+    }
+}
