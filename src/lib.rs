@@ -5,6 +5,8 @@
 //! Layers, each depending only on those above it:
 //! [`theory`] → [`gait`] → [`scene`] → [`physics`] → [`plugin`] → [`report`].
 
+#[cfg(feature = "gui")]
+pub mod app;
 pub mod gait;
 pub mod physics;
 pub mod plugin;

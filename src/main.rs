@@ -13,7 +13,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use vermis::plugin::headless::run_headless;
 use vermis::report::plot::plot_worm;
 use vermis::report::prediction::predict;
-use vermis::report::write::{write_report, write_trajectory};
+use vermis::report::write::{slug, write_report, write_trajectory};
 use vermis::scene::Scene;
 use vermis::scene::overrides::set_number;
 use vermis::scene::validate::validate;
@@ -26,12 +26,27 @@ use vermis::sweep::{SweepParam, csv as sweep_csv, grid, plot as plot_sweep, run_
     about = "Worm-like locomotion on rapier, checked against the theory"
 )]
 struct Cli {
+    /// Without a command: the desktop app on the default scene.
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
+
+/// The scene the app opens when none is given.
+const DEFAULT_SCENE: &str = "scenes/gait_n7_a4.ron";
 
 #[derive(Subcommand)]
 enum Command {
+    /// The desktop app: watch, steer and compare a worm live.
+    App {
+        /// The scene to open (default: scenes/gait_n7_a4.ron).
+        scene: Option<PathBuf>,
+        /// Run `--after` simulated seconds, save the window to this PNG and exit.
+        #[arg(long, value_name = "FILE.png")]
+        screenshot: Option<PathBuf>,
+        /// Simulated seconds before `--screenshot`.
+        #[arg(long, requires = "screenshot", default_value_t = 2.0)]
+        after: f64,
+    },
     /// Run a scene headless: summary table, report.json and trajectory.csv.
     Run {
         scene: PathBuf,
@@ -87,7 +102,17 @@ fn main() -> ExitCode {
             };
         }
     };
-    let result = match cli.command {
+    let command = cli.command.unwrap_or(Command::App {
+        scene: None,
+        screenshot: None,
+        after: 2.0,
+    });
+    let result = match command {
+        Command::App {
+            scene,
+            screenshot,
+            after,
+        } => app(scene, screenshot, after),
         Command::Run {
             scene,
             duration,
@@ -163,6 +188,29 @@ fn run(path: &Path, duration: Option<f64>, out: Option<PathBuf>) -> Result<(), F
         csv_path.display()
     ));
     Ok(())
+}
+
+#[cfg(feature = "gui")]
+fn app(scene: Option<PathBuf>, screenshot: Option<PathBuf>, after: f64) -> Result<(), Failure> {
+    if !(after.is_finite() && after >= 0.0) {
+        return Err(Failure::BadInput(format!(
+            "--after {after}: must be a time ≥ 0"
+        )));
+    }
+    let options = vermis::app::AppOptions {
+        scene: scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE)),
+        screenshot: screenshot.map(|file| (file, after)),
+    };
+    // The scene is loaded (and any error reported) before a window opens.
+    Scene::load(&options.scene).map_err(|e| Failure::BadInput(e.to_string()))?;
+    vermis::app::run(options).map_err(Failure::Simulation)
+}
+
+#[cfg(not(feature = "gui"))]
+fn app(_: Option<PathBuf>, _: Option<PathBuf>, _: f64) -> Result<(), Failure> {
+    Err(Failure::BadInput(format!(
+        "this vermis was built without the `gui` feature; use `vermis run {DEFAULT_SCENE}` or rebuild with the default features"
+    )))
 }
 
 fn sweep(
@@ -257,20 +305,4 @@ fn check(paths: &[PathBuf]) -> Result<(), Failure> {
 fn emit(text: &str) {
     use std::io::Write;
     let _ = std::io::stdout().write_all(text.as_bytes());
-}
-
-/// A directory name from a scene name: lowercase letters, digits and dashes.
-fn slug(name: &str) -> String {
-    let mut slug = String::new();
-    for c in name.chars().flat_map(char::to_lowercase) {
-        if c.is_ascii_alphanumeric() {
-            slug.push(c);
-        } else if !slug.ends_with('-') && !slug.is_empty() {
-            slug.push('-');
-        }
-    }
-    match slug.trim_end_matches('-') {
-        "" => "scene".to_string(),
-        s => s.to_string(),
-    }
 }

@@ -256,7 +256,7 @@ pub fn plot(
     rows: &[SweepRow],
     path: &Path,
 ) -> std::io::Result<()> {
-    use crate::report::plot::{ensure_font, io_error, padded_range};
+    use crate::report::plot::{ensure_font, io_error, padded_range, render_png};
     use plotters::prelude::*;
 
     ensure_font();
@@ -278,61 +278,62 @@ pub fn plot(
             .chain(curves.iter().flatten().map(|p| p.1)),
     );
 
-    let root = BitMapBackend::new(path, (1000, 650)).into_drawing_area();
-    root.fill(&WHITE).map_err(io_error)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            format!(
-                "mean speed against {}: simulation (points), theory (lines)",
-                params[0].path
-            ),
-            ("sans-serif", 20),
-        )
-        .margin(14)
-        .x_label_area_size(40)
-        .y_label_area_size(64)
-        .build_cartesian_2d(xs, ys)
-        .map_err(io_error)?;
-    chart
-        .configure_mesh()
-        .x_desc(params[0].path.as_str())
-        .y_desc("mean speed")
-        .draw()
-        .map_err(io_error)?;
-    for (series, (rest, curve)) in rests.iter().zip(&curves).enumerate() {
-        let color = Palette99::pick(series).to_rgba();
-        let label = params[1..]
-            .iter()
-            .zip(rest)
-            .map(|(p, v)| format!("{} = {v}", p.path))
-            .collect::<Vec<_>>()
-            .join(", ");
-        let drawn = chart
-            .draw_series(LineSeries::new(
-                curve.iter().copied(),
-                color.stroke_width(2),
-            ))
+    render_png(path, (1000, 650), |root| {
+        root.fill(&WHITE).map_err(io_error)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                format!(
+                    "mean speed against {}: simulation (points), theory (lines)",
+                    params[0].path
+                ),
+                ("sans-serif", 20),
+            )
+            .margin(14)
+            .x_label_area_size(40)
+            .y_label_area_size(64)
+            .build_cartesian_2d(xs, ys)
             .map_err(io_error)?;
-        if !label.is_empty() {
-            drawn.label(label).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
-            });
-        }
-        let points = ok
-            .iter()
-            .filter(|(v, _)| &v[1..] == rest.as_slice())
-            .map(|(v, s)| (v[0], s.sim_mean_speed));
         chart
-            .draw_series(points.map(|p| Circle::new(p, 5, color.filled())))
-            .map_err(io_error)?;
-    }
-    if rests.len() > 1 {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
+            .configure_mesh()
+            .x_desc(params[0].path.as_str())
+            .y_desc("mean speed")
             .draw()
             .map_err(io_error)?;
-    }
-    root.present().map_err(io_error)
+        for (series, (rest, curve)) in rests.iter().zip(&curves).enumerate() {
+            let color = Palette99::pick(series).to_rgba();
+            let label = params[1..]
+                .iter()
+                .zip(rest)
+                .map(|(p, v)| format!("{} = {v}", p.path))
+                .collect::<Vec<_>>()
+                .join(", ");
+            let drawn = chart
+                .draw_series(LineSeries::new(
+                    curve.iter().copied(),
+                    color.stroke_width(2),
+                ))
+                .map_err(io_error)?;
+            if !label.is_empty() {
+                drawn.label(label).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+                });
+            }
+            let points = ok
+                .iter()
+                .filter(|(v, _)| &v[1..] == rest.as_slice())
+                .map(|(v, s)| (v[0], s.sim_mean_speed));
+            chart
+                .draw_series(points.map(|p| Circle::new(p, 5, color.filled())))
+                .map_err(io_error)?;
+        }
+        if rests.len() > 1 {
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .draw()
+                .map_err(io_error)?;
+        }
+        Ok(())
+    })
 }

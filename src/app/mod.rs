@@ -60,7 +60,13 @@ pub struct AppState {
 /// Opens the app; returns when its window closes.
 pub fn run(options: AppOptions) -> Result<(), String> {
     let scene = Scene::load(&options.scene).map_err(|e| e.to_string())?;
-    let scene_dir = options.scene.parent().map(PathBuf::from).unwrap_or_else(|| PathBuf::from("."));
+    // Bevy resolves a relative asset root against the executable's directory.
+    let scene_path = std::fs::canonicalize(&options.scene)
+        .map_err(|e| format!("{}: {e}", options.scene.display()))?;
+    let scene_dir = scene_path
+        .parent()
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from("/"));
     let mut app = App::new();
     app.add_plugins(
         DefaultPlugins
@@ -82,15 +88,19 @@ pub fn run(options: AppOptions) -> Result<(), String> {
     .insert_resource(ClearColor(Color::srgb(0.09, 0.10, 0.12)))
     .insert_resource(AppState {
         edit: panel::EditForm::from_scene(&scene),
-        scene_path: options.scene.clone(),
+        scene_path,
         scene,
         error: None,
         paused: false,
         follow: true,
         time_scale: 1.0,
     })
-    .add_plugins((scene_asset::SceneAssetPlugin, view::ViewPlugin, controls::ControlsPlugin::new(options.screenshot)))
-    .add_systems(EguiPrimaryContextPass, (panel::side_panel, plots::bottom_panel).chain());
+    .add_plugins((
+        scene_asset::SceneAssetPlugin,
+        view::ViewPlugin,
+        controls::ControlsPlugin::new(options.screenshot),
+    ))
+    .add_systems(EguiPrimaryContextPass, panel::panels);
     single_threaded_fixed_schedules(&mut app);
     match app.run() {
         AppExit::Success => Ok(()),

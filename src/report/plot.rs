@@ -26,6 +26,31 @@ pub fn io_error(e: impl std::fmt::Display) -> std::io::Error {
     std::io::Error::other(e.to_string())
 }
 
+/// Draws with `draw` on a `size` RGB bitmap and writes it as a PNG to `path`.
+/// (PNG encoding by the `png` crate, the one Bevy uses too, rather than
+/// plotters' `image`-based encoder: one image stack to compile, not two.)
+pub fn render_png(
+    path: &Path,
+    size: (u32, u32),
+    draw: impl FnOnce(&DrawingArea<BitMapBackend, plotters::coord::Shift>) -> std::io::Result<()>,
+) -> std::io::Result<()> {
+    let mut pixels = vec![0u8; size.0 as usize * size.1 as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area();
+        draw(&root)?;
+        root.present().map_err(io_error)?;
+    }
+    let file = std::io::BufWriter::new(std::fs::File::create(path)?);
+    let mut encoder = png::Encoder::new(file, size.0, size.1);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder
+        .write_header()
+        .map_err(io_error)?
+        .write_image_data(&pixels)
+        .map_err(io_error)
+}
+
 /// The range of `values` with 5 % padding (a unit range if they are all equal).
 pub fn padded_range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     let (lo, hi) = values
@@ -67,75 +92,76 @@ pub fn plot_worm(recorder: &Recorder, w: usize, path: &Path) -> std::io::Result<
         ]
     }));
 
-    let root = BitMapBackend::new(path, (1200, 800)).into_drawing_area();
-    root.fill(&WHITE).map_err(io_error)?;
-    let (top, bottom) = root.split_vertically(520);
+    render_png(path, (1200, 800), |root| {
+        root.fill(&WHITE).map_err(io_error)?;
+        let (top, bottom) = root.split_vertically(520);
 
-    let mut chart = ChartBuilder::on(&top)
-        .caption(
-            format!("worm `{name}`: positions x_i(t), simulation (solid) and theory (dashed)"),
-            ("sans-serif", 22),
-        )
-        .margin(12)
-        .x_label_area_size(36)
-        .y_label_area_size(60)
-        .build_cartesian_2d(time.clone(), positions)
-        .map_err(io_error)?;
-    chart
-        .configure_mesh()
-        .x_desc("t")
-        .y_desc("x_i")
-        .draw()
-        .map_err(io_error)?;
-    let points = first.1[w].sim.positions.len();
-    for i in 0..points {
-        let color = Palette99::pick(i).to_rgba();
-        let sim = samples.iter().map(|(t, r)| (*t, r[w].sim.positions[i]));
+        let mut chart = ChartBuilder::on(&top)
+            .caption(
+                format!("worm `{name}`: positions x_i(t), simulation (solid) and theory (dashed)"),
+                ("sans-serif", 22),
+            )
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(60)
+            .build_cartesian_2d(time.clone(), positions)
+            .map_err(io_error)?;
         chart
-            .draw_series(LineSeries::new(sim, color.stroke_width(2)))
-            .map_err(io_error)?
-            .label(format!("x{i}"))
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
-            });
-        let theory = samples.iter().map(|(t, r)| (*t, r[w].theory_positions[i]));
+            .configure_mesh()
+            .x_desc("t")
+            .y_desc("x_i")
+            .draw()
+            .map_err(io_error)?;
+        let points = first.1[w].sim.positions.len();
+        for i in 0..points {
+            let color = Palette99::pick(i).to_rgba();
+            let sim = samples.iter().map(|(t, r)| (*t, r[w].sim.positions[i]));
+            chart
+                .draw_series(LineSeries::new(sim, color.stroke_width(2)))
+                .map_err(io_error)?
+                .label(format!("x{i}"))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+                });
+            let theory = samples.iter().map(|(t, r)| (*t, r[w].theory_positions[i]));
+            chart
+                .draw_series(DashedLineSeries::new(theory, 5, 5, BLACK.stroke_width(1)))
+                .map_err(io_error)?;
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(io_error)?;
+
+        let mut chart = ChartBuilder::on(&bottom)
+            .caption(
+                "spike resultant: Σλ simulated (solid), N λ* theory (dashed)",
+                ("sans-serif", 18),
+            )
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(60)
+            .build_cartesian_2d(time, forces)
+            .map_err(io_error)?;
+        chart
+            .configure_mesh()
+            .x_desc("t")
+            .y_desc("force")
+            .draw()
+            .map_err(io_error)?;
+        let sim = samples
+            .iter()
+            .map(|(t, r)| (*t, r[w].sim.spike_forces.iter().sum::<f64>()));
+        chart
+            .draw_series(LineSeries::new(sim, BLUE.stroke_width(2)))
+            .map_err(io_error)?;
+        let theory = samples.iter().map(|(t, r)| (*t, r[w].theory_spike_sum));
         chart
             .draw_series(DashedLineSeries::new(theory, 5, 5, BLACK.stroke_width(1)))
             .map_err(io_error)?;
-    }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(io_error)?;
-
-    let mut chart = ChartBuilder::on(&bottom)
-        .caption(
-            "spike resultant: Σλ simulated (solid), N λ* theory (dashed)",
-            ("sans-serif", 18),
-        )
-        .margin(12)
-        .x_label_area_size(36)
-        .y_label_area_size(60)
-        .build_cartesian_2d(time, forces)
-        .map_err(io_error)?;
-    chart
-        .configure_mesh()
-        .x_desc("t")
-        .y_desc("force")
-        .draw()
-        .map_err(io_error)?;
-    let sim = samples
-        .iter()
-        .map(|(t, r)| (*t, r[w].sim.spike_forces.iter().sum::<f64>()));
-    chart
-        .draw_series(LineSeries::new(sim, BLUE.stroke_width(2)))
-        .map_err(io_error)?;
-    let theory = samples.iter().map(|(t, r)| (*t, r[w].theory_spike_sum));
-    chart
-        .draw_series(DashedLineSeries::new(theory, 5, 5, BLACK.stroke_width(1)))
-        .map_err(io_error)?;
-    root.present().map_err(io_error)
+        Ok(())
+    })
 }

@@ -66,3 +66,19 @@ pub fn write_trajectory(recorder: &Recorder, path: &Path) -> std::io::Result<()>
     }
     file.flush()
 }
+
+/// A directory name from a scene name: lowercase letters, digits and dashes.
+pub fn slug(name: &str) -> String {
+    let mut slug = String::new();
+    for c in name.chars().flat_map(char::to_lowercase) {
+        if c.is_ascii_alphanumeric() {
+            slug.push(c);
+        } else if !slug.ends_with('-') && !slug.is_empty() {
+            slug.push('-');
+        }
+    }
+    match slug.trim_end_matches('-') {
+        "" => "scene".to_string(),
+        s => s.to_string(),
+    }
+}

@@ -1,5 +1,7 @@
 //! Vermis acceptance tests: one test binary (Bevy links once), one module per layer.
 
+#[cfg(feature = "gui")]
+mod app;
 mod cli;
 mod gait;
 mod physics;

@@ -1,0 +1,200 @@
+//! Keyboard, restarts, pause and time scale, export, and the `--screenshot` mode.
+
+use std::path::PathBuf;
+
+use bevy::prelude::*;
+use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured, save_to_disk};
+use bevy::time::TimeUpdateStrategy;
+use bevy_egui::input::egui_wants_any_keyboard_input;
+
+use super::AppState;
+use super::panel::EditForm;
+use crate::plugin::Simulation;
+use crate::report::write::write_trajectory;
+use crate::scene::Scene;
+use crate::session::{Session, Status};
+
+/// Restart the run with this scene (reset, an applied edit, a reloaded file).
+#[derive(Message, Clone, Debug)]
+pub struct Restart(pub Scene);
+
+/// Save a screenshot and the trajectory under `out/<scene name>/`.
+#[derive(Message, Clone, Debug)]
+pub struct Export;
+
+/// The keyboard shortcuts, as the panel lists them.
+pub const SHORTCUTS: [(&str, &str); 5] = [
+    ("Space", "pause / play"),
+    ("S", "single step (paused)"),
+    ("R", "reset"),
+    ("F", "follow camera"),
+    ("E", "export PNG + CSV"),
+];
+
+/// `--screenshot FILE --after SECONDS`.
+#[derive(Resource)]
+struct ScreenshotPlan {
+    path: PathBuf,
+    after: f64,
+    frames: u32,
+    requested: bool,
+}
+
+/// Frames to render before the shot: egui's fonts are complete after ~60.
+const SCREENSHOT_MIN_FRAMES: u32 = 60;
+
+/// Everything that changes the run from outside the panels.
+pub struct ControlsPlugin {
+    screenshot: Option<(PathBuf, f64)>,
+}
+
+impl ControlsPlugin {
+    pub fn new(screenshot: Option<(PathBuf, f64)>) -> Self {
+        Self { screenshot }
+    }
+}
+
+impl Plugin for ControlsPlugin {
+    fn build(&self, app: &mut App) {
+        app.add_message::<Restart>()
+            .add_message::<Export>()
+            .add_systems(
+                Update,
+                (
+                    keyboard.run_if(not(egui_wants_any_keyboard_input)),
+                    apply_restarts,
+                    apply_clock,
+                    report_failure,
+                    export,
+                )
+                    .chain(),
+            );
+        if let Some((path, after)) = &self.screenshot {
+            app.insert_resource(ScreenshotPlan {
+                path: path.clone(),
+                after: *after,
+                frames: 0,
+                requested: false,
+            })
+            .add_systems(Startup, fast_forward)
+            .add_systems(Update, take_screenshot);
+        }
+    }
+}
+
+fn keyboard(
+    keys: Res<ButtonInput<KeyCode>>,
+    mut state: ResMut<AppState>,
+    mut sim: ResMut<Simulation>,
+    mut restart: MessageWriter<Restart>,
+    mut export: MessageWriter<Export>,
+) {
+    if keys.just_pressed(KeyCode::Space) {
+        state.paused = !state.paused;
+    }
+    if keys.just_pressed(KeyCode::KeyS) && state.paused {
+        sim.0.advance();
+    }
+    if keys.just_pressed(KeyCode::KeyR) {
+        restart.write(Restart(state.scene.clone()));
+    }
+    if keys.just_pressed(KeyCode::KeyF) {
+        state.follow = !state.follow;
+    }
+    if keys.just_pressed(KeyCode::KeyE) {
+        export.write(Export);
+    }
+}
+
+/// The last restart request of the frame replaces the session.
+fn apply_restarts(
+    mut requests: MessageReader<Restart>,
+    mut sim: ResMut<Simulation>,
+    mut fixed: ResMut<Time<Fixed>>,
+    mut state: ResMut<AppState>,
+) {
+    if let Some(Restart(scene)) = requests.read().last() {
+        sim.0 = Session::new(scene.clone());
+        fixed.set_timestep_seconds(scene.physics.dt);
+        state.edit = EditForm::from_scene(scene);
+        state.scene = scene.clone();
+        state.error = None;
+    }
+}
+
+/// Pause and time scale act on virtual time, which drives `FixedUpdate`.
+fn apply_clock(state: Res<AppState>, mut time: ResMut<Time<Virtual>>) {
+    if state.paused != time.is_paused() {
+        if state.paused {
+            time.pause()
+        } else {
+            time.unpause()
+        }
+    }
+    time.set_relative_speed_f64(state.time_scale);
+}
+
+/// A blow-up stops the run and says so in the panel.
+fn report_failure(sim: Res<Simulation>, mut state: ResMut<AppState>) {
+    if let Status::Failed(error) = &sim.0.status
+        && state.error.is_none()
+    {
+        state.error = Some(error.to_string());
+        state.paused = true;
+    }
+}
+
+fn export(
+    mut requests: MessageReader<Export>,
+    mut commands: Commands,
+    sim: Res<Simulation>,
+    mut state: ResMut<AppState>,
+) {
+    if requests.read().last().is_none() {
+        return;
+    }
+    let dir = PathBuf::from("out").join(crate::report::write::slug(&sim.0.scene.name));
+    let result = std::fs::create_dir_all(&dir)
+        .and_then(|_| write_trajectory(&sim.0.recorder, &dir.join("app-trajectory.csv")));
+    match result {
+        Ok(()) => {
+            commands
+                .spawn(Screenshot::primary_window())
+                .observe(save_to_disk(dir.join("app-screenshot.png")));
+            state.error = None;
+        }
+        Err(e) => state.error = Some(format!("{}: {e}", dir.display())),
+    }
+}
+
+/// In screenshot mode the simulation runs as fast as frames allow: a fixed
+/// number of steps per frame (~90 frames to reach the time), independent of
+/// the wall clock, so the picture is the same on every machine.
+fn fast_forward(mut commands: Commands, plan: Res<ScreenshotPlan>, sim: Res<Simulation>) {
+    let steps = (plan.after / sim.0.world.dt() / 90.0).ceil().max(1.0) as u32;
+    commands.insert_resource(TimeUpdateStrategy::FixedTimesteps(steps));
+}
+
+fn take_screenshot(
+    mut commands: Commands,
+    mut plan: ResMut<ScreenshotPlan>,
+    sim: Res<Simulation>,
+    mut state: ResMut<AppState>,
+) {
+    plan.frames += 1;
+    let reached = sim.0.world.time() >= plan.after - 0.5 * sim.0.world.dt() || !sim.0.is_running();
+    if reached {
+        state.paused = true;
+    }
+    if reached && plan.frames >= SCREENSHOT_MIN_FRAMES && !plan.requested {
+        plan.requested = true;
+        commands
+            .spawn(Screenshot::primary_window())
+            .observe(save_to_disk(plan.path.clone()))
+            .observe(
+                |_: On<ScreenshotCaptured>, mut exit: MessageWriter<AppExit>| {
+                    exit.write(AppExit::Success);
+                },
+            );
+    }
+}

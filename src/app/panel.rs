@@ -1,0 +1,342 @@
+//! The side panel: scene picker, the worm and gait editor, play controls,
+//! and the theory's feasibility at a glance (σ, thresholds, warnings).
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use bevy::prelude::*;
+use bevy_egui::{EguiContexts, egui};
+
+use super::AppState;
+use super::controls::{Export, Restart, SHORTCUTS};
+use super::scene_asset::WatchedScene;
+use crate::plugin::Simulation;
+use crate::scene::validate::validate;
+use crate::scene::{GaitSpec, GroundLaw, Load, Scene, WaveSpec};
+
+/// The editable fields of the first worm.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EditForm {
+    pub points: usize,
+    pub mass: f64,
+    pub drag: f64,
+    pub load: f64,
+    pub frictionless: bool,
+    /// Constructed gaits only: a, wave, ε, T.
+    pub constructed: Option<(usize, bool, f64, f64)>,
+}
+
+impl EditForm {
+    /// The form for a scene's first worm.
+    pub fn from_scene(scene: &Scene) -> Self {
+        let worm = &scene.worms[0];
+        let load = match &worm.load {
+            Load::Uniform(l) => *l,
+            Load::Loads(ls) => ls.iter().sum::<f64>() / ls.len().max(1) as f64,
+        };
+        let constructed = match &worm.gait {
+            GaitSpec::Constructed {
+                resting,
+                wave,
+                amplitude,
+                period,
+                ..
+            } => Some((*resting, *wave == WaveSpec::TailToHead, *amplitude, *period)),
+            GaitSpec::Links(_) => None,
+        };
+        Self {
+            points: worm.points,
+            mass: worm.mass,
+            drag: worm.drag,
+            load,
+            frictionless: scene.terrain.ground == GroundLaw::Frictionless,
+            constructed,
+        }
+    }
+
+    /// `scene` with the form's values, validated like a scene file.
+    pub fn apply_to(&self, scene: &Scene) -> Result<Scene, String> {
+        let mut scene = scene.clone();
+        scene.terrain.ground = if self.frictionless {
+            GroundLaw::Frictionless
+        } else {
+            GroundLaw::Spikes
+        };
+        let worm = &mut scene.worms[0];
+        worm.mass = self.mass;
+        worm.drag = self.drag;
+        worm.load = Load::Uniform(self.load);
+        if let (
+            Some((a, reversed, amplitude, period)),
+            GaitSpec::Constructed {
+                resting,
+                wave,
+                amplitude: eps,
+                period: t,
+                ..
+            },
+        ) = (self.constructed, &mut worm.gait)
+        {
+            worm.points = self.points;
+            *resting = a;
+            *wave = if reversed {
+                WaveSpec::TailToHead
+            } else {
+                WaveSpec::HeadToTail
+            };
+            *eps = amplitude;
+            *t = period;
+        }
+        validate(&scene).map_err(|issue| format!("{}: {}", issue.field, issue.reason))?;
+        Ok(scene)
+    }
+}
+
+/// The scene files beside the opened one, re-read every two seconds.
+#[derive(Default)]
+pub struct SceneList {
+    read: Option<Instant>,
+    files: Vec<PathBuf>,
+}
+
+impl SceneList {
+    fn refresh(&mut self, dir: &std::path::Path) -> &[PathBuf] {
+        if self
+            .read
+            .is_none_or(|t| t.elapsed() > Duration::from_secs(2))
+        {
+            let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+                .map(|entries| {
+                    entries
+                        .filter_map(|e| e.ok().map(|e| e.path()))
+                        .filter(|p| p.extension().is_some_and(|x| x == "ron"))
+                        .collect()
+                })
+                .unwrap_or_default();
+            files.sort();
+            self.files = files;
+            self.read = Some(Instant::now());
+        }
+        &self.files
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+/// The app's egui layout: plots at the bottom, the panel on the right.
+pub fn panels(
+    mut contexts: EguiContexts,
+    mut state: ResMut<AppState>,
+    mut sim: ResMut<Simulation>,
+    assets: Res<AssetServer>,
+    mut watched: ResMut<WatchedScene>,
+    mut restart: MessageWriter<Restart>,
+    mut export: MessageWriter<Export>,
+    mut list: Local<SceneList>,
+) -> Result {
+    let ctx = contexts.ctx_mut()?;
+    let mut viewport = egui::Ui::new(
+        ctx.clone(),
+        "vermis-viewport".into(),
+        egui::UiBuilder::new()
+            .layer_id(egui::LayerId::background())
+            .max_rect(ctx.viewport_rect()),
+    );
+    // The plots span the whole width at the bottom; the panel sits above them.
+    super::plots::bottom_panel(&mut viewport, &sim);
+    egui::Panel::right("vermis-panel")
+        .exact_size(super::view::SIDE_PANEL)
+        .show(&mut viewport, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                ui.heading("Vermis");
+                scene_picker(ui, &mut state, &assets, &mut watched, &mut list);
+                ui.separator();
+                run_controls(ui, &mut state, &mut sim, &mut restart, &mut export);
+                ui.separator();
+                status(ui, &sim);
+                ui.separator();
+                editor(ui, &mut state, &mut restart);
+                ui.separator();
+                ui.label(egui::RichText::new("Keys").strong());
+                for (key, what) in SHORTCUTS {
+                    ui.label(format!("{key}: {what}"));
+                }
+                ui.label("Mouse: wheel zooms, right drag pans");
+                if let Some(error) = &state.error {
+                    ui.separator();
+                    ui.colored_label(egui::Color32::from_rgb(255, 110, 90), error);
+                }
+            });
+        });
+    Ok(())
+}
+
+fn scene_picker(
+    ui: &mut egui::Ui,
+    state: &mut AppState,
+    assets: &AssetServer,
+    watched: &mut WatchedScene,
+    list: &mut SceneList,
+) {
+    let dir = state
+        .scene_path
+        .parent()
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from("."));
+    let current = state
+        .scene_path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let mut chosen = None;
+    egui::ComboBox::from_label("scene")
+        .selected_text(&current)
+        .show_ui(ui, |ui| {
+            for file in list.refresh(&dir) {
+                let name = file
+                    .file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_default();
+                if ui.selectable_label(name == current, &name).clicked() {
+                    chosen = Some((file.clone(), name));
+                }
+            }
+        });
+    if let Some((file, name)) = chosen {
+        state.scene_path = file;
+        watched.0 = assets.load(name);
+    }
+    ui.label(egui::RichText::new(&state.scene.name).italics());
+}
+
+fn run_controls(
+    ui: &mut egui::Ui,
+    state: &mut AppState,
+    sim: &mut Simulation,
+    restart: &mut MessageWriter<Restart>,
+    export: &mut MessageWriter<Export>,
+) {
+    ui.horizontal(|ui| {
+        if ui
+            .button(if state.paused { "play" } else { "pause" })
+            .clicked()
+        {
+            state.paused = !state.paused;
+        }
+        if ui
+            .add_enabled(state.paused, egui::Button::new("step"))
+            .clicked()
+        {
+            // One fixed step: the same three phases the plugin runs.
+            sim.0.advance();
+        }
+        if ui.button("reset").clicked() {
+            restart.write(Restart(state.scene.clone()));
+        }
+        if ui.button("export").clicked() {
+            export.write(Export);
+        }
+    });
+    ui.add(
+        egui::Slider::new(&mut state.time_scale, 0.05..=20.0)
+            .logarithmic(true)
+            .text("time scale"),
+    );
+    ui.checkbox(&mut state.follow, "follow the worm");
+    let session = &sim.0;
+    ui.label(format!(
+        "t = {:.3} of {} (dt = {})",
+        session.world.time(),
+        session.scene.duration,
+        session.world.dt()
+    ));
+}
+
+fn status(ui: &mut egui::Ui, sim: &Simulation) {
+    let session = &sim.0;
+    for (w, worm) in session.scene.worms.iter().enumerate() {
+        let scan = &session.scans[w];
+        let theory = session.theories[w].state();
+        ui.label(egui::RichText::new(format!("worm `{}`", worm.name)).strong());
+        ui.label(format!("σ(t) = {:.4}   w = {:.4}", theory.sigma, theory.w));
+        ui.label(format!(
+            "Γ* = {:.4}, no-skid threshold Γ0 = {:.4}",
+            session.theories[w].worm().mean_load(),
+            scan.no_skid_load
+        ));
+        ui.label(format!(
+            "spike strength needed λ̂ ≥ {:.4}",
+            scan.spike_strength_bound
+        ));
+        ui.label(format!(
+            "kinematic mean speed {:.5}",
+            scan.kinematic_mean_speed
+        ));
+        if scan.sigma_min < 0.0 {
+            ui.colored_label(
+                egui::Color32::from_rgb(255, 190, 60),
+                format!("Infeasible: σ_min = {:.3} < 0: the gait is infeasible without skidding; raise Γ* above {:.3} or throttle down", scan.sigma_min, scan.no_skid_load),
+            );
+        } else {
+            ui.colored_label(
+                egui::Color32::from_rgb(120, 220, 140),
+                "σ ≥ 0: the kinematical theory holds",
+            );
+        }
+    }
+}
+
+fn editor(ui: &mut egui::Ui, state: &mut AppState, restart: &mut MessageWriter<Restart>) {
+    ui.label(egui::RichText::new("Worm and gait").strong());
+    let form = &mut state.edit;
+    egui::Grid::new("editor").num_columns(2).show(ui, |ui| {
+        if let Some((a, reversed, amplitude, period)) = &mut form.constructed {
+            ui.label("points N");
+            ui.add(egui::DragValue::new(&mut form.points).range(2..=64));
+            ui.end_row();
+            ui.label("resting a");
+            ui.add(egui::DragValue::new(a).range(1..=63));
+            ui.end_row();
+            ui.label("wave");
+            ui.checkbox(reversed, "tail → head");
+            ui.end_row();
+            ui.label("amplitude ε");
+            ui.add(
+                egui::DragValue::new(amplitude)
+                    .speed(0.005)
+                    .range(0.001..=0.95),
+            );
+            ui.end_row();
+            ui.label("period T");
+            ui.add(egui::DragValue::new(period).speed(0.01).range(0.01..=100.0));
+            ui.end_row();
+        }
+        ui.label("mass m");
+        ui.add(
+            egui::DragValue::new(&mut form.mass)
+                .speed(0.01)
+                .range(1e-3..=1e3),
+        );
+        ui.end_row();
+        ui.label("drag k0");
+        ui.add(
+            egui::DragValue::new(&mut form.drag)
+                .speed(0.05)
+                .range(0.0..=1e3),
+        );
+        ui.end_row();
+        ui.label("load Γ");
+        ui.add(egui::DragValue::new(&mut form.load).speed(0.1));
+        ui.end_row();
+        ui.label("ground");
+        ui.checkbox(&mut form.frictionless, "frictionless (no spikes)");
+        ui.end_row();
+    });
+    if ui.button("apply and restart").clicked() {
+        match state.edit.apply_to(&state.scene) {
+            Ok(scene) => {
+                restart.write(Restart(scene));
+            }
+            Err(error) => state.error = Some(format!("edit refused: {error}")),
+        }
+    }
+}

@@ -1,0 +1,130 @@
+//! Live plots (egui_plot) of simulation against theory, in the manner of the
+//! book's figures: x_i(t) solid and dashed (Fig. 2.14), the centre-of-mass
+//! speed against the theory's mean, σ(t) with its zero line and skidding
+//! intervals shaded (Fig. 2.10), and the spike resultant.
+
+use bevy_egui::egui;
+use egui_plot::{FilledArea, HLine, Legend, Line, LineStyle, Plot, PlotPoints};
+
+use crate::plugin::Simulation;
+use crate::report::recorder::WormSample;
+
+/// Simulated seconds shown in the plots.
+const WINDOW: f64 = 8.0;
+
+/// The plot panel along the bottom of `viewport`.
+pub fn bottom_panel(viewport: &mut egui::Ui, sim: &Simulation) {
+    let session = &sim.0;
+    let samples = &session.recorder.samples;
+    let t_end = samples.last().map_or(0.0, |s| s.0);
+    let shown: Vec<&(f64, Vec<WormSample>)> = samples
+        .iter()
+        .filter(|(t, _)| *t >= t_end - WINDOW)
+        .collect();
+    let mean_speed = session
+        .scans
+        .first()
+        .map_or(0.0, |s| s.kinematic_mean_speed);
+    egui::Panel::bottom("vermis-plots")
+        .exact_size(super::view::BOTTOM_PANEL)
+        .show(viewport, |ui| {
+            ui.columns(4, |columns| {
+                positions(&mut columns[0], &shown);
+                speed(&mut columns[1], &shown, mean_speed);
+                sigma(&mut columns[2], &shown);
+                spike_forces(&mut columns[3], &shown);
+            });
+        });
+}
+
+fn series(
+    shown: &[&(f64, Vec<WormSample>)],
+    value: impl Fn(&WormSample) -> f64,
+) -> PlotPoints<'static> {
+    shown
+        .iter()
+        .map(|(t, row)| [*t, value(&row[0])])
+        .collect::<Vec<[f64; 2]>>()
+        .into()
+}
+
+fn positions(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
+    ui.label("x_i(t): simulation solid, theory dashed");
+    let points = shown.first().map_or(0, |(_, r)| r[0].sim.positions.len());
+    Plot::new("positions").allow_scroll(false).show(ui, |plot| {
+        for i in 0..points {
+            let color =
+                egui::Color32::from_rgb(90 + (i * 37 % 160) as u8, 140, 255 - (i * 29 % 140) as u8);
+            plot.line(
+                Line::new(format!("x{i}"), series(shown, |s| s.sim.positions[i])).color(color),
+            );
+            plot.line(
+                Line::new(
+                    format!("theory x{i}"),
+                    series(shown, |s| s.theory_positions[i]),
+                )
+                .color(egui::Color32::WHITE)
+                .style(LineStyle::dashed_loose())
+                .width(1.0),
+            );
+        }
+    });
+}
+
+fn speed(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)], kinematic_mean: f64) {
+    ui.label("centre-of-mass speed v*(t)");
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+    Plot::new("speed")
+        .allow_scroll(false)
+        .legend(Legend::default())
+        .show(ui, |plot| {
+            plot.line(Line::new(
+                "simulation",
+                series(shown, |s| mean(&s.sim.velocities)),
+            ));
+            plot.hline(
+                HLine::new("kinematic mean (2.53)", kinematic_mean)
+                    .style(LineStyle::dashed_loose()),
+            );
+        });
+}
+
+fn sigma(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
+    ui.label("σ(t), skidding shaded");
+    let sigma = series(shown, |s| s.sigma);
+    let (lo, hi) = sigma
+        .points()
+        .iter()
+        .fold((0.0_f64, 0.0_f64), |(lo, hi), p| (lo.min(p.y), hi.max(p.y)));
+    let times: Vec<f64> = shown.iter().map(|(t, _)| *t).collect();
+    let skid_top: Vec<f64> = shown
+        .iter()
+        .map(|(_, r)| if r[0].w > 0.0 { hi } else { lo })
+        .collect();
+    let bottom = vec![lo; times.len()];
+    Plot::new("sigma").allow_scroll(false).show(ui, |plot| {
+        plot.add(
+            FilledArea::new("skidding (w > 0)", &times, &bottom, &skid_top)
+                .fill_color(egui::Color32::from_rgba_unmultiplied(255, 150, 40, 50)),
+        );
+        plot.hline(HLine::new("σ = 0", 0.0).color(egui::Color32::GRAY));
+        plot.line(Line::new("σ", sigma).color(egui::Color32::from_rgb(255, 200, 80)));
+    });
+}
+
+fn spike_forces(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
+    ui.label("spike resultant Σλ vs N λ*");
+    Plot::new("forces")
+        .allow_scroll(false)
+        .legend(Legend::default())
+        .show(ui, |plot| {
+            plot.line(Line::new(
+                "simulation Σλ",
+                series(shown, |s| s.sim.spike_forces.iter().sum()),
+            ));
+            plot.line(
+                Line::new("theory N λ*", series(shown, |s| s.theory_spike_sum))
+                    .style(LineStyle::dashed_loose()),
+            );
+        });
+}

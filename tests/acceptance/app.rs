@@ -1,0 +1,93 @@
+//! The real desktop app under Xvfb (software Vulkan, mesa's lavapipe): it runs
+//! the N = 7 scene for 2.5 simulated seconds, saves the window through its own
+//! `--screenshot` path, and the picture must show the worm, the panel and the
+//! plots. `.ci/run` installs xvfb, xauth, mesa-vulkan-drivers and libvulkan1.
+
+use std::path::Path;
+use std::process::Command;
+
+/// The 1280 × 720 screenshot as RGB rows.
+struct Picture {
+    width: usize,
+    rgb: Vec<u8>,
+}
+
+impl Picture {
+    fn load(path: &Path) -> Self {
+        let decoder = png::Decoder::new(std::io::BufReader::new(
+            std::fs::File::open(path).expect("screenshot exists"),
+        ));
+        let mut reader = decoder.read_info().expect("a PNG");
+        let mut rgb = vec![0; reader.output_buffer_size().expect("size")];
+        let info = reader.next_frame(&mut rgb).expect("pixels");
+        assert_eq!(info.color_type, png::ColorType::Rgb, "RGB screenshot");
+        rgb.truncate(info.buffer_size());
+        Self {
+            width: info.width as usize,
+            rgb,
+        }
+    }
+
+    /// Pixels in the rectangle [x0, x1) × [y0, y1) that satisfy `test`.
+    fn count(
+        &self,
+        (x0, x1): (usize, usize),
+        (y0, y1): (usize, usize),
+        test: impl Fn([u8; 3]) -> bool,
+    ) -> usize {
+        let mut n = 0;
+        for y in y0..y1 {
+            for x in x0..x1 {
+                let i = 3 * (y * self.width + x);
+                n += usize::from(test([self.rgb[i], self.rgb[i + 1], self.rgb[i + 2]]));
+            }
+        }
+        n
+    }
+}
+
+#[test]
+fn the_app_shows_worm_panel_and_plots_under_xvfb() {
+    let out = tempfile::tempdir().expect("temp dir");
+    let shot = out.path().join("app.png");
+    let runtime = tempfile::tempdir().expect("runtime dir");
+    let result = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1280x720x24", env!("CARGO_BIN_EXE_vermis"), "app", "scenes/gait_n7_a4.ron"])
+        // t = 2.5 is mid-step (17.5 steps of T/7): resting and sliding points both show.
+        .args(["--screenshot", shot.to_str().expect("utf-8"), "--after", "2.5"])
+        .env("XDG_RUNTIME_DIR", runtime.path())
+        .env("WGPU_BACKEND", "vulkan")
+        .output()
+        .expect("xvfb-run must be installed (apt-get install xvfb xauth mesa-vulkan-drivers libvulkan1, as .ci/run does)");
+    let log = String::from_utf8_lossy(&result.stderr);
+    assert!(result.status.success(), "the app failed:\n{log}");
+    let picture = Picture::load(&shot);
+    assert_eq!(
+        (picture.width, picture.rgb.len() / 3 / picture.width),
+        (1280, 720)
+    );
+    let world = ((0, 950), (0, 470));
+    let panel = ((950, 1280), (0, 470));
+    let plots = ((0, 1280), (470, 720));
+    // Resting points are green, sliding ones orange: both must be on screen.
+    let green = picture.count(world.0, world.1, |[r, g, b]| g > 170 && r < 140 && b < 170);
+    let orange = picture.count(world.0, world.1, |[r, g, b]| {
+        r > 220 && (110..200).contains(&g) && b < 100
+    });
+    assert!(
+        green > 40 && orange > 40,
+        "worm points: {green} green, {orange} orange pixels"
+    );
+    // The panel's text and the plots' lines are light on dark backgrounds
+    // (measured: ~3700 text pixels, ~20 000 plot pixels; the thresholds are half).
+    let text = picture.count(panel.0, panel.1, |[r, g, b]| r.min(g).min(b) > 120);
+    assert!(text > 1800, "panel text: {text} light pixels");
+    let lines = picture.count(plots.0, plots.1, |[r, g, b]| r.max(g).max(b) > 150);
+    assert!(
+        lines > 10_000,
+        "plot lines and labels: {lines} bright pixels"
+    );
+    // And the sky above the worm is empty: the counts above are not noise.
+    let sky = picture.count((0, 950), (0, 120), |[r, g, b]| r.max(g).max(b) > 100);
+    assert!(sky < 100, "the empty world view has {sky} bright pixels");
+}
