@@ -148,6 +148,11 @@ pub fn panels(
         .show(&mut viewport, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
                 ui.heading("Vermis");
+                // Errors first, where they cannot be missed.
+                if let Some(error) = &state.error {
+                    ui.colored_label(egui::Color32::from_rgb(255, 110, 90), error);
+                    ui.separator();
+                }
                 scene_picker(ui, &mut state, &assets, &mut watched, &mut list);
                 ui.separator();
                 run_controls(ui, &mut state, &mut sim, &mut restart, &mut export);
@@ -161,10 +166,6 @@ pub fn panels(
                     ui.label(format!("{key}: {what}"));
                 }
                 ui.label("Mouse: wheel zooms, right drag pans");
-                if let Some(error) = &state.error {
-                    ui.separator();
-                    ui.colored_label(egui::Color32::from_rgb(255, 110, 90), error);
-                }
             });
         });
     Ok(())

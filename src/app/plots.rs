@@ -105,7 +105,7 @@ fn sigma(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
     Plot::new("sigma").allow_scroll(false).show(ui, |plot| {
         plot.add(
             FilledArea::new("skidding (w > 0)", &times, &bottom, &skid_top)
-                .fill_color(egui::Color32::from_rgba_unmultiplied(255, 150, 40, 50)),
+                .fill_color(egui::Color32::from_rgba_unmultiplied(255, 120, 40, 110)),
         );
         plot.hline(HLine::new("σ = 0", 0.0).color(egui::Color32::GRAY));
         plot.line(Line::new("σ", sigma).color(egui::Color32::from_rgb(255, 200, 80)));
