@@ -74,6 +74,15 @@ fn positions(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
 fn speed(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)], kinematic_mean: f64) {
     ui.label("centre-of-mass speed v*(t)");
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+    // The theory's v* = W_0 + w, differenced from its centre-of-mass samples.
+    let theory: Vec<[f64; 2]> = shown
+        .windows(2)
+        .map(|p| {
+            let (t0, t1) = (p[0].0, p[1].0);
+            let dx = mean(&p[1].1[0].theory_positions) - mean(&p[0].1[0].theory_positions);
+            [0.5 * (t0 + t1), dx / (t1 - t0).max(f64::MIN_POSITIVE)]
+        })
+        .collect();
     Plot::new("speed")
         .allow_scroll(false)
         .legend(Legend::default())
@@ -82,6 +91,9 @@ fn speed(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)], kinematic_mean: f
                 "simulation",
                 series(shown, |s| mean(&s.sim.velocities)),
             ));
+            plot.line(
+                Line::new("theory", PlotPoints::from(theory)).style(LineStyle::dashed_loose()),
+            );
             plot.hline(
                 HLine::new("kinematic mean (2.53)", kinematic_mean)
                     .style(LineStyle::dashed_loose()),
