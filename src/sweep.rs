@@ -280,7 +280,7 @@ pub fn plot(
 
     render_png(path, (1000, 650), |root| {
         root.fill(&WHITE).map_err(io_error)?;
-        let mut chart = ChartBuilder::on(&root)
+        let mut chart = ChartBuilder::on(root)
             .caption(
                 format!(
                     "mean speed against {}: simulation (points), theory (lines)",
