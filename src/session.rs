@@ -114,7 +114,7 @@ impl Session {
                 return;
             }
             self.theories[w].advance(dt);
-            self.tracks[w].record(t, &m, &self.theories[w], &self.world.worms[w].gait);
+            self.tracks[w].record(t, &m, &self.theories[w]);
             measurements.push(m);
         }
         if self.recorder.wants(self.world.steps()) {

@@ -18,6 +18,8 @@ pub struct WormMeasurement {
     pub spike_forces: Vec<f64>,
     /// Link force μ_j, tension positive (spec 01 §0), link 1 first.
     pub link_forces: Vec<f64>,
+    /// l_j − L_j(t): how far each link is from its program (kinematic drive).
+    pub link_errors: Vec<f64>,
 }
 
 impl WormMeasurement {
@@ -69,5 +71,6 @@ pub fn measure(
             .collect(),
         spike_forces: worm.spikes.iter().map(spike_force).collect(),
         link_forces: worm.links.iter().map(link_force).collect(),
+        link_errors: Vec::new(),
     }
 }

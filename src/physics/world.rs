@@ -206,16 +206,27 @@ impl PhysicsWorld {
     }
 
     /// Measure: the state of worm `w` after the last step.
+    /// The link errors against the program are computed here, once per step,
+    /// for both the blow-up check and the report's tracking error.
     pub fn measure(&self, w: usize) -> WormMeasurement {
-        let worm = &self.worms[w].bodies;
-        measure(
-            worm,
+        let worm = &self.worms[w];
+        let mut m = measure(
+            &worm.bodies,
             self.ground,
             self.dt,
             &self.bodies,
             &self.joints,
             &self.narrow_phase,
-        )
+        );
+        let mut program = Vec::new();
+        worm.gait.links(self.time(), &mut program);
+        m.link_errors = m
+            .lengths()
+            .iter()
+            .zip(&program)
+            .map(|(l, p)| l - p.length)
+            .collect();
+        m
     }
 
     /// Fails if any worm has left the ground, broken a link or gone non-finite.
@@ -254,14 +265,16 @@ impl PhysicsWorld {
         {
             return fail(format!("point {i} left the ground (height {h:.4})"));
         }
-        for (j, l) in m.lengths().iter().enumerate() {
-            let target = worm.gait.link(j, self.time()).length;
-            if (l - target).abs() > limit {
-                return fail(format!(
-                    "link {} has length {l:.4}, its program says {target:.4}",
-                    j + 1
-                ));
-            }
+        if let Some((j, e)) = m
+            .link_errors
+            .iter()
+            .enumerate()
+            .find(|(_, e)| e.abs() > limit)
+        {
+            return fail(format!(
+                "link {} is {e:+.4} off its programmed length",
+                j + 1
+            ));
         }
         Ok(())
     }

@@ -86,7 +86,7 @@ impl WormReport {
             points: track.setup().spiked.len(),
             sim: SimSummary {
                 mean_speed: sim_speed,
-                distance: track.last.0 - track.first.0,
+                distance: track.last().0 - track.first.0,
                 max_backslip: track.max_backslip,
                 link_tracking_error: track.max_tracking_error / l0,
                 resting_set_agreement: track.resting_agreement(),
@@ -104,7 +104,7 @@ impl WormReport {
                 }
                 .to_string(),
                 mean_speed: theory_speed,
-                distance: track.last.1 - track.first.1,
+                distance: track.last().1 - track.first.1,
                 kinematic_mean_speed: scan.kinematic_mean_speed,
                 mean_load,
                 sigma_min: scan.sigma_min,

@@ -52,17 +52,25 @@ impl TrackSetup {
     }
 }
 
+/// The step before the one being recorded.
+#[derive(Clone, Debug)]
+struct LastStep {
+    t: f64,
+    /// x* of (sim, theory).
+    com: (f64, f64),
+    positions: Vec<f64>,
+}
+
 /// Running statistics of one worm: simulation and theory side by side.
 #[derive(Clone, Debug)]
 pub struct WormTrack {
     setup: TrackSetup,
-    previous: Option<(f64, f64, f64, Vec<f64>)>,
+    previous: LastStep,
     next_mark: f64,
     /// x* of (sim, theory) at every period boundary from `settle` on.
     pub marks: Vec<(f64, f64)>,
-    /// x* of (sim, theory) at t = 0 and at the last step.
+    /// x* of (sim, theory) at t = 0.
     pub first: (f64, f64),
-    pub last: (f64, f64),
     next_period_end: f64,
     period_backslip: Vec<f64>,
     /// Largest per-period sum of backward displacements of one spiked point.
@@ -90,10 +98,13 @@ impl WormTrack {
             next_mark: setup.settle,
             next_period_end: setup.period,
             period_backslip: vec![0.0; setup.spiked.len()],
-            previous: Some((0.0, first.0, first.1, start.positions.clone())),
+            previous: LastStep {
+                t: 0.0,
+                com: first,
+                positions: start.positions.clone(),
+            },
             marks: Vec::new(),
             first,
-            last: first,
             max_backslip: 0.0,
             max_tracking_error: 0.0,
             rest_compared: 0,
@@ -111,38 +122,40 @@ impl WormTrack {
     }
 
     /// Folds in the state after a step ending at `t`; `theory` has been advanced to `t`.
-    pub fn record(&mut self, t: f64, m: &WormMeasurement, theory: &CentralEquation, gait: &Gait) {
-        let dt = self.previous.as_ref().map_or(0.0, |p| t - p.0);
+    pub fn record(&mut self, t: f64, m: &WormMeasurement, theory: &CentralEquation) {
+        let LastStep {
+            t: t0,
+            com: (sim0, theory0),
+            ..
+        } = self.previous;
+        let dt = t - t0;
         let com = (m.centre_of_mass(), theory.centre_of_mass());
-        if let Some((t0, sim0, theory0, positions0)) = self.previous.take() {
-            while t >= self.next_mark - 1e-9 * self.setup.period {
-                let f = ((self.next_mark - t0) / (t - t0)).clamp(0.0, 1.0);
-                self.marks
-                    .push((sim0 + f * (com.0 - sim0), theory0 + f * (com.1 - theory0)));
-                self.next_mark += self.setup.period;
-            }
-            for (i, (&x0, &x1)) in positions0.iter().zip(&m.positions).enumerate() {
-                if self.setup.spiked[i] {
-                    self.period_backslip[i] += (x0 - x1).max(0.0);
-                }
+        while t >= self.next_mark - 1e-9 * self.setup.period {
+            let f = ((self.next_mark - t0) / dt).clamp(0.0, 1.0);
+            self.marks
+                .push((sim0 + f * (com.0 - sim0), theory0 + f * (com.1 - theory0)));
+            self.next_mark += self.setup.period;
+        }
+        for (i, (&x0, &x1)) in self.previous.positions.iter().zip(&m.positions).enumerate() {
+            if self.setup.spiked[i] {
+                self.period_backslip[i] += (x0 - x1).max(0.0);
             }
         }
         if t >= self.next_period_end - 1e-9 * self.setup.period {
             self.close_period();
             self.next_period_end += self.setup.period;
         }
-        for (j, l) in m.lengths().iter().enumerate() {
-            self.max_tracking_error = self
-                .max_tracking_error
-                .max((l - gait.link(j, t).length).abs());
+        for e in &m.link_errors {
+            self.max_tracking_error = self.max_tracking_error.max(e.abs());
         }
         self.compare_resting(t, dt, m, theory);
         self.compare_spike_forces(t, m, theory);
         self.steps += 1;
         self.theory_skid_time += theory.state().skid_fraction * dt;
         self.elapsed += dt;
-        self.last = com;
-        self.previous = Some((t, com.0, com.1, m.positions.clone()));
+        self.previous.t = t;
+        self.previous.com = com;
+        self.previous.positions.clone_from(&m.positions);
     }
 
     /// Σλ of the step against N λ* of the theory. Rapier integrates
@@ -194,6 +207,11 @@ impl WormTrack {
         if sim == resting(&theory.velocities()) {
             self.rest_equal += 1;
         }
+    }
+
+    /// x* of (sim, theory) at the last recorded step.
+    pub fn last(&self) -> (f64, f64) {
+        self.previous.com
     }
 
     /// Finishes the last (possibly partial) period's back-slip.
