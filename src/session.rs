@@ -6,11 +6,12 @@
 use std::sync::Arc;
 
 use crate::physics::{PhysicsError, PhysicsWorld};
+use crate::report::summary::WormContext;
 use crate::report::track::TrackSetup;
 use crate::report::{Recorder, Report, WormReport, WormTrack};
 use crate::scene::Scene;
+use crate::theory::WormTheory;
 use crate::theory::thresholds::{PeriodScan, scan_period};
-use crate::theory::{CentralEquation, LinkProgram};
 
 /// Where a session stands.
 #[derive(Clone, Debug, PartialEq)]
@@ -24,8 +25,8 @@ pub enum Status {
 pub struct Session {
     pub scene: Scene,
     pub world: PhysicsWorld,
-    /// The central-equation theory of each worm, advanced in lockstep.
-    pub theories: Vec<CentralEquation>,
+    /// The theory of each worm, advanced in lockstep.
+    pub theories: Vec<WormTheory>,
     pub tracks: Vec<WormTrack>,
     pub recorder: Recorder,
     /// σ over one period of each worm (thresholds of the theory).
@@ -45,14 +46,8 @@ impl Session {
             let model = spec.model(&scene.physics, scene.terrain.shape);
             let gait = Arc::clone(&world.worms[w].gait);
             scans.push(scan_period(gait.as_ref(), &model));
-            let program: Arc<dyn LinkProgram> = gait.clone();
-            let theory = CentralEquation::new(model, program, spec.start);
-            let setup = TrackSetup::new(
-                &gait,
-                spec.spike_mask(),
-                spec.rest_length,
-                spec.gait_settle_time(),
-            );
+            let theory = scene.worm_theory(w, &gait);
+            let setup = TrackSetup::new(&gait, &model, spec.rest_length, spec.gait_settle_time());
             tracks.push(WormTrack::new(setup, &world.measure(w), &theory));
             theories.push(theory);
         }
@@ -154,8 +149,16 @@ impl Session {
             .iter()
             .enumerate()
             .map(|(w, spec)| {
-                let mean_load = self.theories[w].worm().mean_load();
-                WormReport::new(&spec.name, &self.tracks[w], &self.scans[w], mean_load)
+                let context = WormContext {
+                    name: &spec.name,
+                    mean_load: spec
+                        .model(&self.scene.physics, self.scene.terrain.shape)
+                        .mean_load(),
+                    model: self.scene.theory_model(w, self.scans[w].sigma_min),
+                    spike_strength: self.scene.terrain.ground.strength(),
+                    compare_spike_forces: spec.gait.is_some() && self.scans[w].sigma_min >= 0.0,
+                };
+                WormReport::new(context, &self.tracks[w], &self.scans[w])
             })
             .collect();
         Report {

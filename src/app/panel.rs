@@ -21,7 +21,8 @@ pub struct EditForm {
     pub mass: f64,
     pub drag: f64,
     pub load: f64,
-    pub frictionless: bool,
+    /// The ground law of the terrain.
+    pub ground: GroundLaw,
     /// Constructed gaits only: a, wave, ε, T.
     pub constructed: Option<(usize, bool, f64, f64)>,
 }
@@ -35,21 +36,21 @@ impl EditForm {
             Load::Loads(ls) => ls.iter().sum::<f64>() / ls.len().max(1) as f64,
         };
         let constructed = match &worm.gait {
-            GaitSpec::Constructed {
+            Some(GaitSpec::Constructed {
                 resting,
                 wave,
                 amplitude,
                 period,
                 ..
-            } => Some((*resting, *wave == WaveSpec::TailToHead, *amplitude, *period)),
-            GaitSpec::Links(_) => None,
+            }) => Some((*resting, *wave == WaveSpec::TailToHead, *amplitude, *period)),
+            _ => None,
         };
         Self {
             points: worm.points,
             mass: worm.mass,
             drag: worm.drag,
             load,
-            frictionless: scene.terrain.ground == GroundLaw::Frictionless,
+            ground: scene.terrain.ground,
             constructed,
         }
     }
@@ -57,24 +58,20 @@ impl EditForm {
     /// `scene` with the form's values, validated like a scene file.
     pub fn apply_to(&self, scene: &Scene) -> Result<Scene, String> {
         let mut scene = scene.clone();
-        scene.terrain.ground = if self.frictionless {
-            GroundLaw::Frictionless
-        } else {
-            GroundLaw::Spikes
-        };
+        scene.terrain.ground = self.ground;
         let worm = &mut scene.worms[0];
         worm.mass = self.mass;
         worm.drag = self.drag;
         worm.load = Load::Uniform(self.load);
         if let (
             Some((a, reversed, amplitude, period)),
-            GaitSpec::Constructed {
+            Some(GaitSpec::Constructed {
                 resting,
                 wave,
                 amplitude: eps,
                 period: t,
                 ..
-            },
+            }),
         ) = (self.constructed, &mut worm.gait)
         {
             worm.points = self.points;
@@ -256,13 +253,20 @@ fn status(ui: &mut egui::Ui, sim: &Simulation) {
     let session = &sim.0;
     for (w, worm) in session.scene.worms.iter().enumerate() {
         let scan = &session.scans[w];
-        let theory = session.theories[w].state();
         ui.label(egui::RichText::new(format!("worm `{}`", worm.name)).strong());
-        ui.label(format!("σ(t) = {:.4}   w = {:.4}", theory.sigma, theory.w));
+        ui.label(format!(
+            "theory: {}",
+            session.scene.theory_model(w, scan.sigma_min)
+        ));
+        if let Some((sigma, skid)) = session.theories[w].central() {
+            ui.label(format!("σ(t) = {sigma:.4}   w = {skid:.4}"));
+        }
+        let mean_load = worm
+            .model(&session.scene.physics, session.scene.terrain.shape)
+            .mean_load();
         ui.label(format!(
             "Γ* = {:.4}, no-skid threshold Γ0 = {:.4}",
-            session.theories[w].worm().mean_load(),
-            scan.no_skid_load
+            mean_load, scan.no_skid_load
         ));
         ui.label(format!(
             "spike strength needed λ̂ ≥ {:.4}",
@@ -329,7 +333,7 @@ fn editor(ui: &mut egui::Ui, state: &mut AppState, restart: &mut MessageWriter<R
         ui.add(egui::DragValue::new(&mut form.load).speed(0.1));
         ui.end_row();
         ui.label("ground");
-        ui.checkbox(&mut form.frictionless, "frictionless (no spikes)");
+        ground_picker(ui, &mut form.ground);
         ui.end_row();
     });
     if ui.button("apply and restart").clicked() {
@@ -340,4 +344,20 @@ fn editor(ui: &mut egui::Ui, state: &mut AppState, restart: &mut MessageWriter<R
             Err(error) => state.error = Some(format!("edit refused: {error}")),
         }
     }
+}
+
+/// Spikes, spikes of finite strength (with their λ̂) or frictionless ground.
+fn ground_picker(ui: &mut egui::Ui, ground: &mut GroundLaw) {
+    ui.horizontal(|ui| {
+        let strength = match ground {
+            GroundLaw::FiniteSpikes { strength } => *strength,
+            _ => 10.0,
+        };
+        ui.radio_value(ground, GroundLaw::Spikes, "spikes");
+        ui.radio_value(ground, GroundLaw::FiniteSpikes { strength }, "finite λ̂");
+        ui.radio_value(ground, GroundLaw::Frictionless, "none");
+        if let GroundLaw::FiniteSpikes { strength } = ground {
+            ui.add(egui::DragValue::new(strength).range(0.01..=1e4).speed(0.1));
+        }
+    });
 }

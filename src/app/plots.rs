@@ -102,8 +102,11 @@ fn speed(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)], kinematic_mean: f
 }
 
 fn sigma(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
+    if shown.first().is_some_and(|(_, r)| r[0].sigma.is_none()) {
+        return link_lengths(ui, shown);
+    }
     ui.label("σ(t), skidding shaded");
-    let sigma = series(shown, |s| s.sigma);
+    let sigma = series(shown, |s| s.sigma.unwrap_or(f64::NAN));
     let (lo, hi) = sigma
         .points()
         .iter()
@@ -111,7 +114,7 @@ fn sigma(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
     let times: Vec<f64> = shown.iter().map(|(t, _)| *t).collect();
     let skid_top: Vec<f64> = shown
         .iter()
-        .map(|(_, r)| if r[0].w > 0.0 { hi } else { lo })
+        .map(|(_, r)| if r[0].w > Some(0.0) { hi } else { lo })
         .collect();
     let bottom = vec![lo; times.len()];
     Plot::new("sigma").allow_scroll(false).show(ui, |plot| {
@@ -121,6 +124,29 @@ fn sigma(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
         );
         plot.hline(HLine::new("σ = 0", 0.0).color(egui::Color32::GRAY));
         plot.line(Line::new("σ", sigma).color(egui::Color32::from_rgb(255, 200, 80)));
+    });
+}
+
+/// Under dynamic drives: the link lengths, simulation solid, theory dashed.
+fn link_lengths(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
+    ui.label("link lengths l_j(t): simulation solid, theory dashed");
+    let links = shown
+        .first()
+        .map_or(0, |(_, r)| r[0].sim.positions.len() - 1);
+    Plot::new("lengths").allow_scroll(false).show(ui, |plot| {
+        for j in 0..links {
+            plot.line(Line::new(
+                format!("l{}", j + 1),
+                series(shown, |s| s.sim.positions[j] - s.sim.positions[j + 1]),
+            ));
+            plot.line(
+                Line::new(
+                    format!("theory l{}", j + 1),
+                    series(shown, |s| s.theory_positions[j] - s.theory_positions[j + 1]),
+                )
+                .style(LineStyle::dashed_loose()),
+            );
+        }
     });
 }
 

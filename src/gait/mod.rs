@@ -11,9 +11,11 @@
 //! Both implement [`LinkProgram`], which is all the theory and the drives read.
 
 pub mod constructed;
+pub mod drive;
 pub mod harmonic;
 
 pub use constructed::{ConstructedGait, Wave};
+pub use drive::{Drive, MimicInput, SineForces};
 pub use harmonic::{HarmonicGait, Sine};
 
 use crate::theory::{LinkProgram, LinkState};

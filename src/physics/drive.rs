@@ -11,6 +11,12 @@
 //! (Soft position motors lag and cost 1–9 % of the speed; stiff position
 //! motors with substeps overshoot.)
 //!
+//! **Dynamic drives (spec 01 §5, §6).** The actuator's spring and damper
+//! are the link joint's force-based position motor (built once, see
+//! [`LinkMotor`](super::worm::LinkMotor)); the input u_j(t) is an impressed
+//! force pair, +u_j on the rear point j and −u_j on the front point j − 1
+//! (tension positive), evaluated at the step's midpoint.
+//!
 //! **Loads and drag.** Γ_i and the Stokes drag are forces, reset every step.
 //! The drag is applied in its implicit-Euler form −k0 ẋ_i / (1 + k0 dt/m):
 //! first order like the explicit −k0 ẋ_i, but stable for any k0 dt/m (the
@@ -22,6 +28,7 @@ use rapier2d::prelude::*;
 
 use super::worm::{MOTOR_GAIN, WormBodies};
 use crate::theory::LinkProgram;
+use crate::theory::dynamic::Actuators;
 
 /// Sets the link motors of one worm so that l_j reaches L_j(`t_next`) after a step of `dt`.
 pub fn drive_links(
@@ -45,24 +52,38 @@ pub fn drive_links(
     }
 }
 
-/// Applies Γ_i (backward) and the Stokes drag to every point of a worm of point mass `mass`.
-pub fn apply_loads(
-    worm: &WormBodies,
-    loads: &[f64],
-    drag: f64,
-    mass: f64,
-    dt: f64,
-    bodies: &mut RigidBodySet,
-) {
-    let implicit = 1.0 / (1.0 + drag * dt / mass);
-    for (&handle, &load) in worm.points.iter().zip(loads) {
-        if let Some(body) = bodies.get_mut(handle) {
-            let v = body.linvel().x as f64;
-            body.reset_forces(false);
-            body.add_force(
-                Vector::new((-load - drag * v * implicit) as f32, 0.0),
-                false,
-            );
+/// The input forces u_j of a dynamic drive at `t` (0-based links).
+pub fn input_forces(actuators: &Actuators, links: usize, t: f64) -> Vec<f64> {
+    (0..links).map(|j| actuators.input.force(j, t)).collect()
+}
+
+/// The impressed forces of one step on a worm of point mass `mass`: Γ_i
+/// (backward), the Stokes drag, the input pairs ±u_j and `extra` (the
+/// friction joints' offsets), replacing last step's forces.
+pub struct ImpressedForces<'a> {
+    pub loads: &'a [f64],
+    pub drag: f64,
+    pub mass: f64,
+    pub inputs: &'a [f64],
+    pub extra: &'a [f64],
+}
+
+impl ImpressedForces<'_> {
+    pub fn apply(&self, worm: &WormBodies, dt: f64, bodies: &mut RigidBodySet) {
+        let implicit = 1.0 / (1.0 + self.drag * dt / self.mass);
+        for (i, &handle) in worm.points.iter().enumerate() {
+            // Point i is the front of link i (0-based) and the rear of link i − 1.
+            let front_of = self.inputs.get(i).copied().unwrap_or(0.0);
+            let rear_of = i.checked_sub(1).and_then(|j| self.inputs.get(j)).copied();
+            let force = -self.loads[i] + self.extra[i] - front_of + rear_of.unwrap_or(0.0);
+            if let Some(body) = bodies.get_mut(handle) {
+                let v = body.linvel().x as f64;
+                body.reset_forces(false);
+                body.add_force(
+                    Vector::new((force - self.drag * v * implicit) as f32, 0.0),
+                    false,
+                );
+            }
         }
     }
 }

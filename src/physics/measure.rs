@@ -20,6 +20,9 @@ pub struct WormMeasurement {
     pub link_forces: Vec<f64>,
     /// l_j − L_j(t): how far each link is from its program (kinematic drive).
     pub link_errors: Vec<f64>,
+    /// Points sliding backward on a ground law that should hold them (a
+    /// spike of finite strength giving way).
+    pub sliding_back: Vec<bool>,
 }
 
 impl WormMeasurement {
@@ -72,5 +75,6 @@ pub fn measure(
         spike_forces: worm.spikes.iter().map(spike_force).collect(),
         link_forces: worm.links.iter().map(link_force).collect(),
         link_errors: Vec::new(),
+        sliding_back: Vec::new(),
     }
 }

@@ -5,13 +5,14 @@ use std::sync::Arc;
 
 use rapier2d::prelude::*;
 
-use super::drive::{apply_loads, drive_links};
-use super::ground::GroundHooks;
+use super::drive::{ImpressedForces, drive_links, input_forces};
+use super::ground::{GroundHooks, friction_forces, set_friction_bounds, update_slip};
 use super::measure::{WormMeasurement, measure};
-use super::worm::{WormBodies, WormLayout, build, build_ground};
-use crate::gait::Gait;
+use super::worm::{LinkMotor, WormBodies, WormLayout, build, build_ground};
+use crate::gait::{Drive, Gait};
 use crate::scene::Scene;
 use crate::theory::LinkProgram;
+use crate::theory::ground::{GroundLaw, Slip};
 
 /// Contact stiffness against the fixed ground: natural frequency (Hz) and
 /// damping ratio. Rapier's default (60 Hz, ζ = 10) lets a loaded spike creep
@@ -35,7 +36,18 @@ pub enum PhysicsError {
 pub struct SimWorm {
     pub name: String,
     pub bodies: WormBodies,
+    /// The link program: prescribed (kinematic drive), mimicked, or l0 held
+    /// (prescribed forces).
     pub gait: Arc<Gait>,
+    /// Whether the links are meant to follow `gait` (false for prescribed forces).
+    pub follows_gait: bool,
+    pub drive: Drive,
+    /// The ground law of every point and its slip state.
+    pub laws: Vec<GroundLaw>,
+    pub slip: Vec<Slip>,
+    /// The input forces u_j and friction offsets applied in the last step.
+    inputs: Vec<f64>,
+    offsets: Vec<f64>,
     pub rest_length: f64,
     /// Γ_i from the scene (the slope's share comes from tilted gravity).
     pub loads: Vec<f64>,
@@ -73,24 +85,39 @@ impl PhysicsWorld {
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
         let mut joints = ImpulseJointSet::new();
-        let ground = build_ground(&mut bodies, &mut colliders);
+        let (ground_body, ground) = build_ground(&mut bodies, &mut colliders);
         let worms = scene
             .worms
             .iter()
             .map(|spec| {
                 let gait = Arc::new(spec.gait());
-                let mut positions = vec![spec.start];
-                for j in 0..gait.link_count() {
-                    positions.push(positions[j] - gait.link(j, 0.0).length);
-                }
-                let spiked = spec.spike_mask();
+                let positions = spec.initial_positions(&gait);
+                let laws = spec.ground_laws(scene.terrain.ground);
+                let model = spec.model(&scene.physics, scene.terrain.shape);
+                let drive = spec.drive(&gait, &model);
+                let links = match &drive {
+                    Drive::Kinematic => LinkMotor::Velocity,
+                    Drive::Actuated(a) if a.stiffness == 0.0 && a.damping == 0.0 => LinkMotor::Free,
+                    Drive::Actuated(a) => LinkMotor::Spring {
+                        stiffness: a.stiffness as f32,
+                        damping: a.damping as f32,
+                        rest_length: a.rest_length as f32,
+                    },
+                };
                 let layout = WormLayout {
                     mass: spec.mass as f32,
                     rest_length: spec.rest_length as f32,
                     positions: &positions,
-                    spiked: &spiked,
+                    laws: &laws,
+                    links,
                 };
-                let worm_bodies = build(&layout, &mut bodies, &mut colliders, &mut joints);
+                let worm_bodies = build(
+                    &layout,
+                    ground_body,
+                    &mut bodies,
+                    &mut colliders,
+                    &mut joints,
+                );
                 let support_height = bodies
                     .get(worm_bodies.points[0])
                     .map_or(0.0, |b| b.translation().y as f64);
@@ -98,6 +125,12 @@ impl PhysicsWorld {
                     name: spec.name.clone(),
                     bodies: worm_bodies,
                     gait,
+                    follows_gait: spec.gait.is_some(),
+                    drive,
+                    slip: vec![Slip::Resting; laws.len()],
+                    inputs: Vec::new(),
+                    offsets: vec![0.0; laws.len()],
+                    laws,
                     rest_length: spec.rest_length,
                     loads: spec.loads(),
                     drag: spec.drag,
@@ -156,26 +189,35 @@ impl PhysicsWorld {
         self.steps as f64 * self.dt
     }
 
-    /// Drive: motor targets for t + dt, loads and drag (DESIGN.md data flow, step 1–2).
+    /// Drive: motor targets for t + dt or input forces, friction bounds,
+    /// loads and drag (DESIGN.md data flow, step 1–2).
     pub fn apply_drives(&mut self) {
         let t_next = (self.steps + 1) as f64 * self.dt;
-        for worm in &self.worms {
-            drive_links(
-                &worm.bodies,
-                worm.gait.as_ref(),
-                t_next,
-                self.dt,
-                &self.bodies,
-                &mut self.joints,
-            );
-            apply_loads(
-                &worm.bodies,
-                &worm.loads,
-                worm.drag,
-                worm.mass,
-                self.dt,
-                &mut self.bodies,
-            );
+        for worm in &mut self.worms {
+            match &worm.drive {
+                Drive::Kinematic => drive_links(
+                    &worm.bodies,
+                    worm.gait.as_ref(),
+                    t_next,
+                    self.dt,
+                    &self.bodies,
+                    &mut self.joints,
+                ),
+                Drive::Actuated(actuators) => {
+                    let middle = t_next - 0.5 * self.dt;
+                    worm.inputs = input_forces(actuators, worm.bodies.links.len(), middle);
+                }
+            }
+            worm.offsets =
+                set_friction_bounds(&worm.bodies, &worm.laws, &worm.slip, &mut self.joints);
+            ImpressedForces {
+                loads: &worm.loads,
+                drag: worm.drag,
+                mass: worm.mass,
+                inputs: &worm.inputs,
+                extra: &worm.offsets,
+            }
+            .apply(&worm.bodies, self.dt, &mut self.bodies);
         }
     }
 
@@ -202,6 +244,15 @@ impl PhysicsWorld {
             hooks,
             &(),
         );
+        for worm in &mut self.worms {
+            update_slip(
+                &worm.bodies,
+                &mut worm.slip,
+                &self.bodies,
+                &self.joints,
+                self.params.dt,
+            );
+        }
         self.steps += 1;
     }
 
@@ -218,14 +269,24 @@ impl PhysicsWorld {
             &self.joints,
             &self.narrow_phase,
         );
-        let mut program = Vec::new();
-        worm.gait.links(self.time(), &mut program);
-        m.link_errors = m
-            .lengths()
-            .iter()
-            .zip(&program)
-            .map(|(l, p)| l - p.length)
-            .collect();
+        let friction = friction_forces(&worm.bodies, &worm.offsets, self.dt, &self.joints);
+        for (lambda, g) in m.spike_forces.iter_mut().zip(friction) {
+            *lambda += g;
+        }
+        m.sliding_back = worm.slip.iter().map(|s| *s == Slip::Backward).collect();
+        for (mu, u) in m.link_forces.iter_mut().zip(&worm.inputs) {
+            *mu += u;
+        }
+        if worm.follows_gait {
+            let mut program = Vec::new();
+            worm.gait.links(self.time(), &mut program);
+            m.link_errors = m
+                .lengths()
+                .iter()
+                .zip(&program)
+                .map(|(l, p)| l - p.length)
+                .collect();
+        }
         m
     }
 
@@ -265,12 +326,14 @@ impl PhysicsWorld {
         {
             return fail(format!("point {i} left the ground (height {h:.4})"));
         }
-        if let Some((j, e)) = m
-            .link_errors
-            .iter()
-            .enumerate()
-            .find(|(_, e)| e.abs() > limit)
-        {
+        // Only rigid motors promise to hold the program; a dynamic drive's
+        // links may leave it (skidding changes the link dynamics).
+        let held = if worm.drive.is_kinematic() {
+            m.link_errors.as_slice()
+        } else {
+            &[]
+        };
+        if let Some((j, e)) = held.iter().enumerate().find(|(_, e)| e.abs() > limit) {
             return fail(format!(
                 "link {} is {e:+.4} off its programmed length",
                 j + 1

@@ -1,9 +1,12 @@
 //! Builds one worm in a rapier world: a dynamic body per mass point, a
-//! prismatic joint per link, support and spike colliders.
+//! prismatic joint per link, support colliders, and per point the ground
+//! law's constraint: a spike collider (ratchet) or a ground friction joint
+//! (Coulomb laws, see [`super::ground`]).
 
 use rapier2d::prelude::*;
 
 use super::ground::SPIKE_TAG;
+use crate::theory::ground::GroundLaw;
 
 /// Collision group of the ground.
 pub const GROUND_GROUP: Group = Group::GROUP_1;
@@ -27,8 +30,10 @@ pub const MOTOR_GAIN: f32 = 1e9;
 #[derive(Clone, Debug)]
 pub struct WormBodies {
     pub points: Vec<RigidBodyHandle>,
-    /// The spike collider of each point in K, `None` for points without spikes.
+    /// The spike collider of each ratchet point, `None` for the others.
     pub spikes: Vec<Option<ColliderHandle>>,
+    /// The ground friction joint of each Coulomb point, `None` for the others.
+    pub friction: Vec<Option<ImpulseJointHandle>>,
     /// Link j (0-based) joins body `points[j + 1]` (rear, body 1) to `points[j]`
     /// (front, body 2), so the joint coordinate is l_j = x_{j−1} − x_j.
     pub links: Vec<ImpulseJointHandle>,
@@ -40,12 +45,32 @@ pub struct WormLayout<'a> {
     pub rest_length: f32,
     /// Initial x of every point, head first.
     pub positions: &'a [f64],
-    pub spiked: &'a [bool],
+    /// The ground law of every point.
+    pub laws: &'a [GroundLaw],
+    pub links: LinkMotor,
+}
+
+/// What the prismatic joint of a link does along its axis.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LinkMotor {
+    /// A rigid velocity motor, retargeted every step (kinematic drive).
+    Velocity,
+    /// The actuator's spring c and damper k00 towards l0, as rapier's
+    /// force-based position motor: an implicit spring, stable for any
+    /// stiffness (dynamic drive II).
+    Spring {
+        stiffness: f32,
+        damping: f32,
+        rest_length: f32,
+    },
+    /// Free along the axis: only impressed forces act (dynamic drive I).
+    Free,
 }
 
 /// Inserts a worm into the sets; points rest on the ground at y = 0.
 pub fn build(
     layout: &WormLayout,
+    ground: RigidBodyHandle,
     bodies: &mut RigidBodySet,
     colliders: &mut ColliderSet,
     joints: &mut ImpulseJointSet,
@@ -55,7 +80,8 @@ pub fn build(
     let groups = InteractionGroups::new(WORM_GROUP, GROUND_GROUP, InteractionTestMode::And);
     let mut points = Vec::new();
     let mut spikes = Vec::new();
-    for (&x, &spiked) in layout.positions.iter().zip(layout.spiked) {
+    let mut friction = Vec::new();
+    for (&x, law) in layout.positions.iter().zip(layout.laws) {
         let body = RigidBodyBuilder::dynamic()
             .translation(Vector::new(x as f32, radius))
             .lock_rotations()
@@ -70,7 +96,7 @@ pub fn build(
             .restitution(0.0)
             .collision_groups(groups);
         colliders.insert_with_parent(support, handle, bodies);
-        let spike = spiked.then(|| {
+        let spike = (*law == GroundLaw::Ratchet).then(|| {
             let r = SPIKE_RADIUS * l0;
             let spike = ColliderBuilder::ball(r)
                 .translation(Vector::new(0.0, -(radius - r) - SPIKE_DEPTH * l0))
@@ -81,30 +107,56 @@ pub fn build(
                 .user_data(SPIKE_TAG);
             colliders.insert_with_parent(spike, handle, bodies)
         });
+        let joint = matches!(law, GroundLaw::Coulomb(_)).then(|| {
+            // Free in every direction; the motor on x is the friction
+            // constraint, its bounds set every step.
+            let joint = GenericJointBuilder::new(JointAxesMask::empty())
+                .motor_model(JointAxis::LinX, MotorModel::AccelerationBased)
+                .motor_velocity(JointAxis::LinX, 0.0, MOTOR_GAIN)
+                .motor_max_force(JointAxis::LinX, 0.0)
+                .build();
+            joints.insert(ground, handle, joint, true)
+        });
         points.push(handle);
         spikes.push(spike);
+        friction.push(joint);
     }
     let links = points
         .windows(2)
         .map(|pair| {
-            let joint = PrismaticJointBuilder::new(Vector::X)
-                .contacts_enabled(false)
-                .motor_model(MotorModel::AccelerationBased)
-                .motor_velocity(0.0, MOTOR_GAIN)
-                .build();
-            joints.insert(pair[1], pair[0], joint, true)
+            let builder = PrismaticJointBuilder::new(Vector::X).contacts_enabled(false);
+            let joint = match layout.links {
+                LinkMotor::Velocity => builder
+                    .motor_model(MotorModel::AccelerationBased)
+                    .motor_velocity(0.0, MOTOR_GAIN),
+                LinkMotor::Spring {
+                    stiffness,
+                    damping,
+                    rest_length,
+                } => builder.motor_model(MotorModel::ForceBased).motor_position(
+                    rest_length,
+                    stiffness,
+                    damping,
+                ),
+                LinkMotor::Free => builder,
+            };
+            joints.insert(pair[1], pair[0], joint.build(), true)
         })
         .collect();
     WormBodies {
         points,
         spikes,
+        friction,
         links,
     }
 }
 
 /// The ground: a fixed half-space below y = 0, frictionless for everything
 /// but what the hooks make of spike contacts.
-pub fn build_ground(bodies: &mut RigidBodySet, colliders: &mut ColliderSet) -> ColliderHandle {
+pub fn build_ground(
+    bodies: &mut RigidBodySet,
+    colliders: &mut ColliderSet,
+) -> (RigidBodyHandle, ColliderHandle) {
     let ground = bodies.insert(RigidBodyBuilder::fixed());
     let collider = ColliderBuilder::halfspace(rapier2d::na::Unit::new_unchecked(Vector::Y))
         .friction(0.0)
@@ -114,5 +166,8 @@ pub fn build_ground(bodies: &mut RigidBodySet, colliders: &mut ColliderSet) -> C
             WORM_GROUP,
             InteractionTestMode::And,
         ));
-    colliders.insert_with_parent(collider, ground, bodies)
+    (
+        ground,
+        colliders.insert_with_parent(collider, ground, bodies),
+    )
 }

@@ -1,13 +1,15 @@
 //! The analytic prediction for a scene alone (`vermis theory`): thresholds,
-//! closed forms and the central equation's motion, without a simulation.
+//! closed forms and the theory's motion (the central equation, or the
+//! reference integrator under dynamic drives), without a simulation.
 
 use std::fmt;
 use std::sync::Arc;
 
 use crate::gait::Gait;
 use crate::scene::Scene;
+use crate::theory::dynamic::DynamicTheory;
 use crate::theory::thresholds::{Bump, MaximalSpeed, PeriodScan, maximal_speed, scan_period};
-use crate::theory::{CentralEquation, LinkProgram};
+use crate::theory::{LinkProgram, WormTheory};
 
 /// The theory of one worm of a scene.
 #[derive(Clone, Debug, PartialEq)]
@@ -24,7 +26,29 @@ pub struct WormPrediction {
     pub window: (f64, f64),
     /// Closed forms of spec 01 §4.4 for constructed gaits.
     pub closed_form: Option<ClosedForm>,
+    /// The theory's name, as in `report.json`.
+    pub model: String,
+    /// Whether σ and its thresholds describe this worm (it has a gait to follow).
+    pub has_gait: bool,
+    /// What the reference integrator adds under a dynamic drive.
+    pub dynamic: Option<DynamicPrediction>,
 }
+
+/// Per-point results of a dynamic drive over the averaging window.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DynamicPrediction {
+    /// Mean speed of every point.
+    pub point_speeds: Vec<f64>,
+    /// Largest ground (spike) force on every point.
+    pub peak_ground_forces: Vec<f64>,
+    /// ⟨P_a⟩ = ⟨−Σ μ_j l̇_j⟩.
+    pub actuator_power: f64,
+    /// Fraction of the window with no point at rest.
+    pub skid_fraction: f64,
+}
+
+/// Resolution at which a dynamic prediction samples peaks and power.
+const SAMPLES_PER_PERIOD: f64 = 2000.0;
 
 /// (2.49), (2.50), (2.53) and, for D² gaits without drag, (2.54)–(2.56).
 #[derive(Clone, Debug, PartialEq)]
@@ -40,7 +64,8 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
     scene
         .worms
         .iter()
-        .map(|spec| {
+        .enumerate()
+        .map(|(w, spec)| {
             let model = spec.model(&scene.physics, scene.terrain.shape);
             let gait = Arc::new(spec.gait());
             let scan = scan_period(gait.as_ref(), &model);
@@ -72,41 +97,155 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
             let period = gait.period();
             let settle = spec.gait_settle_time();
             let periods = ((scene.duration - settle) / period).floor().max(1.0);
-            let program: Arc<dyn LinkProgram> = gait;
-            let mut theory = CentralEquation::new(model, program, spec.start);
-            theory.advance(settle);
-            let start = theory.centre_of_mass();
-            for _ in 0..periods as usize {
-                theory.advance(period);
-            }
             let span = periods * period;
+            let (mean_speed, dynamic) = match scene.worm_theory(w, &gait) {
+                WormTheory::Kinematic(mut theory) => {
+                    theory.advance(settle);
+                    let start = theory.centre_of_mass();
+                    for _ in 0..periods as usize {
+                        theory.advance(period);
+                    }
+                    ((theory.centre_of_mass() - start) / span, None)
+                }
+                WormTheory::Dynamic(theory) => {
+                    let (speed, prediction) = predict_dynamic(theory, settle, span, period);
+                    (speed, Some(prediction))
+                }
+            };
             WormPrediction {
                 name: spec.name.clone(),
                 points: spec.points,
                 mean_load,
                 scan,
-                mean_speed: (theory.centre_of_mass() - start) / span,
+                mean_speed,
                 window: (settle, settle + span),
                 closed_form,
+                model: scene.theory_model(w, scan.sigma_min),
+                has_gait: spec.gait.is_some(),
+                dynamic,
             }
         })
         .collect()
 }
 
+/// Runs a dynamic theory over [settle, settle + span]: its c.o.m. mean speed and the per-point results.
+fn predict_dynamic(
+    mut theory: DynamicTheory,
+    settle: f64,
+    span: f64,
+    period: f64,
+) -> (f64, DynamicPrediction) {
+    let chunk = period / SAMPLES_PER_PERIOD;
+    let settle_chunks = (settle / chunk).round() as usize;
+    for _ in 0..settle_chunks {
+        theory.advance(chunk);
+    }
+    let start = theory.positions().to_vec();
+    let mut peaks = vec![0.0_f64; start.len()];
+    let (mut work, mut skidding) = (0.0, 0.0);
+    let chunks = (span / chunk).round() as usize;
+    for _ in 0..chunks {
+        theory.advance(chunk);
+        for (peak, g) in peaks.iter_mut().zip(theory.ground_forces()) {
+            *peak = peak.max(*g);
+        }
+        work += theory.last_work().actuator;
+        skidding += theory.skid_fraction() * chunk;
+    }
+    let point_speeds: Vec<f64> = theory
+        .positions()
+        .iter()
+        .zip(&start)
+        .map(|(x, x0)| (x - x0) / span)
+        .collect();
+    let mean_speed = point_speeds.iter().sum::<f64>() / point_speeds.len() as f64;
+    let prediction = DynamicPrediction {
+        point_speeds,
+        peak_ground_forces: peaks,
+        actuator_power: work / span,
+        skid_fraction: skidding / span,
+    };
+    (mean_speed, prediction)
+}
+
 impl fmt::Display for WormPrediction {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let s = &self.scan;
-        let regime = if s.sigma_min >= 0.0 {
-            "kinematic: σ ≥ 0 throughout, the kinematical theory (2.32) holds"
-        } else {
-            "skidding: σ < 0 in parts of the period, the central equation (2.33) governs"
+        let regime = match (&self.dynamic, s.sigma_min >= 0.0) {
+            (Some(_), _) => "dynamic drive: every point its own degree of freedom (spec 01 §5–§6)",
+            (None, true) => "kinematic: σ ≥ 0 throughout, the kinematical theory (2.32) holds",
+            (None, false) => {
+                "skidding: σ < 0 in parts of the period, the central equation (2.33) governs"
+            }
         };
-        writeln!(f, "worm `{}` (N = {}): {regime}", self.name, self.points)?;
+        writeln!(
+            f,
+            "worm `{}` (N = {}), theory `{}`: {regime}",
+            self.name, self.points, self.model
+        )?;
         writeln!(
             f,
             "  Γ* (loads + slope)            {:>12.6}",
             self.mean_load
         )?;
+        if self.has_gait {
+            self.gait_thresholds(f)?;
+        }
+        writeln!(
+            f,
+            "  mean speed of the theory      {:>12.6}   (t = {} to {})",
+            self.mean_speed, self.window.0, self.window.1
+        )?;
+        if let Some(d) = &self.dynamic {
+            let list = |v: &[f64]| {
+                v.iter()
+                    .map(|x| format!("{x:.5}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            writeln!(
+                f,
+                "  point mean speeds             [{}]",
+                list(&d.point_speeds)
+            )?;
+            writeln!(
+                f,
+                "  peak ground forces            [{}]",
+                list(&d.peak_ground_forces)
+            )?;
+            writeln!(
+                f,
+                "  actuator power ⟨P_a⟩          {:>12.6}",
+                d.actuator_power
+            )?;
+            writeln!(
+                f,
+                "  fraction with no point at rest{:>12.4}",
+                d.skid_fraction
+            )?;
+        }
+        if let Some(c) = &self.closed_form {
+            writeln!(
+                f,
+                "  closed forms: Γ0 = {:.6}, λ̂ ≥ {:.6}, v̄ = {:.6}",
+                c.no_skid_load, c.spike_strength_bound, c.mean_speed
+            )?;
+            if let Some(m) = &c.maximal {
+                writeln!(
+                    f,
+                    "  at this load (2.54)–(2.56): ω_max = {:.6}, v̄_max = {:.6}, needs λ̂ ≥ {:.6}",
+                    m.omega, m.mean_speed, m.spike_strength
+                )?;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl WormPrediction {
+    /// σ and the thresholds of the gait's kinematical theory (2.34), (2.49), (2.50), (2.53).
+    fn gait_thresholds(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let s = &self.scan;
         writeln!(
             f,
             "  σ over a period               [{:.6}, {:.6}]",
@@ -126,26 +265,6 @@ impl fmt::Display for WormPrediction {
             f,
             "  kinematic mean speed (2.53)   {:>12.6}",
             s.kinematic_mean_speed
-        )?;
-        writeln!(
-            f,
-            "  mean speed, central equation  {:>12.6}   (t = {} to {})",
-            self.mean_speed, self.window.0, self.window.1
-        )?;
-        if let Some(c) = &self.closed_form {
-            writeln!(
-                f,
-                "  closed forms: Γ0 = {:.6}, λ̂ ≥ {:.6}, v̄ = {:.6}",
-                c.no_skid_load, c.spike_strength_bound, c.mean_speed
-            )?;
-            if let Some(m) = &c.maximal {
-                writeln!(
-                    f,
-                    "  at this load (2.54)–(2.56): ω_max = {:.6}, v̄_max = {:.6}, needs λ̂ ≥ {:.6}",
-                    m.omega, m.mean_speed, m.spike_strength
-                )?;
-            }
-        }
-        Ok(())
+        )
     }
 }

@@ -1,17 +1,18 @@
 //! Trajectory samples for `trajectory.csv` and the app's plots.
 
 use crate::physics::WormMeasurement;
-use crate::theory::CentralEquation;
+use crate::theory::WormTheory;
 
 /// One sample of one worm.
 #[derive(Clone, Debug, PartialEq)]
 pub struct WormSample {
     pub sim: WormMeasurement,
     pub theory_positions: Vec<f64>,
-    /// The theory's spike resultant N λ* over the last step.
+    /// The theory's spike resultant Σλ (N λ* under kinematic drive) over the last step.
     pub theory_spike_sum: f64,
-    pub sigma: f64,
-    pub w: f64,
+    /// σ(t) and w of the central equation (kinematic drive only).
+    pub sigma: Option<f64>,
+    pub w: Option<f64>,
 }
 
 /// Samples at a fixed stride of steps, starting with t = 0.
@@ -41,15 +42,15 @@ impl Recorder {
     }
 
     /// Adds a sample at `t` from every worm's measurement and theory.
-    pub fn push(&mut self, t: f64, worms: &[(WormMeasurement, &CentralEquation)]) {
+    pub fn push(&mut self, t: f64, worms: &[(WormMeasurement, &WormTheory)]) {
         let row = worms
             .iter()
             .map(|(m, theory)| WormSample {
                 sim: m.clone(),
                 theory_positions: theory.positions(),
-                theory_spike_sum: theory.worm().points() as f64 * theory.state().lambda_star,
-                sigma: theory.state().sigma,
-                w: theory.state().w,
+                theory_spike_sum: theory.ground_sum(),
+                sigma: theory.central().map(|(sigma, _)| sigma),
+                w: theory.central().map(|(_, w)| w),
             })
             .collect();
         self.samples.push((t, row));

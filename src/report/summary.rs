@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use super::track::WormTrack;
+use super::track::{PowerTally, WormTrack};
 use crate::theory::thresholds::PeriodScan;
 
 /// The whole run.
@@ -35,6 +35,9 @@ pub struct WormReport {
 pub struct SimSummary {
     /// Centre-of-mass speed averaged over whole gait periods after the first.
     pub mean_speed: f64,
+    /// Every point's mean speed over the same periods (they differ under
+    /// prescribed forces, where the points drift apart).
+    pub point_speeds: Vec<f64>,
     /// Centre-of-mass displacement over the run.
     pub distance: f64,
     /// Largest per-period sum of backward displacements of one spiked point.
@@ -43,14 +46,55 @@ pub struct SimSummary {
     pub link_tracking_error: f64,
     /// Fraction of steps whose resting set equals the theory's.
     pub resting_set_agreement: f64,
-    /// RMS of Σλ − N λ* over the RMS of N λ* after the first period; only in
-    /// the kinematic regime (null when the theory predicts skidding, where
-    /// N λ* vanishes on whole intervals and a relative error means nothing).
+    /// RMS of Σλ − N λ* over the RMS of N λ* after the first period; only for
+    /// worms on a gait in the kinematic regime (null when the theory predicts
+    /// skidding, where N λ* vanishes on whole intervals, or under prescribed
+    /// forces, whose spike forces are impacts: a relative error means nothing).
     pub spike_force_rms_error: Option<f64>,
     /// Largest Σλ.
     pub max_spike_force_sum: f64,
     /// Fraction of steps with no resting spiked point.
     pub skid_fraction: f64,
+    /// Largest single spike (ground) force λ_i.
+    pub max_spike_force: f64,
+    /// Fraction of steps in which a spike of finite strength gave way (a
+    /// point slid backward on it); 0 for ideal spikes.
+    pub overload_fraction: f64,
+    /// The power balance over whole periods after the first.
+    pub power: PowerSummary,
+}
+
+/// Period means of the power balance (spec 01 §3.4, (2.26)–(2.30), V16):
+/// ⟨P_a⟩ = ⟨k0 Σẋ²⟩ + ⟨Σ Γ_i ẋ_i⟩ + ⟨ground dissipation⟩ + ΔE_kin / T.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct PowerSummary {
+    /// ⟨P_a⟩ = ⟨−Σ μ_j l̇_j⟩, the actuator power.
+    pub actuator: f64,
+    /// ⟨k0 Σ ẋ_i²⟩, dissipated by the Stokes drag.
+    pub drag: f64,
+    /// ⟨Σ Γ_i ẋ_i⟩, spent against the loads (slope included).
+    pub load: f64,
+    /// ⟨−Σ g_i ẋ_i⟩, dissipated by the ground law (0 for ideal spikes).
+    pub ground: f64,
+    /// Change of kinetic energy over the window, per time.
+    pub kinetic: f64,
+    /// |actuator − drag − load − ground − kinetic| over the largest of these
+    /// and the mean absolute actuator power.
+    pub imbalance: f64,
+}
+
+impl From<&PowerTally> for PowerSummary {
+    fn from(tally: &PowerTally) -> Self {
+        let [actuator, drag, load, ground, kinetic] = tally.means();
+        Self {
+            actuator,
+            drag,
+            load,
+            ground,
+            kinetic,
+            imbalance: tally.imbalance(),
+        }
+    }
 }
 
 /// What the theory predicts for the same worm and gait.
@@ -60,6 +104,8 @@ pub struct TheorySummary {
     /// `spiky-skidding` when the central equation predicts skidding phases.
     pub model: String,
     pub mean_speed: f64,
+    /// Every point's mean speed over the same periods.
+    pub point_speeds: Vec<f64>,
     pub distance: f64,
     /// Mean speed of the kinematical theory (w ≡ 0), the speed without skidding.
     pub kinematic_mean_speed: f64,
@@ -73,11 +119,40 @@ pub struct TheorySummary {
     pub spike_strength_bound: f64,
     /// Fraction of the run spent skidding.
     pub skid_fraction: f64,
+    /// λ̂ of spikes of finite strength (null for ideal spikes).
+    pub spike_strength: Option<f64>,
+    /// Whether λ̂ covers the strength the gait needs (2.50); null for ideal spikes.
+    pub spikes_hold: Option<bool>,
+    /// The theory's ⟨P_a⟩ over the same window (from its power balance).
+    pub actuator_power: f64,
+}
+
+/// What the report needs to know about a worm besides its track.
+pub struct WormContext<'a> {
+    pub name: &'a str,
+    /// Γ* including the slope.
+    pub mean_load: f64,
+    /// The theory's name (`theory.model`).
+    pub model: String,
+    /// λ̂ of spikes of finite strength.
+    pub spike_strength: Option<f64>,
+    /// Whether Σλ is compared with the theory's: the worm follows a gait in
+    /// its kinematic regime (the theory's spike forces are smooth there).
+    pub compare_spike_forces: bool,
 }
 
 impl WormReport {
     /// Summarises a finished track; `scan` is σ over one period at load Γ* = `mean_load`.
-    pub fn new(name: &str, track: &WormTrack, scan: &PeriodScan, mean_load: f64) -> Self {
+    pub fn new(context: WormContext, track: &WormTrack, scan: &PeriodScan) -> Self {
+        let WormContext {
+            name,
+            mean_load,
+            model,
+            spike_strength,
+            compare_spike_forces,
+        } = context;
+        let (sim_power, theory_power) = &track.power_at_mark;
+        let (sim_points, theory_points) = track.point_speeds().unwrap_or_default();
         let (sim_speed, theory_speed) = track.mean_speeds().unwrap_or((f64::NAN, f64::NAN));
         let (sim_skid, theory_skid) = track.skid_fractions();
         let l0 = track.setup().rest_length;
@@ -86,24 +161,24 @@ impl WormReport {
             points: track.setup().spiked.len(),
             sim: SimSummary {
                 mean_speed: sim_speed,
+                point_speeds: sim_points,
                 distance: track.last().0 - track.first.0,
                 max_backslip: track.max_backslip,
                 link_tracking_error: track.max_tracking_error / l0,
                 resting_set_agreement: track.resting_agreement(),
                 spike_force_rms_error: track
                     .spike_force_rms_error()
-                    .filter(|_| scan.sigma_min >= 0.0),
+                    .filter(|_| compare_spike_forces),
                 max_spike_force_sum: track.max_spike_force_sum,
                 skid_fraction: sim_skid,
+                max_spike_force: track.max_spike_force,
+                overload_fraction: track.overload_steps as f64 / track.steps().max(1) as f64,
+                power: sim_power.into(),
             },
             theory: TheorySummary {
-                model: if scan.sigma_min >= 0.0 {
-                    "spiky-kinematic"
-                } else {
-                    "spiky-skidding"
-                }
-                .to_string(),
+                model,
                 mean_speed: theory_speed,
+                point_speeds: theory_points,
                 distance: track.last().1 - track.first.1,
                 kinematic_mean_speed: scan.kinematic_mean_speed,
                 mean_load,
@@ -111,6 +186,9 @@ impl WormReport {
                 no_skid_load: scan.no_skid_load,
                 spike_strength_bound: scan.spike_strength_bound,
                 skid_fraction: theory_skid,
+                spike_strength,
+                spikes_hold: spike_strength.map(|s| s >= scan.spike_strength_bound),
+                actuator_power: theory_power.means()[0],
             },
             relative_error: ((sim_speed - theory_speed) / theory_speed).abs(),
         }
@@ -171,6 +249,36 @@ impl Report {
                 w.theory.spike_strength_bound,
                 w.sim.max_spike_force_sum,
             );
+            let p = &w.sim.power;
+            out += &format!(
+                "{}: power ⟨P_a⟩ = {:.5} = drag {:.5} + loads {:.5} + ground {:.5} + ΔE/T {:.5} (imbalance {:.2e}); theory ⟨P_a⟩ = {:.5}\n",
+                w.name,
+                p.actuator,
+                p.drag,
+                p.load,
+                p.ground,
+                p.kinetic,
+                p.imbalance,
+                w.theory.actuator_power,
+            );
+            if let Some(strength) = w.theory.spike_strength {
+                out += &format!(
+                    "{}: spikes of strength λ̂ = {strength:.4} {} (largest spike force {:.4}); they gave way in {:.1}% of the steps{}\n",
+                    w.name,
+                    if w.theory.spikes_hold == Some(true) {
+                        "hold the gait by (2.50)"
+                    } else {
+                        "are too weak for the gait by (2.50)"
+                    },
+                    w.sim.max_spike_force,
+                    100.0 * w.sim.overload_fraction,
+                    if w.sim.overload_fraction > 0.0 {
+                        ": OVERLOADED, the worm slips back"
+                    } else {
+                        ""
+                    },
+                );
+            }
         }
         out
     }

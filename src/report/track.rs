@@ -2,7 +2,7 @@
 
 use crate::gait::Gait;
 use crate::physics::WormMeasurement;
-use crate::theory::{CentralEquation, LinkProgram};
+use crate::theory::{LinkProgram, WormTheory};
 
 /// Relative velocity threshold under which a point counts as resting:
 /// 1e-2 of the gait's characteristic speed (stroke / period).
@@ -22,11 +22,20 @@ pub struct TrackSetup {
     pub gait_step: Option<f64>,
     /// Speed under which a point counts as resting.
     pub rest_speed: f64,
+    /// Point mass m, drag k0 and loads Γ_i (slope included), for the power balance.
+    pub mass: f64,
+    pub drag: f64,
+    pub loads: Vec<f64>,
 }
 
 impl TrackSetup {
     /// The setup for a gait on a worm with spike set `spiked` and rest length l0.
-    pub fn new(gait: &Gait, spiked: Vec<bool>, rest_length: f64, settle: f64) -> Self {
+    pub fn new(
+        gait: &Gait,
+        model: &crate::theory::WormModel,
+        rest_length: f64,
+        settle: f64,
+    ) -> Self {
         let period = gait.period();
         let (stroke, gait_step) = match gait {
             Gait::Constructed(g) => {
@@ -41,8 +50,17 @@ impl TrackSetup {
                 None,
             ),
         };
+        // Links held at l0 (prescribed forces): a tenth of l0 per period.
+        let stroke = if stroke > 0.0 {
+            stroke
+        } else {
+            0.1 * rest_length
+        };
         Self {
-            spiked,
+            spiked: model.spiked.clone(),
+            mass: model.mass,
+            drag: model.drag,
+            loads: model.loads.clone(),
             rest_length,
             period,
             settle,
@@ -59,6 +77,126 @@ struct LastStep {
     /// x* of (sim, theory).
     com: (f64, f64),
     positions: Vec<f64>,
+    theory_positions: Vec<f64>,
+    /// ẋ_i of (sim, theory).
+    velocities: (Vec<f64>, Vec<f64>),
+}
+
+pub use crate::theory::dynamic::Work;
+
+impl Work {
+    /// The work of a step of `dt` from velocities `before` to `after`, with
+    /// link forces `mu` and ground forces `g` over the step. Every force is
+    /// multiplied by the step's mean velocity (v_k + v_{k+1})/2: with
+    /// impulses constant over a step that is exactly their share of the
+    /// kinetic-energy change (m Δv · v̄ = Δ(m v²/2)), so the balance holds
+    /// step by step, impacts included (the velocity rapier moves the point
+    /// with, v_{k+1}, would overcount the work by F² dt²/2m per step).
+    /// Without `mu` (kinematic drive, where μ is a reaction the theory does
+    /// not compute) the actuator's work is what the balance leaves for it.
+    pub fn of_step(
+        setup: &TrackSetup,
+        dt: f64,
+        before: &[f64],
+        after: &[f64],
+        mu: Option<&[f64]>,
+        g: &[f64],
+    ) -> Self {
+        let mid: Vec<f64> = before
+            .iter()
+            .zip(after)
+            .map(|(a, b)| 0.5 * (a + b))
+            .collect();
+        let drag = setup.drag * mid.iter().map(|v| v * v).sum::<f64>() * dt;
+        let load = setup
+            .loads
+            .iter()
+            .zip(&mid)
+            .map(|(l, v)| l * v)
+            .sum::<f64>()
+            * dt;
+        let ground = -g.iter().zip(&mid).map(|(g, v)| g * v).sum::<f64>() * dt;
+        let actuator = match mu {
+            Some(mu) => {
+                -mu.iter()
+                    .zip(mid.windows(2))
+                    .map(|(mu, v)| mu * (v[0] - v[1]))
+                    .sum::<f64>()
+                    * dt
+            }
+            None => {
+                drag + load + ground + kinetic_energy(setup, after) - kinetic_energy(setup, before)
+            }
+        };
+        Self {
+            actuator,
+            drag,
+            load,
+            ground,
+        }
+    }
+}
+
+fn kinetic_energy(setup: &TrackSetup, v: &[f64]) -> f64 {
+    0.5 * setup.mass * v.iter().map(|v| v * v).sum::<f64>()
+}
+
+/// Work over the averaging window, for the power balance (spec 01 §3.4,
+/// (2.26)–(2.30), V16): what the actuators deliver, and where it goes.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PowerTally {
+    /// ∫ P_a = ∫ −Σ μ_j l̇_j, ∫ k0 Σ ẋ_i², ∫ Σ Γ_i ẋ_i (loads and slope),
+    /// ∫ −Σ g_i ẋ_i (dissipated by the ground law; 0 for ideal spikes).
+    pub work: Work,
+    /// ∫ |P_a|: the scale the imbalance is measured against when the mean
+    /// powers themselves vanish (prescribed forces without losses).
+    pub actuator_magnitude: f64,
+    /// Kinetic energy at the start of the window and now.
+    pub kinetic: Option<(f64, f64)>,
+    pub time: f64,
+}
+
+impl PowerTally {
+    /// Adds a step of `dt` that did `work` and ended with velocities `v`.
+    fn add(&mut self, setup: &TrackSetup, dt: f64, work: Work, before: &[f64], after: &[f64]) {
+        let (start, _) = self.kinetic.unwrap_or((kinetic_energy(setup, before), 0.0));
+        self.kinetic = Some((start, kinetic_energy(setup, after)));
+        self.work.actuator += work.actuator;
+        self.actuator_magnitude += work.actuator.abs();
+        self.work.drag += work.drag;
+        self.work.load += work.load;
+        self.work.ground += work.ground;
+        self.time += dt;
+    }
+
+    /// Period means: (actuator, drag, load, ground, kinetic-energy change rate).
+    pub fn means(&self) -> [f64; 5] {
+        let t = self.time.max(f64::MIN_POSITIVE);
+        let (start, end) = self.kinetic.unwrap_or_default();
+        let w = &self.work;
+        [
+            w.actuator / t,
+            w.drag / t,
+            w.load / t,
+            w.ground / t,
+            (end - start) / t,
+        ]
+    }
+
+    /// |⟨P_a⟩ − ⟨dissipation⟩ − ΔE_kin/T| relative to the largest term or ⟨|P_a|⟩.
+    pub fn imbalance(&self) -> f64 {
+        let [a, d, l, g, k] = self.means();
+        let magnitude = self.actuator_magnitude / self.time.max(f64::MIN_POSITIVE);
+        let scale = [a, d, l, g, k, magnitude]
+            .iter()
+            .map(|x| x.abs())
+            .fold(0.0, f64::max);
+        if scale > 0.0 {
+            (a - d - l - g - k).abs() / scale
+        } else {
+            0.0
+        }
+    }
 }
 
 /// Running statistics of one worm: simulation and theory side by side.
@@ -69,6 +207,8 @@ pub struct WormTrack {
     next_mark: f64,
     /// x* of (sim, theory) at every period boundary from `settle` on.
     pub marks: Vec<(f64, f64)>,
+    /// Every point's x (sim, theory) at the first and the latest period mark.
+    point_marks: Option<[(Vec<f64>, Vec<f64>); 2]>,
     /// x* of (sim, theory) at t = 0.
     pub first: (f64, f64),
     next_period_end: f64,
@@ -88,11 +228,19 @@ pub struct WormTrack {
     sim_skid_steps: u64,
     theory_skid_time: f64,
     elapsed: f64,
+    /// Steps in which some point slid backward on a spike of finite strength.
+    pub overload_steps: u64,
+    /// Largest single ground force λ_i.
+    pub max_spike_force: f64,
+    /// Power tallies (sim, theory) since `settle`, running and at the last period mark.
+    power: (PowerTally, PowerTally),
+    /// (sim, theory) power over whole periods after `settle`.
+    pub power_at_mark: (PowerTally, PowerTally),
 }
 
 impl WormTrack {
     /// Starts a track from the state at t = 0.
-    pub fn new(setup: TrackSetup, start: &WormMeasurement, theory: &CentralEquation) -> Self {
+    pub fn new(setup: TrackSetup, start: &WormMeasurement, theory: &WormTheory) -> Self {
         let first = (start.centre_of_mass(), theory.centre_of_mass());
         Self {
             next_mark: setup.settle,
@@ -102,8 +250,11 @@ impl WormTrack {
                 t: 0.0,
                 com: first,
                 positions: start.positions.clone(),
+                theory_positions: theory.positions(),
+                velocities: (start.velocities.clone(), theory.velocities()),
             },
             marks: Vec::new(),
+            point_marks: None,
             first,
             max_backslip: 0.0,
             max_tracking_error: 0.0,
@@ -117,12 +268,16 @@ impl WormTrack {
             sim_skid_steps: 0,
             theory_skid_time: 0.0,
             elapsed: 0.0,
+            overload_steps: 0,
+            max_spike_force: 0.0,
+            power: Default::default(),
+            power_at_mark: Default::default(),
             setup,
         }
     }
 
     /// Folds in the state after a step ending at `t`; `theory` has been advanced to `t`.
-    pub fn record(&mut self, t: f64, m: &WormMeasurement, theory: &CentralEquation) {
+    pub fn record(&mut self, t: f64, m: &WormMeasurement, theory: &WormTheory) {
         let LastStep {
             t: t0,
             com: (sim0, theory0),
@@ -130,10 +285,25 @@ impl WormTrack {
         } = self.previous;
         let dt = t - t0;
         let com = (m.centre_of_mass(), theory.centre_of_mass());
+        if t > self.setup.settle + 1e-9 * self.setup.period {
+            self.add_power(dt, m, theory);
+        }
         while t >= self.next_mark - 1e-9 * self.setup.period {
+            self.power_at_mark.clone_from(&self.power);
             let f = ((self.next_mark - t0) / dt).clamp(0.0, 1.0);
             self.marks
                 .push((sim0 + f * (com.0 - sim0), theory0 + f * (com.1 - theory0)));
+            let lerp = |a: &[f64], b: &[f64]| -> Vec<f64> {
+                a.iter().zip(b).map(|(a, b)| a + f * (b - a)).collect()
+            };
+            let mark = (
+                lerp(&self.previous.positions, &m.positions),
+                lerp(&self.previous.theory_positions, &theory.positions()),
+            );
+            match &mut self.point_marks {
+                Some([_, last]) => *last = mark,
+                None => self.point_marks = Some([mark.clone(), mark]),
+            }
             self.next_mark += self.setup.period;
         }
         for (i, (&x0, &x1)) in self.previous.positions.iter().zip(&m.positions).enumerate() {
@@ -150,12 +320,17 @@ impl WormTrack {
         }
         self.compare_resting(t, dt, m, theory);
         self.compare_spike_forces(t, m, theory);
+        if m.sliding_back.contains(&true) {
+            self.overload_steps += 1;
+        }
         self.steps += 1;
-        self.theory_skid_time += theory.state().skid_fraction * dt;
+        self.theory_skid_time += theory.skid_fraction() * dt;
         self.elapsed += dt;
         self.previous.t = t;
         self.previous.com = com;
         self.previous.positions.clone_from(&m.positions);
+        self.previous.theory_positions = theory.positions();
+        self.previous.velocities = (m.velocities.clone(), theory.velocities());
     }
 
     /// Σλ of the step against N λ* of the theory. Rapier integrates
@@ -164,14 +339,16 @@ impl WormTrack {
     /// steps and the impulse of the step ending at t_{k+1} is the theory's
     /// over [t_k − dt/2, t_k + dt/2]: the comparison uses that interval
     /// (second half of the previous theory step, first half of this one).
-    fn compare_spike_forces(&mut self, t: f64, m: &WormMeasurement, theory: &CentralEquation) {
+    fn compare_spike_forces(&mut self, t: f64, m: &WormMeasurement, theory: &WormTheory) {
         let force_sum: f64 = m.spike_forces.iter().sum();
         self.max_spike_force_sum = self.max_spike_force_sum.max(force_sum);
-        let (first, second) = theory.state().lambda_star_halves;
+        let largest = m.spike_forces.iter().copied().fold(0.0, f64::max);
+        self.max_spike_force = self.max_spike_force.max(largest);
+        let (first, second) = theory.ground_sum_halves();
         if let Some(previous) = self.previous_second_half
             && t > self.setup.settle
         {
-            let expected = theory.worm().points() as f64 * 0.5 * (previous + first);
+            let expected = 0.5 * (previous + first);
             self.force_error_sq += (force_sum - expected).powi(2);
             self.force_norm_sq += expected.powi(2);
         }
@@ -185,7 +362,30 @@ impl WormTrack {
         }
     }
 
-    fn compare_resting(&mut self, t: f64, dt: f64, m: &WormMeasurement, theory: &CentralEquation) {
+    /// One step of the power balance, sim and theory.
+    fn add_power(&mut self, dt: f64, m: &WormMeasurement, theory: &WormTheory) {
+        let (sim_before, theory_before) = &self.previous.velocities;
+        let sim = Work::of_step(
+            &self.setup,
+            dt,
+            sim_before,
+            &m.velocities,
+            Some(&m.link_forces),
+            &m.spike_forces,
+        );
+        self.power
+            .0
+            .add(&self.setup, dt, sim, sim_before, &m.velocities);
+        let after = theory.velocities();
+        let work = theory
+            .last_work()
+            .unwrap_or_else(|| Work::of_step(&self.setup, dt, theory_before, &after, None, &[]));
+        self.power
+            .1
+            .add(&self.setup, dt, work, theory_before, &after);
+    }
+
+    fn compare_resting(&mut self, t: f64, dt: f64, m: &WormMeasurement, theory: &WormTheory) {
         let resting = |v: &[f64]| -> Vec<bool> {
             v.iter()
                 .zip(&self.setup.spiked)
@@ -227,6 +427,14 @@ impl WormTrack {
         (span > 0.0).then(|| ((b.0 - a.0) / span, (b.1 - a.1) / span))
     }
 
+    /// Mean speed of every point over the same window as [`Self::mean_speeds`], (sim, theory).
+    pub fn point_speeds(&self) -> Option<(Vec<f64>, Vec<f64>)> {
+        let [(sim0, theory0), (sim1, theory1)] = self.point_marks.as_ref()?;
+        let span = (self.marks.len() - 1) as f64 * self.setup.period;
+        let speeds = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| (b - a) / span).collect();
+        (span > 0.0).then(|| (speeds(sim0, sim1), speeds(theory0, theory1)))
+    }
+
     /// Fraction of compared steps in which the simulated resting set equals the theory's.
     pub fn resting_agreement(&self) -> f64 {
         if self.rest_compared == 0 {
@@ -249,6 +457,11 @@ impl WormTrack {
             self.sim_skid_steps as f64 / steps,
             self.theory_skid_time / self.elapsed.max(f64::MIN_POSITIVE),
         )
+    }
+
+    /// Steps recorded.
+    pub fn steps(&self) -> u64 {
+        self.steps
     }
 
     /// The setup this track compares with.

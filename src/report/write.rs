@@ -44,11 +44,15 @@ pub fn write_trajectory(recorder: &Recorder, path: &Path) -> std::io::Result<()>
     writeln!(file, "{}", csv_header(recorder))?;
     for (t, row) in &recorder.samples {
         let mut line = format!("{t}");
-        let mut put = |v: f64| {
-            let _ = write!(line, ",{v}");
+        // Empty where a value is undefined (σ and w under dynamic drives).
+        let mut put = |v: Option<f64>| {
+            let _ = match v {
+                Some(v) => write!(line, ",{v}"),
+                None => write!(line, ","),
+            };
         };
         for s in row {
-            s.sim.positions.iter().for_each(|v| put(*v));
+            s.sim.positions.iter().for_each(|v| put(Some(*v)));
         }
         for s in row {
             for column in [
@@ -57,7 +61,7 @@ pub fn write_trajectory(recorder: &Recorder, path: &Path) -> std::io::Result<()>
                 &s.sim.link_forces,
                 &s.theory_positions,
             ] {
-                column.iter().for_each(|v| put(*v));
+                column.iter().for_each(|v| put(Some(*v)));
             }
             put(s.sigma);
             put(s.w);

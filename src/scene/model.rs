@@ -1,9 +1,17 @@
 //! What a validated scene means for the gait, theory and physics layers.
 
+use std::f64::consts::FRAC_PI_2;
+use std::sync::Arc;
+
 use super::schema::*;
-use crate::gait::{ConstructedGait, Gait, HarmonicGait, Sine, Wave};
+use crate::gait::{
+    ConstructedGait, Drive as LinkDrive, Gait, HarmonicGait, MimicInput, Sine, SineForces, Wave,
+};
+use crate::theory::dynamic::DynamicTheory;
+use crate::theory::dynamic::{Actuators, DynamicModel, ForceProgram};
+use crate::theory::ground::{Coulomb, GroundLaw as PointLaw};
 use crate::theory::thresholds::{Bump, ConstructedGaitData};
-use crate::theory::{LinkProgram, WormModel};
+use crate::theory::{CentralEquation, LinkProgram, WormModel, WormTheory};
 
 impl From<SineSpec> for Sine {
     fn from(s: SineSpec) -> Self {
@@ -14,6 +22,16 @@ impl From<SineSpec> for Sine {
             delay: s.delay,
             phase: s.phase,
             power: s.power,
+        }
+    }
+}
+
+impl GroundLaw {
+    /// λ̂ of spikes of finite strength.
+    pub fn strength(&self) -> Option<f64> {
+        match self {
+            GroundLaw::FiniteSpikes { strength } => Some(*strength),
+            _ => None,
         }
     }
 }
@@ -29,9 +47,33 @@ impl Shape {
 }
 
 impl WormSpec {
-    /// The link program of this worm.
+    /// The link program of this worm. Without a gait (dynamic drives with
+    /// prescribed forces) every link holds l0, with the input's period.
     pub fn gait(&self) -> Gait {
-        match &self.gait {
+        let Some(spec) = &self.gait else {
+            let held = Sine {
+                mean: self.rest_length,
+                amplitude: 0.0,
+                period: self.drive_period(),
+                delay: 0.0,
+                phase: 0.0,
+                power: 1,
+            };
+            return Gait::Harmonic(HarmonicGait {
+                links: vec![held; self.points - 1],
+            });
+        };
+        match spec {
+            GaitSpec::Inchworm { amplitude, omega } => Gait::Harmonic(HarmonicGait {
+                links: vec![Sine {
+                    mean: self.rest_length * (1.0 - amplitude),
+                    amplitude: self.rest_length * amplitude,
+                    period: std::f64::consts::TAU / omega,
+                    delay: 0.0,
+                    phase: FRAC_PI_2,
+                    power: 1,
+                }],
+            }),
             GaitSpec::Constructed {
                 resting,
                 wave,
@@ -60,6 +102,97 @@ impl WormSpec {
                 links: links.iter().map(|l| Sine::from(*l)).collect(),
             }),
         }
+    }
+
+    /// The longest period among the prescribed input forces (1 if there are none).
+    pub fn drive_period(&self) -> f64 {
+        let links = match &self.drive {
+            Drive::Force { links }
+            | Drive::ViscoElastic {
+                input: Input::Links(links),
+                ..
+            } => links.as_slice(),
+            _ => &[],
+        };
+        let period = links.iter().map(|l| l.period).fold(0.0, f64::max);
+        if period > 0.0 { period } else { 1.0 }
+    }
+
+    /// The link drive, with the gait it mimics where it has one and the
+    /// worm's Γ* (slope included) for the mimicking input.
+    pub fn drive(&self, gait: &Arc<Gait>, model: &WormModel) -> LinkDrive {
+        let (stiffness, damping, input): (f64, f64, Arc<dyn ForceProgram>) = match &self.drive {
+            Drive::Kinematic => return LinkDrive::Kinematic,
+            Drive::Force { links } => (0.0, 0.0, Arc::new(sine_forces(links))),
+            Drive::ViscoElastic {
+                stiffness,
+                damping,
+                input: Input::Links(links),
+            } => (*stiffness, *damping, Arc::new(sine_forces(links))),
+            Drive::ViscoElastic {
+                stiffness,
+                damping,
+                input: Input::Mimic,
+            } => (
+                *stiffness,
+                *damping,
+                Arc::new(MimicInput {
+                    gait: Arc::clone(gait),
+                    mass: self.mass,
+                    drag: self.drag,
+                    load: model.mean_load(),
+                    stiffness: *stiffness,
+                    damping: *damping,
+                    rest_length: self.rest_length,
+                }),
+            ),
+        };
+        LinkDrive::Actuated(Actuators {
+            stiffness,
+            damping,
+            rest_length: self.rest_length,
+            input,
+        })
+    }
+
+    /// The ground law of every point: the terrain's for points in K,
+    /// frictionless for the others.
+    pub fn ground_laws(&self, ground: GroundLaw) -> Vec<PointLaw> {
+        let law = match ground {
+            GroundLaw::Spikes => PointLaw::Ratchet,
+            GroundLaw::FiniteSpikes { strength } => {
+                PointLaw::Coulomb(Coulomb::finite_spike(strength))
+            }
+            GroundLaw::Frictionless => PointLaw::Frictionless,
+        };
+        self.spike_mask()
+            .into_iter()
+            .map(|k| if k { law } else { PointLaw::Frictionless })
+            .collect()
+    }
+
+    /// The dynamic-drive model of this worm, if its drive is dynamic.
+    pub fn dynamic_model(&self, scene: &Scene, gait: &Arc<Gait>) -> Option<DynamicModel> {
+        let model = self.model(&scene.physics, scene.terrain.shape);
+        match self.drive(gait, &model) {
+            LinkDrive::Kinematic => None,
+            LinkDrive::Actuated(actuators) => Some(DynamicModel {
+                mass: self.mass,
+                drag: self.drag,
+                ground: self.ground_laws(scene.terrain.ground),
+                loads: model.loads,
+                actuators,
+            }),
+        }
+    }
+
+    /// Initial x of every point: the head at `start`, links at the gait's l_j(0).
+    pub fn initial_positions(&self, gait: &Gait) -> Vec<f64> {
+        let mut positions = vec![self.start];
+        for j in 0..gait.link_count() {
+            positions.push(positions[j] - gait.link(j, 0.0).length);
+        }
+        positions
     }
 
     /// Membership of each point in the spike set K.
@@ -95,5 +228,47 @@ impl WormSpec {
         let gait = self.gait();
         let period = gait.period();
         period * (gait.periodic_from() / period).ceil().max(1.0)
+    }
+}
+
+fn sine_forces(links: &[SineSpec]) -> SineForces {
+    SineForces(links.iter().map(|l| Sine::from(*l)).collect())
+}
+
+impl Scene {
+    /// The theory of worm `w`: the central equation under kinematic drive,
+    /// the reference integrator under a dynamic drive.
+    pub fn worm_theory(&self, w: usize, gait: &Arc<Gait>) -> WormTheory {
+        let spec = &self.worms[w];
+        match spec.dynamic_model(self, gait) {
+            Some(model) => WormTheory::Dynamic(DynamicTheory::new(
+                model,
+                spec.initial_positions(gait),
+                gait.period(),
+            )),
+            None => {
+                let model = spec.model(&self.physics, self.terrain.shape);
+                let program: Arc<dyn LinkProgram> = gait.clone();
+                WormTheory::Kinematic(CentralEquation::new(model, program, spec.start))
+            }
+        }
+    }
+
+    /// The name of the theory worm `w` is compared with (`report.json`'s
+    /// `theory.model`): the ground (`spiky`, `finite-spikes`) and the drive
+    /// (`kinematic` or `skidding` by the sign of σ_min, `force`, `viscoelastic`).
+    pub fn theory_model(&self, w: usize, sigma_min: f64) -> String {
+        let ground = match self.terrain.ground {
+            GroundLaw::Spikes => "spiky",
+            GroundLaw::FiniteSpikes { .. } => "finite-spikes",
+            GroundLaw::Frictionless => "frictionless",
+        };
+        let drive = match &self.worms[w].drive {
+            Drive::Kinematic if sigma_min >= 0.0 => "kinematic",
+            Drive::Kinematic => "skidding",
+            Drive::Force { .. } => "force",
+            Drive::ViscoElastic { .. } => "viscoelastic",
+        };
+        format!("{ground}-{drive}")
     }
 }

@@ -8,10 +8,10 @@ fn default_zero() -> f64 {
 }
 
 /// An optional field written without `Some(..)`.
-fn plain_some<'de, D: serde::Deserializer<'de>>(
+fn plain_some<'de, D: serde::Deserializer<'de>, T: Deserialize<'de>>(
     deserializer: D,
-) -> Result<Option<usize>, D::Error> {
-    usize::deserialize(deserializer).map(Some)
+) -> Result<Option<T>, D::Error> {
+    T::deserialize(deserializer).map(Some)
 }
 
 /// A whole scene: terrain, worms, physics settings and output sampling.
@@ -101,6 +101,10 @@ pub enum GroundLaw {
     /// Ideal spikes: one-way ratchets, ẋ ≥ 0 with a reaction λ ≥ 0 (spec 01 (2.2), (2.12)).
     #[default]
     Spikes,
+    /// Spikes of finite strength λ̂ (spec 01 §4.3, (2.39)): a spike holds while
+    /// the force it must carry stays ≤ λ̂; beyond that it gives way and the
+    /// point slides backward against λ̂ until it comes to rest again.
+    FiniteSpikes { strength: f64 },
     /// No tangential force at all.
     Frictionless,
 }
@@ -129,7 +133,11 @@ pub struct WormSpec {
     /// Γ_i: constant backward force on the points.
     #[serde(default)]
     pub load: Load,
-    pub gait: GaitSpec,
+    /// The link program: the lengths a kinematic drive prescribes, or the gait
+    /// a `Mimic` input realises. Dynamic drives with prescribed forces take
+    /// none: their links start at l0.
+    #[serde(default, deserialize_with = "plain_some")]
+    pub gait: Option<GaitSpec>,
     #[serde(default)]
     pub drive: Drive,
 }
@@ -189,7 +197,7 @@ impl<'de> Deserialize<'de> for Load {
 
 /// The link program.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(rename = "Gait")]
+#[serde(deny_unknown_fields, rename = "Gait")]
 pub enum GaitSpec {
     /// The gait construction of spec 01 §4.4.
     Constructed {
@@ -206,6 +214,8 @@ pub enum GaitSpec {
     },
     /// One harmonic program per link, head link first.
     Links(Vec<SineSpec>),
+    /// The inch-worm gait of spec 01 §6.2 (N = 2): l(t) = l0 [1 − amplitude (1 − cos(omega t))].
+    Inchworm { amplitude: f64, omega: f64 },
 }
 
 /// Direction of the resting-point wave.
@@ -244,11 +254,32 @@ fn default_power() -> u32 {
 }
 
 /// How the links are actuated.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub enum Drive {
     /// Joint motors track the gait's lengths (spec 01 §4, kinematic drive).
     #[default]
     Kinematic,
+    /// Prescribed link forces μ_j(t), tension positive (spec 01 §5, dynamic
+    /// drive I); the joints only keep the worm straight.
+    Force { links: Vec<SineSpec> },
+    /// Spring c with rest length l0, damper k00 and an input force u_j(t) per
+    /// link (spec 01 §6, (2.58)): μ_j = c (l_j − l0) + k00 l̇_j + u_j(t).
+    #[serde(rename = "ViscoElastic")]
+    ViscoElastic {
+        stiffness: f64,
+        damping: f64,
+        input: Input,
+    },
+}
+
+/// The input force u_j(t) of a visco-elastic drive.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+pub enum Input {
+    /// The gait-mimicking input of spec 01 §6.2 for the worm's gait (N = 2).
+    Mimic,
+    /// u_j(t) per link.
+    Links(Vec<SineSpec>),
 }
 
 /// What the recorder keeps.

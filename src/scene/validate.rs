@@ -3,6 +3,7 @@
 
 use super::error::Issue;
 use super::schema::*;
+use crate::theory::LinkProgram;
 
 /// The first value in `scene` that breaks a rule, with its field path.
 pub fn validate(scene: &Scene) -> Result<(), Issue> {
@@ -30,12 +31,15 @@ pub fn validate(scene: &Scene) -> Result<(), Issue> {
             format!("must lie strictly between -90 and 90, got {degrees}"),
         ));
     }
+    if let GroundLaw::FiniteSpikes { strength } = scene.terrain.ground {
+        positive("terrain.ground.strength", strength)?;
+    }
     positive("output.sample_every", scene.output.sample_every)?;
     if scene.worms.is_empty() {
         return Err(Issue::new("worms", "a scene needs at least one worm"));
     }
     for (w, worm) in scene.worms.iter().enumerate() {
-        validate_worm(&format!("worms[{w}]"), worm, scene.duration)?;
+        validate_worm(&format!("worms[{w}]"), worm, scene)?;
         if scene.worms[..w].iter().any(|other| other.name == worm.name) {
             return Err(Issue::new(
                 format!("worms[{w}].name"),
@@ -49,7 +53,8 @@ pub fn validate(scene: &Scene) -> Result<(), Issue> {
     Ok(())
 }
 
-fn validate_worm(at: &str, worm: &WormSpec, duration: f64) -> Result<(), Issue> {
+fn validate_worm(at: &str, worm: &WormSpec, scene: &Scene) -> Result<(), Issue> {
+    let (duration, ground) = (scene.duration, scene.terrain.ground);
     let field = |name: &str| format!("{at}.{name}");
     if worm.name.is_empty() || worm.name.contains([',', '"', '\n', '\r']) {
         return Err(Issue::new(
@@ -110,12 +115,133 @@ fn validate_worm(at: &str, worm: &WormSpec, duration: f64) -> Result<(), Issue> 
             }
         }
     }
-    validate_gait(&field("gait"), worm, duration)
+    validate_drive(&field("drive"), worm, ground)?;
+    if let Some(gait) = &worm.gait {
+        validate_gait(&field("gait"), worm, gait)?;
+    }
+    let settle = worm.gait_settle_time();
+    let period = worm.gait().period();
+    if duration < settle + period {
+        return Err(Issue::new(
+            "duration",
+            format!(
+                "must cover at least {} (the first gait period, discarded as transient, and one more) for worm `{}`",
+                settle + period,
+                worm.name
+            ),
+        ));
+    }
+    Ok(())
 }
 
-fn validate_gait(at: &str, worm: &WormSpec, duration: f64) -> Result<(), Issue> {
+/// Which drives need a gait, and the actuator data.
+fn validate_drive(at: &str, worm: &WormSpec, ground: GroundLaw) -> Result<(), Issue> {
     let field = |name: &str| format!("{at}.{name}");
-    let period = match &worm.gait {
+    let gait_field = at.replace(".drive", ".gait");
+    let no_gait = |what: &str| {
+        if worm.gait.is_some() {
+            Err(Issue::new(
+                gait_field.clone(),
+                format!(
+                    "a drive with {what} takes no gait: the forces decide the motion, and the links start at rest_length"
+                ),
+            ))
+        } else {
+            Ok(())
+        }
+    };
+    match &worm.drive {
+        Drive::Kinematic => {
+            if ground == GroundLaw::Frictionless {
+                return Err(Issue::new(
+                    "terrain.ground",
+                    format!(
+                        "worm `{}` has a Kinematic drive, which moves a worm only through its spikes; on Frictionless ground use a Force or ViscoElastic drive",
+                        worm.name
+                    ),
+                ));
+            }
+            if worm.gait.is_none() {
+                return Err(Issue::new(
+                    gait_field,
+                    "a Kinematic drive needs a gait: the lengths its motors track",
+                ));
+            }
+        }
+        Drive::Force { links } => {
+            no_gait("prescribed forces")?;
+            validate_force_links(&field("links"), worm, links)?;
+        }
+        Drive::ViscoElastic {
+            stiffness,
+            damping,
+            input,
+        } => {
+            non_negative(&field("stiffness"), *stiffness)?;
+            non_negative(&field("damping"), *damping)?;
+            match input {
+                Input::Mimic => {
+                    if worm.points != 2 {
+                        return Err(Issue::new(
+                            field("input"),
+                            format!(
+                                "Mimic is the inch-worm's input (spec 01 §6.2) and needs points: 2, got {}; for n > 1 there is no such formula",
+                                worm.points
+                            ),
+                        ));
+                    }
+                    if worm.gait.is_none() {
+                        return Err(Issue::new(
+                            gait_field,
+                            "a Mimic input needs the gait it realises",
+                        ));
+                    }
+                }
+                Input::Links(links) => {
+                    no_gait("prescribed input forces")?;
+                    validate_force_links(&field("input"), worm, links)?;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// One force program per link, each finite with a positive period.
+fn validate_force_links(at: &str, worm: &WormSpec, links: &[SineSpec]) -> Result<(), Issue> {
+    if links.len() != worm.points - 1 {
+        return Err(Issue::new(
+            at,
+            format!(
+                "needs one force program per link ({}), got {}",
+                worm.points - 1,
+                links.len()
+            ),
+        ));
+    }
+    for (j, link) in links.iter().enumerate() {
+        validate_sine(&format!("{at}[{j}]"), link)?;
+    }
+    Ok(())
+}
+
+/// The values of one `Sine` program.
+fn validate_sine(at: &str, link: &SineSpec) -> Result<(), Issue> {
+    let f = |name: &str| format!("{at}.{name}");
+    positive(&f("period"), link.period)?;
+    finite(&f("mean"), link.mean)?;
+    finite(&f("amplitude"), link.amplitude)?;
+    finite(&f("phase"), link.phase)?;
+    non_negative(&f("delay"), link.delay)?;
+    if link.power == 0 {
+        return Err(Issue::new(f("power"), "must be at least 1"));
+    }
+    Ok(())
+}
+
+fn validate_gait(at: &str, worm: &WormSpec, gait: &GaitSpec) -> Result<(), Issue> {
+    let field = |name: &str| format!("{at}.{name}");
+    match gait {
         GaitSpec::Constructed {
             resting,
             amplitude,
@@ -140,7 +266,6 @@ fn validate_gait(at: &str, worm: &WormSpec, duration: f64) -> Result<(), Issue> 
                 ));
             }
             positive(&field("period"), *period)?;
-            *period
         }
         GaitSpec::Links(links) => {
             if links.len() != worm.points - 1 {
@@ -154,20 +279,12 @@ fn validate_gait(at: &str, worm: &WormSpec, duration: f64) -> Result<(), Issue> 
                 ));
             }
             for (j, link) in links.iter().enumerate() {
-                let f = |name: &str| format!("{at}[{j}].{name}");
-                positive(&f("period"), link.period)?;
-                finite(&f("mean"), link.mean)?;
-                finite(&f("amplitude"), link.amplitude)?;
-                finite(&f("phase"), link.phase)?;
-                non_negative(&f("delay"), link.delay)?;
-                if link.power == 0 {
-                    return Err(Issue::new(f("power"), "must be at least 1"));
-                }
+                validate_sine(&format!("{at}[{j}]"), link)?;
                 let spec = crate::gait::Sine::from(*link);
                 let (shortest, _) = spec.range();
                 if shortest <= 0.0 || spec.state(0.0).length <= 0.0 {
                     return Err(Issue::new(
-                        f("amplitude"),
+                        format!("{at}[{j}].amplitude"),
                         format!(
                             "makes link {} as short as {shortest}: lengths must stay > 0",
                             j + 1
@@ -175,19 +292,27 @@ fn validate_gait(at: &str, worm: &WormSpec, duration: f64) -> Result<(), Issue> 
                     ));
                 }
             }
-            links.iter().map(|l| l.period).fold(0.0, f64::max)
         }
-    };
-    let settle = worm.gait_settle_time();
-    if duration < settle + period {
-        return Err(Issue::new(
-            "duration",
-            format!(
-                "must cover at least {} (the first gait period, discarded as transient, and one more) for worm `{}`",
-                settle + period,
-                worm.name
-            ),
-        ));
+        GaitSpec::Inchworm { amplitude, omega } => {
+            if worm.points != 2 {
+                return Err(Issue::new(
+                    at,
+                    format!(
+                        "Inchworm is the gait of a two-point worm (spec 01 §6.2), this worm has {} points",
+                        worm.points
+                    ),
+                ));
+            }
+            if !(amplitude.is_finite() && *amplitude != 0.0 && *amplitude < 0.5) {
+                return Err(Issue::new(
+                    field("amplitude"),
+                    format!(
+                        "must be non-zero and below 0.5: l(t) = l0 [1 − a (1 − cos ωt)] reaches l0 (1 − 2a), which must stay > 0, got {amplitude}"
+                    ),
+                ));
+            }
+            positive(&field("omega"), *omega)?;
+        }
     }
     Ok(())
 }

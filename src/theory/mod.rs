@@ -11,6 +11,10 @@
 //!   central equation (2.33)–(2.34) with its complementarity w ≥ 0, λ* ≥ 0,
 //!   w·λ* = 0, integrated in time. It predicts skidding phases and the motion
 //!   of every point for any mass, Stokes drag and load.
+//! - [`ground`]: the tangential ground laws (ratchet, finite spike,
+//!   anisotropic Coulomb) as bounds on the ground force of a step.
+//! - [`dynamic`]: worms under dynamic drives (spec 01 §5–§6): prescribed
+//!   forces and visco-elastic actuators, by exact non-smooth time stepping.
 //! - [`thresholds`]: closed forms of spec 01 §4.4–§4.5: no-skid load (2.49),
 //!   spike-strength bound (2.50), mean speed (2.53), maximal speed
 //!   (2.54)–(2.56), and the two-point worm.
@@ -20,10 +24,14 @@
 //! forward motion. Links are indexed 0..n in code: `links[j - 1]` is link j.
 
 pub mod central;
+pub mod dynamic;
+pub mod ground;
 pub mod kinematics;
 pub mod program;
 pub mod thresholds;
+pub mod worm_theory;
 
 pub use central::{CentralEquation, TheoryState};
 pub use kinematics::{KinematicState, WormModel};
 pub use program::{LinkProgram, LinkState};
+pub use worm_theory::WormTheory;

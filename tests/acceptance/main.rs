@@ -3,6 +3,7 @@
 #[cfg(feature = "gui")]
 mod app;
 mod cli;
+mod dynamic;
 mod gait;
 mod physics;
 mod plugin;

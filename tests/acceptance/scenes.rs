@@ -20,7 +20,7 @@ fn shipped_scenes() -> Vec<PathBuf> {
 #[test]
 fn every_shipped_scene_loads_and_matches_its_theory() {
     let files = shipped_scenes();
-    assert!(files.len() >= 9, "scenes/ lost files: {files:?}");
+    assert!(files.len() >= 15, "scenes/ lost files: {files:?}");
     for file in files {
         let scene = Scene::load(&file).unwrap_or_else(|e| panic!("{e}"));
         let mut session = Session::new(scene);
@@ -28,8 +28,15 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
             .run_to_end()
             .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
         for w in session.report(1.0).worms {
-            // 0.1 % in the kinematic regime, 0.5 % when the theory predicts skidding.
-            let tolerance = if w.theory.model == "spiky-kinematic" {
+            if w.theory.spikes_hold == Some(false) {
+                // Spikes too weak for the gait: the theory of ideal spikes no
+                // longer applies, the report must say so.
+                assert!(w.sim.overload_fraction > 0.0, "{}", file.display());
+                continue;
+            }
+            // 0.1 % in the kinematic regime, 0.5 % when the theory predicts
+            // skidding or under a dynamic drive (first order in dt).
+            let tolerance = if w.theory.model.ends_with("-kinematic") {
                 1e-3
             } else {
                 5e-3
@@ -52,7 +59,36 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
 }
 
 /// (file, line, column, field, words the reason must contain).
-const MALFORMED: [(&str, usize, usize, &str, &str); 18] = [
+const MALFORMED: [(&str, usize, usize, &str, &str); 23] = [
+    (
+        "mimic_three_points",
+        12,
+        61,
+        "worms[0].drive.input",
+        "needs points: 2, got 3",
+    ),
+    ("force_with_gait", 11, 9, "worms[0].gait", "takes no gait"),
+    (
+        "kinematic_without_gait",
+        4,
+        13,
+        "worms[0].gait",
+        "needs a gait",
+    ),
+    (
+        "negative_strength",
+        4,
+        36,
+        "terrain.ground.strength",
+        "must be positive",
+    ),
+    (
+        "inchworm_amplitude",
+        11,
+        24,
+        "worms[0].gait.amplitude",
+        "below 0.5",
+    ),
     (
         "unknown_field",
         8,

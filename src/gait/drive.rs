@@ -1,0 +1,77 @@
+//! How the links are actuated (spec 01 §7, actuator output types (i)–(iii)).
+//!
+//! - [`Drive::Kinematic`]: lengths prescribed; the link force is a reaction.
+//! - [`Drive::Actuated`]: impressed link forces (2.58),
+//!   μ_j = c (l_j − l0) + k00 l̇_j + u_j(t). With c = k00 = 0 this is dynamic
+//!   drive I (prescribed forces, §5); otherwise dynamic drive II
+//!   (visco-elastic actuators, §6), whose input u_j is either prescribed
+//!   ([`SineForces`]) or the gait-mimicking input of the inch-worm
+//!   ([`MimicInput`], §6.2).
+
+use std::sync::Arc;
+
+use super::Gait;
+use super::harmonic::Sine;
+use crate::theory::LinkProgram;
+use crate::theory::dynamic::{Actuators, ForceProgram};
+
+/// The drive of one worm.
+#[derive(Clone)]
+pub enum Drive {
+    Kinematic,
+    Actuated(Actuators),
+}
+
+impl Drive {
+    /// Whether the links follow the gait by construction (kinematic drive).
+    pub fn is_kinematic(&self) -> bool {
+        matches!(self, Drive::Kinematic)
+    }
+}
+
+/// u_j(t) = mean + amplitude · sin^p(…) per link, as [`Sine`] programs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SineForces(pub Vec<Sine>);
+
+impl ForceProgram for SineForces {
+    fn force(&self, j: usize, t: f64) -> f64 {
+        self.0[j].state(t).length
+    }
+}
+
+/// The gait-mimicking input of the inch-worm (spec 01 §6.2, spec 02 (3.12)):
+///
+/// ```text
+/// u_1(t) = c l0 − [ m l̈ + (k0 + k00) l̇ + c l + Γ sign(l̇) ]
+/// ```
+///
+/// for the wanted gait l(t). It solves (2.67), so while the modes alternate
+/// {0}, {1} (σ ≥ 0) the actuator realises the kinematic gait exactly.
+pub struct MimicInput {
+    pub gait: Arc<Gait>,
+    pub mass: f64,
+    pub drag: f64,
+    /// Γ of each of the two points (equal in the book's model).
+    pub load: f64,
+    pub stiffness: f64,
+    pub damping: f64,
+    pub rest_length: f64,
+}
+
+impl ForceProgram for MimicInput {
+    fn force(&self, j: usize, t: f64) -> f64 {
+        let l = self.gait.link(j, t);
+        let sign = if l.rate > 0.0 {
+            1.0
+        } else if l.rate < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        self.stiffness * self.rest_length
+            - (self.mass * l.accel
+                + (self.drag + self.damping) * l.rate
+                + self.stiffness * l.length
+                + self.load * sign)
+    }
+}

@@ -1,0 +1,236 @@
+//! Dynamic drives (spec 01 §5 "Dynamic drive I", §6 "Dynamic drive II"):
+//! the worm as N masses with impressed link forces
+//!
+//! ```text
+//! m ẍ_i = −k0 ẋ_i − Γ_i + μ_i − μ_{i+1} + g_i,    μ_j = c (l_j − l0) + k00 l̇_j + u_j(t)   (2.57)–(2.59)
+//! ```
+//!
+//! with the ground force g_i of each point's [`GroundLaw`] (ratchet, finite
+//! spike, Coulomb). Under a dynamic drive every point is its own degree of
+//! freedom, so there is no central equation; the reference solution is the
+//! exact non-smooth time stepping of spec 02 §7 (the method behind the
+//! spec's [D] numbers): internal and external forces explicit, the ground
+//! force implicit through [`super::ground`], on a step of T/10⁵. At that
+//! resolution it reproduces the spec's closed forms to ~1e-5 (V13, V14).
+
+use std::sync::Arc;
+
+use super::ground::{GroundLaw, Slip};
+
+/// Sub-steps per drive period: the scheme is first order in its step.
+const SUBSTEPS_PER_PERIOD: f64 = 1e5;
+
+/// A prescribed force per link, u_j(t) (0-based j), tension positive.
+pub trait ForceProgram: Send + Sync {
+    fn force(&self, j: usize, t: f64) -> f64;
+}
+
+/// The visco-elastic actuators of spec 01 (2.58), equal on all links.
+/// c = k00 = 0 is dynamic drive I, prescribed forces (2.57).
+#[derive(Clone)]
+pub struct Actuators {
+    /// Spring stiffness c.
+    pub stiffness: f64,
+    /// Damper k00.
+    pub damping: f64,
+    /// Spring rest length l0.
+    pub rest_length: f64,
+    /// The controlled force u_j(t).
+    pub input: Arc<dyn ForceProgram>,
+}
+
+impl Actuators {
+    /// μ_j of link `j` (0-based) at length l and rate l̇.
+    pub fn link_force(&self, j: usize, t: f64, length: f64, rate: f64) -> f64 {
+        self.stiffness * (length - self.rest_length) + self.damping * rate + self.input.force(j, t)
+    }
+}
+
+/// A worm under a dynamic drive.
+#[derive(Clone)]
+pub struct DynamicModel {
+    pub mass: f64,
+    /// Stokes drag k0 on every point.
+    pub drag: f64,
+    /// Γ_i, slope included.
+    pub loads: Vec<f64>,
+    /// The ground law of every point.
+    pub ground: Vec<GroundLaw>,
+    pub actuators: Actuators,
+}
+
+/// Work done over an interval, by kind (the terms of the power balance
+/// (2.26) of spec 01 §3.4, integrated over time).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Work {
+    /// ∫ −Σ μ_j l̇_j: delivered by the actuators.
+    pub actuator: f64,
+    /// ∫ k0 Σ ẋ_i²: dissipated by the Stokes drag.
+    pub drag: f64,
+    /// ∫ Σ Γ_i ẋ_i: spent against the loads.
+    pub load: f64,
+    /// ∫ −Σ g_i ẋ_i: dissipated by the ground (impacts, sliding friction).
+    pub ground: f64,
+}
+
+/// The reference integrator of a [`DynamicModel`].
+pub struct DynamicTheory {
+    model: DynamicModel,
+    t: f64,
+    x: Vec<f64>,
+    v: Vec<f64>,
+    slip: Vec<Slip>,
+    max_substep: f64,
+    /// Mean ground force of every point over the last [`Self::advance`].
+    ground_forces: Vec<f64>,
+    /// Σ g_i averaged over the first and second half of the last advance.
+    ground_sum_halves: (f64, f64),
+    /// Fraction of the last advance with no ground-touching point at rest.
+    skid_fraction: f64,
+    /// Work done during the last advance.
+    work: Work,
+    forces: Vec<f64>,
+    link_forces: Vec<f64>,
+}
+
+impl DynamicTheory {
+    /// Starts at t = 0 at rest at `positions`, with sub-steps of at most T/10⁵.
+    pub fn new(model: DynamicModel, positions: Vec<f64>, period: f64) -> Self {
+        let n = positions.len();
+        Self {
+            model,
+            t: 0.0,
+            v: vec![0.0; n],
+            x: positions,
+            slip: vec![Slip::Resting; n],
+            max_substep: period / SUBSTEPS_PER_PERIOD,
+            ground_forces: vec![0.0; n],
+            ground_sum_halves: (0.0, 0.0),
+            skid_fraction: 0.0,
+            work: Work::default(),
+            forces: vec![0.0; n],
+            link_forces: vec![0.0; n - 1],
+        }
+    }
+
+    pub fn model(&self) -> &DynamicModel {
+        &self.model
+    }
+
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    pub fn positions(&self) -> &[f64] {
+        &self.x
+    }
+
+    pub fn velocities(&self) -> &[f64] {
+        &self.v
+    }
+
+    /// Mean ground force g_i of every point over the last advance (the spike
+    /// force λ_i for spikes).
+    pub fn ground_forces(&self) -> &[f64] {
+        &self.ground_forces
+    }
+
+    /// Σ g_i over the first and the second half of the last advance.
+    pub fn ground_sum_halves(&self) -> (f64, f64) {
+        self.ground_sum_halves
+    }
+
+    /// Work done during the last advance. Each sub-step's forces times its
+    /// mean velocity, so the terms balance the kinetic energy exactly.
+    pub fn last_work(&self) -> Work {
+        self.work
+    }
+
+    /// Fraction of the last advance in which no ground-touching point rested (mode ∅).
+    pub fn skid_fraction(&self) -> f64 {
+        self.skid_fraction
+    }
+
+    /// Points at rest on a ground law that can hold them.
+    pub fn resting(&self) -> Vec<bool> {
+        self.slip
+            .iter()
+            .zip(&self.model.ground)
+            .map(|(s, law)| *s == Slip::Resting && law.touches())
+            .collect()
+    }
+
+    /// μ_j of every link at the current state.
+    pub fn link_forces(&self) -> Vec<f64> {
+        (0..self.x.len() - 1)
+            .map(|j| {
+                let (l, rate) = (self.x[j] - self.x[j + 1], self.v[j] - self.v[j + 1]);
+                self.model.actuators.link_force(j, self.t, l, rate)
+            })
+            .collect()
+    }
+
+    /// Advances by `dt` in an even number of equal sub-steps.
+    pub fn advance(&mut self, dt: f64) {
+        let half = ((0.5 * dt / self.max_substep).ceil() as usize).max(1);
+        let h = dt / (2 * half) as f64;
+        let mut impulses = vec![0.0; self.x.len()];
+        let mut first_half = 0.0;
+        let mut skidding = 0;
+        self.work = Work::default();
+        for k in 0..2 * half {
+            self.substep(self.t + k as f64 * h, h, &mut impulses);
+            if k + 1 == half {
+                first_half = impulses.iter().sum::<f64>();
+            }
+            if !self.resting().contains(&true) {
+                skidding += 1;
+            }
+        }
+        self.skid_fraction = skidding as f64 / (2 * half) as f64;
+        self.t += dt;
+        let total: f64 = impulses.iter().sum();
+        self.ground_sum_halves = (2.0 * first_half / dt, 2.0 * (total - first_half) / dt);
+        for (g, impulse) in self.ground_forces.iter_mut().zip(&impulses) {
+            *g = impulse / dt;
+        }
+    }
+
+    /// One step of spec 02 §7: forces at the start state (input u at the
+    /// midpoint), then each point's ground force from its law's bounds.
+    fn substep(&mut self, t: f64, h: f64, impulses: &mut [f64]) {
+        let m = &self.model;
+        for (i, f) in self.forces.iter_mut().enumerate() {
+            *f = -m.drag * self.v[i] - m.loads[i];
+        }
+        for j in 0..self.x.len() - 1 {
+            let (l, rate) = (self.x[j] - self.x[j + 1], self.v[j] - self.v[j + 1]);
+            let mu = m.actuators.link_force(j, t + 0.5 * h, l, rate);
+            self.link_forces[j] = mu;
+            self.forces[j] -= mu;
+            self.forces[j + 1] += mu;
+        }
+        let before = self.v.clone();
+        for i in 0..self.x.len() {
+            let free = self.v[i] + h * self.forces[i] / m.mass;
+            let bounds = m.ground[i].bounds(self.slip[i]);
+            let (g, slip) = bounds.resolve(-m.mass * free / h, |g| free + h * g / m.mass);
+            self.v[i] = if slip == Slip::Resting && m.ground[i].touches() {
+                0.0
+            } else {
+                free + h * g / m.mass
+            };
+            self.slip[i] = slip;
+            self.x[i] += h * self.v[i];
+            impulses[i] += g * h;
+            let mid = 0.5 * (before[i] + self.v[i]);
+            self.work.drag += m.drag * before[i] * mid * h;
+            self.work.load += m.loads[i] * mid * h;
+            self.work.ground -= g * mid * h;
+        }
+        for (j, mu) in self.link_forces.iter().enumerate() {
+            let rate = 0.5 * (before[j] - before[j + 1] + self.v[j] - self.v[j + 1]);
+            self.work.actuator -= mu * rate * h;
+        }
+    }
+}

@@ -1,0 +1,327 @@
+//! Dynamic drives (spec 01 §5–§6), spikes of finite strength (§4.3) and the
+//! power balance (V16): the reference integrator against the spec's closed
+//! forms (tight, it is the theory), and the rapier simulation against the
+//! spec at the issue's 2 % (measured: ≤ 0.3 %, see the closing note).
+
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+use crate::physics::{run, scene};
+use crate::support::assert_rel;
+use vermis::gait::{Sine, SineForces};
+use vermis::report::Report;
+use vermis::session::Session;
+use vermis::theory::dynamic::{Actuators, DynamicModel, DynamicTheory};
+use vermis::theory::ground::GroundLaw;
+
+/// Γ0 = m a l0 Ω²/2 of the inch-worm gait with a = 0.25, Ω = π (spec 02 §3.4).
+const INCHWORM_GAMMA0: f64 = PI * PI / 8.0;
+
+/// The 3-point worm of Example 2.27 under μ_1 = a1 sin Ωt, μ_2 = a2 sin Ωt.
+fn force_scene(a1: f64, a2: f64, period: f64, drag: f64, load: f64, duration: f64) -> String {
+    format!(
+        "(name: \"forced\", duration: {duration}, worms: [(name: \"forced\", points: 3, mass: 1.0,
+          rest_length: 1.0, drag: {drag}, load: {load},
+          drive: Force(links: [Sine(mean: 0.0, amplitude: {a1}, period: {period}),
+                               Sine(mean: 0.0, amplitude: {a2}, period: {period})]))])"
+    )
+}
+
+/// The inch-worm of spec 01 §6.2 / spec 02 §3.4 with the gait-mimicking input.
+fn inchworm_scene(load: f64, drag: f64, omega0: f64, damping_ratio: f64, duration: f64) -> String {
+    let stiffness = omega0 * omega0;
+    let damping = 2.0 * omega0 * damping_ratio;
+    format!(
+        "(name: \"inchworm\", duration: {duration}, worms: [(name: \"inchworm\", points: 2,
+          mass: 1.0, rest_length: 1.0, start: 1.0, load: {load}, drag: {drag},
+          gait: Inchworm(amplitude: 0.25, omega: {PI}),
+          drive: ViscoElastic(stiffness: {stiffness}, damping: {damping}, input: Mimic))])"
+    )
+}
+
+/// Runs a scene text and keeps the session (recorder samples included).
+fn session(text: &str) -> Session {
+    let mut session = Session::new(scene(text));
+    session.run_to_end().unwrap_or_else(|e| panic!("{e}"));
+    session
+}
+
+/// x*(t_end) − x*(0) over t_end: the book's Chapter 3 mean speed.
+fn book_mean_speed(session: &Session) -> f64 {
+    let samples = &session.recorder.samples;
+    let com = |i: usize| samples[i].1[0].sim.centre_of_mass();
+    let (t, _) = samples.last().expect("samples");
+    (com(samples.len() - 1) - com(0)) / t
+}
+
+#[test]
+fn the_reference_integrator_reproduces_the_v13_closed_forms() {
+    // Data 2 (k0 = Γ = 0): v_i = (P_i − min P_i)/m, mean |A_i|/(mΩ) exactly.
+    let omega = 4.0 * PI;
+    let sine = |amplitude: f64| Sine {
+        mean: 0.0,
+        amplitude,
+        period: 0.5,
+        delay: 0.0,
+        phase: 0.0,
+        power: 1,
+    };
+    let model = DynamicModel {
+        mass: 1.0,
+        drag: 0.0,
+        loads: vec![0.0; 3],
+        ground: vec![GroundLaw::Ratchet; 3],
+        actuators: Actuators {
+            stiffness: 0.0,
+            damping: 0.0,
+            rest_length: 1.0,
+            input: Arc::new(SineForces(vec![sine(20.0), sine(-60.0)])),
+        },
+    };
+    let mut theory = DynamicTheory::new(model, vec![0.0, -1.0, -2.0], 0.5);
+    theory.advance(0.5);
+    let start = theory.positions().to_vec();
+    theory.advance(4.0);
+    for (i, amplitude) in [20.0, 80.0, 60.0].into_iter().enumerate() {
+        let speed = (theory.positions()[i] - start[i]) / 4.0;
+        assert_rel(
+            speed,
+            amplitude / omega,
+            1e-4,
+            &format!("V13 data 2, point {i}"),
+        );
+    }
+}
+
+#[test]
+fn force_driven_worms_move_as_v13_says() {
+    // Data 2: closed form; data 1 (k0 = 0.5, Γ = 0.1): the spec's [D] values.
+    let cases = [
+        (
+            force_scene(20.0, -60.0, 0.5, 0.0, 0.0, 5.0),
+            [1.59155, 6.36620, 4.77465],
+        ),
+        (
+            force_scene(50.0, -25.0, 0.2, 0.5, 0.1, 4.0),
+            [1.51290, 2.27352, 0.75232],
+        ),
+    ];
+    for (text, expected) in cases {
+        let report = run(scene(&text));
+        let w = &report.worms[0];
+        assert_eq!(w.theory.model, "spiky-force");
+        for (i, expected) in expected.into_iter().enumerate() {
+            assert_rel(w.theory.point_speeds[i], expected, 1e-3, "theory");
+            assert_rel(w.sim.point_speeds[i], expected, 2e-2, "rapier");
+        }
+        // A ratcheted point never slides back.
+        assert!(w.sim.max_backslip < 1e-5, "backslip {}", w.sim.max_backslip);
+    }
+}
+
+#[test]
+fn the_inchworm_mimic_drive_realises_its_gait_for_all_four_actuators_v14() {
+    // k0 = 1, Γ = 1.2337; (ω0/Ω, damping ratio) as in Figs. 2.25–2.27.
+    for (ratio, k) in [(1.0, 1.0), (1.0, 0.1), (1.5, 0.1), (0.75, 0.1)] {
+        let s = session(&inchworm_scene(1.2337, 1.0, ratio * PI, k, 10.0));
+        let w = &s.report(1.0).worms[0];
+        let what = format!("ω0 = {ratio} Ω, k = {k}");
+        assert_rel(w.sim.mean_speed, 0.25, 2e-2, &what);
+        assert_rel(w.theory.mean_speed, 0.25, 1e-3, &what);
+        // The link follows l(t) = 1 − 0.25 (1 − cos πt).
+        assert!(
+            w.sim.link_tracking_error < 5e-3,
+            "{what}: l off by {}",
+            w.sim.link_tracking_error
+        );
+        let last = &s.recorder.samples.last().expect("samples").1[0].sim;
+        assert_rel(last.positions[1], 2.5, 2e-2, &format!("{what}: x_1(10)"));
+        // Head rests on (0, 1) mod 2, tail on (1, 2): checked away from the switches.
+        let mut peak: (f64, f64) = (0.0, 0.0);
+        for (t, row) in &s.recorder.samples {
+            let sim = &row[0].sim;
+            let phase = t % 2.0;
+            if (0.05..0.95).contains(&phase) {
+                assert!(
+                    sim.velocities[0].abs() < 1e-3,
+                    "{what}: head moves at t = {t}"
+                );
+            }
+            if (1.05..1.95).contains(&phase) {
+                assert!(
+                    sim.velocities[1].abs() < 1e-3,
+                    "{what}: tail moves at t = {t}"
+                );
+            }
+            if sim.spike_forces[0] > peak.0 {
+                peak = (sim.spike_forces[0], *t);
+            }
+        }
+        // λ_0 peaks at 5.0566 at t ≈ 0.098 (mod 2); the samples are 0.01 apart.
+        assert_rel(peak.0, 5.0566, 2e-2, &format!("{what}: peak λ_0"));
+        assert!(
+            (peak.1 % 2.0 - 0.098).abs() < 0.03,
+            "{what}: peak at {}",
+            peak.1
+        );
+        // ⟨P_a⟩ = k0 ⟨l̇²⟩ + Γ ⟨|l̇|⟩ = 0.92523.
+        assert_rel(
+            w.sim.power.actuator,
+            0.92523,
+            2e-2,
+            &format!("{what}: ⟨P_a⟩"),
+        );
+        assert_rel(
+            w.theory.actuator_power,
+            0.92523,
+            1e-3,
+            &format!("{what}: theory ⟨P_a⟩"),
+        );
+    }
+}
+
+#[test]
+fn the_inchworm_mimic_cases_of_spec_02_c2() {
+    // (Γ, k0, x*(8)/8, peak spike force or None).
+    let cases = [
+        (INCHWORM_GAMMA0, 0.0, 0.25, Some(4.935)),
+        (INCHWORM_GAMMA0, 2.5, 0.25, Some(5.621)),
+        (INCHWORM_GAMMA0 / 4.0, 0.0, 0.2955, None),
+    ];
+    for (load, drag, speed, peak) in cases {
+        let s = session(&inchworm_scene(load, drag, PI, 1.0, 8.0));
+        let what = format!("Γ = {load:.4}, k0 = {drag}");
+        assert_rel(book_mean_speed(&s), speed, 2e-2, &what);
+        let w = &s.report(1.0).worms[0];
+        if let Some(peak) = peak {
+            assert_rel(
+                w.sim.max_spike_force,
+                peak,
+                2e-2,
+                &format!("{what}: peak λ"),
+            );
+            assert_eq!(w.theory.model, "spiky-viscoelastic");
+        } else {
+            // Both points slide together about 0.51 s of every second.
+            assert!(
+                (0.4..0.6).contains(&w.sim.skid_fraction),
+                "{what}: skidding {}",
+                w.sim.skid_fraction
+            );
+            assert!((0.4..0.6).contains(&w.theory.skid_fraction));
+        }
+    }
+}
+
+#[test]
+fn the_inchworm_holds_still_exactly_inside_the_v15_band() {
+    // l = l0, so the tension is the constant input: μ_1 = u_1. Rest iff |u_1| ≤ Γ.
+    let gamma = 1.0;
+    let hold = |u1: f64| {
+        let text = format!(
+            "(name: \"hold\", duration: 2.0, worms: [(name: \"hold\", points: 2, mass: 1.0,
+              rest_length: 1.0, load: {gamma},
+              drive: ViscoElastic(stiffness: 9.87, damping: 6.28,
+                input: Links([Sine(mean: {u1}, amplitude: 0.0, period: 1.0)])))])"
+        );
+        let s = session(&text);
+        let last = &s.recorder.samples.last().expect("samples").1[0].sim;
+        (last.positions[0], last.positions[1] + 1.0)
+    };
+    for u1 in [-0.9 * gamma, 0.0, 0.9 * gamma] {
+        let (head, tail) = hold(u1);
+        assert!(
+            head.abs() < 1e-6 && tail.abs() < 1e-6,
+            "u_1 = {u1}: moved ({head}, {tail})"
+        );
+    }
+    // Tension beyond Γ pulls the tail forward, the head stays.
+    let (head, tail) = hold(1.2 * gamma);
+    assert!(
+        head.abs() < 1e-6 && tail > 1e-3,
+        "u_1 = 1.2 Γ: ({head}, {tail})"
+    );
+    // Compression beyond Γ pushes the head forward, the tail stays.
+    let (head, tail) = hold(-1.2 * gamma);
+    assert!(
+        head > 1e-3 && tail.abs() < 1e-6,
+        "u_1 = −1.2 Γ: ({head}, {tail})"
+    );
+}
+
+fn finite_spikes(file: &str) -> Report {
+    run(scene(&std::fs::read_to_string(file).expect("scene file")))
+}
+
+#[test]
+fn spikes_slightly_above_the_strength_bound_hold_and_clearly_below_give_way() {
+    // Bound (2.50) for this gait: λ̂ ≥ N σ_max / a = 49.268.
+    let strong = finite_spikes("scenes/finite_spikes_n3_a1.ron");
+    let w = &strong.worms[0];
+    assert_rel(w.theory.spike_strength_bound, 49.268, 1e-4, "bound");
+    assert_eq!(w.theory.spikes_hold, Some(true));
+    assert!(
+        w.sim.max_backslip < 1e-5,
+        "strong spikes slipped {}",
+        w.sim.max_backslip
+    );
+    assert_eq!(w.sim.overload_fraction, 0.0);
+    assert_rel(w.sim.mean_speed, 0.4, 1e-3, "strong spikes, speed");
+
+    let weak = finite_spikes("scenes/finite_spikes_n3_a1_weak.ron");
+    let w = &weak.worms[0];
+    assert_eq!(w.theory.spikes_hold, Some(false));
+    assert!(
+        w.sim.max_backslip > 1e-3,
+        "weak spikes held: {}",
+        w.sim.max_backslip
+    );
+    assert!(w.sim.overload_fraction > 0.05, "overload not flagged");
+    // A spike never carries more than its strength, and the worm is slower.
+    assert!(
+        w.sim.max_spike_force <= 40.0 * (1.0 + 1e-4),
+        "λ = {}",
+        w.sim.max_spike_force
+    );
+    assert!(w.sim.mean_speed < 0.95 * 0.4);
+    assert!(weak.table().contains("OVERLOADED"));
+    // The ideal spike is the limit λ̂ → ∞: the same motion as the ratchet.
+    let ideal = run(scene(
+        &std::fs::read_to_string("scenes/finite_spikes_n3_a1.ron")
+            .expect("scene file")
+            .replace("FiniteSpikes(strength: 50.3)", "Spikes"),
+    ));
+    assert_rel(
+        strong.worms[0].sim.mean_speed,
+        ideal.worms[0].sim.mean_speed,
+        1e-5,
+        "λ̂ vs ratchet",
+    );
+}
+
+#[test]
+fn the_power_balance_closes_over_whole_periods_v16() {
+    // ⟨P_a⟩ = ⟨k0 Σẋ²⟩ + ⟨Σ Γ ẋ⟩ + ⟨ground⟩ + ΔE/T, for every kind of drive.
+    let files = [
+        "scenes/gait_n7_a4.ron",
+        "scenes/inchworm_mimic.ron",
+        "scenes/force_n3_drag.ron",
+        "scenes/finite_spikes_n3_a1_weak.ron",
+    ];
+    for file in files {
+        let report = finite_spikes(file);
+        let w = &report.worms[0];
+        assert!(
+            w.sim.power.imbalance < 1e-3,
+            "{file}: imbalance {}",
+            w.sim.power.imbalance
+        );
+        assert!(
+            w.sim.power.actuator > 0.0,
+            "{file}: the actuators must deliver power"
+        );
+        if w.sim.overload_fraction == 0.0 {
+            assert_rel(w.sim.power.actuator, w.theory.actuator_power, 5e-3, file);
+        }
+    }
+}
