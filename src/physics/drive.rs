@@ -58,14 +58,13 @@ pub fn input_forces(actuators: &Actuators, links: usize, t: f64) -> Vec<f64> {
 }
 
 /// The impressed forces of one step on a worm of point mass `mass`: Γ_i
-/// (backward), the Stokes drag, the input pairs ±u_j and `extra` (the
-/// friction joints' offsets), replacing last step's forces.
+/// (backward), the Stokes drag and the input pairs ±u_j, replacing last
+/// step's forces.
 pub struct ImpressedForces<'a> {
     pub loads: &'a [f64],
     pub drag: f64,
     pub mass: f64,
     pub inputs: &'a [f64],
-    pub extra: &'a [f64],
 }
 
 impl ImpressedForces<'_> {
@@ -75,7 +74,7 @@ impl ImpressedForces<'_> {
             // Point i is the front of link i (0-based) and the rear of link i − 1.
             let front_of = self.inputs.get(i).copied().unwrap_or(0.0);
             let rear_of = i.checked_sub(1).and_then(|j| self.inputs.get(j)).copied();
-            let force = -self.loads[i] + self.extra[i] - front_of + rear_of.unwrap_or(0.0);
+            let force = -self.loads[i] - front_of + rear_of.unwrap_or(0.0);
             if let Some(body) = bodies.get_mut(handle) {
                 let v = body.linvel().x as f64;
                 body.reset_forces(false);

@@ -19,6 +19,9 @@
 //! The support colliders carry the weight and are frictionless, so a point
 //! that has no spike (not in K) feels no tangential ground force at all.
 //!
+//! With friction patches the hook looks up the law under the spike's body
+//! and drops the contact where the ground is not a ratchet.
+//!
 //! **Coulomb laws and finite spikes (spec 01 §4.3, spec 02 §3.2).** Rapier's
 //! contacts give one-sided constraints with unbounded impulses (the ratchet
 //! above) and friction boxes that are symmetric and scale with the normal
@@ -34,110 +37,174 @@
 //! within the bounds, and the bound otherwise: stiction and sliding friction
 //! in one constraint, no chatter at v = 0. After the step the slip state is
 //! read back: at rest if the motor did not saturate, else sliding in the
-//! direction of the velocity.
+//! direction of the velocity. A law with an infinite backward hold
+//! (`Coulomb(static_backward: inf, ..)`: spikes plus forward friction) keeps
+//! its ratchet contact for that side and the joint takes [−a, 0].
+//!
+//! **Viscous laws (STOKY, spec 02 §3.5).** The same joint's motor becomes a
+//! force-based damper, −k v, with k = k+ or k− by the direction the point
+//! moved in the step before (their mean at rest). Rapier treats it as a soft
+//! constraint, i.e. implicitly: stable for any k dt/m, unlike an explicit
+//! force, which diverges beyond k dt/m = 2.
+
+use std::sync::Arc;
 
 use rapier2d::prelude::*;
 
-use super::worm::WormBodies;
-use crate::theory::ground::{GroundLaw, Slip};
-
-/// Relative margin under which a friction joint's impulse counts as saturated.
-const SATURATION: f32 = 1e-5;
-
-/// Sets every friction joint's bound for the coming step and returns the
-/// offset force of each point (0 where there is no friction joint).
-pub fn set_friction_bounds(
-    worm: &WormBodies,
-    laws: &[GroundLaw],
-    slip: &[Slip],
-    joints: &mut ImpulseJointSet,
-) -> Vec<f64> {
-    let mut offsets = vec![0.0; laws.len()];
-    for (i, handle) in worm.friction.iter().enumerate() {
-        let Some(joint) = handle.and_then(|h| joints.get_mut(h, false)) else {
-            continue;
-        };
-        let bounds = laws[i].bounds(slip[i]);
-        offsets[i] = 0.5 * (bounds.forward - bounds.backward);
-        joint.data.set_motor_max_force(
-            JointAxis::LinX,
-            (0.5 * (bounds.forward + bounds.backward)) as f32,
-        );
-    }
-    offsets
-}
-
-/// The ground force of every friction-joint point over the last step
-/// (forward positive) given the offsets it was stepped with; 0 elsewhere.
-pub fn friction_forces(
-    worm: &WormBodies,
-    offsets: &[f64],
-    dt: f64,
-    joints: &ImpulseJointSet,
-) -> Vec<f64> {
-    worm.friction
-        .iter()
-        .zip(offsets)
-        .map(|(handle, offset)| {
-            handle.and_then(|h| joints.get(h)).map_or(0.0, |joint| {
-                // The point is the joint's body 2, which a positive motor impulse pushes back.
-                offset - joint.data.motors[JointAxis::LinX as usize].impulse as f64 / dt
-            })
-        })
-        .collect()
-}
-
-/// The slip state each friction-joint point ends the last step in.
-pub fn update_slip(
-    worm: &WormBodies,
-    slip: &mut [Slip],
-    bodies: &RigidBodySet,
-    joints: &ImpulseJointSet,
-    dt: f32,
-) {
-    for (i, handle) in worm.friction.iter().enumerate() {
-        let Some(joint) = handle.and_then(|h| joints.get(h)) else {
-            continue;
-        };
-        let motor = &joint.data.motors[JointAxis::LinX as usize];
-        let saturated = motor.impulse.abs() >= motor.max_force * dt * (1.0 - SATURATION);
-        let v = bodies.get(worm.points[i]).map_or(0.0, |b| b.linvel().x);
-        slip[i] = if !saturated || v == 0.0 {
-            Slip::Resting
-        } else if v > 0.0 {
-            Slip::Forward
-        } else {
-            Slip::Backward
-        };
-    }
-}
+use super::worm::MOTOR_GAIN;
+use crate::theory::ground::{GroundLaw, GroundMap, Slip, slip_of};
 
 /// Collider `user_data` tag of a spike collider.
 pub const SPIKE_TAG: u128 = 0x0053_5049_4b45; // "SPIKE"
 
+/// Relative margin under which a friction joint's impulse counts as saturated.
+const SATURATION: f32 = 1e-5;
+
+/// Speed (in length units per step) under which a point counts as at rest
+/// when its joint saturated: the ratchet's own velocity error.
+const REST_SPEED: f32 = 1e-9;
+
 /// The contact modifier for all ground laws of a world.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct GroundHooks;
+#[derive(Clone, Debug)]
+pub struct GroundHooks {
+    pub ground: Arc<GroundMap>,
+}
 
 impl PhysicsHooks for GroundHooks {
     fn modify_solver_contacts(&self, ctx: &mut ContactModificationContext) {
-        let is_spike = |h: ColliderHandle| {
+        let spike_body = |h: ColliderHandle| {
             ctx.colliders
                 .get(h)
-                .is_some_and(|c| c.user_data == SPIKE_TAG)
+                .filter(|c| c.user_data == SPIKE_TAG)
+                .and_then(|c| c.parent())
         };
-        let spike_first = is_spike(ctx.collider1);
-        if !spike_first && !is_spike(ctx.collider2) {
-            return;
-        }
+        let (spike_first, body) = match (spike_body(ctx.collider1), spike_body(ctx.collider2)) {
+            (Some(body), _) => (true, body),
+            (None, Some(body)) => (false, body),
+            (None, None) => return,
+        };
+        let x = ctx
+            .bodies
+            .get(body)
+            .map_or(0.0, |b| b.translation().x as f64);
+        let ratchet_here = self.ground.law_at(x).needs_ratchet();
         let Some(manifold) = ctx.rigid_mut() else {
             return;
         };
+        if !ratchet_here {
+            manifold.solver_contacts.clear();
+            return;
+        }
         *manifold.normal = if spike_first { -Vector::X } else { Vector::X };
         *manifold.friction = 0.0;
         *manifold.restitution = 0.0;
         for contact in manifold.solver_contacts.iter_mut() {
             contact.dist = 0.0;
         }
+    }
+}
+
+/// A ground law on one rapier body, through a ground friction joint (module
+/// docs). Any body can have one: attach it, then call [`Self::prepare`]
+/// before every step (after setting the body's other forces, it adds its
+/// offset) and [`Self::finish`] after it.
+#[derive(Clone, Debug)]
+pub struct GroundJoint {
+    pub joint: ImpulseJointHandle,
+    pub body: RigidBodyHandle,
+    /// The law of the current step and the slip state it started in.
+    pub law: GroundLaw,
+    pub slip: Slip,
+    offset: f64,
+}
+
+impl GroundJoint {
+    /// A joint from the fixed `ground` body to `body`, free in every
+    /// direction; its x motor is the friction constraint.
+    pub fn attach(
+        ground: RigidBodyHandle,
+        body: RigidBodyHandle,
+        joints: &mut ImpulseJointSet,
+    ) -> Self {
+        let joint = GenericJointBuilder::new(JointAxesMask::empty())
+            .motor_model(JointAxis::LinX, MotorModel::AccelerationBased)
+            .motor_velocity(JointAxis::LinX, 0.0, MOTOR_GAIN)
+            .motor_max_force(JointAxis::LinX, 0.0)
+            .build();
+        Self {
+            joint: joints.insert(ground, body, joint, true),
+            body,
+            law: GroundLaw::Frictionless,
+            slip: Slip::Resting,
+            offset: 0.0,
+        }
+    }
+
+    /// Sets the constraint for a step under `law` and adds the offset force.
+    pub fn prepare(
+        &mut self,
+        law: GroundLaw,
+        bodies: &mut RigidBodySet,
+        joints: &mut ImpulseJointSet,
+    ) {
+        self.law = law;
+        self.offset = 0.0;
+        let Some(joint) = joints.get_mut(self.joint, false) else {
+            return;
+        };
+        let data = &mut joint.data;
+        if let GroundLaw::Viscous(v) = law {
+            let k = match self.slip {
+                Slip::Forward => v.forward,
+                Slip::Backward => v.backward,
+                Slip::Resting => 0.5 * (v.forward + v.backward),
+            };
+            data.set_motor_model(JointAxis::LinX, MotorModel::ForceBased);
+            data.set_motor(JointAxis::LinX, 0.0, 0.0, 0.0, k as f32);
+            data.set_motor_max_force(JointAxis::LinX, f32::MAX);
+            return;
+        }
+        let step = law.step_law(self.slip);
+        // An infinite forward bound is the ratchet contact's; the joint takes the rest.
+        let forward = if step.forward.is_finite() {
+            step.forward
+        } else {
+            0.0
+        };
+        self.offset = 0.5 * (forward - step.backward);
+        data.set_motor_model(JointAxis::LinX, MotorModel::AccelerationBased);
+        data.set_motor_velocity(JointAxis::LinX, 0.0, MOTOR_GAIN);
+        data.set_motor_max_force(JointAxis::LinX, (0.5 * (forward + step.backward)) as f32);
+        if let Some(body) = bodies.get_mut(self.body) {
+            body.add_force(Vector::new(self.offset as f32, 0.0), false);
+        }
+    }
+
+    /// Reads the slip state the step ended in: at rest while the friction
+    /// constraint held (did not saturate), else by the velocity.
+    pub fn finish(&mut self, bodies: &RigidBodySet, joints: &ImpulseJointSet, dt: f32) {
+        let Some(joint) = joints.get(self.joint) else {
+            return;
+        };
+        let v = bodies.get(self.body).map_or(0.0, |b| b.linvel().x);
+        if matches!(self.law, GroundLaw::Viscous(_)) {
+            self.slip = slip_of(v as f64);
+            return;
+        }
+        let motor = &joint.data.motors[JointAxis::LinX as usize];
+        let saturated = motor.impulse.abs() >= motor.max_force * dt * (1.0 - SATURATION);
+        self.slip = if !saturated || v.abs() * dt <= REST_SPEED {
+            Slip::Resting
+        } else {
+            slip_of(v as f64)
+        };
+    }
+
+    /// The joint's ground force over the last step, forward positive.
+    pub fn force(&self, joints: &ImpulseJointSet, dt: f64) -> f64 {
+        joints.get(self.joint).map_or(0.0, |joint| {
+            // The body is the joint's body 2, which a positive motor impulse pushes back.
+            self.offset - joint.data.motors[JointAxis::LinX as usize].impulse as f64 / dt
+        })
     }
 }

@@ -5,14 +5,14 @@ use std::sync::Arc;
 
 use rapier2d::prelude::*;
 
-use super::drive::{ImpressedForces, drive_links, input_forces};
-use super::ground::{GroundHooks, friction_forces, set_friction_bounds, update_slip};
+use super::drive::{ImpressedForces, drive_links, input_forces, x_of};
+use super::ground::GroundHooks;
 use super::measure::{WormMeasurement, measure};
 use super::worm::{LinkMotor, WormBodies, WormLayout, build, build_ground};
 use crate::gait::{Drive, Gait};
 use crate::scene::Scene;
 use crate::theory::LinkProgram;
-use crate::theory::ground::{GroundLaw, Slip};
+use crate::theory::ground::Slip;
 
 /// Contact stiffness against the fixed ground: natural frequency (Hz) and
 /// damping ratio. Rapier's default (60 Hz, ζ = 10) lets a loaded spike creep
@@ -42,12 +42,10 @@ pub struct SimWorm {
     /// Whether the links are meant to follow `gait` (false for prescribed forces).
     pub follows_gait: bool,
     pub drive: Drive,
-    /// The ground law of every point and its slip state.
-    pub laws: Vec<GroundLaw>,
-    pub slip: Vec<Slip>,
-    /// The input forces u_j and friction offsets applied in the last step.
+    /// Which points touch the ground law (K).
+    pub contact: Vec<bool>,
+    /// The input forces u_j applied in the last step.
     inputs: Vec<f64>,
-    offsets: Vec<f64>,
     pub rest_length: f64,
     /// Γ_i from the scene (the slope's share comes from tilted gravity).
     pub loads: Vec<f64>,
@@ -86,13 +84,14 @@ impl PhysicsWorld {
         let mut colliders = ColliderSet::new();
         let mut joints = ImpulseJointSet::new();
         let (ground_body, ground) = build_ground(&mut bodies, &mut colliders);
+        let ground_map = Arc::new(scene.terrain.ground_map());
         let worms = scene
             .worms
             .iter()
             .map(|spec| {
                 let gait = Arc::new(spec.gait());
                 let positions = spec.initial_positions(&gait);
-                let laws = spec.ground_laws(scene.terrain.ground);
+                let contact = spec.spike_mask();
                 let model = spec.model(&scene.physics, scene.terrain.shape);
                 let drive = spec.drive(&gait, &model);
                 let links = match &drive {
@@ -108,7 +107,8 @@ impl PhysicsWorld {
                     mass: spec.mass as f32,
                     rest_length: spec.rest_length as f32,
                     positions: &positions,
-                    laws: &laws,
+                    contact: &contact,
+                    ground: &ground_map,
                     links,
                 };
                 let worm_bodies = build(
@@ -127,10 +127,8 @@ impl PhysicsWorld {
                     gait,
                     follows_gait: spec.gait.is_some(),
                     drive,
-                    slip: vec![Slip::Resting; laws.len()],
                     inputs: Vec::new(),
-                    offsets: vec![0.0; laws.len()],
-                    laws,
+                    contact,
                     rest_length: spec.rest_length,
                     loads: spec.loads(),
                     drag: spec.drag,
@@ -168,7 +166,7 @@ impl PhysicsWorld {
             multibody_joints: MultibodyJointSet::new(),
             soft_bodies: SoftBodySet::new(),
             ccd: CCDSolver::new(),
-            hooks: GroundHooks,
+            hooks: GroundHooks { ground: ground_map },
             dt: scene.physics.dt,
             steps: 0,
         }
@@ -208,22 +206,26 @@ impl PhysicsWorld {
                     worm.inputs = input_forces(actuators, worm.bodies.links.len(), middle);
                 }
             }
-            worm.offsets =
-                set_friction_bounds(&worm.bodies, &worm.laws, &worm.slip, &mut self.joints);
             ImpressedForces {
                 loads: &worm.loads,
                 drag: worm.drag,
                 mass: worm.mass,
                 inputs: &worm.inputs,
-                extra: &worm.offsets,
             }
             .apply(&worm.bodies, self.dt, &mut self.bodies);
+            for (i, ground) in worm.bodies.friction.iter_mut().enumerate() {
+                if let Some(ground) = ground {
+                    let x = x_of(&self.bodies, ground.body);
+                    let law = self.hooks.ground.law_of(worm.contact[i], x);
+                    ground.prepare(law, &mut self.bodies, &mut self.joints);
+                }
+            }
         }
     }
 
     /// Step: one rapier step with the ground hooks.
     pub fn step(&mut self) {
-        let hooks = self.hooks;
+        let hooks = self.hooks.clone();
         self.step_with(&hooks);
     }
 
@@ -245,13 +247,9 @@ impl PhysicsWorld {
             &(),
         );
         for worm in &mut self.worms {
-            update_slip(
-                &worm.bodies,
-                &mut worm.slip,
-                &self.bodies,
-                &self.joints,
-                self.params.dt,
-            );
+            for ground in worm.bodies.friction.iter_mut().flatten() {
+                ground.finish(&self.bodies, &self.joints, self.params.dt);
+            }
         }
         self.steps += 1;
     }
@@ -269,11 +267,13 @@ impl PhysicsWorld {
             &self.joints,
             &self.narrow_phase,
         );
-        let friction = friction_forces(&worm.bodies, &worm.offsets, self.dt, &self.joints);
-        for (lambda, g) in m.spike_forces.iter_mut().zip(friction) {
-            *lambda += g;
+        m.sliding_back = vec![false; m.positions.len()];
+        for (i, ground) in worm.bodies.friction.iter().enumerate() {
+            if let Some(ground) = ground {
+                m.spike_forces[i] += ground.force(&self.joints, self.dt);
+                m.sliding_back[i] = ground.slip == Slip::Backward && ground.law.touches();
+            }
         }
-        m.sliding_back = worm.slip.iter().map(|s| *s == Slip::Backward).collect();
         for (mu, u) in m.link_forces.iter_mut().zip(&worm.inputs) {
             *mu += u;
         }

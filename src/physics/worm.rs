@@ -5,8 +5,8 @@
 
 use rapier2d::prelude::*;
 
-use super::ground::SPIKE_TAG;
-use crate::theory::ground::GroundLaw;
+use super::ground::{GroundJoint, SPIKE_TAG};
+use crate::theory::ground::{GroundLaw, GroundMap};
 
 /// Collision group of the ground.
 pub const GROUND_GROUP: Group = Group::GROUP_1;
@@ -32,8 +32,9 @@ pub struct WormBodies {
     pub points: Vec<RigidBodyHandle>,
     /// The spike collider of each ratchet point, `None` for the others.
     pub spikes: Vec<Option<ColliderHandle>>,
-    /// The ground friction joint of each Coulomb point, `None` for the others.
-    pub friction: Vec<Option<ImpulseJointHandle>>,
+    /// The ground friction joint of each point on Coulomb or viscous
+    /// ground, `None` for the others.
+    pub friction: Vec<Option<GroundJoint>>,
     /// Link j (0-based) joins body `points[j + 1]` (rear, body 1) to `points[j]`
     /// (front, body 2), so the joint coordinate is l_j = x_{j−1} − x_j.
     pub links: Vec<ImpulseJointHandle>,
@@ -45,8 +46,9 @@ pub struct WormLayout<'a> {
     pub rest_length: f32,
     /// Initial x of every point, head first.
     pub positions: &'a [f64],
-    /// The ground law of every point.
-    pub laws: &'a [GroundLaw],
+    /// Which points touch the ground law (K).
+    pub contact: &'a [bool],
+    pub ground: &'a GroundMap,
     pub links: LinkMotor,
 }
 
@@ -81,7 +83,12 @@ pub fn build(
     let mut points = Vec::new();
     let mut spikes = Vec::new();
     let mut friction = Vec::new();
-    for (&x, law) in layout.positions.iter().zip(layout.laws) {
+    let ratchet_somewhere = layout.ground.laws().any(|l| l.needs_ratchet());
+    let joint_somewhere = layout
+        .ground
+        .laws()
+        .any(|l| matches!(l, GroundLaw::Coulomb(_) | GroundLaw::Viscous(_)));
+    for (&x, &contact) in layout.positions.iter().zip(layout.contact) {
         let body = RigidBodyBuilder::dynamic()
             .translation(Vector::new(x as f32, radius))
             .lock_rotations()
@@ -96,7 +103,7 @@ pub fn build(
             .restitution(0.0)
             .collision_groups(groups);
         colliders.insert_with_parent(support, handle, bodies);
-        let spike = (*law == GroundLaw::Ratchet).then(|| {
+        let spike = (contact && ratchet_somewhere).then(|| {
             let r = SPIKE_RADIUS * l0;
             let spike = ColliderBuilder::ball(r)
                 .translation(Vector::new(0.0, -(radius - r) - SPIKE_DEPTH * l0))
@@ -107,16 +114,8 @@ pub fn build(
                 .user_data(SPIKE_TAG);
             colliders.insert_with_parent(spike, handle, bodies)
         });
-        let joint = matches!(law, GroundLaw::Coulomb(_)).then(|| {
-            // Free in every direction; the motor on x is the friction
-            // constraint, its bounds set every step.
-            let joint = GenericJointBuilder::new(JointAxesMask::empty())
-                .motor_model(JointAxis::LinX, MotorModel::AccelerationBased)
-                .motor_velocity(JointAxis::LinX, 0.0, MOTOR_GAIN)
-                .motor_max_force(JointAxis::LinX, 0.0)
-                .build();
-            joints.insert(ground, handle, joint, true)
-        });
+        let joint =
+            (contact && joint_somewhere).then(|| GroundJoint::attach(ground, handle, joints));
         points.push(handle);
         spikes.push(spike);
         friction.push(joint);

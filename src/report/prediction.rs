@@ -7,7 +7,6 @@ use std::sync::Arc;
 
 use crate::gait::Gait;
 use crate::scene::Scene;
-use crate::theory::dynamic::DynamicTheory;
 use crate::theory::thresholds::{Bump, MaximalSpeed, PeriodScan, maximal_speed, scan_period};
 use crate::theory::{LinkProgram, WormTheory};
 
@@ -30,7 +29,8 @@ pub struct WormPrediction {
     pub model: String,
     /// Whether σ and its thresholds describe this worm (it has a gait to follow).
     pub has_gait: bool,
-    /// What the reference integrator adds under a dynamic drive.
+    /// Per-point results, where the theory resolves every point (dynamic
+    /// drives, and kinematic drive on ground other than ideal spikes).
     pub dynamic: Option<DynamicPrediction>,
 }
 
@@ -107,8 +107,8 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
                     }
                     ((theory.centre_of_mass() - start) / span, None)
                 }
-                WormTheory::Dynamic(theory) => {
-                    let (speed, prediction) = predict_dynamic(theory, settle, span, period);
+                theory => {
+                    let (speed, prediction) = predict_per_point(theory, settle, span, period);
                     (speed, Some(prediction))
                 }
             };
@@ -128,9 +128,10 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
         .collect()
 }
 
-/// Runs a dynamic theory over [settle, settle + span]: its c.o.m. mean speed and the per-point results.
-fn predict_dynamic(
-    mut theory: DynamicTheory,
+/// Runs a theory that resolves every point's ground force over
+/// [settle, settle + span]: its c.o.m. mean speed and the per-point results.
+fn predict_per_point(
+    mut theory: WormTheory,
     settle: f64,
     span: f64,
     period: f64,
@@ -140,16 +141,19 @@ fn predict_dynamic(
     for _ in 0..settle_chunks {
         theory.advance(chunk);
     }
-    let start = theory.positions().to_vec();
+    let start = theory.positions();
     let mut peaks = vec![0.0_f64; start.len()];
     let (mut work, mut skidding) = (0.0, 0.0);
     let chunks = (span / chunk).round() as usize;
     for _ in 0..chunks {
         theory.advance(chunk);
-        for (peak, g) in peaks.iter_mut().zip(theory.ground_forces()) {
-            *peak = peak.max(*g);
+        for (peak, g) in peaks
+            .iter_mut()
+            .zip(theory.ground_forces().unwrap_or_default())
+        {
+            *peak = peak.max(g);
         }
-        work += theory.last_work().actuator;
+        work += theory.last_work().map_or(0.0, |w| w.actuator);
         skidding += theory.skid_fraction() * chunk;
     }
     let point_speeds: Vec<f64> = theory
@@ -172,6 +176,9 @@ impl fmt::Display for WormPrediction {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let s = &self.scan;
         let regime = match (&self.dynamic, s.sigma_min >= 0.0) {
+            (Some(_), _) if self.model.ends_with("kinematic-drive") => {
+                "kinematic drive on friction ground: one degree of freedom, x*, with every point's ground law"
+            }
             (Some(_), _) => "dynamic drive: every point its own degree of freedom (spec 01 §5–§6)",
             (None, true) => "kinematic: σ ≥ 0 throughout, the kinematical theory (2.32) holds",
             (None, false) => {

@@ -161,11 +161,8 @@ impl PowerTally {
     fn add(&mut self, setup: &TrackSetup, dt: f64, work: Work, before: &[f64], after: &[f64]) {
         let (start, _) = self.kinetic.unwrap_or((kinetic_energy(setup, before), 0.0));
         self.kinetic = Some((start, kinetic_energy(setup, after)));
-        self.work.actuator += work.actuator;
         self.actuator_magnitude += work.actuator.abs();
-        self.work.drag += work.drag;
-        self.work.load += work.load;
-        self.work.ground += work.ground;
+        self.work.add(work);
         self.time += dt;
     }
 

@@ -9,7 +9,8 @@ use crate::gait::{
 };
 use crate::theory::dynamic::DynamicTheory;
 use crate::theory::dynamic::{Actuators, DynamicModel, ForceProgram};
-use crate::theory::ground::{Coulomb, GroundLaw as PointLaw};
+use crate::theory::ground::{Coulomb, GroundLaw as PointLaw, GroundMap, Patch, Viscous};
+use crate::theory::kinematic_ground::KinematicGroundTheory;
 use crate::theory::thresholds::{Bump, ConstructedGaitData};
 use crate::theory::{CentralEquation, LinkProgram, WormModel, WormTheory};
 
@@ -23,6 +24,64 @@ impl From<SineSpec> for Sine {
             phase: s.phase,
             power: s.power,
         }
+    }
+}
+
+impl From<GroundLaw> for PointLaw {
+    fn from(law: GroundLaw) -> Self {
+        let coulomb = |static_backward, static_forward, backward, forward| {
+            PointLaw::Coulomb(Coulomb {
+                static_backward,
+                static_forward,
+                backward,
+                forward,
+            })
+        };
+        match law {
+            GroundLaw::Spikes => PointLaw::Ratchet,
+            GroundLaw::FiniteSpikes { strength } => {
+                PointLaw::Coulomb(Coulomb::finite_spike(strength))
+            }
+            GroundLaw::Coulomb {
+                static_backward,
+                static_forward,
+                backward,
+                forward,
+            } => coulomb(static_backward, static_forward, backward, forward),
+            GroundLaw::Sticky {
+                static_backward,
+                static_forward,
+            } => coulomb(static_backward, static_forward, 0.0, 0.0),
+            GroundLaw::Slidy { backward, forward } => coulomb(0.0, 0.0, backward, forward),
+            GroundLaw::Viscous { backward, forward } => {
+                PointLaw::Viscous(Viscous { backward, forward })
+            }
+            GroundLaw::Frictionless => PointLaw::Frictionless,
+        }
+    }
+}
+
+impl Terrain {
+    /// The ground law along x.
+    pub fn ground_map(&self) -> GroundMap {
+        GroundMap {
+            default: self.ground.into(),
+            patches: self
+                .patches
+                .iter()
+                .map(|p| Patch {
+                    from: p.from,
+                    to: p.to,
+                    law: p.ground.into(),
+                })
+                .collect(),
+        }
+    }
+
+    /// Whether every point in K meets the ideal spike everywhere (the
+    /// central equation's assumption).
+    pub fn all_spikes(&self) -> bool {
+        self.ground_map().laws().all(|l| l == PointLaw::Ratchet)
     }
 }
 
@@ -155,22 +214,6 @@ impl WormSpec {
         })
     }
 
-    /// The ground law of every point: the terrain's for points in K,
-    /// frictionless for the others.
-    pub fn ground_laws(&self, ground: GroundLaw) -> Vec<PointLaw> {
-        let law = match ground {
-            GroundLaw::Spikes => PointLaw::Ratchet,
-            GroundLaw::FiniteSpikes { strength } => {
-                PointLaw::Coulomb(Coulomb::finite_spike(strength))
-            }
-            GroundLaw::Frictionless => PointLaw::Frictionless,
-        };
-        self.spike_mask()
-            .into_iter()
-            .map(|k| if k { law } else { PointLaw::Frictionless })
-            .collect()
-    }
-
     /// The dynamic-drive model of this worm, if its drive is dynamic.
     pub fn dynamic_model(&self, scene: &Scene, gait: &Arc<Gait>) -> Option<DynamicModel> {
         let model = self.model(&scene.physics, scene.terrain.shape);
@@ -179,7 +222,8 @@ impl WormSpec {
             LinkDrive::Actuated(actuators) => Some(DynamicModel {
                 mass: self.mass,
                 drag: self.drag,
-                ground: self.ground_laws(scene.terrain.ground),
+                ground: scene.terrain.ground_map(),
+                contact: self.spike_mask(),
                 loads: model.loads,
                 actuators,
             }),
@@ -249,21 +293,42 @@ impl Scene {
             None => {
                 let model = spec.model(&self.physics, self.terrain.shape);
                 let program: Arc<dyn LinkProgram> = gait.clone();
-                WormTheory::Kinematic(CentralEquation::new(model, program, spec.start))
+                if self.terrain.all_spikes() {
+                    WormTheory::Kinematic(CentralEquation::new(model, program, spec.start))
+                } else {
+                    WormTheory::Ground(KinematicGroundTheory::new(
+                        model,
+                        self.terrain.ground_map(),
+                        program,
+                        spec.start,
+                    ))
+                }
             }
         }
     }
 
     /// The name of the theory worm `w` is compared with (`report.json`'s
-    /// `theory.model`): the ground (`spiky`, `finite-spikes`) and the drive
-    /// (`kinematic` or `skidding` by the sign of σ_min, `force`, `viscoelastic`).
+    /// `theory.model`): the ground (`spiky`, `finite-spikes`, `couly`,
+    /// `sticky`, `slidy`, `stoky`, `patches`, `frictionless`) and the drive
+    /// (on spikes `kinematic` or `skidding` by the sign of σ_min; on other
+    /// ground `kinematic-drive`; `force`, `viscoelastic`).
     pub fn theory_model(&self, w: usize, sigma_min: f64) -> String {
         let ground = match self.terrain.ground {
+            _ if !self.terrain.patches.is_empty() => "patches",
             GroundLaw::Spikes => "spiky",
             GroundLaw::FiniteSpikes { .. } => "finite-spikes",
+            GroundLaw::Coulomb { .. } => "couly",
+            GroundLaw::Sticky { .. } => "sticky",
+            GroundLaw::Slidy { .. } => "slidy",
+            GroundLaw::Viscous { .. } => "stoky",
             GroundLaw::Frictionless => "frictionless",
         };
+        let spiky = matches!(
+            self.terrain.ground,
+            GroundLaw::Spikes | GroundLaw::FiniteSpikes { .. }
+        ) && self.terrain.patches.is_empty();
         let drive = match &self.worms[w].drive {
+            Drive::Kinematic if !spiky => "kinematic-drive",
             Drive::Kinematic if sigma_min >= 0.0 => "kinematic",
             Drive::Kinematic => "skidding",
             Drive::Force { .. } => "force",

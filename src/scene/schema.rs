@@ -82,6 +82,9 @@ pub struct Terrain {
     pub shape: Shape,
     #[serde(default)]
     pub ground: GroundLaw,
+    /// Friction patches over `ground` (the first one containing x wins).
+    #[serde(default)]
+    pub patches: Vec<PatchSpec>,
 }
 
 /// Shape of the terrain along the worm's path.
@@ -105,8 +108,38 @@ pub enum GroundLaw {
     /// the force it must carry stays ≤ λ̂; beyond that it gives way and the
     /// point slides backward against λ̂ until it comes to rest again.
     FiniteSpikes { strength: f64 },
+    /// Anisotropic Coulomb friction (COULY, spec 02 §3.2, (3.1)), absolute
+    /// forces per contact point as in the book: stiction bounds F0− (holding
+    /// against backward motion) and F0+ (against forward motion), sliding
+    /// forces F− (while sliding backward) and F+ (while sliding forward).
+    /// `static_backward: inf` with the rest 0 is the ideal spike.
+    Coulomb {
+        static_backward: f64,
+        static_forward: f64,
+        backward: f64,
+        forward: f64,
+    },
+    /// Stiction only (STICKY): `Coulomb` with F± = 0.
+    Sticky {
+        static_backward: f64,
+        static_forward: f64,
+    },
+    /// Sliding friction only (SLIDY): `Coulomb` with F0± = 0.
+    Slidy { backward: f64, forward: f64 },
+    /// Anisotropic viscous friction (STOKY, spec 02 §3.5): force −k v with
+    /// k = k− (`backward`) for v < 0 and k+ (`forward`) for v > 0.
+    Viscous { backward: f64, forward: f64 },
     /// No tangential force at all.
     Frictionless,
+}
+
+/// A stretch [from, to) of the ground with its own law.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, rename = "Patch")]
+pub struct PatchSpec {
+    pub from: f64,
+    pub to: f64,
+    pub ground: GroundLaw,
 }
 
 /// One worm: a straight chain of `points` equal masses.

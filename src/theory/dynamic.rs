@@ -15,7 +15,7 @@
 
 use std::sync::Arc;
 
-use super::ground::{GroundLaw, Slip};
+use super::ground::{GroundMap, Slip, slip_of};
 
 /// Sub-steps per drive period: the scheme is first order in its step.
 const SUBSTEPS_PER_PERIOD: f64 = 1e5;
@@ -54,8 +54,10 @@ pub struct DynamicModel {
     pub drag: f64,
     /// Γ_i, slope included.
     pub loads: Vec<f64>,
-    /// The ground law of every point.
-    pub ground: Vec<GroundLaw>,
+    /// The ground law along x.
+    pub ground: GroundMap,
+    /// Which points touch it (the set K).
+    pub contact: Vec<bool>,
     pub actuators: Actuators,
 }
 
@@ -71,6 +73,16 @@ pub struct Work {
     pub load: f64,
     /// ∫ −Σ g_i ẋ_i: dissipated by the ground (impacts, sliding friction).
     pub ground: f64,
+}
+
+impl Work {
+    /// Adds the work of another interval.
+    pub fn add(&mut self, other: Work) {
+        self.actuator += other.actuator;
+        self.drag += other.drag;
+        self.load += other.load;
+        self.ground += other.ground;
+    }
 }
 
 /// The reference integrator of a [`DynamicModel`].
@@ -153,10 +165,11 @@ impl DynamicTheory {
 
     /// Points at rest on a ground law that can hold them.
     pub fn resting(&self) -> Vec<bool> {
-        self.slip
-            .iter()
-            .zip(&self.model.ground)
-            .map(|(s, law)| *s == Slip::Resting && law.touches())
+        (0..self.x.len())
+            .map(|i| {
+                let law = self.model.ground.law_of(self.model.contact[i], self.x[i]);
+                self.slip[i] == Slip::Resting && law.touches()
+            })
             .collect()
     }
 
@@ -213,14 +226,10 @@ impl DynamicTheory {
         let before = self.v.clone();
         for i in 0..self.x.len() {
             let free = self.v[i] + h * self.forces[i] / m.mass;
-            let bounds = m.ground[i].bounds(self.slip[i]);
-            let (g, slip) = bounds.resolve(-m.mass * free / h, |g| free + h * g / m.mass);
-            self.v[i] = if slip == Slip::Resting && m.ground[i].touches() {
-                0.0
-            } else {
-                free + h * g / m.mass
-            };
-            self.slip[i] = slip;
+            let law = m.ground.law_of(m.contact[i], self.x[i]);
+            let (v, g) = law.step_law(self.slip[i]).solve_single(m.mass, free, h);
+            self.v[i] = v;
+            self.slip[i] = slip_of(v);
             self.x[i] += h * self.v[i];
             impulses[i] += g * h;
             let mid = 0.5 * (before[i] + self.v[i]);

@@ -5,7 +5,7 @@
 //! the point to rest, and saturates at a bound when it cannot. The bounds
 //! depend only on the point's state at the start of the step:
 //!
-//! | state | a (most backward force) | b (most forward force) |
+//! | state | a (largest backward force) | b (largest forward force) |
 //! |---|---|---|
 //! | at rest | max(F0+, F+) | max(F0−, F−) |
 //! | sliding forward | F+ | max(F0−, F−) |
@@ -25,8 +25,9 @@
 //!   and the point slides backward against a resistance of λ̂ (a rigid-plastic
 //!   spike), until it comes to rest again.
 //!
-//! The rapier contact modifier (`physics::ground`) and the reference
-//! integrator ([`super::dynamic`]) both take their bounds from here.
+//! The viscous law (STOKY) is a damper, −k(v) v, solved implicitly.
+//! Both the rapier ground constraints (`physics::ground`) and the reference
+//! integrators take their [`StepLaw`] from here.
 
 /// Anisotropic Coulomb friction of one contact point, in force units (spec 02 M4).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -62,6 +63,16 @@ pub enum Slip {
     Backward,
 }
 
+/// Anisotropic viscous friction (STOKY, spec 02 §3.5, M6): r = −k(v) v
+/// with k = k+ forward, k− backward.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Viscous {
+    /// k−: resistance to backward motion.
+    pub backward: f64,
+    /// k+: resistance to forward motion.
+    pub forward: f64,
+}
+
 /// The tangential law of one contact point.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum GroundLaw {
@@ -70,71 +81,161 @@ pub enum GroundLaw {
     /// The ideal spike: ẋ ≥ 0, reaction ≥ 0 (spec 01 (2.12)).
     Ratchet,
     Coulomb(Coulomb),
+    Viscous(Viscous),
 }
 
-/// The bounds [−a, b] on the ground force during one step, as (a, b).
+/// The ground force of one step as a function of the point's velocity v at
+/// the step's end (an implicit, monotone law):
+///
+/// ```text
+/// g(v) = −a − k_f v  (v > 0),   b − k_b v  (v < 0),   any value in [−a, b]  (v = 0)
+/// ```
+///
+/// Coulomb laws set the bounds (a, b) from the slip state (table above),
+/// the ratchet is a = 0, b = ∞, the viscous law a = b = 0 with k_f = k+,
+/// k_b = k−.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ForceBounds {
+pub struct StepLaw {
+    /// a: the largest backward force (resisting forward motion).
     pub backward: f64,
+    /// b: the largest forward force (resisting backward motion).
     pub forward: f64,
+    /// k_f, k_b: viscous resistance while moving forward, backward.
+    pub forward_drag: f64,
+    pub backward_drag: f64,
 }
 
 impl GroundLaw {
-    /// The force bounds for a step that starts in `slip` (table in the module docs).
-    pub fn bounds(&self, slip: Slip) -> ForceBounds {
+    /// The law of a step that starts in `slip`.
+    pub fn step_law(&self, slip: Slip) -> StepLaw {
+        let bounds = |backward, forward| StepLaw {
+            backward,
+            forward,
+            forward_drag: 0.0,
+            backward_drag: 0.0,
+        };
         match self {
-            GroundLaw::Frictionless => ForceBounds {
-                backward: 0.0,
-                forward: 0.0,
-            },
-            GroundLaw::Ratchet => ForceBounds {
-                backward: 0.0,
-                forward: f64::INFINITY,
+            GroundLaw::Frictionless => bounds(0.0, 0.0),
+            GroundLaw::Ratchet => bounds(0.0, f64::INFINITY),
+            GroundLaw::Viscous(v) => StepLaw {
+                forward_drag: v.forward,
+                backward_drag: v.backward,
+                ..bounds(0.0, 0.0)
             },
             GroundLaw::Coulomb(c) => {
                 let hold_backward = c.static_backward.max(c.backward);
                 let hold_forward = c.static_forward.max(c.forward);
                 match slip {
-                    Slip::Resting => ForceBounds {
-                        backward: hold_forward,
-                        forward: hold_backward,
-                    },
-                    Slip::Forward => ForceBounds {
-                        backward: c.forward,
-                        forward: hold_backward,
-                    },
-                    Slip::Backward => ForceBounds {
-                        backward: hold_forward,
-                        forward: c.backward,
-                    },
+                    Slip::Resting => bounds(hold_forward, hold_backward),
+                    Slip::Forward => bounds(c.forward, hold_backward),
+                    Slip::Backward => bounds(hold_forward, c.backward),
                 }
             }
         }
     }
 
-    /// Whether the law can hold a point at all (else the point never rests on it).
+    /// Whether the law can hold a point at rest against a force.
     pub fn touches(&self) -> bool {
-        *self != GroundLaw::Frictionless
+        !matches!(self, GroundLaw::Frictionless | GroundLaw::Viscous(_))
+    }
+
+    /// Whether a spike collider (the ratchet contact) carries this law's
+    /// unbounded backward resistance.
+    pub fn needs_ratchet(&self) -> bool {
+        match self {
+            GroundLaw::Ratchet => true,
+            GroundLaw::Coulomb(c) => c.static_backward.max(c.backward) == f64::INFINITY,
+            _ => false,
+        }
     }
 }
 
-impl ForceBounds {
-    /// The ground force of a step: `needed` (the force that brings the point
-    /// to rest by the end of the step) clamped to the bounds, and the slip
-    /// state the step ends in.
-    pub fn resolve(&self, needed: f64, velocity_after: impl Fn(f64) -> f64) -> (f64, Slip) {
-        let force = needed.clamp(-self.backward, self.forward);
-        if force == needed {
-            return (force, Slip::Resting);
-        }
-        let v = velocity_after(force);
-        let slip = if v > 0.0 {
-            Slip::Forward
+impl StepLaw {
+    /// The resistance −g(v) as a range (low, high): one value while moving,
+    /// [−b, a] at rest.
+    pub fn resistance(&self, v: f64) -> (f64, f64) {
+        if v > 0.0 {
+            let r = self.backward + self.forward_drag * v;
+            (r, r)
         } else if v < 0.0 {
-            Slip::Backward
+            let r = -self.forward + self.backward_drag * v;
+            (r, r)
         } else {
-            Slip::Resting
-        };
-        (force, slip)
+            (-self.forward, self.backward)
+        }
+    }
+
+    /// A lone point of mass m whose velocity would be `free` after a step of
+    /// `h` without ground force: its velocity and ground force with it.
+    pub fn solve_single(&self, mass: f64, free: f64, h: f64) -> (f64, f64) {
+        let needed = -mass * free / h;
+        if needed < -self.backward {
+            let v = (free - h * self.backward / mass) / (1.0 + h * self.forward_drag / mass);
+            (v, -self.backward - self.forward_drag * v)
+        } else if needed > self.forward {
+            let v = (free + h * self.forward / mass) / (1.0 + h * self.backward_drag / mass);
+            (v, self.forward - self.backward_drag * v)
+        } else {
+            (0.0, needed)
+        }
+    }
+}
+
+/// How the state after a step reads: at rest, or sliding one way.
+pub fn slip_of(velocity: f64) -> Slip {
+    if velocity > 0.0 {
+        Slip::Forward
+    } else if velocity < 0.0 {
+        Slip::Backward
+    } else {
+        Slip::Resting
+    }
+}
+
+/// One stretch of ground with its own law (a friction patch: ice, sand, spikes).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Patch {
+    pub from: f64,
+    pub to: f64,
+    pub law: GroundLaw,
+}
+
+/// The ground law along x: a default and patches over it (the first patch
+/// containing x wins).
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroundMap {
+    pub default: GroundLaw,
+    pub patches: Vec<Patch>,
+}
+
+impl GroundMap {
+    /// The same law everywhere.
+    pub fn uniform(law: GroundLaw) -> Self {
+        Self {
+            default: law,
+            patches: Vec::new(),
+        }
+    }
+
+    /// The law at position x.
+    pub fn law_at(&self, x: f64) -> GroundLaw {
+        self.patches
+            .iter()
+            .find(|p| p.from <= x && x < p.to)
+            .map_or(self.default, |p| p.law)
+    }
+
+    /// Every law that occurs somewhere.
+    pub fn laws(&self) -> impl Iterator<Item = GroundLaw> + '_ {
+        std::iter::once(self.default).chain(self.patches.iter().map(|p| p.law))
+    }
+
+    /// The law a point feels: the map's at x for points in K, none otherwise.
+    pub fn law_of(&self, in_contact: bool, x: f64) -> GroundLaw {
+        if in_contact {
+            self.law_at(x)
+        } else {
+            GroundLaw::Frictionless
+        }
     }
 }

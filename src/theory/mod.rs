@@ -15,6 +15,8 @@
 //!   anisotropic Coulomb) as bounds on the ground force of a step.
 //! - [`dynamic`]: worms under dynamic drives (spec 01 §5–§6): prescribed
 //!   forces and visco-elastic actuators, by exact non-smooth time stepping.
+//! - [`kinematic_ground`]: kinematic drive on any ground (finite spikes,
+//!   Coulomb, viscous, patches): one degree of freedom, solved exactly per step.
 //! - [`thresholds`]: closed forms of spec 01 §4.4–§4.5: no-skid load (2.49),
 //!   spike-strength bound (2.50), mean speed (2.53), maximal speed
 //!   (2.54)–(2.56), and the two-point worm.
@@ -26,6 +28,7 @@
 pub mod central;
 pub mod dynamic;
 pub mod ground;
+pub mod kinematic_ground;
 pub mod kinematics;
 pub mod program;
 pub mod thresholds;

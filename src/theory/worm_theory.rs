@@ -1,14 +1,18 @@
 //! The theory of one worm, whichever drive moves it: the central equation
-//! under kinematic drive (spec 01 §4.2), the reference integrator under
-//! dynamic drives (spec 01 §5–§6). The session, the recorder and the app
+//! under kinematic drive on spikes (spec 01 §4.2), its generalisation to any
+//! ground under kinematic drive, the reference integrator under dynamic
+//! drives (spec 01 §5–§6). The session, the recorder and the app
 //! compare the simulation with this, one step at a time.
 
 use super::central::CentralEquation;
 use super::dynamic::{DynamicTheory, Work};
+use super::kinematic_ground::KinematicGroundTheory;
 
 /// The theory of one worm.
 pub enum WormTheory {
     Kinematic(CentralEquation),
+    /// Kinematic drive on ground other than ideal spikes.
+    Ground(KinematicGroundTheory),
     Dynamic(DynamicTheory),
 }
 
@@ -17,6 +21,7 @@ impl WormTheory {
     pub fn advance(&mut self, dt: f64) {
         match self {
             WormTheory::Kinematic(c) => c.advance(dt),
+            WormTheory::Ground(g) => g.advance(dt),
             WormTheory::Dynamic(d) => d.advance(dt),
         }
     }
@@ -25,6 +30,7 @@ impl WormTheory {
     pub fn positions(&self) -> Vec<f64> {
         match self {
             WormTheory::Kinematic(c) => c.positions(),
+            WormTheory::Ground(g) => g.positions(),
             WormTheory::Dynamic(d) => d.positions().to_vec(),
         }
     }
@@ -33,6 +39,7 @@ impl WormTheory {
     pub fn velocities(&self) -> Vec<f64> {
         match self {
             WormTheory::Kinematic(c) => c.velocities(),
+            WormTheory::Ground(g) => g.velocities(),
             WormTheory::Dynamic(d) => d.velocities().to_vec(),
         }
     }
@@ -47,6 +54,7 @@ impl WormTheory {
     pub fn points(&self) -> usize {
         match self {
             WormTheory::Kinematic(c) => c.worm().points(),
+            WormTheory::Ground(g) => g.worm().points(),
             WormTheory::Dynamic(d) => d.positions().len(),
         }
     }
@@ -60,7 +68,18 @@ impl WormTheory {
                 let n = c.worm().points() as f64;
                 (n * a, n * b)
             }
+            WormTheory::Ground(g) => g.ground_sum_halves(),
             WormTheory::Dynamic(d) => d.ground_sum_halves(),
+        }
+    }
+
+    /// Every point's mean ground force over the last advance; None for the
+    /// central equation, which only determines their sum.
+    pub fn ground_forces(&self) -> Option<Vec<f64>> {
+        match self {
+            WormTheory::Kinematic(_) => None,
+            WormTheory::Ground(g) => Some(g.ground_forces().to_vec()),
+            WormTheory::Dynamic(d) => Some(d.ground_forces().to_vec()),
         }
     }
 
@@ -68,15 +87,18 @@ impl WormTheory {
     pub fn ground_sum(&self) -> f64 {
         match self {
             WormTheory::Kinematic(c) => c.worm().points() as f64 * c.state().lambda_star,
+            WormTheory::Ground(g) => g.ground_forces().iter().sum(),
             WormTheory::Dynamic(d) => d.ground_forces().iter().sum(),
         }
     }
 
-    /// The work done during the last advance under a dynamic drive; None
-    /// under kinematic drive (μ is a reaction there, and ideal spikes do no work).
+    /// The work done during the last advance; None for the central equation
+    /// (μ is a reaction there and ideal spikes do no work: the report takes
+    /// the actuators' share from the balance).
     pub fn last_work(&self) -> Option<Work> {
         match self {
             WormTheory::Kinematic(_) => None,
+            WormTheory::Ground(g) => Some(g.last_work()),
             WormTheory::Dynamic(d) => Some(d.last_work()),
         }
     }
@@ -85,7 +107,7 @@ impl WormTheory {
     pub fn central(&self) -> Option<(f64, f64)> {
         match self {
             WormTheory::Kinematic(c) => Some((c.state().sigma, c.state().w)),
-            WormTheory::Dynamic(_) => None,
+            WormTheory::Ground(_) | WormTheory::Dynamic(_) => None,
         }
     }
 
@@ -93,6 +115,7 @@ impl WormTheory {
     pub fn skid_fraction(&self) -> f64 {
         match self {
             WormTheory::Kinematic(c) => c.state().skid_fraction,
+            WormTheory::Ground(g) => g.skid_fraction(),
             WormTheory::Dynamic(d) => d.skid_fraction(),
         }
     }
@@ -101,6 +124,7 @@ impl WormTheory {
     pub fn resting(&self) -> Vec<bool> {
         match self {
             WormTheory::Kinematic(c) => c.resting(),
+            WormTheory::Ground(g) => g.resting(),
             WormTheory::Dynamic(d) => d.resting(),
         }
     }

@@ -12,7 +12,7 @@ use vermis::gait::{Sine, SineForces};
 use vermis::report::Report;
 use vermis::session::Session;
 use vermis::theory::dynamic::{Actuators, DynamicModel, DynamicTheory};
-use vermis::theory::ground::GroundLaw;
+use vermis::theory::ground::{GroundLaw, GroundMap};
 
 /// Γ0 = m a l0 Ω²/2 of the inch-worm gait with a = 0.25, Ω = π (spec 02 §3.4).
 const INCHWORM_GAMMA0: f64 = PI * PI / 8.0;
@@ -70,7 +70,8 @@ fn the_reference_integrator_reproduces_the_v13_closed_forms() {
         mass: 1.0,
         drag: 0.0,
         loads: vec![0.0; 3],
-        ground: vec![GroundLaw::Ratchet; 3],
+        ground: GroundMap::uniform(GroundLaw::Ratchet),
+        contact: vec![true; 3],
         actuators: Actuators {
             stiffness: 0.0,
             damping: 0.0,

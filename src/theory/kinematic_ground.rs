@@ -1,0 +1,262 @@
+//! Kinematic drive on any ground: spikes of finite strength, Coulomb
+//! friction (COULY, STICKY, SLIDY), viscous friction (STOKY) and patches.
+//!
+//! With every l_j(t) prescribed the worm keeps one degree of freedom, its
+//! centre of mass x*; point i sits at x_i = x* + ζ_i(t) with the shape
+//! ζ_i = S̄ − S_i of the gait (spec 01 §2). Newton for the whole worm,
+//!
+//! ```text
+//! N m v̇* = −N k0 v* − Σ Γ_i + Σ g_i(v* + ζ̇_i(t)),
+//! ```
+//!
+//! is the central equation (2.33) once the ground forces g_i are the
+//! ratchet's, and spec 02's (3.16) once they are viscous. Each sub-step is
+//! backward Euler in v* with every point's [`StepLaw`]: the residual is
+//! monotone and piecewise linear in v*, with kinks where a point comes to
+//! rest (v* = −ζ̇_i), so it is solved exactly by walking the kinks, no
+//! iteration and no chatter at v = 0. First order; at T/20000 per sub-step
+//! it reproduces the central equation's ratchet numbers to ~1e-4.
+
+use std::sync::Arc;
+
+use super::dynamic::Work;
+use super::ground::{GroundMap, Slip, StepLaw, slip_of};
+use super::kinematics::{KinematicState, WormModel};
+use super::program::LinkProgram;
+
+/// Sub-steps per gait period.
+const SUBSTEPS_PER_PERIOD: f64 = 2e4;
+
+/// The kinematic-drive theory on a general ground.
+pub struct KinematicGroundTheory {
+    worm: WormModel,
+    ground: GroundMap,
+    program: Arc<dyn LinkProgram>,
+    t: f64,
+    /// x* and v*.
+    com: f64,
+    speed: f64,
+    slip: Vec<Slip>,
+    max_substep: f64,
+    kinematics: KinematicState,
+    ground_forces: Vec<f64>,
+    ground_sum_halves: (f64, f64),
+    skid_fraction: f64,
+    work: Work,
+}
+
+impl KinematicGroundTheory {
+    /// Starts at t = 0 at rest with the head at `head`.
+    pub fn new(
+        worm: WormModel,
+        ground: GroundMap,
+        program: Arc<dyn LinkProgram>,
+        head: f64,
+    ) -> Self {
+        let kinematics = KinematicState::at(program.as_ref(), &worm.spiked, 0.0);
+        let n = worm.points() as f64;
+        let mean_s = kinematics.s.iter().sum::<f64>() / n;
+        Self {
+            max_substep: program.period() / SUBSTEPS_PER_PERIOD,
+            com: head - mean_s,
+            speed: 0.0,
+            slip: vec![Slip::Resting; worm.points()],
+            ground_forces: vec![0.0; worm.points()],
+            ground_sum_halves: (0.0, 0.0),
+            skid_fraction: 0.0,
+            work: Work::default(),
+            t: 0.0,
+            kinematics,
+            worm,
+            ground,
+            program,
+        }
+    }
+
+    pub fn worm(&self) -> &WormModel {
+        &self.worm
+    }
+
+    /// x_i = x* + S̄ − S_i.
+    pub fn positions(&self) -> Vec<f64> {
+        let s = &self.kinematics.s;
+        let mean = s.iter().sum::<f64>() / s.len() as f64;
+        s.iter().map(|si| self.com + mean - si).collect()
+    }
+
+    /// ẋ_i = v* + mean(Ṡ) − Ṡ_i.
+    pub fn velocities(&self) -> Vec<f64> {
+        let r = &self.kinematics.s_rate;
+        let mean = r.iter().sum::<f64>() / r.len() as f64;
+        r.iter().map(|ri| self.speed + mean - ri).collect()
+    }
+
+    /// Points in K at rest on a law that holds them.
+    pub fn resting(&self) -> Vec<bool> {
+        self.positions()
+            .iter()
+            .enumerate()
+            .map(|(i, &x)| {
+                self.slip[i] == Slip::Resting
+                    && self.ground.law_of(self.worm.spiked[i], x).touches()
+            })
+            .collect()
+    }
+
+    pub fn ground_forces(&self) -> &[f64] {
+        &self.ground_forces
+    }
+
+    pub fn ground_sum_halves(&self) -> (f64, f64) {
+        self.ground_sum_halves
+    }
+
+    pub fn skid_fraction(&self) -> f64 {
+        self.skid_fraction
+    }
+
+    /// Work during the last advance; the actuators' share is what the
+    /// balance leaves (their forces are reactions under kinematic drive).
+    pub fn last_work(&self) -> Work {
+        self.work
+    }
+
+    /// Advances by `dt` in an even number of equal sub-steps.
+    pub fn advance(&mut self, dt: f64) {
+        let half = ((0.5 * dt / self.max_substep).ceil() as usize).max(1);
+        let h = dt / (2 * half) as f64;
+        let n = self.worm.points();
+        let mut impulses = vec![0.0; n];
+        let mut first_half = 0.0;
+        let mut skidding = 0;
+        self.work = Work::default();
+        for k in 0..2 * half {
+            self.substep(self.t + k as f64 * h, h, &mut impulses);
+            if k + 1 == half {
+                first_half = impulses.iter().sum::<f64>();
+            }
+            if !self.resting().contains(&true) {
+                skidding += 1;
+            }
+        }
+        self.t += dt;
+        let total: f64 = impulses.iter().sum();
+        self.ground_sum_halves = (2.0 * first_half / dt, 2.0 * (total - first_half) / dt);
+        for (g, impulse) in self.ground_forces.iter_mut().zip(&impulses) {
+            *g = impulse / dt;
+        }
+        self.skid_fraction = skidding as f64 / (2 * half) as f64;
+    }
+
+    /// One backward-Euler step of v* to `t0 + h`.
+    fn substep(&mut self, t0: f64, h: f64, impulses: &mut [f64]) {
+        let n = self.worm.points();
+        let nf = n as f64;
+        let (m, k0) = (self.worm.mass, self.worm.drag);
+        let positions = self.positions();
+        let before = self.velocities();
+        let laws: Vec<StepLaw> = (0..n)
+            .map(|i| {
+                self.ground
+                    .law_of(self.worm.spiked[i], positions[i])
+                    .step_law(self.slip[i])
+            })
+            .collect();
+        self.kinematics
+            .fill(self.program.as_ref(), &self.worm.spiked, t0 + h);
+        let after_shape = self.velocities(); // with the old v*: ζ̇_i(t0 + h) + v*_old
+        let shape: Vec<f64> = after_shape.iter().map(|v| v - self.speed).collect();
+        let load: f64 = self.worm.loads.iter().sum();
+        let inertia = nf * m / h + nf * k0;
+        let constant = -nf * m * self.speed / h + load;
+        let speed = solve(inertia, constant, &laws, &shape);
+        // Ground forces: determinate for sliding points; resting points share the rest.
+        let mut forces = vec![0.0; n];
+        let mut resting = Vec::new();
+        for i in 0..n {
+            let v = speed + shape[i];
+            let at_rest = v.abs() <= 1e-12 * (1.0 + shape[i].abs());
+            self.slip[i] = if at_rest { Slip::Resting } else { slip_of(v) };
+            if at_rest && laws[i] != StepLaw::NONE {
+                resting.push(i);
+            } else {
+                forces[i] = -laws[i].resistance(v).0;
+            }
+        }
+        let sliding: f64 = forces.iter().sum();
+        let rest_total = inertia * speed + constant - sliding;
+        for &i in &resting {
+            forces[i] = rest_total / resting.len() as f64;
+        }
+        self.speed = speed;
+        self.com += h * speed;
+        let after = self.velocities();
+        let mut step = Work::default();
+        for i in 0..n {
+            let mid = 0.5 * (before[i] + after[i]);
+            impulses[i] += forces[i] * h;
+            step.drag += k0 * after[i] * mid * h;
+            step.load += self.worm.loads[i] * mid * h;
+            step.ground -= forces[i] * mid * h;
+        }
+        let kinetic = |v: &[f64]| 0.5 * m * v.iter().map(|v| v * v).sum::<f64>();
+        step.actuator = step.drag + step.load + step.ground + kinetic(&after) - kinetic(&before);
+        self.work.add(step);
+    }
+}
+
+impl StepLaw {
+    /// No ground force at all.
+    pub const NONE: StepLaw = StepLaw {
+        backward: 0.0,
+        forward: 0.0,
+        forward_drag: 0.0,
+        backward_drag: 0.0,
+    };
+}
+
+/// The v* with 0 ∈ R(v*) = inertia·v* + constant + Σ_i r_i(v* + shape_i),
+/// r_i the resistance of point i's step law: R is monotone and piecewise
+/// linear, with set-valued kinks at v* = −shape_i.
+fn solve(inertia: f64, constant: f64, laws: &[StepLaw], shape: &[f64]) -> f64 {
+    let residual = |v: f64| {
+        let mut range = (inertia * v + constant, inertia * v + constant);
+        for (law, s) in laws.iter().zip(shape) {
+            let (lo, hi) = law.resistance(v + s);
+            range = (range.0 + lo, range.1 + hi);
+        }
+        range
+    };
+    let mut kinks: Vec<f64> = laws
+        .iter()
+        .zip(shape)
+        .filter(|(law, _)| **law != StepLaw::NONE)
+        .map(|(_, s)| -s)
+        .collect();
+    kinks.sort_by(f64::total_cmp);
+    kinks.dedup();
+    let mut left = f64::NEG_INFINITY;
+    for &kink in &kinks {
+        let (lo, hi) = residual(kink);
+        if hi >= 0.0 {
+            if lo <= 0.0 {
+                return kink;
+            }
+            return affine_root(&residual, left, kink);
+        }
+        left = kink;
+    }
+    affine_root(&residual, left, f64::INFINITY)
+}
+
+/// The root of R on the open interval (left, right), where R is affine.
+fn affine_root(residual: &impl Fn(f64) -> (f64, f64), left: f64, right: f64) -> f64 {
+    let (a, b) = match (left.is_finite(), right.is_finite()) {
+        (true, true) => (left + 0.25 * (right - left), left + 0.75 * (right - left)),
+        (true, false) => (left + 1.0, left + 2.0),
+        (false, true) => (right - 2.0, right - 1.0),
+        (false, false) => (-1.0, 1.0),
+    };
+    let (ra, rb) = (residual(a).0, residual(b).0);
+    a - ra * (b - a) / (rb - ra)
+}
