@@ -182,7 +182,13 @@ impl GroundJoint {
 
     /// Reads the slip state the step ended in: at rest while the friction
     /// constraint held (did not saturate), else by the velocity.
-    pub fn finish(&mut self, bodies: &RigidBodySet, joints: &ImpulseJointSet, dt: f32) {
+    pub fn finish(
+        &mut self,
+        bodies: &RigidBodySet,
+        joints: &ImpulseJointSet,
+        params: &IntegrationParameters,
+    ) {
+        let dt = impulse_interval(params);
         let Some(joint) = joints.get(self.joint) else {
             return;
         };
@@ -200,11 +206,19 @@ impl GroundJoint {
         };
     }
 
-    /// The joint's ground force over the last step, forward positive.
-    pub fn force(&self, joints: &ImpulseJointSet, dt: f64) -> f64 {
+    /// The joint's ground force over the last step (its last substep),
+    /// forward positive.
+    pub fn force(&self, joints: &ImpulseJointSet, params: &IntegrationParameters) -> f64 {
+        let dt = impulse_interval(params) as f64;
         joints.get(self.joint).map_or(0.0, |joint| {
             // The body is the joint's body 2, which a positive motor impulse pushes back.
             self.offset - joint.data.motors[JointAxis::LinX as usize].impulse as f64 / dt
         })
     }
+}
+
+/// The time a motor impulse is spent over: rapier's solver iterations are
+/// substeps, and the joint keeps the last one's impulse.
+fn impulse_interval(params: &IntegrationParameters) -> f32 {
+    params.dt / params.num_solver_iterations.max(1) as f32
 }

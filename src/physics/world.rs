@@ -248,7 +248,7 @@ impl PhysicsWorld {
         );
         for worm in &mut self.worms {
             for ground in worm.bodies.friction.iter_mut().flatten() {
-                ground.finish(&self.bodies, &self.joints, self.params.dt);
+                ground.finish(&self.bodies, &self.joints, &self.params);
             }
         }
         self.steps += 1;
@@ -270,7 +270,7 @@ impl PhysicsWorld {
         m.sliding_back = vec![false; m.positions.len()];
         for (i, ground) in worm.bodies.friction.iter().enumerate() {
             if let Some(ground) = ground {
-                m.spike_forces[i] += ground.force(&self.joints, self.dt);
+                m.spike_forces[i] += ground.force(&self.joints, &self.params);
                 m.sliding_back[i] = ground.slip == Slip::Backward && ground.law.touches();
             }
         }

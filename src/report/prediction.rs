@@ -8,7 +8,7 @@ use std::sync::Arc;
 use crate::gait::Gait;
 use crate::scene::Scene;
 use crate::theory::thresholds::{Bump, MaximalSpeed, PeriodScan, maximal_speed, scan_period};
-use crate::theory::{LinkProgram, WormTheory};
+use crate::theory::{LinkProgram, WormTheory, stoky};
 
 /// The theory of one worm of a scene.
 #[derive(Clone, Debug, PartialEq)]
@@ -27,8 +27,11 @@ pub struct WormPrediction {
     pub closed_form: Option<ClosedForm>,
     /// The theory's name, as in `report.json`.
     pub model: String,
-    /// Whether σ and its thresholds describe this worm (it has a gait to follow).
+    /// Whether σ and its thresholds describe this worm (a gait to follow, on spikes).
     pub has_gait: bool,
+    /// STOKY two-point worms: the asymptotic mean speed (3.21) and mean
+    /// actuator power of the periodic state.
+    pub stoky: Option<(f64, f64)>,
     /// Per-point results, where the theory resolves every point (dynamic
     /// drives, and kinematic drive on ground other than ideal spikes).
     pub dynamic: Option<DynamicPrediction>,
@@ -121,11 +124,37 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
                 window: (settle, settle + span),
                 closed_form,
                 model: scene.theory_model(w, scan.sigma_min),
-                has_gait: spec.gait.is_some(),
+                has_gait: spec.gait.is_some() && scene.terrain.spiky(),
+                stoky: stoky_asymptotics(scene, spec, &gait),
                 dynamic,
             }
         })
         .collect()
+}
+
+/// (3.21) for a two-point worm with one harmonic link on uniform viscous ground.
+fn stoky_asymptotics(
+    scene: &Scene,
+    spec: &crate::scene::WormSpec,
+    gait: &Gait,
+) -> Option<(f64, f64)> {
+    let crate::scene::GroundLaw::Viscous { backward, forward } = scene.terrain.ground else {
+        return None;
+    };
+    let Gait::Harmonic(h) = gait else {
+        return None;
+    };
+    if spec.points != 2 || !scene.terrain.patches.is_empty() || spec.drag != 0.0 {
+        return None;
+    }
+    let link = h.links[0];
+    let a0 = 0.5 * link.amplitude.abs() * std::f64::consts::TAU / link.period;
+    let k = stoky::anisotropy(backward, forward);
+    let k0 = 0.5 * (backward + forward);
+    Some((
+        a0 * stoky::asymptotic_speed(k),
+        stoky::asymptotic_actuator_power(k, k0, a0),
+    ))
 }
 
 /// Runs a theory that resolves every point's ground force over
@@ -203,6 +232,10 @@ impl fmt::Display for WormPrediction {
             "  mean speed of the theory      {:>12.6}   (t = {} to {})",
             self.mean_speed, self.window.0, self.window.1
         )?;
+        if let Some((speed, power)) = self.stoky {
+            writeln!(f, "  STOKY asymptotic speed (3.21) {speed:>12.6}")?;
+            writeln!(f, "  STOKY asymptotic ⟨P_a⟩        {power:>12.6}")?;
+        }
         if let Some(d) = &self.dynamic {
             let list = |v: &[f64]| {
                 v.iter()

@@ -236,19 +236,23 @@ impl Report {
             );
         }
         for w in &self.worms {
-            out += &format!(
-                "{}: Γ* = {:.4}, no-skid threshold Γ0 = {:.4} ({}), spike strength needed λ̂ ≥ {:.4}, max Σλ = {:.4}\n",
-                w.name,
-                w.theory.mean_load,
-                w.theory.no_skid_load,
-                if w.theory.sigma_min >= 0.0 {
-                    "σ ≥ 0: no skidding"
-                } else {
-                    "σ < 0: skids"
-                },
-                w.theory.spike_strength_bound,
-                w.sim.max_spike_force_sum,
-            );
+            let spiky =
+                w.theory.model.starts_with("spiky") || w.theory.model.starts_with("finite-spikes");
+            if spiky {
+                out += &format!(
+                    "{}: Γ* = {:.4}, no-skid threshold Γ0 = {:.4} ({}), spike strength needed λ̂ ≥ {:.4}, max Σλ = {:.4}\n",
+                    w.name,
+                    w.theory.mean_load,
+                    w.theory.no_skid_load,
+                    if w.theory.sigma_min >= 0.0 {
+                        "σ ≥ 0: no skidding"
+                    } else {
+                        "σ < 0: skids"
+                    },
+                    w.theory.spike_strength_bound,
+                    w.sim.max_spike_force_sum,
+                );
+            }
             let p = &w.sim.power;
             out += &format!(
                 "{}: power ⟨P_a⟩ = {:.5} = drag {:.5} + loads {:.5} + ground {:.5} + ΔE/T {:.5} (imbalance {:.2e}); theory ⟨P_a⟩ = {:.5}\n",

@@ -78,6 +78,15 @@ impl Terrain {
         }
     }
 
+    /// Whether the ground is spikes (ideal or of finite strength)
+    /// everywhere, so that σ and the thresholds of spec 01 describe it.
+    pub fn spiky(&self) -> bool {
+        matches!(
+            self.ground,
+            GroundLaw::Spikes | GroundLaw::FiniteSpikes { .. }
+        ) && self.patches.is_empty()
+    }
+
     /// Whether every point in K meets the ideal spike everywhere (the
     /// central equation's assumption).
     pub fn all_spikes(&self) -> bool {
@@ -323,12 +332,8 @@ impl Scene {
             GroundLaw::Viscous { .. } => "stoky",
             GroundLaw::Frictionless => "frictionless",
         };
-        let spiky = matches!(
-            self.terrain.ground,
-            GroundLaw::Spikes | GroundLaw::FiniteSpikes { .. }
-        ) && self.terrain.patches.is_empty();
         let drive = match &self.worms[w].drive {
-            Drive::Kinematic if !spiky => "kinematic-drive",
+            Drive::Kinematic if !self.terrain.spiky() => "kinematic-drive",
             Drive::Kinematic if sigma_min >= 0.0 => "kinematic",
             Drive::Kinematic => "skidding",
             Drive::Force { .. } => "force",

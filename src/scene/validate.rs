@@ -31,8 +31,21 @@ pub fn validate(scene: &Scene) -> Result<(), Issue> {
             format!("must lie strictly between -90 and 90, got {degrees}"),
         ));
     }
-    if let GroundLaw::FiniteSpikes { strength } = scene.terrain.ground {
-        positive("terrain.ground.strength", strength)?;
+    validate_ground("terrain.ground", scene.terrain.ground)?;
+    for (k, patch) in scene.terrain.patches.iter().enumerate() {
+        let at = format!("terrain.patches[{k}]");
+        finite(&format!("{at}.from"), patch.from)?;
+        finite(&format!("{at}.to"), patch.to)?;
+        if patch.to <= patch.from {
+            return Err(Issue::new(
+                format!("{at}.to"),
+                format!(
+                    "must be greater than from = {}, got {}",
+                    patch.from, patch.to
+                ),
+            ));
+        }
+        validate_ground(&format!("{at}.ground"), patch.ground)?;
     }
     positive("output.sample_every", scene.output.sample_every)?;
     if scene.worms.is_empty() {
@@ -54,7 +67,7 @@ pub fn validate(scene: &Scene) -> Result<(), Issue> {
 }
 
 fn validate_worm(at: &str, worm: &WormSpec, scene: &Scene) -> Result<(), Issue> {
-    let (duration, ground) = (scene.duration, scene.terrain.ground);
+    let duration = scene.duration;
     let field = |name: &str| format!("{at}.{name}");
     if worm.name.is_empty() || worm.name.contains([',', '"', '\n', '\r']) {
         return Err(Issue::new(
@@ -115,7 +128,7 @@ fn validate_worm(at: &str, worm: &WormSpec, scene: &Scene) -> Result<(), Issue> 
             }
         }
     }
-    validate_drive(&field("drive"), worm, ground)?;
+    validate_drive(&field("drive"), worm)?;
     if let Some(gait) = &worm.gait {
         validate_gait(&field("gait"), worm, gait)?;
     }
@@ -135,7 +148,7 @@ fn validate_worm(at: &str, worm: &WormSpec, scene: &Scene) -> Result<(), Issue> 
 }
 
 /// Which drives need a gait, and the actuator data.
-fn validate_drive(at: &str, worm: &WormSpec, ground: GroundLaw) -> Result<(), Issue> {
+fn validate_drive(at: &str, worm: &WormSpec) -> Result<(), Issue> {
     let field = |name: &str| format!("{at}.{name}");
     let gait_field = at.replace(".drive", ".gait");
     let no_gait = |what: &str| {
@@ -152,15 +165,6 @@ fn validate_drive(at: &str, worm: &WormSpec, ground: GroundLaw) -> Result<(), Is
     };
     match &worm.drive {
         Drive::Kinematic => {
-            if ground == GroundLaw::Frictionless {
-                return Err(Issue::new(
-                    "terrain.ground",
-                    format!(
-                        "worm `{}` has a Kinematic drive, which moves a worm only through its spikes; on Frictionless ground use a Force or ViscoElastic drive",
-                        worm.name
-                    ),
-                ));
-            }
             if worm.gait.is_none() {
                 return Err(Issue::new(
                     gait_field,
@@ -315,6 +319,48 @@ fn validate_gait(at: &str, worm: &WormSpec, gait: &GaitSpec) -> Result<(), Issue
         }
     }
     Ok(())
+}
+
+/// Ground-law values: forces and drag coefficients are ≥ 0 and finite; only
+/// the backward stiction bound may be infinite (the ideal spike).
+fn validate_ground(at: &str, law: GroundLaw) -> Result<(), Issue> {
+    let field = |name: &str| format!("{at}.{name}");
+    let bound = |name: &str, value: f64| {
+        if value >= 0.0 {
+            Ok(())
+        } else {
+            Err(Issue::new(
+                field(name),
+                format!("must be ≥ 0 (inf for a bound that never gives way), got {value}"),
+            ))
+        }
+    };
+    match law {
+        GroundLaw::Spikes | GroundLaw::Frictionless => Ok(()),
+        GroundLaw::FiniteSpikes { strength } => positive(&field("strength"), strength),
+        GroundLaw::Coulomb {
+            static_backward,
+            static_forward,
+            backward,
+            forward,
+        } => {
+            bound("static_backward", static_backward)?;
+            non_negative(&field("static_forward"), static_forward)?;
+            non_negative(&field("backward"), backward)?;
+            non_negative(&field("forward"), forward)
+        }
+        GroundLaw::Sticky {
+            static_backward,
+            static_forward,
+        } => {
+            bound("static_backward", static_backward)?;
+            non_negative(&field("static_forward"), static_forward)
+        }
+        GroundLaw::Slidy { backward, forward } | GroundLaw::Viscous { backward, forward } => {
+            non_negative(&field("backward"), backward)?;
+            non_negative(&field("forward"), forward)
+        }
+    }
 }
 
 fn finite(field: &str, value: f64) -> Result<(), Issue> {

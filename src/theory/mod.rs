@@ -17,6 +17,8 @@
 //!   forces and visco-elastic actuators, by exact non-smooth time stepping.
 //! - [`kinematic_ground`]: kinematic drive on any ground (finite spikes,
 //!   Coulomb, viscous, patches): one degree of freedom, solved exactly per step.
+//! - [`stoky`]: the viscous worm's normalised ODE (3.20) and asymptotic
+//!   mean speed (3.21) (spec 02 §3.5).
 //! - [`thresholds`]: closed forms of spec 01 §4.4–§4.5: no-skid load (2.49),
 //!   spike-strength bound (2.50), mean speed (2.53), maximal speed
 //!   (2.54)–(2.56), and the two-point worm.
@@ -31,6 +33,7 @@ pub mod ground;
 pub mod kinematic_ground;
 pub mod kinematics;
 pub mod program;
+pub mod stoky;
 pub mod thresholds;
 pub mod worm_theory;
 

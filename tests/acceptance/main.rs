@@ -4,6 +4,7 @@
 mod app;
 mod cli;
 mod dynamic;
+mod friction;
 mod gait;
 mod physics;
 mod plugin;

@@ -48,8 +48,10 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
                 w.sim.mean_speed,
                 w.theory.mean_speed
             );
+            let on_spikes =
+                w.theory.model.starts_with("spiky") || w.theory.model.starts_with("finite-spikes");
             assert!(
-                w.sim.max_backslip <= 1e-5,
+                !on_spikes || w.sim.max_backslip <= 1e-5,
                 "{}: backslip {}",
                 file.display(),
                 w.sim.max_backslip

@@ -1,0 +1,489 @@
+//! Worms on friction instead of spikes (spec 02 §3): the anisotropic Coulomb
+//! and viscous ground laws on a lone rapier body (C8, C9, Filippov
+//! sticking), the friction inch-worms (C3–C6), STOKY (C10, C11), the ideal
+//! spike as a Coulomb limit, and friction patches.
+
+use std::f64::consts::PI;
+
+use rapier2d::prelude::*;
+
+use crate::physics::{run, scene};
+use crate::support::assert_rel;
+use vermis::physics::ground::GroundJoint;
+use vermis::session::Session;
+use vermis::theory::ground::{Coulomb, GroundLaw, Slip};
+use vermis::theory::stoky;
+
+/// A lone block of mass 1 on the ground law `law`, pushed by `force(t, x)`
+/// (evaluated at the step's midpoint), through the public [`GroundJoint`]
+/// as any rapier user would attach it. Returns (t, x, v, slip) per step.
+fn block(
+    law: GroundLaw,
+    duration: f64,
+    force: impl Fn(f64, f64) -> f64,
+) -> Vec<(f64, f64, f64, Slip)> {
+    let dt = 1e-3;
+    let mut bodies = RigidBodySet::new();
+    let mut colliders = ColliderSet::new();
+    let mut joints = ImpulseJointSet::new();
+    let ground = bodies.insert(RigidBodyBuilder::fixed());
+    let body = bodies.insert(
+        RigidBodyBuilder::dynamic()
+            .lock_rotations()
+            .additional_mass(1.0)
+            .can_sleep(false),
+    );
+    let mut friction = GroundJoint::attach(ground, body, &mut joints);
+    let params = IntegrationParameters {
+        dt: dt as f32,
+        ..IntegrationParameters::default()
+    };
+    let (mut pipeline, mut islands, mut broad_phase, mut narrow_phase) = (
+        PhysicsPipeline::new(),
+        IslandManager::new(),
+        BroadPhaseBvh::new(),
+        NarrowPhase::new(),
+    );
+    let (mut multibody, mut soft, mut ccd) = (
+        MultibodyJointSet::new(),
+        SoftBodySet::new(),
+        CCDSolver::new(),
+    );
+    let mut out = Vec::new();
+    for k in 0..(duration / dt).round() as usize {
+        let t = k as f64 * dt;
+        let b = &mut bodies[body];
+        let x = b.translation().x as f64;
+        b.reset_forces(false);
+        b.add_force(Vector::new(force(t + 0.5 * dt, x) as f32, 0.0), false);
+        friction.prepare(law, &mut bodies, &mut joints);
+        pipeline.step(
+            Vector::ZERO,
+            &params,
+            &mut islands,
+            &mut broad_phase,
+            &mut narrow_phase,
+            &mut bodies,
+            &mut colliders,
+            &mut joints,
+            &mut multibody,
+            &mut soft,
+            &mut ccd,
+            &(),
+            &(),
+        );
+        friction.finish(&bodies, &joints, &params);
+        let b = &bodies[body];
+        out.push((
+            t + dt,
+            b.translation().x as f64,
+            b.linvel().x as f64,
+            friction.slip,
+        ));
+    }
+    out
+}
+
+fn coulomb(static_backward: f64, static_forward: f64, backward: f64, forward: f64) -> GroundLaw {
+    GroundLaw::Coulomb(Coulomb {
+        static_backward,
+        static_forward,
+        backward,
+        forward,
+    })
+}
+
+/// The velocity of a block run at time `t`.
+fn velocity_at(run: &[(f64, f64, f64, Slip)], t: f64) -> f64 {
+    run.iter()
+        .find(|s| s.0 >= t - 1e-9)
+        .expect("inside the run")
+        .2
+}
+
+#[test]
+fn a_coulomb_block_follows_the_closed_forms_of_c8() {
+    // f(t) = 2 (e^{−2t} − 1) ≤ 0; (F0−, F0+, F−, F+) and v(1), v(2) from spec 02 §3.2.
+    let cases = [
+        (coulomb(1.0, 1.5, 0.5, 0.5), -0.61547, -1.99846, "COULY"),
+        (coulomb(1.0, 1.5, 0.0, 0.0), -0.94219, -2.82517, "STICKY"),
+        (
+            coulomb(0.0, 0.0, 0.5, 0.5),
+            -0.66957,
+            -2.05255,
+            "SLIDY (Filippov start)",
+        ),
+    ];
+    for (law, v1, v2, what) in cases {
+        let run = block(law, 2.0, |t, _| 2.0 * ((-2.0 * t).exp() - 1.0));
+        assert_rel(velocity_at(&run, 1.0), v1, 1e-2, what);
+        assert_rel(velocity_at(&run, 2.0), v2, 1e-2, what);
+    }
+    // Stuck until |f| exceeds the hold: t* = ln 2 / 2 (F0− = 1) and ½ ln(4/3) (F− = 0.5).
+    for (law, onset) in [
+        (coulomb(1.0, 1.5, 0.5, 0.5), 0.5 * 2f64.ln()),
+        (coulomb(0.0, 0.0, 0.5, 0.5), 0.5 * (4.0f64 / 3.0).ln()),
+    ] {
+        let run = block(law, 1.0, |t, _| 2.0 * ((-2.0 * t).exp() - 1.0));
+        let start = run
+            .iter()
+            .find(|s| s.3 != Slip::Resting)
+            .expect("breaks loose")
+            .0;
+        assert!((start - onset).abs() < 3e-3, "onset {start} vs {onset}");
+    }
+}
+
+#[test]
+fn stick_slip_starts_and_repeats_on_time_c9() {
+    // m = c = 1, v0 = 0.1, F0 = 1, F = 0.5: slips at 10, 23.536, 37.073, …
+    let law = coulomb(1.0, 1.0, 0.5, 0.5);
+    let run = block(law, 40.0, |t, x| 0.1 * t - x);
+    let mut onsets = Vec::new();
+    for pair in run.windows(2) {
+        if pair[0].3 == Slip::Resting && pair[1].3 != Slip::Resting {
+            onsets.push(pair[1].0);
+        }
+    }
+    assert_eq!(onsets.len(), 3, "slip onsets {onsets:?}");
+    for (onset, expected) in onsets.iter().zip([10.0, 23.5364, 37.0728]) {
+        assert_rel(*onset, expected, 1e-2, "slip onset");
+    }
+    assert_rel(onsets[2] - onsets[1], 13.5364, 1e-2, "stick-slip period");
+}
+
+#[test]
+fn sliding_friction_holds_a_point_at_rest_without_drift() {
+    // SLIDY (F0± = 0, F± = 1) under |f| < F: Filippov sticking, exactly at rest.
+    for f in [-0.9, 0.5, 0.99] {
+        let run = block(coulomb(0.0, 0.0, 1.0, 1.0), 10.0, |_, _| f);
+        let x = run.last().expect("steps").1;
+        // Sliding it would travel |f| − F … 5 m; f32 resolves 1e-7.
+        assert!(x.abs() < 1e-6, "f = {f}: drifted to {x}");
+    }
+    // Beyond the bound it slides with acceleration f − F.
+    let run = block(coulomb(0.0, 0.0, 1.0, 1.0), 1.0, |_, _| 1.5);
+    assert_rel(velocity_at(&run, 1.0), 0.5, 1e-2, "sliding");
+}
+
+#[test]
+fn a_viscous_block_decays_at_its_directional_rate() {
+    // k+ = 2 forward, k− = 8 backward, constant push: terminal speeds f/k.
+    let law = GroundLaw::Viscous(vermis::theory::ground::Viscous {
+        backward: 8.0,
+        forward: 2.0,
+    });
+    let forward = block(law, 10.0, |_, _| 1.0);
+    assert_rel(
+        forward.last().expect("steps").2,
+        0.5,
+        1e-3,
+        "forward terminal speed",
+    );
+    let backward = block(law, 10.0, |_, _| -1.0);
+    assert_rel(
+        backward.last().expect("steps").2,
+        -0.125,
+        1e-3,
+        "backward terminal speed",
+    );
+    // Stable far beyond the explicit limit k dt / m = 2.
+    let stiff = GroundLaw::Viscous(vermis::theory::ground::Viscous {
+        backward: 1e5,
+        forward: 1e5,
+    });
+    let run = block(stiff, 1.0, |_, _| 1.0);
+    assert_rel(
+        run.last().expect("steps").2,
+        1e-5,
+        1e-3,
+        "stiff viscous law",
+    );
+}
+
+/// The gait-mimicking inch-worm of spec 02 §3.4 on `ground`.
+fn inchworm(ground: &str, load: f64, drag: f64, dt: f64) -> Session {
+    let text = format!(
+        "(name: \"inchworm\", duration: 8.0, physics: (dt: {dt}), terrain: (ground: {ground}),
+          worms: [(name: \"inchworm\", points: 2, mass: 1.0, rest_length: 1.0, start: 1.0,
+            load: {load}, drag: {drag}, gait: Inchworm(amplitude: 0.25, omega: {PI}),
+            drive: ViscoElastic(stiffness: {}, damping: {}, input: Mimic))])",
+        PI * PI,
+        2.0 * PI
+    );
+    let mut session = Session::new(scene(&text));
+    session.run_to_end().unwrap_or_else(|e| panic!("{e}"));
+    session
+}
+
+/// x*(8)/8 of (sim, theory).
+fn book_speeds(session: &Session) -> (f64, f64) {
+    let samples = &session.recorder.samples;
+    let (first, last) = (&samples[0].1[0], &samples[samples.len() - 1].1[0]);
+    let theory = |s: &vermis::report::recorder::WormSample| {
+        s.theory_positions.iter().sum::<f64>() / s.theory_positions.len() as f64
+    };
+    (
+        (last.sim.centre_of_mass() - first.sim.centre_of_mass()) / 8.0,
+        (theory(last) - theory(first)) / 8.0,
+    )
+}
+
+const GAMMA0: f64 = PI * PI / 8.0;
+
+#[test]
+fn the_friction_inchworms_of_c3_to_c6_move_as_the_book_says() {
+    // (ground, k0, x*(8)/8 expected).
+    let cases = [
+        (
+            "Coulomb(static_backward: inf, static_forward: 0.0, backward: 0.0, forward: 2.5)",
+            0.0,
+            0.0910,
+        ),
+        (
+            "Sticky(static_backward: 4.962, static_forward: 0.0)",
+            0.0,
+            0.25,
+        ),
+        (
+            "Sticky(static_backward: 5.631, static_forward: 0.0)",
+            2.5,
+            0.25,
+        ),
+        (
+            "Coulomb(static_backward: 7.735, static_forward: 0.0, backward: 0.0, forward: 2.5)",
+            0.0,
+            0.0910,
+        ),
+        (
+            "Sticky(static_backward: 9.962, static_forward: 5.0)",
+            0.0,
+            0.219,
+        ),
+        ("Slidy(backward: 3.5, forward: 0.0)", 0.0, 0.1705),
+        ("Slidy(backward: 5.962, forward: 1.0)", 0.0, 0.183),
+        ("Slidy(backward: 9.962, forward: 5.0)", 0.0, 0.012),
+    ];
+    for (ground, drag, expected) in cases {
+        let (sim, theory) = book_speeds(&inchworm(ground, GAMMA0, drag, 1e-3));
+        // 3 %, and at least 1e-3 absolute for the nearly immobile worm.
+        let tolerance = (0.03 * expected).max(1e-3);
+        assert!(
+            (sim - expected).abs() <= tolerance,
+            "{ground}, k0 = {drag}: sim {sim} vs {expected}"
+        );
+        assert!(
+            (theory - expected).abs() <= tolerance,
+            "{ground}: theory {theory} vs {expected}"
+        );
+    }
+}
+
+#[test]
+fn too_little_stiction_makes_the_inchworm_run_backwards_c4() {
+    // k0 = 0.5 needs 4.9659 > F0− = 4.962: the catastrophe (x*(8) ≈ −11.4).
+    // The margin is 0.08 % of the force; dt = 5e-4 resolves it.
+    let session = inchworm(
+        "Sticky(static_backward: 4.962, static_forward: 0.0)",
+        GAMMA0,
+        0.5,
+        5e-4,
+    );
+    let (sim, theory) = book_speeds(&session);
+    assert!(
+        sim < 0.0 && theory < 0.0,
+        "runs backward: sim {sim}, theory {theory}"
+    );
+    assert_rel(sim, theory, 3e-2, "catastrophe speed");
+    assert_rel(8.0 * theory, -11.4, 3e-2, "x*(8)");
+    // And it keeps accelerating backwards: the last period is faster than the first.
+    let samples = &session.recorder.samples;
+    let com = |t: f64| {
+        samples
+            .iter()
+            .find(|(s, _)| *s >= t - 1e-9)
+            .expect("sample")
+            .1[0]
+            .sim
+            .centre_of_mass()
+    };
+    assert!(com(8.0) - com(6.0) < com(2.0) - com(0.0));
+}
+
+#[test]
+fn the_ideal_spike_is_the_limit_of_coulomb_friction() {
+    let text = std::fs::read_to_string("scenes/gait_n7_a4.ron").expect("scene file");
+    let with = |ground: &str| {
+        let s = text.replace("ground: Spikes", &format!("ground: {ground}"));
+        run(scene(&s)).worms[0].sim.mean_speed
+    };
+    let spikes = with("Spikes");
+    assert_rel(
+        with("Coulomb(static_backward: inf, static_forward: 0.0, backward: 0.0, forward: 0.0)"),
+        spikes,
+        1e-6,
+        "F0− = ∞",
+    );
+    assert_rel(
+        with("FiniteSpikes(strength: 1000.0)"),
+        spikes,
+        1e-4,
+        "λ̂ = 1000",
+    );
+}
+
+/// Mean of v* over [from, to] from the recorder (c.o.m. displacement).
+fn window_speed(session: &Session, from: f64, to: f64) -> f64 {
+    let com = |t: f64| {
+        session
+            .recorder
+            .samples
+            .iter()
+            .find(|(s, _)| *s >= t - 1e-9)
+            .expect("sample")
+            .1[0]
+            .sim
+            .centre_of_mass()
+    };
+    (com(to) - com(from)) / (to - from)
+}
+
+#[test]
+fn stoky_worms_reach_the_speeds_of_c10() {
+    let run_file = |file: &str, replace: (&str, &str)| {
+        let text = std::fs::read_to_string(file)
+            .expect("scene file")
+            .replace(replace.0, replace.1);
+        let mut session = Session::new(scene(&text));
+        session.run_to_end().unwrap_or_else(|e| panic!("{e}"));
+        session
+    };
+    let n1 = run_file("scenes/stoky_n1.ron", ("", ""));
+    assert_rel(
+        window_speed(&n1, 39.0, 40.0),
+        0.4924,
+        2e-2,
+        "n = 1 steady speed",
+    );
+    // Transient from rest: v*(1) = 0.282, v*(5) = 0.481 (means over the period ending there).
+    assert_rel(window_speed(&n1, 0.0, 1.0), 0.1646, 2e-2, "x*(1)");
+    let v_star = |t: f64| {
+        let s = &n1
+            .recorder
+            .samples
+            .iter()
+            .find(|(s, _)| *s >= t - 1e-9)
+            .expect("sample")
+            .1[0]
+            .sim;
+        s.velocities.iter().sum::<f64>() / 2.0
+    };
+    assert_rel(v_star(1.0), 0.282, 2e-2, "v*(1)");
+    assert_rel(v_star(5.0), 0.481, 2e-2, "v*(5)");
+    let n2 = run_file("scenes/stoky_n2.ron", ("", ""));
+    assert_rel(
+        window_speed(&n2, 39.0, 40.0),
+        0.8674,
+        2e-2,
+        "n = 2 steady speed",
+    );
+    // Isotropic viscosity, k+ = k−: no net motion at all.
+    let iso = run_file("scenes/stoky_n1.ron", ("forward: 0.2", "forward: 2.0"));
+    let speed = window_speed(&iso, 1.0, 40.0);
+    assert!(speed.abs() < 1e-4, "k+ = k−: net speed {speed}");
+}
+
+#[test]
+fn the_stoky_asymptotic_formula_matches_its_ode_c11() {
+    assert_rel(
+        stoky::asymptotic_speed(0.3),
+        0.4154,
+        1e-3,
+        "(3.21), k = 0.3",
+    );
+    assert_rel(
+        stoky::asymptotic_speed(0.409),
+        0.6271,
+        1e-3,
+        "(3.21), k = 0.409",
+    );
+    for (m, k) in [(5.0, 0.3), (2.5, 0.3), (5.712, 0.40909)] {
+        let ode = stoky::normalised_mean(m, k, 60, 2000);
+        assert_rel(
+            ode,
+            stoky::asymptotic_speed(k),
+            1e-2,
+            &format!("(3.20) mean, M = {m}, k = {k}"),
+        );
+    }
+    // Ex. 3.15: k0 = 1.1, a0 = π/4: v̄∞ = 0.49256, mean actuator power 0.266.
+    let k = stoky::anisotropy(2.0, 0.2);
+    assert_rel(
+        PI / 4.0 * stoky::asymptotic_speed(k),
+        0.49256,
+        1e-4,
+        "Ex. 3.15 speed",
+    );
+    assert_rel(
+        stoky::asymptotic_actuator_power(k, 1.1, PI / 4.0),
+        0.266,
+        2e-3,
+        "Ex. 3.15 power",
+    );
+}
+
+#[test]
+fn friction_patches_switch_the_law_along_the_path() {
+    let text = std::fs::read_to_string("scenes/patches.ron").expect("scene file");
+    let report = run(scene(&text));
+    let w = &report.worms[0];
+    assert_eq!(w.theory.model, "patches-kinematic-drive");
+    assert!(
+        w.relative_error < 5e-3,
+        "sim {} vs theory {}",
+        w.sim.mean_speed,
+        w.theory.mean_speed
+    );
+    // On ice the resting points slide back: slower than on spikes alone.
+    assert!(w.sim.max_backslip > 1e-2);
+    assert!(w.sim.mean_speed < 0.9 * 0.3, "speed {}", w.sim.mean_speed);
+}
+
+#[test]
+fn on_level_ground_spikes_beat_stiction_beat_coulomb_beat_sliding_c7() {
+    // Γ = 0, k0 = 0 (Ex. 3.13): SPIKY > STICKY > COULY > SLIDY, sim and theory.
+    let g = GAMMA0;
+    let grounds = [
+        "Spikes".to_string(),
+        format!("Sticky(static_backward: {}, static_forward: {g})", 2.0 * g),
+        format!(
+            "Coulomb(static_backward: {}, static_forward: {}, backward: {}, forward: {g})",
+            2.0 * g + 1.0,
+            g + 1.0,
+            2.0 * g
+        ),
+        format!("Slidy(backward: {}, forward: {g})", 2.0 * g),
+    ];
+    let speeds: Vec<(f64, f64)> = grounds
+        .iter()
+        .map(|ground| book_speeds(&inchworm(ground, 0.0, 0.0, 1e-3)))
+        .collect();
+    for pair in speeds.windows(2) {
+        assert!(pair[0].0 > pair[1].0, "sim ordering {speeds:?}");
+        assert!(pair[0].1 > pair[1].1, "theory ordering {speeds:?}");
+    }
+    // Sim against theory over whole periods after the first. (STICKY's first
+    // period is a knife edge: at t = 0+ the head needs exactly F0− = 2Γ0, and
+    // whether it holds is decided by the discretisation: the simulation
+    // holds, the theory slips 0.33 back, so x*(8)/8 differ by 15 %.)
+    for ground in &grounds {
+        let session = inchworm(ground, 0.0, 0.0, 1e-3);
+        let w = &session.report(1.0).worms[0];
+        assert!(
+            w.relative_error <= 3e-2,
+            "{ground}: {} vs {}",
+            w.sim.mean_speed,
+            w.theory.mean_speed
+        );
+    }
+}
