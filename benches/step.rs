@@ -6,6 +6,9 @@
 //!   the same bodies, colliders and joints without hooks or drives.
 //! - `ratchet`: the hooked step against the same world with plain friction
 //!   contacts instead of the ratchet hook.
+//! - `ground_laws`: drive + step of the N = 7 worm with each ground law
+//!   (ratchet hook, friction joint for finite spikes / Coulomb, damper
+//!   joint for the viscous law) against plain rapier friction contacts.
 //! - `real_time_headless_bevy`: the real-time targets through the headless
 //!   Bevy app on the shipped N = 7 scene.
 //! - `scaling`: 1–1000 worms of 7 points, one worm of 8–512 points (same
@@ -90,6 +93,54 @@ fn ratchet(c: &mut Criterion) {
     group.finish();
 }
 
+/// The cost of each ground law per step (drive and rapier step, the same for all).
+fn ground_laws(c: &mut Criterion) {
+    use vermis::scene::GroundLaw;
+    let mut group = c.benchmark_group("ground_laws_n7");
+    let laws = [
+        ("ratchet_hook", GroundLaw::Spikes),
+        (
+            "finite_spikes_joint",
+            GroundLaw::FiniteSpikes { strength: 1e4 },
+        ),
+        (
+            "coulomb_joint",
+            GroundLaw::Coulomb {
+                static_backward: 1e4,
+                static_forward: 1.0,
+                backward: 5e3,
+                forward: 0.5,
+            },
+        ),
+        (
+            "viscous_joint",
+            GroundLaw::Viscous {
+                backward: 1e3,
+                forward: 1.0,
+            },
+        ),
+    ];
+    for (name, law) in laws {
+        let mut s = scene(1, 7, 1e-3);
+        s.terrain.ground = law;
+        let mut world = warmed_up(s).world;
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                world.apply_drives();
+                world.step()
+            })
+        });
+    }
+    let mut plain = without_hooks(session(1, 7, 1e-3).world, 1.0);
+    group.bench_function("plain_friction", |b| {
+        b.iter(|| {
+            plain.apply_drives();
+            plain.step_with(&())
+        })
+    });
+    group.finish();
+}
+
 /// Real-time targets through the headless Bevy app, on the shipped N = 7 scene
 /// (and 100 copies of its worm), 100 fixed steps per measured update.
 fn real_time(c: &mut Criterion) {
@@ -153,5 +204,5 @@ fn scaling(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, overhead, ratchet, real_time, scaling);
+criterion_group!(benches, overhead, ratchet, ground_laws, real_time, scaling);
 criterion_main!(benches);

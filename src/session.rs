@@ -156,7 +156,9 @@ impl Session {
                         .mean_load(),
                     model: self.scene.theory_model(w, self.scans[w].sigma_min),
                     spike_strength: self.scene.terrain.ground.strength(),
-                    compare_spike_forces: spec.gait.is_some() && self.scans[w].sigma_min >= 0.0,
+                    compare_spike_forces: spec.gait.is_some()
+                        && self.scene.terrain.spiky()
+                        && self.scans[w].sigma_min >= 0.0,
                 };
                 WormReport::new(context, &self.tracks[w], &self.scans[w])
             })

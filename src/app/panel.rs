@@ -261,6 +261,10 @@ fn status(ui: &mut egui::Ui, sim: &Simulation) {
         if let Some((sigma, skid)) = session.theories[w].central() {
             ui.label(format!("σ(t) = {sigma:.4}   w = {skid:.4}"));
         }
+        if !session.scene.terrain.spiky() {
+            // σ and the spike thresholds are the theory of spikes only.
+            continue;
+        }
         let mean_load = worm
             .model(&session.scene.physics, session.scene.terrain.shape)
             .mean_load();
@@ -356,8 +360,16 @@ fn ground_picker(ui: &mut egui::Ui, ground: &mut GroundLaw) {
         ui.radio_value(ground, GroundLaw::Spikes, "spikes");
         ui.radio_value(ground, GroundLaw::FiniteSpikes { strength }, "finite λ̂");
         ui.radio_value(ground, GroundLaw::Frictionless, "none");
-        if let GroundLaw::FiniteSpikes { strength } = ground {
-            ui.add(egui::DragValue::new(strength).range(0.01..=1e4).speed(0.1));
+        match ground {
+            GroundLaw::FiniteSpikes { strength } => {
+                ui.add(egui::DragValue::new(strength).range(0.01..=1e4).speed(0.1));
+            }
+            GroundLaw::Spikes | GroundLaw::Frictionless => {}
+            // Friction laws are kept as the scene file has them.
+            other => {
+                let name = format!("{other:?}");
+                ui.label(name.split_whitespace().next().unwrap_or("").to_string() + " (scene)");
+            }
         }
     });
 }

@@ -151,7 +151,7 @@ fn link_lengths(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
 }
 
 fn spike_forces(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
-    ui.label("spike resultant Σλ vs N λ*");
+    ui.label("ground force resultant Σλ (spikes: vs N λ*)");
     Plot::new("forces")
         .allow_scroll(false)
         .legend(Legend::default())
@@ -161,7 +161,7 @@ fn spike_forces(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
                 series(shown, |s| s.sim.spike_forces.iter().sum()),
             ));
             plot.line(
-                Line::new("theory N λ*", series(shown, |s| s.theory_spike_sum))
+                Line::new("theory", series(shown, |s| s.theory_spike_sum))
                     .style(LineStyle::dashed_loose()),
             );
         });

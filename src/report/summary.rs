@@ -136,8 +136,9 @@ pub struct WormContext<'a> {
     pub model: String,
     /// λ̂ of spikes of finite strength.
     pub spike_strength: Option<f64>,
-    /// Whether Σλ is compared with the theory's: the worm follows a gait in
-    /// its kinematic regime (the theory's spike forces are smooth there).
+    /// Whether Σλ is compared with the theory's: the worm follows a gait on
+    /// spikes in its kinematic regime (the theory's spike forces are smooth
+    /// there; stiction forces jump at every rest phase).
     pub compare_spike_forces: bool,
 }
 

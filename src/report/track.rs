@@ -281,9 +281,13 @@ impl WormTrack {
             ..
         } = self.previous;
         let dt = t - t0;
-        let com = (m.centre_of_mass(), theory.centre_of_mass());
+        // Evaluated once: for the central equation they are computed, not stored.
+        let theory_x = theory.positions();
+        let theory_v = theory.velocities();
+        let theory_com = theory_x.iter().sum::<f64>() / theory_x.len() as f64;
+        let com = (m.centre_of_mass(), theory_com);
         if t > self.setup.settle + 1e-9 * self.setup.period {
-            self.add_power(dt, m, theory);
+            self.add_power(dt, m, theory, &theory_v);
         }
         while t >= self.next_mark - 1e-9 * self.setup.period {
             self.power_at_mark.clone_from(&self.power);
@@ -295,7 +299,7 @@ impl WormTrack {
             };
             let mark = (
                 lerp(&self.previous.positions, &m.positions),
-                lerp(&self.previous.theory_positions, &theory.positions()),
+                lerp(&self.previous.theory_positions, &theory_x),
             );
             match &mut self.point_marks {
                 Some([_, last]) => *last = mark,
@@ -315,7 +319,7 @@ impl WormTrack {
         for e in &m.link_errors {
             self.max_tracking_error = self.max_tracking_error.max(e.abs());
         }
-        self.compare_resting(t, dt, m, theory);
+        self.compare_resting(t, dt, m, &theory_v);
         self.compare_spike_forces(t, m, theory);
         if m.sliding_back.contains(&true) {
             self.overload_steps += 1;
@@ -326,8 +330,9 @@ impl WormTrack {
         self.previous.t = t;
         self.previous.com = com;
         self.previous.positions.clone_from(&m.positions);
-        self.previous.theory_positions = theory.positions();
-        self.previous.velocities = (m.velocities.clone(), theory.velocities());
+        self.previous.theory_positions = theory_x;
+        self.previous.velocities.0.clone_from(&m.velocities);
+        self.previous.velocities.1 = theory_v;
     }
 
     /// Σλ of the step against N λ* of the theory. Rapier integrates
@@ -360,7 +365,7 @@ impl WormTrack {
     }
 
     /// One step of the power balance, sim and theory.
-    fn add_power(&mut self, dt: f64, m: &WormMeasurement, theory: &WormTheory) {
+    fn add_power(&mut self, dt: f64, m: &WormMeasurement, theory: &WormTheory, after: &[f64]) {
         let (sim_before, theory_before) = &self.previous.velocities;
         let sim = Work::of_step(
             &self.setup,
@@ -373,16 +378,15 @@ impl WormTrack {
         self.power
             .0
             .add(&self.setup, dt, sim, sim_before, &m.velocities);
-        let after = theory.velocities();
         let work = theory
             .last_work()
-            .unwrap_or_else(|| Work::of_step(&self.setup, dt, theory_before, &after, None, &[]));
+            .unwrap_or_else(|| Work::of_step(&self.setup, dt, theory_before, after, None, &[]));
         self.power
             .1
-            .add(&self.setup, dt, work, theory_before, &after);
+            .add(&self.setup, dt, work, theory_before, after);
     }
 
-    fn compare_resting(&mut self, t: f64, dt: f64, m: &WormMeasurement, theory: &WormTheory) {
+    fn compare_resting(&mut self, t: f64, dt: f64, m: &WormMeasurement, theory_v: &[f64]) {
         let resting = |v: &[f64]| -> Vec<bool> {
             v.iter()
                 .zip(&self.setup.spiked)
@@ -401,7 +405,7 @@ impl WormTrack {
             }
         }
         self.rest_compared += 1;
-        if sim == resting(&theory.velocities()) {
+        if sim == resting(theory_v) {
             self.rest_equal += 1;
         }
     }

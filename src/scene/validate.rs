@@ -383,7 +383,8 @@ fn positive(field: &str, value: f64) -> Result<(), Issue> {
 }
 
 fn non_negative(field: &str, value: f64) -> Result<(), Issue> {
-    if value.is_finite() && value >= 0.0 {
+    finite(field, value)?;
+    if value >= 0.0 {
         Ok(())
     } else {
         Err(Issue::new(

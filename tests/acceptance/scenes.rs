@@ -61,7 +61,28 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
 }
 
 /// (file, line, column, field, words the reason must contain).
-const MALFORMED: [(&str, usize, usize, &str, &str); 23] = [
+const MALFORMED: [(&str, usize, usize, &str, &str); 26] = [
+    (
+        "negative_friction",
+        4,
+        74,
+        "terrain.ground.backward",
+        "must not be negative",
+    ),
+    (
+        "patch_reversed",
+        6,
+        31,
+        "terrain.patches[0].to",
+        "greater than from = 4",
+    ),
+    (
+        "infinite_forward_stiction",
+        4,
+        52,
+        "terrain.ground.static_forward",
+        "must be a finite number, got inf",
+    ),
     (
         "mimic_three_points",
         12,
