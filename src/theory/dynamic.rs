@@ -16,6 +16,7 @@
 use std::sync::Arc;
 
 use super::ground::{GroundMap, Slip, slip_of};
+use super::substeps::advance_in_substeps;
 
 /// Sub-steps per drive period: the scheme is first order in its step.
 const SUBSTEPS_PER_PERIOD: f64 = 1e5;
@@ -185,28 +186,16 @@ impl DynamicTheory {
 
     /// Advances by `dt` in an even number of equal sub-steps.
     pub fn advance(&mut self, dt: f64) {
-        let half = ((0.5 * dt / self.max_substep).ceil() as usize).max(1);
-        let h = dt / (2 * half) as f64;
-        let mut impulses = vec![0.0; self.x.len()];
-        let mut first_half = 0.0;
-        let mut skidding = 0;
+        let t0 = self.t;
         self.work = Work::default();
-        for k in 0..2 * half {
-            self.substep(self.t + k as f64 * h, h, &mut impulses);
-            if k + 1 == half {
-                first_half = impulses.iter().sum::<f64>();
-            }
-            if !self.resting().contains(&true) {
-                skidding += 1;
-            }
-        }
-        self.skid_fraction = skidding as f64 / (2 * half) as f64;
+        let tally = advance_in_substeps(dt, self.max_substep, self.x.len(), |k, h, impulses| {
+            self.substep(t0 + k as f64 * h, h, impulses);
+            !self.resting().contains(&true)
+        });
         self.t += dt;
-        let total: f64 = impulses.iter().sum();
-        self.ground_sum_halves = (2.0 * first_half / dt, 2.0 * (total - first_half) / dt);
-        for (g, impulse) in self.ground_forces.iter_mut().zip(&impulses) {
-            *g = impulse / dt;
-        }
+        self.ground_forces = tally.ground_forces;
+        self.ground_sum_halves = tally.ground_sum_halves;
+        self.skid_fraction = tally.skid_fraction;
     }
 
     /// One step of spec 02 §7: forces at the start state (input u at the

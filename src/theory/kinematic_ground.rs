@@ -23,6 +23,7 @@ use super::dynamic::Work;
 use super::ground::{GroundMap, Slip, StepLaw, slip_of};
 use super::kinematics::{KinematicState, WormModel};
 use super::program::LinkProgram;
+use super::substeps::advance_in_substeps;
 
 /// Sub-steps per gait period.
 const SUBSTEPS_PER_PERIOD: f64 = 2e4;
@@ -123,29 +124,21 @@ impl KinematicGroundTheory {
 
     /// Advances by `dt` in an even number of equal sub-steps.
     pub fn advance(&mut self, dt: f64) {
-        let half = ((0.5 * dt / self.max_substep).ceil() as usize).max(1);
-        let h = dt / (2 * half) as f64;
-        let n = self.worm.points();
-        let mut impulses = vec![0.0; n];
-        let mut first_half = 0.0;
-        let mut skidding = 0;
+        let t0 = self.t;
         self.work = Work::default();
-        for k in 0..2 * half {
-            self.substep(self.t + k as f64 * h, h, &mut impulses);
-            if k + 1 == half {
-                first_half = impulses.iter().sum::<f64>();
-            }
-            if !self.resting().contains(&true) {
-                skidding += 1;
-            }
-        }
+        let tally = advance_in_substeps(
+            dt,
+            self.max_substep,
+            self.worm.points(),
+            |k, h, impulses| {
+                self.substep(t0 + k as f64 * h, h, impulses);
+                !self.resting().contains(&true)
+            },
+        );
         self.t += dt;
-        let total: f64 = impulses.iter().sum();
-        self.ground_sum_halves = (2.0 * first_half / dt, 2.0 * (total - first_half) / dt);
-        for (g, impulse) in self.ground_forces.iter_mut().zip(&impulses) {
-            *g = impulse / dt;
-        }
-        self.skid_fraction = skidding as f64 / (2 * half) as f64;
+        self.ground_forces = tally.ground_forces;
+        self.ground_sum_halves = tally.ground_sum_halves;
+        self.skid_fraction = tally.skid_fraction;
     }
 
     /// One backward-Euler step of v* to `t0 + h`.

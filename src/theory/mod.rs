@@ -34,6 +34,7 @@ pub mod kinematic_ground;
 pub mod kinematics;
 pub mod program;
 pub mod stoky;
+pub mod substeps;
 pub mod thresholds;
 pub mod worm_theory;
 

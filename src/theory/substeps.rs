@@ -1,0 +1,46 @@
+//! The outer loop shared by the fine-stepping integrators
+//! ([`super::dynamic`], [`super::kinematic_ground`]): one advance of the
+//! simulation's dt in an even number of equal sub-steps, with the ground
+//! impulses summed per point and per half (the report compares a step's
+//! spike impulses on the staggered grid, see `report::track`).
+
+/// What one advance yields besides the new state.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct AdvanceTally {
+    /// Mean ground force of every point.
+    pub ground_forces: Vec<f64>,
+    /// Σ of the ground forces averaged over the first and the second half.
+    pub ground_sum_halves: (f64, f64),
+    /// Fraction of the sub-steps that ended with no point at rest.
+    pub skid_fraction: f64,
+}
+
+/// Advances by `dt` in an even number of sub-steps of at most `max_substep`:
+/// `substep(k, h, impulses)` takes sub-step k of length h, adds each point's
+/// ground impulse, and says whether no point rests after it.
+pub fn advance_in_substeps(
+    dt: f64,
+    max_substep: f64,
+    points: usize,
+    mut substep: impl FnMut(usize, f64, &mut [f64]) -> bool,
+) -> AdvanceTally {
+    let half = ((0.5 * dt / max_substep).ceil() as usize).max(1);
+    let h = dt / (2 * half) as f64;
+    let mut impulses = vec![0.0; points];
+    let mut first_half = 0.0;
+    let mut skidding = 0;
+    for k in 0..2 * half {
+        if substep(k, h, &mut impulses) {
+            skidding += 1;
+        }
+        if k + 1 == half {
+            first_half = impulses.iter().sum::<f64>();
+        }
+    }
+    let total: f64 = impulses.iter().sum();
+    AdvanceTally {
+        ground_forces: impulses.iter().map(|i| i / dt).collect(),
+        ground_sum_halves: (2.0 * first_half / dt, 2.0 * (total - first_half) / dt),
+        skid_fraction: skidding as f64 / (2 * half) as f64,
+    }
+}
