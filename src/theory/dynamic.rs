@@ -16,7 +16,7 @@
 use std::sync::Arc;
 
 use super::ground::{GroundMap, Slip, slip_of};
-use super::substeps::advance_in_substeps;
+use super::substeps::{FineClock, FineStepper};
 
 /// Sub-steps per drive period: the scheme is first order in its step.
 const SUBSTEPS_PER_PERIOD: f64 = 1e5;
@@ -89,19 +89,10 @@ impl Work {
 /// The reference integrator of a [`DynamicModel`].
 pub struct DynamicTheory {
     model: DynamicModel,
-    t: f64,
+    clock: FineClock,
     x: Vec<f64>,
     v: Vec<f64>,
     slip: Vec<Slip>,
-    max_substep: f64,
-    /// Mean ground force of every point over the last [`Self::advance`].
-    ground_forces: Vec<f64>,
-    /// Σ g_i averaged over the first and second half of the last advance.
-    ground_sum_halves: (f64, f64),
-    /// Fraction of the last advance with no ground-touching point at rest.
-    skid_fraction: f64,
-    /// Work done during the last advance.
-    work: Work,
     forces: Vec<f64>,
     link_forces: Vec<f64>,
 }
@@ -112,15 +103,10 @@ impl DynamicTheory {
         let n = positions.len();
         Self {
             model,
-            t: 0.0,
             v: vec![0.0; n],
             x: positions,
             slip: vec![Slip::Resting; n],
-            max_substep: period / SUBSTEPS_PER_PERIOD,
-            ground_forces: vec![0.0; n],
-            ground_sum_halves: (0.0, 0.0),
-            skid_fraction: 0.0,
-            work: Work::default(),
+            clock: FineClock::new(period / SUBSTEPS_PER_PERIOD, n),
             forces: vec![0.0; n],
             link_forces: vec![0.0; n - 1],
         }
@@ -128,10 +114,6 @@ impl DynamicTheory {
 
     pub fn model(&self) -> &DynamicModel {
         &self.model
-    }
-
-    pub fn time(&self) -> f64 {
-        self.t
     }
 
     pub fn positions(&self) -> &[f64] {
@@ -142,60 +124,38 @@ impl DynamicTheory {
         &self.v
     }
 
-    /// Mean ground force g_i of every point over the last advance (the spike
-    /// force λ_i for spikes).
-    pub fn ground_forces(&self) -> &[f64] {
-        &self.ground_forces
+    /// μ_j of every link at the current state.
+    pub fn link_forces(&self) -> Vec<f64> {
+        (0..self.x.len() - 1)
+            .map(|j| {
+                let (l, rate) = (self.x[j] - self.x[j + 1], self.v[j] - self.v[j + 1]);
+                self.model.actuators.link_force(j, self.clock.t, l, rate)
+            })
+            .collect()
+    }
+}
+
+impl FineStepper for DynamicTheory {
+    fn clock(&self) -> &FineClock {
+        &self.clock
     }
 
-    /// Σ g_i over the first and the second half of the last advance.
-    pub fn ground_sum_halves(&self) -> (f64, f64) {
-        self.ground_sum_halves
+    fn clock_mut(&mut self) -> &mut FineClock {
+        &mut self.clock
     }
 
-    /// Work done during the last advance. Each sub-step's forces times its
-    /// mean velocity, so the terms balance the kinetic energy exactly.
-    pub fn last_work(&self) -> Work {
-        self.work
-    }
-
-    /// Fraction of the last advance in which no ground-touching point rested (mode ∅).
-    pub fn skid_fraction(&self) -> f64 {
-        self.skid_fraction
+    fn points(&self) -> usize {
+        self.x.len()
     }
 
     /// Points at rest on a ground law that can hold them.
-    pub fn resting(&self) -> Vec<bool> {
+    fn resting(&self) -> Vec<bool> {
         (0..self.x.len())
             .map(|i| {
                 let law = self.model.ground.law_of(self.model.contact[i], self.x[i]);
                 self.slip[i] == Slip::Resting && law.touches()
             })
             .collect()
-    }
-
-    /// μ_j of every link at the current state.
-    pub fn link_forces(&self) -> Vec<f64> {
-        (0..self.x.len() - 1)
-            .map(|j| {
-                let (l, rate) = (self.x[j] - self.x[j + 1], self.v[j] - self.v[j + 1]);
-                self.model.actuators.link_force(j, self.t, l, rate)
-            })
-            .collect()
-    }
-
-    /// Advances by `dt` in an even number of equal sub-steps.
-    pub fn advance(&mut self, dt: f64) {
-        let t0 = self.t;
-        self.work = Work::default();
-        let tally = advance_in_substeps(dt, self.max_substep, self.x.len(), |k, h, impulses| {
-            self.substep(t0 + k as f64 * h, h, impulses);
-            !self.resting().contains(&true)
-        });
-        self.t += dt;
-        self.ground_forces = tally.ground_forces;
-        self.ground_sum_halves = tally.ground_sum_halves;
-        self.skid_fraction = tally.skid_fraction;
     }
 
     /// One step of spec 02 §7: forces at the start state (input u at the
@@ -222,13 +182,13 @@ impl DynamicTheory {
             self.x[i] += h * self.v[i];
             impulses[i] += g * h;
             let mid = 0.5 * (before[i] + self.v[i]);
-            self.work.drag += m.drag * before[i] * mid * h;
-            self.work.load += m.loads[i] * mid * h;
-            self.work.ground -= g * mid * h;
+            self.clock.work.drag += m.drag * before[i] * mid * h;
+            self.clock.work.load += m.loads[i] * mid * h;
+            self.clock.work.ground -= g * mid * h;
         }
         for (j, mu) in self.link_forces.iter().enumerate() {
             let rate = 0.5 * (before[j] - before[j + 1] + self.v[j] - self.v[j + 1]);
-            self.work.actuator -= mu * rate * h;
+            self.clock.work.actuator -= mu * rate * h;
         }
     }
 }

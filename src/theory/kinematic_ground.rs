@@ -23,7 +23,7 @@ use super::dynamic::Work;
 use super::ground::{GroundMap, Slip, StepLaw, slip_of};
 use super::kinematics::{KinematicState, WormModel};
 use super::program::LinkProgram;
-use super::substeps::advance_in_substeps;
+use super::substeps::{FineClock, FineStepper};
 
 /// Sub-steps per gait period.
 const SUBSTEPS_PER_PERIOD: f64 = 2e4;
@@ -33,17 +33,12 @@ pub struct KinematicGroundTheory {
     worm: WormModel,
     ground: GroundMap,
     program: Arc<dyn LinkProgram>,
-    t: f64,
+    clock: FineClock,
     /// x* and v*.
     com: f64,
     speed: f64,
     slip: Vec<Slip>,
-    max_substep: f64,
     kinematics: KinematicState,
-    ground_forces: Vec<f64>,
-    ground_sum_halves: (f64, f64),
-    skid_fraction: f64,
-    work: Work,
 }
 
 impl KinematicGroundTheory {
@@ -58,15 +53,10 @@ impl KinematicGroundTheory {
         let n = worm.points() as f64;
         let mean_s = kinematics.s.iter().sum::<f64>() / n;
         Self {
-            max_substep: program.period() / SUBSTEPS_PER_PERIOD,
+            clock: FineClock::new(program.period() / SUBSTEPS_PER_PERIOD, worm.points()),
             com: head - mean_s,
             speed: 0.0,
             slip: vec![Slip::Resting; worm.points()],
-            ground_forces: vec![0.0; worm.points()],
-            ground_sum_halves: (0.0, 0.0),
-            skid_fraction: 0.0,
-            work: Work::default(),
-            t: 0.0,
             kinematics,
             worm,
             ground,
@@ -91,9 +81,23 @@ impl KinematicGroundTheory {
         let mean = r.iter().sum::<f64>() / r.len() as f64;
         r.iter().map(|ri| self.speed + mean - ri).collect()
     }
+}
+
+impl FineStepper for KinematicGroundTheory {
+    fn clock(&self) -> &FineClock {
+        &self.clock
+    }
+
+    fn clock_mut(&mut self) -> &mut FineClock {
+        &mut self.clock
+    }
+
+    fn points(&self) -> usize {
+        self.worm.points()
+    }
 
     /// Points in K at rest on a law that holds them.
-    pub fn resting(&self) -> Vec<bool> {
+    fn resting(&self) -> Vec<bool> {
         self.positions()
             .iter()
             .enumerate()
@@ -102,43 +106,6 @@ impl KinematicGroundTheory {
                     && self.ground.law_of(self.worm.spiked[i], x).touches()
             })
             .collect()
-    }
-
-    pub fn ground_forces(&self) -> &[f64] {
-        &self.ground_forces
-    }
-
-    pub fn ground_sum_halves(&self) -> (f64, f64) {
-        self.ground_sum_halves
-    }
-
-    pub fn skid_fraction(&self) -> f64 {
-        self.skid_fraction
-    }
-
-    /// Work during the last advance; the actuators' share is what the
-    /// balance leaves (their forces are reactions under kinematic drive).
-    pub fn last_work(&self) -> Work {
-        self.work
-    }
-
-    /// Advances by `dt` in an even number of equal sub-steps.
-    pub fn advance(&mut self, dt: f64) {
-        let t0 = self.t;
-        self.work = Work::default();
-        let tally = advance_in_substeps(
-            dt,
-            self.max_substep,
-            self.worm.points(),
-            |k, h, impulses| {
-                self.substep(t0 + k as f64 * h, h, impulses);
-                !self.resting().contains(&true)
-            },
-        );
-        self.t += dt;
-        self.ground_forces = tally.ground_forces;
-        self.ground_sum_halves = tally.ground_sum_halves;
-        self.skid_fraction = tally.skid_fraction;
     }
 
     /// One backward-Euler step of v* to `t0 + h`.
@@ -194,7 +161,7 @@ impl KinematicGroundTheory {
         }
         let kinetic = |v: &[f64]| 0.5 * m * v.iter().map(|v| v * v).sum::<f64>();
         step.actuator = step.drag + step.load + step.ground + kinetic(&after) - kinetic(&before);
-        self.work.add(step);
+        self.clock.work.add(step);
     }
 }
 

@@ -4,6 +4,8 @@
 //! impulses summed per point and per half (the report compares a step's
 //! spike impulses on the staggered grid, see `report::track`).
 
+use super::dynamic::Work;
+
 /// What one advance yields besides the new state.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct AdvanceTally {
@@ -42,5 +44,55 @@ pub fn advance_in_substeps(
         ground_forces: impulses.iter().map(|i| i / dt).collect(),
         ground_sum_halves: (2.0 * first_half / dt, 2.0 * (total - first_half) / dt),
         skid_fraction: skidding as f64 / (2 * half) as f64,
+    }
+}
+
+/// The clock of a fine-stepping integrator and what its last advance yielded.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FineClock {
+    pub t: f64,
+    pub max_substep: f64,
+    pub tally: AdvanceTally,
+    /// Work done during the last advance.
+    pub work: Work,
+}
+
+impl FineClock {
+    /// At t = 0, for `points` points, with sub-steps of at most `max_substep`.
+    pub fn new(max_substep: f64, points: usize) -> Self {
+        Self {
+            max_substep,
+            tally: AdvanceTally {
+                ground_forces: vec![0.0; points],
+                ..AdvanceTally::default()
+            },
+            ..Self::default()
+        }
+    }
+}
+
+/// An integrator that advances in fine sub-steps: the reference integrator
+/// of dynamic drives and the kinematic drive on any ground.
+pub trait FineStepper {
+    fn clock(&self) -> &FineClock;
+    fn clock_mut(&mut self) -> &mut FineClock;
+    fn points(&self) -> usize;
+    /// One sub-step [t, t + h]; adds every point's ground impulse and the work done.
+    fn substep(&mut self, t: f64, h: f64, impulses: &mut [f64]);
+    /// Points at rest on a law that holds them.
+    fn resting(&self) -> Vec<bool>;
+
+    /// Advances by `dt` in an even number of equal sub-steps.
+    fn advance(&mut self, dt: f64) {
+        let (t, max_substep) = (self.clock().t, self.clock().max_substep);
+        self.clock_mut().work = Work::default();
+        let points = self.points();
+        let tally = advance_in_substeps(dt, max_substep, points, |k, h, impulses| {
+            self.substep(t + k as f64 * h, h, impulses);
+            !self.resting().contains(&true)
+        });
+        let clock = self.clock_mut();
+        clock.t += dt;
+        clock.tally = tally;
     }
 }

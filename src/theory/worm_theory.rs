@@ -7,6 +7,7 @@
 use super::central::CentralEquation;
 use super::dynamic::{DynamicTheory, Work};
 use super::kinematic_ground::KinematicGroundTheory;
+use super::substeps::{FineClock, FineStepper};
 
 /// The theory of one worm.
 pub enum WormTheory {
@@ -17,12 +18,21 @@ pub enum WormTheory {
 }
 
 impl WormTheory {
+    /// The clock of the fine-stepping theories (all but the central equation).
+    fn fine(&self) -> Option<&FineClock> {
+        match self {
+            WormTheory::Kinematic(_) => None,
+            WormTheory::Ground(g) => Some(g.clock()),
+            WormTheory::Dynamic(d) => Some(d.clock()),
+        }
+    }
+
     /// Advances the theory by `dt`.
     pub fn advance(&mut self, dt: f64) {
         match self {
             WormTheory::Kinematic(c) => c.advance(dt),
-            WormTheory::Ground(g) => g.advance(dt),
-            WormTheory::Dynamic(d) => d.advance(dt),
+            WormTheory::Ground(g) => FineStepper::advance(g, dt),
+            WormTheory::Dynamic(d) => FineStepper::advance(d, dt),
         }
     }
 
@@ -68,27 +78,25 @@ impl WormTheory {
                 let n = c.worm().points() as f64;
                 (n * a, n * b)
             }
-            WormTheory::Ground(g) => g.ground_sum_halves(),
-            WormTheory::Dynamic(d) => d.ground_sum_halves(),
+            _ => self
+                .fine()
+                .map_or((0.0, 0.0), |c| c.tally.ground_sum_halves),
         }
     }
 
     /// Every point's mean ground force over the last advance; None for the
     /// central equation, which only determines their sum.
     pub fn ground_forces(&self) -> Option<Vec<f64>> {
-        match self {
-            WormTheory::Kinematic(_) => None,
-            WormTheory::Ground(g) => Some(g.ground_forces().to_vec()),
-            WormTheory::Dynamic(d) => Some(d.ground_forces().to_vec()),
-        }
+        self.fine().map(|c| c.tally.ground_forces.clone())
     }
 
     /// Σ of the ground forces over the last advance.
     pub fn ground_sum(&self) -> f64 {
         match self {
             WormTheory::Kinematic(c) => c.worm().points() as f64 * c.state().lambda_star,
-            WormTheory::Ground(g) => g.ground_forces().iter().sum(),
-            WormTheory::Dynamic(d) => d.ground_forces().iter().sum(),
+            _ => self
+                .fine()
+                .map_or(0.0, |c| c.tally.ground_forces.iter().sum()),
         }
     }
 
@@ -96,11 +104,7 @@ impl WormTheory {
     /// (μ is a reaction there and ideal spikes do no work: the report takes
     /// the actuators' share from the balance).
     pub fn last_work(&self) -> Option<Work> {
-        match self {
-            WormTheory::Kinematic(_) => None,
-            WormTheory::Ground(g) => Some(g.last_work()),
-            WormTheory::Dynamic(d) => Some(d.last_work()),
-        }
+        self.fine().map(|c| c.work)
     }
 
     /// σ(t) (2.34) and the skid speed w, under kinematic drive.
@@ -115,8 +119,7 @@ impl WormTheory {
     pub fn skid_fraction(&self) -> f64 {
         match self {
             WormTheory::Kinematic(c) => c.state().skid_fraction,
-            WormTheory::Ground(g) => g.skid_fraction(),
-            WormTheory::Dynamic(d) => d.skid_fraction(),
+            _ => self.fine().map_or(0.0, |c| c.tally.skid_fraction),
         }
     }
 

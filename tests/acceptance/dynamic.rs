@@ -13,6 +13,7 @@ use vermis::report::Report;
 use vermis::session::Session;
 use vermis::theory::dynamic::{Actuators, DynamicModel, DynamicTheory};
 use vermis::theory::ground::{GroundLaw, GroundMap};
+use vermis::theory::substeps::FineStepper;
 
 /// Γ0 = m a l0 Ω²/2 of the inch-worm gait with a = 0.25, Ω = π (spec 02 §3.4).
 const INCHWORM_GAMMA0: f64 = PI * PI / 8.0;

@@ -173,32 +173,15 @@ fn a_viscous_block_decays_at_its_directional_rate() {
         backward: 8.0,
         forward: 2.0,
     });
-    let forward = block(law, 10.0, |_, _| 1.0);
-    assert_rel(
-        forward.last().expect("steps").2,
-        0.5,
-        1e-3,
-        "forward terminal speed",
-    );
-    let backward = block(law, 10.0, |_, _| -1.0);
-    assert_rel(
-        backward.last().expect("steps").2,
-        -0.125,
-        1e-3,
-        "backward terminal speed",
-    );
+    let terminal = |law, push: f64| block(law, 10.0, move |_, _| push).last().expect("steps").2;
+    assert_rel(terminal(law, 1.0), 0.5, 1e-3, "forward terminal speed");
+    assert_rel(terminal(law, -1.0), -0.125, 1e-3, "backward terminal speed");
     // Stable far beyond the explicit limit k dt / m = 2.
     let stiff = GroundLaw::Viscous(vermis::theory::ground::Viscous {
         backward: 1e5,
         forward: 1e5,
     });
-    let run = block(stiff, 1.0, |_, _| 1.0);
-    assert_rel(
-        run.last().expect("steps").2,
-        1e-5,
-        1e-3,
-        "stiff viscous law",
-    );
+    assert_rel(terminal(stiff, 1.0), 1e-5, 1e-3, "stiff viscous law");
 }
 
 /// The gait-mimicking inch-worm of spec 02 §3.4 on `ground`.
@@ -297,17 +280,7 @@ fn too_little_stiction_makes_the_inchworm_run_backwards_c4() {
     assert_rel(sim, theory, 3e-2, "catastrophe speed");
     assert_rel(8.0 * theory, -11.4, 3e-2, "x*(8)");
     // And it keeps accelerating backwards: the last period is faster than the first.
-    let samples = &session.recorder.samples;
-    let com = |t: f64| {
-        samples
-            .iter()
-            .find(|(s, _)| *s >= t - 1e-9)
-            .expect("sample")
-            .1[0]
-            .sim
-            .centre_of_mass()
-    };
-    assert!(com(8.0) - com(6.0) < com(2.0) - com(0.0));
+    assert!(window_speed(&session, 6.0, 8.0) < window_speed(&session, 0.0, 2.0));
 }
 
 #[test]
@@ -332,19 +305,20 @@ fn the_ideal_spike_is_the_limit_of_coulomb_friction() {
     );
 }
 
+/// The simulated state of the first worm at the first sample at or after `t`.
+fn sample_at(session: &Session, t: f64) -> &vermis::physics::WormMeasurement {
+    let (_, row) = session
+        .recorder
+        .samples
+        .iter()
+        .find(|(s, _)| *s >= t - 1e-9)
+        .expect("a sample at t");
+    &row[0].sim
+}
+
 /// Mean of v* over [from, to] from the recorder (c.o.m. displacement).
 fn window_speed(session: &Session, from: f64, to: f64) -> f64 {
-    let com = |t: f64| {
-        session
-            .recorder
-            .samples
-            .iter()
-            .find(|(s, _)| *s >= t - 1e-9)
-            .expect("sample")
-            .1[0]
-            .sim
-            .centre_of_mass()
-    };
+    let com = |t| sample_at(session, t).centre_of_mass();
     (com(to) - com(from)) / (to - from)
 }
 
@@ -367,17 +341,7 @@ fn stoky_worms_reach_the_speeds_of_c10() {
     );
     // Transient from rest: v*(1) = 0.282, v*(5) = 0.481 (means over the period ending there).
     assert_rel(window_speed(&n1, 0.0, 1.0), 0.1646, 2e-2, "x*(1)");
-    let v_star = |t: f64| {
-        let s = &n1
-            .recorder
-            .samples
-            .iter()
-            .find(|(s, _)| *s >= t - 1e-9)
-            .expect("sample")
-            .1[0]
-            .sim;
-        s.velocities.iter().sum::<f64>() / 2.0
-    };
+    let v_star = |t| sample_at(&n1, t).velocities.iter().sum::<f64>() / 2.0;
     assert_rel(v_star(1.0), 0.282, 2e-2, "v*(1)");
     assert_rel(v_star(5.0), 0.481, 2e-2, "v*(5)");
     let n2 = run_file("scenes/stoky_n2.ron", ("", ""));
