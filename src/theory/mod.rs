@@ -13,6 +13,8 @@
 //!   of every point for any mass, Stokes drag and load.
 //! - [`ground`]: the tangential ground laws (ratchet, finite spike,
 //!   anisotropic Coulomb) as bounds on the ground force of a step.
+//! - [`coulomb_block`]: one degree of freedom on Coulomb ground: the
+//!   block of Example 3.1 (C8) and the stick-slip oscillator (C9).
 //! - [`dynamic`]: worms under dynamic drives (spec 01 §5–§6): prescribed
 //!   forces and visco-elastic actuators, by exact non-smooth time stepping.
 //! - [`kinematic_ground`]: kinematic drive on any ground (finite spikes,
@@ -28,6 +30,7 @@
 //! forward motion. Links are indexed 0..n in code: `links[j - 1]` is link j.
 
 pub mod central;
+pub mod coulomb_block;
 pub mod dynamic;
 pub mod ground;
 pub mod kinematic_ground;

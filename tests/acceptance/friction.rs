@@ -12,7 +12,7 @@ use crate::support::assert_rel;
 use vermis::physics::ground::GroundJoint;
 use vermis::session::Session;
 use vermis::theory::ground::{Coulomb, GroundLaw, Slip};
-use vermis::theory::stoky;
+use vermis::theory::{coulomb_block, stoky};
 
 /// A lone block of mass 1 on the ground law `law`, pushed by `force(t, x)`
 /// (evaluated at the step's midpoint), through the public [`GroundJoint`]
@@ -114,8 +114,15 @@ fn a_coulomb_block_follows_the_closed_forms_of_c8() {
             "SLIDY (Filippov start)",
         ),
     ];
+    let f = |t: f64| 2.0 * ((-2.0 * t).exp() - 1.0);
     for (law, v1, v2, what) in cases {
-        let run = block(law, 2.0, |t, _| 2.0 * ((-2.0 * t).exp() - 1.0));
+        // The theory's exact non-smooth stepping reproduces the closed forms …
+        for (t, expected) in [(1.0, v1), (2.0, v2)] {
+            let theory = coulomb_block::block_velocity(law, 1.0, f, t, 1e-5);
+            assert_rel(theory, expected, 1e-4, &format!("{what}: theory v({t})"));
+        }
+        // … and the rapier block follows them.
+        let run = block(law, 2.0, |t, _| f(t));
         assert_rel(velocity_at(&run, 1.0), v1, 1e-2, what);
         assert_rel(velocity_at(&run, 2.0), v2, 1e-2, what);
     }
@@ -145,9 +152,18 @@ fn stick_slip_starts_and_repeats_on_time_c9() {
             onsets.push(pair[1].0);
         }
     }
+    let theory = coulomb_block::StickSlip {
+        mass: 1.0,
+        stiffness: 1.0,
+        speed: 0.1,
+        static_friction: 1.0,
+        sliding_friction: 0.5,
+    };
+    assert_rel(theory.slip_duration(), 3.5364, 1e-4, "slip duration");
     assert_eq!(onsets.len(), 3, "slip onsets {onsets:?}");
-    for (onset, expected) in onsets.iter().zip([10.0, 23.5364, 37.0728]) {
-        assert_rel(*onset, expected, 1e-2, "slip onset");
+    for (k, (onset, expected)) in onsets.iter().zip([10.0, 23.5364, 37.0728]).enumerate() {
+        assert_rel(theory.slip_onset(k), expected, 1e-4, "theory slip onset");
+        assert_rel(*onset, theory.slip_onset(k), 1e-2, "slip onset");
     }
     assert_rel(onsets[2] - onsets[1], 13.5364, 1e-2, "stick-slip period");
 }
