@@ -37,13 +37,19 @@ fn each_update_runs_the_requested_fixed_steps_in_order() {
 
 #[test]
 fn a_headless_bevy_run_equals_the_plain_session_bit_for_bit() {
-    let bevy_run = run_headless(scene(), |_, _| {}).expect("no blow-up");
-    let mut plain = Session::new(scene());
-    plain.run_to_end().expect("no blow-up");
-    assert_eq!(bevy_run.session.world.steps(), 2000);
-    assert_eq!(bevy_run.session.recorder.samples, plain.recorder.samples);
-    let (a, b) = (bevy_run.session.report(1.0), plain.report(1.0));
-    assert_eq!(a.worms, b.worms);
+    // A kinematic drive on spikes, and a dynamic drive on stiction, whose
+    // ground joints carry a slip state from step to step.
+    let sticky = vermis::scene::Scene::load("scenes/inchworm_sticky.ron".as_ref())
+        .unwrap_or_else(|e| panic!("{e}"));
+    for (scene, steps) in [(scene(), 2000), (sticky, 8000)] {
+        let bevy_run = run_headless(scene.clone(), |_, _| {}).expect("no blow-up");
+        let mut plain = Session::new(scene);
+        plain.run_to_end().expect("no blow-up");
+        assert_eq!(bevy_run.session.world.steps(), steps);
+        assert_eq!(bevy_run.session.recorder.samples, plain.recorder.samples);
+        let (a, b) = (bevy_run.session.report(1.0), plain.report(1.0));
+        assert_eq!(a.worms, b.worms);
+    }
 }
 
 #[test]
