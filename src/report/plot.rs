@@ -1,6 +1,6 @@
 //! PNG plots of a run, in the manner of the book's Fig. 2.14: every point's
 //! position over time, simulated (solid) and predicted (dashed), and below it
-//! the spike resultant Σλ against the theory's N λ*.
+//! the ground force (spike) resultant Σλ against the theory's (N λ* on spikes).
 
 use std::path::Path;
 use std::sync::Once;
@@ -138,7 +138,7 @@ pub fn plot_worm(recorder: &Recorder, w: usize, path: &Path) -> std::io::Result<
 
         let mut chart = ChartBuilder::on(&bottom)
             .caption(
-                "spike resultant: Σλ simulated (solid), N λ* theory (dashed)",
+                "ground force resultant Σλ: simulated (solid), theory (dashed; N λ* on spikes)",
                 ("sans-serif", 18),
             )
             .margin(12)
