@@ -112,26 +112,12 @@ impl DynamicTheory {
         }
     }
 
-    pub fn model(&self) -> &DynamicModel {
-        &self.model
-    }
-
     pub fn positions(&self) -> &[f64] {
         &self.x
     }
 
     pub fn velocities(&self) -> &[f64] {
         &self.v
-    }
-
-    /// μ_j of every link at the current state.
-    pub fn link_forces(&self) -> Vec<f64> {
-        (0..self.x.len() - 1)
-            .map(|j| {
-                let (l, rate) = (self.x[j] - self.x[j + 1], self.v[j] - self.v[j + 1]);
-                self.model.actuators.link_force(j, self.clock.t, l, rate)
-            })
-            .collect()
     }
 }
 

@@ -115,7 +115,7 @@ impl GroundLaw {
             backward_drag: 0.0,
         };
         match self {
-            GroundLaw::Frictionless => bounds(0.0, 0.0),
+            GroundLaw::Frictionless => StepLaw::NONE,
             GroundLaw::Ratchet => bounds(0.0, f64::INFINITY),
             GroundLaw::Viscous(v) => StepLaw {
                 forward_drag: v.forward,
@@ -151,6 +151,14 @@ impl GroundLaw {
 }
 
 impl StepLaw {
+    /// No ground force at all (frictionless, or a point outside K).
+    pub const NONE: StepLaw = StepLaw {
+        backward: 0.0,
+        forward: 0.0,
+        forward_drag: 0.0,
+        backward_drag: 0.0,
+    };
+
     /// The resistance −g(v) as a range (low, high): one value while moving,
     /// [−b, a] at rest.
     pub fn resistance(&self, v: f64) -> (f64, f64) {

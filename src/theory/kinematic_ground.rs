@@ -165,16 +165,6 @@ impl FineStepper for KinematicGroundTheory {
     }
 }
 
-impl StepLaw {
-    /// No ground force at all.
-    pub const NONE: StepLaw = StepLaw {
-        backward: 0.0,
-        forward: 0.0,
-        forward_drag: 0.0,
-        backward_drag: 0.0,
-    };
-}
-
 /// The v* with 0 ∈ R(v*) = inertia·v* + constant + Σ_i r_i(v* + shape_i),
 /// r_i the resistance of point i's step law: R is monotone and piecewise
 /// linear, with set-valued kinks at v* = −shape_i.
