@@ -62,7 +62,7 @@ fn warmed_up(scene: Scene) -> Session {
 }
 
 /// The same world without hooks: spike colliders back to plain contacts with `friction`.
-fn without_hooks(mut world: PhysicsWorld, friction: f32) -> PhysicsWorld {
+fn without_hooks(mut world: PhysicsWorld, friction: f64) -> PhysicsWorld {
     for (_, collider) in world.colliders.iter_mut() {
         if collider
             .active_hooks()

@@ -16,7 +16,6 @@ use vermis::report::prediction::predict;
 use vermis::report::write::{slug, write_report, write_trajectory};
 use vermis::scene::Scene;
 use vermis::scene::overrides::set_number;
-use vermis::scene::validate::validate;
 use vermis::sweep::{SweepParam, csv as sweep_csv, grid, plot as plot_sweep, run_sweep};
 
 #[derive(Parser)]
@@ -149,17 +148,11 @@ fn main() -> ExitCode {
 
 /// Loads a scene, with the `--duration` override validated like the file.
 fn load(path: &Path, duration: Option<f64>) -> Result<Scene, Failure> {
-    let mut scene = Scene::load(path).map_err(|e| Failure::BadInput(e.to_string()))?;
-    if let Some(duration) = duration {
-        scene.duration = duration;
-        validate(&scene).map_err(|issue| {
-            Failure::BadInput(format!(
-                "--duration {duration}: {}: {}",
-                issue.field, issue.reason
-            ))
-        })?;
+    let scene = Scene::load(path).map_err(|e| Failure::BadInput(e.to_string()))?;
+    match duration {
+        Some(duration) => scene.with_duration(duration).map_err(Failure::BadInput),
+        None => Ok(scene),
     }
-    Ok(scene)
 }
 
 fn run(path: &Path, duration: Option<f64>, out: Option<PathBuf>) -> Result<(), Failure> {
@@ -227,6 +220,7 @@ fn sweep(
         .map(|s| SweepParam::parse(s))
         .collect::<Result<Vec<_>, _>>()
         .map_err(Failure::BadInput)?;
+    vermis::sweep::check_size(&params, &scene).map_err(Failure::BadInput)?;
     // A path that names no number is an error of the command, not of one grid point.
     for p in &params {
         set_number(&text, &p.path, p.values[0])
@@ -240,7 +234,7 @@ fn sweep(
     let csv_path = out.join("sweep.csv");
     std::fs::write(&csv_path, sweep_csv(&params, &rows)).map_err(write_error(&csv_path))?;
     let png_path = out.join("sweep.png");
-    plot_sweep(&text, path, &params, &rows, &png_path).map_err(write_error(&png_path))?;
+    plot_sweep(&text, path, &params, duration, &rows, &png_path).map_err(write_error(&png_path))?;
     let failed = rows.iter().filter(|r| r.result.is_err()).count();
     emit(&format!(
         "{runs} runs ({failed} rows with errors) on {} threads; wrote {} and {}\n",

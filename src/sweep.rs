@@ -4,6 +4,7 @@
 //! headless Bevy run). A grid point whose scene is invalid or whose run blows
 //! up becomes a row with its error; the sweep goes on.
 
+use std::panic::AssertUnwindSafe;
 use std::path::Path;
 use std::time::Instant;
 
@@ -13,6 +14,32 @@ use crate::report::prediction::predict;
 use crate::scene::Scene;
 use crate::scene::overrides::set_number;
 use crate::session::Session;
+
+/// Grid points of one sweep: each keeps its row in memory and its run in a
+/// rayon task.
+pub const MAX_RUNS: usize = 10_000;
+
+/// Fixed steps of all runs of a sweep together: ~10 µs each for a 7-point
+/// worm, so about three hours on two cores.
+pub const MAX_TOTAL_STEPS: f64 = 2e9;
+
+/// Refuses a grid of more than [`MAX_RUNS`] points or more than
+/// [`MAX_TOTAL_STEPS`] steps of runs as long as `scene`'s.
+pub fn check_size(params: &[SweepParam], scene: &Scene) -> Result<(), String> {
+    let runs = params
+        .iter()
+        .try_fold(1usize, |n, p| n.checked_mul(p.values.len()))
+        .filter(|&n| n <= MAX_RUNS)
+        .ok_or_else(|| format!("the grid has more than {MAX_RUNS} points; sweep fewer values"))?;
+    let steps = runs as f64 * (scene.duration / scene.physics.dt);
+    if steps > MAX_TOTAL_STEPS {
+        return Err(format!(
+            "{runs} runs of {} steps are {steps:.3e} steps, more than the {MAX_TOTAL_STEPS:.0e} a sweep may take; sweep fewer values or shorten --duration",
+            (scene.duration / scene.physics.dt).round()
+        ));
+    }
+    Ok(())
+}
 
 /// One swept field: `PATH=FROM:TO:COUNT`.
 #[derive(Clone, Debug, PartialEq)]
@@ -41,6 +68,11 @@ impl SweepParam {
         let count: usize = count.parse().map_err(|_| bad())?;
         if count == 0 || !from.is_finite() || !to.is_finite() || path.is_empty() {
             return Err(bad());
+        }
+        if count > MAX_RUNS {
+            return Err(format!(
+                "`{spec}`: at most {MAX_RUNS} values per sweep, got {count}"
+            ));
         }
         let step = if count > 1 {
             (to - from) / (count - 1) as f64
@@ -98,18 +130,33 @@ pub fn grid(params: &[SweepParam]) -> Vec<Vec<f64>> {
     })
 }
 
-/// The scene of one grid point: the text with the values set, parsed and validated.
+/// The scene of one grid point: the text with the values set, parsed and
+/// validated, with the sweep's `--duration` if it has one.
 pub fn scene_at(
     text: &str,
     file: &Path,
     params: &[SweepParam],
     values: &[f64],
+    duration: Option<f64>,
 ) -> Result<Scene, String> {
     let mut text = text.to_string();
     for (p, v) in params.iter().zip(values) {
         text = set_number(&text, &p.path, *v)?;
     }
-    Scene::parse(&text, file).map_err(|e| e.to_string())
+    let scene = Scene::parse(&text, file).map_err(|e| e.to_string())?;
+    match duration {
+        Some(duration) => scene.with_duration(duration),
+        None => Ok(scene),
+    }
+}
+
+/// The text of a caught panic's payload.
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "(no message)".to_string())
 }
 
 /// Runs the whole grid in parallel; `done()` is called after each run. Rows
@@ -145,30 +192,31 @@ fn run_point(
         worm: worm.to_string(),
         result: Err(error),
     };
-    let mut scene = match scene_at(text, file, params, values) {
+    let scene = match scene_at(text, file, params, values, duration) {
         Ok(scene) => scene,
         Err(error) => return vec![failed("", error)],
     };
-    if let Some(d) = duration {
-        scene.duration = d;
-        if let Err(issue) = crate::scene::validate::validate(&scene) {
-            return vec![failed(
-                "",
-                format!("--duration {d}: {}: {}", issue.field, issue.reason),
-            )];
-        }
-    }
-    let mut session = Session::new(scene);
+    let names: Vec<String> = scene.worms.iter().map(|w| w.name.clone()).collect();
+    let all_failed = |error: String| names.iter().map(|w| failed(w, error.clone())).collect();
+    // A panic in one run (a bug, not bad input: that is refused above) must
+    // not take the other grid points down: it becomes this point's error.
     let started = Instant::now();
-    if let Err(error) = session.run_to_end() {
-        return session
-            .scene
-            .worms
-            .iter()
-            .map(|w| failed(&w.name, error.to_string()))
-            .collect();
-    }
-    let report = session.report(started.elapsed().as_secs_f64());
+    let outcome = std::panic::catch_unwind(AssertUnwindSafe(|| {
+        let mut session = Session::new(scene);
+        session
+            .run_to_end()
+            .map(|()| session.report(started.elapsed().as_secs_f64()))
+    }));
+    let report = match outcome {
+        Ok(Ok(report)) => report,
+        Ok(Err(error)) => return all_failed(error.to_string()),
+        Err(panic) => {
+            return all_failed(format!(
+                "internal error: the run panicked: {}",
+                panic_message(&panic)
+            ));
+        }
+    };
     report
         .worms
         .iter()
@@ -225,6 +273,7 @@ pub fn theory_curve(
     params: &[SweepParam],
     rest: &[f64],
     samples: usize,
+    duration: Option<f64>,
 ) -> Vec<(f64, f64)> {
     let first = &params[0];
     let (lo, hi) = first
@@ -241,7 +290,7 @@ pub fn theory_curve(
                 lo
             };
             let values: Vec<f64> = std::iter::once(x).chain(rest.iter().copied()).collect();
-            let scene = scene_at(text, file, params, &values).ok()?;
+            let scene = scene_at(text, file, params, &values, duration).ok()?;
             predict(&scene).first().map(|p| (x, p.mean_speed))
         })
         .collect()
@@ -253,6 +302,7 @@ pub fn plot(
     text: &str,
     file: &Path,
     params: &[SweepParam],
+    duration: Option<f64>,
     rows: &[SweepRow],
     path: &Path,
 ) -> std::io::Result<()> {
@@ -269,7 +319,7 @@ pub fn plot(
     let rests = grid(&params[1..]);
     let curves: Vec<Vec<(f64, f64)>> = rests
         .iter()
-        .map(|rest| theory_curve(text, file, params, rest, 100))
+        .map(|rest| theory_curve(text, file, params, rest, 100, duration))
         .collect();
     let xs = padded_range(params[0].values.iter().copied());
     let ys = padded_range(

@@ -17,12 +17,10 @@
 //! force pair, +u_j on the rear point j and −u_j on the front point j − 1
 //! (tension positive), evaluated at the step's midpoint.
 //!
-//! **Loads and drag.** Γ_i and the Stokes drag are forces, reset every step.
-//! The drag is applied in its implicit-Euler form −k0 ẋ_i / (1 + k0 dt/m):
-//! first order like the explicit −k0 ẋ_i, but stable for any k0 dt/m (the
-//! explicit force diverges past k0 dt/m = 2). Rapier's own `linear_damping`
-//! is not used: it scales velocities after the solve, so the drag of a step
-//! would not be in that step's spike impulses.
+//! **Loads.** Γ_i are forces, reset every step. The Stokes drag is not a
+//! force here but a damper joint inside the solve ([`super::worm`]'s
+//! `drag` joints), so that it acts on the end-of-step velocity together with
+//! the spikes and links.
 
 use rapier2d::prelude::*;
 
@@ -43,11 +41,9 @@ pub fn drive_links(
         let length = x_of(bodies, worm.points[j]) - x_of(bodies, worm.points[j + 1]);
         let target = program.link(j, t_next).length;
         if let Some(joint) = joints.get_mut(handle, false) {
-            joint.data.set_motor_velocity(
-                JointAxis::LinX,
-                ((target - length) / dt) as f32,
-                MOTOR_GAIN,
-            );
+            joint
+                .data
+                .set_motor_velocity(JointAxis::LinX, (target - length) / dt, MOTOR_GAIN);
         }
     }
 }
@@ -57,31 +53,23 @@ pub fn input_forces(actuators: &Actuators, links: usize, t: f64) -> Vec<f64> {
     (0..links).map(|j| actuators.input.force(j, t)).collect()
 }
 
-/// The impressed forces of one step on a worm of point mass `mass`: Γ_i
-/// (backward), the Stokes drag and the input pairs ±u_j, replacing last
-/// step's forces.
+/// The impressed forces of one step on a worm: Γ_i (backward) and the
+/// input pairs ±u_j, replacing last step's forces.
 pub struct ImpressedForces<'a> {
     pub loads: &'a [f64],
-    pub drag: f64,
-    pub mass: f64,
     pub inputs: &'a [f64],
 }
 
 impl ImpressedForces<'_> {
-    pub fn apply(&self, worm: &WormBodies, dt: f64, bodies: &mut RigidBodySet) {
-        let implicit = 1.0 / (1.0 + self.drag * dt / self.mass);
+    pub fn apply(&self, worm: &WormBodies, bodies: &mut RigidBodySet) {
         for (i, &handle) in worm.points.iter().enumerate() {
             // Point i is the front of link i (0-based) and the rear of link i − 1.
             let front_of = self.inputs.get(i).copied().unwrap_or(0.0);
             let rear_of = i.checked_sub(1).and_then(|j| self.inputs.get(j)).copied();
             let force = -self.loads[i] - front_of + rear_of.unwrap_or(0.0);
             if let Some(body) = bodies.get_mut(handle) {
-                let v = body.linvel().x as f64;
                 body.reset_forces(false);
-                body.add_force(
-                    Vector::new((force - self.drag * v * implicit) as f32, 0.0),
-                    false,
-                );
+                body.add_force(Vector::new(force, 0.0), false);
             }
         }
     }
@@ -89,7 +77,5 @@ impl ImpressedForces<'_> {
 
 /// x of a body's centre, in f64.
 pub fn x_of(bodies: &RigidBodySet, handle: RigidBodyHandle) -> f64 {
-    bodies
-        .get(handle)
-        .map_or(f64::NAN, |b| b.translation().x as f64)
+    bodies.get(handle).map_or(f64::NAN, |b| b.translation().x)
 }

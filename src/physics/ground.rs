@@ -58,11 +58,11 @@ use crate::theory::ground::{GroundLaw, GroundMap, Slip, slip_of};
 pub const SPIKE_TAG: u128 = 0x0053_5049_4b45; // "SPIKE"
 
 /// Relative margin under which a friction joint's impulse counts as saturated.
-const SATURATION: f32 = 1e-5;
+const SATURATION: f64 = 1e-5;
 
 /// Speed (in length units per step) under which a point counts as at rest
 /// when its joint saturated: the ratchet's own velocity error.
-const REST_SPEED: f32 = 1e-9;
+const REST_SPEED: f64 = 1e-9;
 
 /// The contact modifier for all ground laws of a world.
 #[derive(Clone, Debug)]
@@ -83,10 +83,7 @@ impl PhysicsHooks for GroundHooks {
             (None, Some(body)) => (false, body),
             (None, None) => return,
         };
-        let x = ctx
-            .bodies
-            .get(body)
-            .map_or(0.0, |b| b.translation().x as f64);
+        let x = ctx.bodies.get(body).map_or(0.0, |b| b.translation().x);
         let ratchet_here = self.ground.law_at(x).needs_ratchet();
         let Some(manifold) = ctx.rigid_mut() else {
             return;
@@ -160,8 +157,8 @@ impl GroundJoint {
                 Slip::Resting => 0.5 * (v.forward + v.backward),
             };
             data.set_motor_model(JointAxis::LinX, MotorModel::ForceBased);
-            data.set_motor(JointAxis::LinX, 0.0, 0.0, 0.0, k as f32);
-            data.set_motor_max_force(JointAxis::LinX, f32::MAX);
+            data.set_motor(JointAxis::LinX, 0.0, 0.0, 0.0, k);
+            data.set_motor_max_force(JointAxis::LinX, f64::MAX);
             return;
         }
         let step = law.step_law(self.slip);
@@ -174,9 +171,9 @@ impl GroundJoint {
         self.offset = 0.5 * (forward - step.backward);
         data.set_motor_model(JointAxis::LinX, MotorModel::AccelerationBased);
         data.set_motor_velocity(JointAxis::LinX, 0.0, MOTOR_GAIN);
-        data.set_motor_max_force(JointAxis::LinX, (0.5 * (forward + step.backward)) as f32);
+        data.set_motor_max_force(JointAxis::LinX, 0.5 * (forward + step.backward));
         if let Some(body) = bodies.get_mut(self.body) {
-            body.add_force(Vector::new(self.offset as f32, 0.0), false);
+            body.add_force(Vector::new(self.offset, 0.0), false);
         }
     }
 
@@ -194,7 +191,7 @@ impl GroundJoint {
         };
         let v = bodies.get(self.body).map_or(0.0, |b| b.linvel().x);
         if matches!(self.law, GroundLaw::Viscous(_)) {
-            self.slip = slip_of(v as f64);
+            self.slip = slip_of(v);
             return;
         }
         let motor = &joint.data.motors[JointAxis::LinX as usize];
@@ -202,23 +199,23 @@ impl GroundJoint {
         self.slip = if !saturated || v.abs() * dt <= REST_SPEED {
             Slip::Resting
         } else {
-            slip_of(v as f64)
+            slip_of(v)
         };
     }
 
     /// The joint's ground force over the last step (its last substep),
     /// forward positive.
     pub fn force(&self, joints: &ImpulseJointSet, params: &IntegrationParameters) -> f64 {
-        let dt = impulse_interval(params) as f64;
+        let dt = impulse_interval(params);
         joints.get(self.joint).map_or(0.0, |joint| {
             // The body is the joint's body 2, which a positive motor impulse pushes back.
-            self.offset - joint.data.motors[JointAxis::LinX as usize].impulse as f64 / dt
+            self.offset - joint.data.motors[JointAxis::LinX as usize].impulse / dt
         })
     }
 }
 
 /// The time a motor impulse is spent over: rapier's solver iterations are
 /// substeps, and the joint keeps the last one's impulse.
-fn impulse_interval(params: &IntegrationParameters) -> f32 {
-    params.dt / params.num_solver_iterations.max(1) as f32
+fn impulse_interval(params: &IntegrationParameters) -> f64 {
+    params.dt / params.num_solver_iterations.max(1) as f64
 }

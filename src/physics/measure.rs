@@ -50,14 +50,14 @@ pub fn measure(
     let spike_force = |spike: &Option<ColliderHandle>| {
         spike
             .and_then(|s| narrow_phase.contact_pair(s, ground))
-            .map_or(0.0, |pair| pair.total_impulse_magnitude() as f64 / dt)
+            .map_or(0.0, |pair| pair.total_impulse_magnitude() / dt)
     };
     // The motor impulse is positive when it pulls body 1 (rear) forward and
     // body 2 (front) back: tension, the book's sign (checked against the
     // two-point worm's μ_1 = −Γ − m l̈ in the tests).
     let link_force = |h: &ImpulseJointHandle| {
         joints.get(*h).map_or(f64::NAN, |j| {
-            j.data.motors[JointAxis::LinX as usize].impulse as f64 / dt
+            j.data.motors[JointAxis::LinX as usize].impulse / dt
         })
     };
     WormMeasurement {
@@ -65,12 +65,12 @@ pub fn measure(
         velocities: worm
             .points
             .iter()
-            .map(|&h| body(h).map_or(f64::NAN, |b| b.linvel().x as f64))
+            .map(|&h| body(h).map_or(f64::NAN, |b| b.linvel().x))
             .collect(),
         heights: worm
             .points
             .iter()
-            .map(|&h| body(h).map_or(f64::NAN, |b| b.translation().y as f64))
+            .map(|&h| body(h).map_or(f64::NAN, |b| b.translation().y))
             .collect(),
         spike_forces: worm.spikes.iter().map(spike_force).collect(),
         link_forces: worm.links.iter().map(link_force).collect(),

@@ -18,8 +18,8 @@ use crate::theory::ground::Slip;
 /// damping ratio. Rapier's default (60 Hz, ζ = 10) lets a loaded spike creep
 /// back 2–5e-3 l0 per period (−2 % speed at any dt); at 1e4 Hz, ζ = 1 the
 /// back-slip drops to ~1e-7 l0.
-const GROUND_CONTACT_HZ: f32 = 1e4;
-const GROUND_CONTACT_DAMPING: f32 = 1.0;
+const GROUND_CONTACT_HZ: f64 = 1e4;
+const GROUND_CONTACT_DAMPING: f64 = 1.0;
 
 /// How far a point may leave its support height or a link its program
 /// before the run counts as blown up, relative to the rest length.
@@ -98,14 +98,15 @@ impl PhysicsWorld {
                     Drive::Kinematic => LinkMotor::Velocity,
                     Drive::Actuated(a) if a.stiffness == 0.0 && a.damping == 0.0 => LinkMotor::Free,
                     Drive::Actuated(a) => LinkMotor::Spring {
-                        stiffness: a.stiffness as f32,
-                        damping: a.damping as f32,
-                        rest_length: a.rest_length as f32,
+                        stiffness: a.stiffness,
+                        damping: a.damping,
+                        rest_length: a.rest_length,
                     },
                 };
                 let layout = WormLayout {
-                    mass: spec.mass as f32,
-                    rest_length: spec.rest_length as f32,
+                    mass: spec.mass,
+                    rest_length: spec.rest_length,
+                    drag: spec.drag,
                     positions: &positions,
                     contact: &contact,
                     ground: &ground_map,
@@ -120,7 +121,7 @@ impl PhysicsWorld {
                 );
                 let support_height = bodies
                     .get(worm_bodies.points[0])
-                    .map_or(0.0, |b| b.translation().y as f64);
+                    .map_or(0.0, |b| b.translation().y);
                 SimWorm {
                     name: spec.name.clone(),
                     bodies: worm_bodies,
@@ -139,9 +140,9 @@ impl PhysicsWorld {
             .collect::<Vec<_>>();
         let beta = scene.terrain.shape.inclination();
         let g = scene.physics.gravity;
-        let length_unit = worms.iter().map(|w| w.rest_length).fold(0.0, f64::max) as f32;
+        let length_unit = worms.iter().map(|w| w.rest_length).fold(0.0, f64::max);
         let params = IntegrationParameters {
-            dt: scene.physics.dt as f32,
+            dt: scene.physics.dt,
             num_solver_iterations: 1,
             num_internal_pgs_iterations: scene.physics.pgs_iterations(),
             static_contact_softness: SpringCoefficients::new(
@@ -157,7 +158,7 @@ impl PhysicsWorld {
             joints,
             narrow_phase: NarrowPhase::new(),
             params,
-            gravity: Vector::new((-g * beta.sin()) as f32, (-g * beta.cos()) as f32),
+            gravity: Vector::new(-g * beta.sin(), -g * beta.cos()),
             ground,
             worms,
             pipeline: PhysicsPipeline::new(),
@@ -208,11 +209,9 @@ impl PhysicsWorld {
             }
             ImpressedForces {
                 loads: &worm.loads,
-                drag: worm.drag,
-                mass: worm.mass,
                 inputs: &worm.inputs,
             }
-            .apply(&worm.bodies, self.dt, &mut self.bodies);
+            .apply(&worm.bodies, &mut self.bodies);
             for (i, ground) in worm.bodies.friction.iter_mut().enumerate() {
                 if let Some(ground) = ground {
                     let x = x_of(&self.bodies, ground.body);
@@ -271,7 +270,7 @@ impl PhysicsWorld {
         for (i, ground) in worm.bodies.friction.iter().enumerate() {
             if let Some(ground) = ground {
                 m.spike_forces[i] += ground.force(&self.joints, &self.params);
-                m.sliding_back[i] = ground.slip == Slip::Backward && ground.law.touches();
+                m.sliding_back[i] = ground.slip == Slip::Backward && ground.law.holds_backward();
             }
         }
         for (mu, u) in m.link_forces.iter_mut().zip(&worm.inputs) {
@@ -338,6 +337,20 @@ impl PhysicsWorld {
                 "link {} is {e:+.4} off its programmed length",
                 j + 1
             ));
+        }
+        // Visco-elastic actuators (dynamic drive II) follow their forces; at
+        // zero length the actuator has collapsed. Prescribed forces between
+        // free points (drive I) are exempt: spec 01 V13 lets the points pass
+        // each other ("collisions between points must be disabled").
+        let actuator =
+            matches!(&worm.drive, Drive::Actuated(a) if a.stiffness > 0.0 || a.damping > 0.0);
+        if let Some((j, l)) = m
+            .lengths()
+            .iter()
+            .enumerate()
+            .find(|(_, l)| actuator && **l <= 0.0)
+        {
+            return fail(format!("link {} collapsed to length {l:.4} ≤ 0", j + 1));
         }
         Ok(())
     }

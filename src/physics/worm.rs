@@ -14,17 +14,17 @@ pub const GROUND_GROUP: Group = Group::GROUP_1;
 pub const WORM_GROUP: Group = Group::GROUP_2;
 
 /// Support ball radius, relative to the rest length.
-const SUPPORT_RADIUS: f32 = 0.05;
+const SUPPORT_RADIUS: f64 = 0.05;
 /// Spike ball radius, relative to the rest length.
-const SPIKE_RADIUS: f32 = 0.0125;
+const SPIKE_RADIUS: f64 = 0.0125;
 /// How far the spike reaches below the support, relative to the rest length:
 /// enough that it never loses contact, far too little to matter otherwise.
-const SPIKE_DEPTH: f32 = 1e-3;
+const SPIKE_DEPTH: f64 = 1e-3;
 
 /// Motor damping gain of the kinematic drive. With a velocity-only motor the
 /// constraint's compliance is 1/(dt · gain): at 1e9 the motor is rigid to
 /// 1e-6 of the velocity it is asked for, at any dt the scenes use.
-pub const MOTOR_GAIN: f32 = 1e9;
+pub const MOTOR_GAIN: f64 = 1e9;
 
 /// The rapier handles of one worm, head (point 0) first.
 #[derive(Clone, Debug)]
@@ -35,6 +35,8 @@ pub struct WormBodies {
     /// The ground friction joint of each point on Coulomb or viscous
     /// ground, `None` for the others.
     pub friction: Vec<Option<GroundJoint>>,
+    /// The Stokes drag joint of each point (empty without drag).
+    pub drag: Vec<ImpulseJointHandle>,
     /// Link j (0-based) joins body `points[j + 1]` (rear, body 1) to `points[j]`
     /// (front, body 2), so the joint coordinate is l_j = x_{j−1} − x_j.
     pub links: Vec<ImpulseJointHandle>,
@@ -42,8 +44,10 @@ pub struct WormBodies {
 
 /// What the builder needs to know about a worm.
 pub struct WormLayout<'a> {
-    pub mass: f32,
-    pub rest_length: f32,
+    pub mass: f64,
+    pub rest_length: f64,
+    /// Stokes drag k0 on every point.
+    pub drag: f64,
     /// Initial x of every point, head first.
     pub positions: &'a [f64],
     /// Which points touch the ground law (K).
@@ -61,9 +65,9 @@ pub enum LinkMotor {
     /// force-based position motor: an implicit spring, stable for any
     /// stiffness (dynamic drive II).
     Spring {
-        stiffness: f32,
-        damping: f32,
-        rest_length: f32,
+        stiffness: f64,
+        damping: f64,
+        rest_length: f64,
     },
     /// Free along the axis: only impressed forces act (dynamic drive I).
     Free,
@@ -83,6 +87,7 @@ pub fn build(
     let mut points = Vec::new();
     let mut spikes = Vec::new();
     let mut friction = Vec::new();
+    let mut drag = Vec::new();
     let ratchet_somewhere = layout.ground.laws().any(|l| l.needs_ratchet());
     let joint_somewhere = layout
         .ground
@@ -90,7 +95,7 @@ pub fn build(
         .any(|l| matches!(l, GroundLaw::Coulomb(_) | GroundLaw::Viscous(_)));
     for (&x, &contact) in layout.positions.iter().zip(layout.contact) {
         let body = RigidBodyBuilder::dynamic()
-            .translation(Vector::new(x as f32, radius))
+            .translation(Vector::new(x, radius))
             .lock_rotations()
             .additional_mass(layout.mass)
             .can_sleep(false)
@@ -116,6 +121,9 @@ pub fn build(
         });
         let joint =
             (contact && joint_somewhere).then(|| GroundJoint::attach(ground, handle, joints));
+        if layout.drag > 0.0 {
+            drag.push(joints.insert(ground, handle, drag_joint(layout.drag), true));
+        }
         points.push(handle);
         spikes.push(spike);
         friction.push(joint);
@@ -146,8 +154,26 @@ pub fn build(
         points,
         spikes,
         friction,
+        drag,
         links,
     }
+}
+
+/// The Stokes drag −k0 ẋ as a joint from the ground, free in every
+/// direction, whose x motor is a force-based damper towards ẋ = 0. Rapier
+/// solves it as a soft velocity constraint with compliance 1/(k0 dt): the
+/// impulse is exactly −k0 ẋ_{k+1} dt, backward Euler on the end-of-step
+/// velocity, for any k0 dt/m, and it is solved together with the spikes and
+/// links, so a step's drag is in that step's spike impulses. (A force
+/// computed before the step is explicit, and its implicit-Euler correction
+/// −k0 ẋ_k/(1 + k0 dt/m) is right only for pure decay: against a constant
+/// push it overshoots the terminal speed by 17 % at k0 dt/m = 1/6.)
+fn drag_joint(k0: f64) -> GenericJoint {
+    GenericJointBuilder::new(JointAxesMask::empty())
+        .motor_model(JointAxis::LinX, MotorModel::ForceBased)
+        .motor_velocity(JointAxis::LinX, 0.0, k0)
+        .motor_max_force(JointAxis::LinX, f64::MAX)
+        .build()
 }
 
 /// The ground: a fixed half-space below y = 0, frictionless for everything

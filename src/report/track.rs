@@ -107,7 +107,8 @@ impl Work {
             .zip(after)
             .map(|(a, b)| 0.5 * (a + b))
             .collect();
-        let drag = setup.drag * mid.iter().map(|v| v * v).sum::<f64>() * dt;
+        // The drag is the implicit damper −k0 v_{k+1} (physics::worm).
+        let drag = setup.drag * after.iter().zip(&mid).map(|(v, m)| v * m).sum::<f64>() * dt;
         let load = setup
             .loads
             .iter()

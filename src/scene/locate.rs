@@ -4,9 +4,16 @@
 //! A small scanner that understands just enough RON: strings, char literals,
 //! comments, `key:` inside parentheses, list elements inside brackets.
 
-/// Every field and list element of a RON text with the byte offset where it starts.
+/// Every field and list element of a RON text with the byte offsets where
+/// it starts (its key, for a field) and where its value starts.
 pub struct FieldIndex {
-    entries: Vec<(String, usize)>,
+    entries: Vec<Entry>,
+}
+
+struct Entry {
+    path: String,
+    start: usize,
+    value: usize,
 }
 
 enum FrameKind {
@@ -67,7 +74,11 @@ impl FieldIndex {
                 && c != b']'
             {
                 top.expecting_element = false;
-                entries.push((top.slot_path(), i));
+                entries.push(Entry {
+                    path: top.slot_path(),
+                    start: i,
+                    value: i,
+                });
             }
             match c {
                 b'"' | b'\'' => i = skip_quoted(bytes, i),
@@ -119,7 +130,11 @@ impl FieldIndex {
                         && matches!(top.kind, FrameKind::Paren)
                     {
                         top.key = Some(text[start..i].to_string());
-                        entries.push((top.slot_path(), start));
+                        entries.push(Entry {
+                            path: top.slot_path(),
+                            start,
+                            value: skip_blank(text, j + 1),
+                        });
                         i = j + 1;
                     }
                 }
@@ -129,21 +144,45 @@ impl FieldIndex {
         Self { entries }
     }
 
-    /// Byte offset of the field at `path`, if the text spells it out.
+    fn entry(&self, path: &str) -> Option<&Entry> {
+        self.entries.iter().find(|e| e.path == path)
+    }
+
+    /// Byte offset of the field at `path` (its key, or the list element), if
+    /// the text spells it out.
     pub fn find(&self, path: &str) -> Option<usize> {
-        self.entries
-            .iter()
-            .find(|(p, _)| p == path)
-            .map(|(_, o)| *o)
+        self.entry(path).map(|e| e.start)
+    }
+
+    /// Byte offset of the value of the field or list element at `path`.
+    pub fn value(&self, path: &str) -> Option<usize> {
+        self.entry(path).map(|e| e.value)
     }
 
     /// The nearest path whose text starts at or before `offset`, and where.
     pub fn at(&self, offset: usize) -> Option<(&str, usize)> {
         self.entries
             .iter()
-            .filter(|(_, o)| *o <= offset)
-            .max_by_key(|(_, o)| *o)
-            .map(|(p, o)| (p.as_str(), *o))
+            .filter(|e| e.start <= offset)
+            .max_by_key(|e| e.start)
+            .map(|e| (e.path.as_str(), e.start))
+    }
+}
+
+/// The first offset at or after `from` that is neither white space nor inside a comment.
+fn skip_blank(text: &str, from: usize) -> usize {
+    let mut i = from;
+    loop {
+        let rest = &text[i.min(text.len())..];
+        let trimmed = rest.trim_start();
+        i += rest.len() - trimmed.len();
+        if trimmed.starts_with("//") {
+            i = text[i..].find('\n').map_or(text.len(), |n| i + n);
+        } else if trimmed.starts_with("/*") {
+            i = text[i + 2..].find("*/").map_or(text.len(), |n| i + n + 4);
+        } else {
+            return i;
+        }
     }
 }
 

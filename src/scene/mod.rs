@@ -9,6 +9,7 @@
 //! semantic error points at the same line a syntax error would.
 
 pub mod error;
+pub mod limits;
 pub mod locate;
 pub mod model;
 pub mod overrides;
@@ -37,5 +38,14 @@ impl Scene {
             ron::from_str(text).map_err(|e| error::from_ron(e, text, &index, file))?;
         validate::validate(&scene).map_err(|issue| error::from_issue(issue, text, &index, file))?;
         Ok(scene)
+    }
+
+    /// The scene with its duration replaced (the `--duration` of `run`,
+    /// `theory` and `sweep`), validated like the file.
+    pub fn with_duration(mut self, duration: f64) -> Result<Scene, String> {
+        self.duration = duration;
+        validate::validate(&self)
+            .map_err(|issue| format!("--duration {duration}: {}: {}", issue.field, issue.reason))?;
+        Ok(self)
     }
 }

@@ -9,21 +9,17 @@ use super::locate::FieldIndex;
 /// to replace) and hold a number literal.
 pub fn set_number(text: &str, path: &str, value: f64) -> Result<String, String> {
     let index = FieldIndex::new(text);
-    let key = index.find(path).ok_or_else(|| {
+    let start = index.value(path).ok_or_else(|| {
         format!("`{path}` is not written out in the scene file; write it there to sweep it")
     })?;
-    let after_key = key
-        + text[key..]
-            .find(':')
-            .ok_or_else(|| format!("`{path}` has no value"))?
-        + 1;
-    let start = after_key + (text[after_key..].len() - text[after_key..].trim_start().len());
     let len = text[start..]
         .find(|c: char| !(c.is_ascii_digit() || matches!(c, '.' | '-' | '+' | 'e' | 'E' | '_')))
         .unwrap_or(text.len() - start);
     if len == 0 || text[start..start + len].parse::<f64>().is_err() {
+        let found: String = text[start..].chars().take(24).collect();
         return Err(format!(
-            "`{path}` does not hold a number; only numbers can be swept"
+            "`{path}` holds `{}…`, not a number; only numbers can be swept (name a numeric field inside it)",
+            found.split_whitespace().collect::<Vec<_>>().join(" ")
         ));
     }
     Ok(format!("{}{value}{}", &text[..start], &text[start + len..]))

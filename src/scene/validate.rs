@@ -2,6 +2,7 @@
 //! can say that the theory or the physics cannot honour is refused here.
 
 use super::error::Issue;
+use super::limits::{self, MAX_MAGNITUDE, MAX_POWER, MIN_POSITIVE};
 use super::schema::*;
 use crate::theory::LinkProgram;
 
@@ -10,16 +11,23 @@ pub fn validate(scene: &Scene) -> Result<(), Issue> {
     positive("duration", scene.duration)?;
     let physics = &scene.physics;
     positive("physics.dt", physics.dt)?;
+    positive("output.sample_every", scene.output.sample_every)?;
+    limits::check(scene)?;
     if physics.dt >= scene.duration {
         return Err(Issue::new(
             "physics.dt",
             format!("must be smaller than the duration {}", scene.duration),
         ));
     }
-    if physics.solver_iterations == Some(0) {
+    if let Some(n) = physics.solver_iterations
+        && !(1..=limits::MAX_SOLVER_ITERATIONS).contains(&n)
+    {
         return Err(Issue::new(
             "physics.solver_iterations",
-            "must be at least 1",
+            format!(
+                "must be between 1 and {} (rapier's PGS iterations per step; 32 already converge), got {n}",
+                limits::MAX_SOLVER_ITERATIONS
+            ),
         ));
     }
     non_negative("physics.gravity", physics.gravity)?;
@@ -47,7 +55,6 @@ pub fn validate(scene: &Scene) -> Result<(), Issue> {
         }
         validate_ground(&format!("{at}.ground"), patch.ground)?;
     }
-    positive("output.sample_every", scene.output.sample_every)?;
     if scene.worms.is_empty() {
         return Err(Issue::new("worms", "a scene needs at least one worm"));
     }
@@ -68,6 +75,7 @@ pub fn validate(scene: &Scene) -> Result<(), Issue> {
 
 fn validate_worm(at: &str, worm: &WormSpec, scene: &Scene) -> Result<(), Issue> {
     let duration = scene.duration;
+    let dt = scene.physics.dt;
     let field = |name: &str| format!("{at}.{name}");
     if worm.name.is_empty() || worm.name.contains([',', '"', '\n', '\r']) {
         return Err(Issue::new(
@@ -128,12 +136,13 @@ fn validate_worm(at: &str, worm: &WormSpec, scene: &Scene) -> Result<(), Issue> 
             }
         }
     }
-    validate_drive(&field("drive"), worm)?;
+    validate_drive(&field("drive"), worm, dt)?;
     if let Some(gait) = &worm.gait {
-        validate_gait(&field("gait"), worm, gait)?;
+        validate_gait(&field("gait"), worm, gait, dt)?;
     }
     let settle = worm.gait_settle_time();
     let period = worm.gait().period();
+    limits::periods("duration", duration, period)?;
     if duration < settle + period {
         return Err(Issue::new(
             "duration",
@@ -148,7 +157,7 @@ fn validate_worm(at: &str, worm: &WormSpec, scene: &Scene) -> Result<(), Issue> 
 }
 
 /// Which drives need a gait, and the actuator data.
-fn validate_drive(at: &str, worm: &WormSpec) -> Result<(), Issue> {
+fn validate_drive(at: &str, worm: &WormSpec, dt: f64) -> Result<(), Issue> {
     let field = |name: &str| format!("{at}.{name}");
     let gait_field = at.replace(".drive", ".gait");
     let no_gait = |what: &str| {
@@ -174,7 +183,7 @@ fn validate_drive(at: &str, worm: &WormSpec) -> Result<(), Issue> {
         }
         Drive::Force { links } => {
             no_gait("prescribed forces")?;
-            validate_force_links(&field("links"), worm, links)?;
+            validate_force_links(&field("links"), worm, links, dt)?;
         }
         Drive::ViscoElastic {
             stiffness,
@@ -203,7 +212,7 @@ fn validate_drive(at: &str, worm: &WormSpec) -> Result<(), Issue> {
                 }
                 Input::Links(links) => {
                     no_gait("prescribed input forces")?;
-                    validate_force_links(&field("input"), worm, links)?;
+                    validate_force_links(&field("input"), worm, links, dt)?;
                 }
             }
         }
@@ -212,7 +221,12 @@ fn validate_drive(at: &str, worm: &WormSpec) -> Result<(), Issue> {
 }
 
 /// One force program per link, each finite with a positive period.
-fn validate_force_links(at: &str, worm: &WormSpec, links: &[SineSpec]) -> Result<(), Issue> {
+fn validate_force_links(
+    at: &str,
+    worm: &WormSpec,
+    links: &[SineSpec],
+    dt: f64,
+) -> Result<(), Issue> {
     if links.len() != worm.points - 1 {
         return Err(Issue::new(
             at,
@@ -224,26 +238,39 @@ fn validate_force_links(at: &str, worm: &WormSpec, links: &[SineSpec]) -> Result
         ));
     }
     for (j, link) in links.iter().enumerate() {
-        validate_sine(&format!("{at}[{j}]"), link)?;
+        validate_sine(&format!("{at}[{j}]"), link, dt)?;
     }
     Ok(())
 }
 
 /// The values of one `Sine` program.
-fn validate_sine(at: &str, link: &SineSpec) -> Result<(), Issue> {
+fn validate_sine(at: &str, link: &SineSpec, dt: f64) -> Result<(), Issue> {
     let f = |name: &str| format!("{at}.{name}");
     positive(&f("period"), link.period)?;
+    limits::resolved(
+        &f("period"),
+        "the period",
+        link.period,
+        dt,
+        limits::MIN_STEPS_PER_PERIOD,
+    )?;
     finite(&f("mean"), link.mean)?;
     finite(&f("amplitude"), link.amplitude)?;
     finite(&f("phase"), link.phase)?;
     non_negative(&f("delay"), link.delay)?;
-    if link.power == 0 {
-        return Err(Issue::new(f("power"), "must be at least 1"));
+    if !(1..=MAX_POWER).contains(&link.power) {
+        return Err(Issue::new(
+            f("power"),
+            format!(
+                "must be between 1 and {MAX_POWER} (sin^p beyond is a train of ever narrower spikes), got {}",
+                link.power
+            ),
+        ));
     }
     Ok(())
 }
 
-fn validate_gait(at: &str, worm: &WormSpec, gait: &GaitSpec) -> Result<(), Issue> {
+fn validate_gait(at: &str, worm: &WormSpec, gait: &GaitSpec, dt: f64) -> Result<(), Issue> {
     let field = |name: &str| format!("{at}.{name}");
     match gait {
         GaitSpec::Constructed {
@@ -270,6 +297,21 @@ fn validate_gait(at: &str, worm: &WormSpec, gait: &GaitSpec) -> Result<(), Issue
                 ));
             }
             positive(&field("period"), *period)?;
+            let gait_step = period / worm.points as f64;
+            limits::resolved(
+                &field("period"),
+                "the gait step T/N",
+                gait_step,
+                dt,
+                limits::MIN_STEPS_PER_GAIT_STEP,
+            )?;
+            limits::resolved(
+                &field("period"),
+                "the period",
+                *period,
+                dt,
+                limits::MIN_STEPS_PER_PERIOD,
+            )?;
         }
         GaitSpec::Links(links) => {
             if links.len() != worm.points - 1 {
@@ -283,7 +325,7 @@ fn validate_gait(at: &str, worm: &WormSpec, gait: &GaitSpec) -> Result<(), Issue
                 ));
             }
             for (j, link) in links.iter().enumerate() {
-                validate_sine(&format!("{at}[{j}]"), link)?;
+                validate_sine(&format!("{at}[{j}]"), link, dt)?;
                 let spec = crate::gait::Sine::from(*link);
                 let (shortest, _) = spec.range();
                 if shortest <= 0.0 || spec.state(0.0).length <= 0.0 {
@@ -316,6 +358,14 @@ fn validate_gait(at: &str, worm: &WormSpec, gait: &GaitSpec) -> Result<(), Issue
                 ));
             }
             positive(&field("omega"), *omega)?;
+            let period = std::f64::consts::TAU / omega;
+            limits::resolved(
+                &field("omega"),
+                "the period 2π/ω",
+                period,
+                dt,
+                limits::MIN_STEPS_PER_PERIOD,
+            )?;
         }
     }
     Ok(())
@@ -326,12 +376,15 @@ fn validate_gait(at: &str, worm: &WormSpec, gait: &GaitSpec) -> Result<(), Issue
 fn validate_ground(at: &str, law: GroundLaw) -> Result<(), Issue> {
     let field = |name: &str| format!("{at}.{name}");
     let bound = |name: &str, value: f64| {
-        if value >= 0.0 {
+        if value >= 0.0 && (value <= MAX_MAGNITUDE || value == f64::INFINITY) {
             Ok(())
         } else {
             Err(Issue::new(
                 field(name),
-                format!("must be ≥ 0 (inf for a bound that never gives way), got {value}"),
+                format!(
+                    "must be ≥ 0 and at most {MAX_MAGNITUDE:.0e} (inf for a bound that never gives way), got {}",
+                    shown(value)
+                ),
             ))
         }
     };
@@ -363,22 +416,33 @@ fn validate_ground(at: &str, law: GroundLaw) -> Result<(), Issue> {
     }
 }
 
+/// A finite number of at most [`MAX_MAGNITUDE`].
 fn finite(field: &str, value: f64) -> Result<(), Issue> {
-    if value.is_finite() {
+    if value.is_finite() && value.abs() <= MAX_MAGNITUDE {
         Ok(())
     } else {
         Err(Issue::new(
             field,
-            format!("must be a finite number, got {value}"),
+            format!(
+                "must be a finite number of magnitude at most {MAX_MAGNITUDE:.0e}, got {}",
+                shown(value)
+            ),
         ))
     }
 }
 
+/// A finite number in [[`MIN_POSITIVE`], [`MAX_MAGNITUDE`]].
 fn positive(field: &str, value: f64) -> Result<(), Issue> {
-    if value.is_finite() && value > 0.0 {
+    if (MIN_POSITIVE..=MAX_MAGNITUDE).contains(&value) {
         Ok(())
     } else {
-        Err(Issue::new(field, format!("must be positive, got {value}")))
+        Err(Issue::new(
+            field,
+            format!(
+                "must be positive, between {MIN_POSITIVE:.0e} and {MAX_MAGNITUDE:.0e}, got {}",
+                shown(value)
+            ),
+        ))
     }
 }
 
@@ -391,5 +455,15 @@ fn non_negative(field: &str, value: f64) -> Result<(), Issue> {
             field,
             format!("must not be negative, got {value}"),
         ))
+    }
+}
+
+/// A number as a reader wants it in a message: plain where that is short,
+/// in exponent form where it is not (1e300 has 301 digits).
+pub fn shown(value: f64) -> String {
+    if value == 0.0 || !value.is_finite() || (1e-4..1e6).contains(&value.abs()) {
+        format!("{value}")
+    } else {
+        format!("{value:e}")
     }
 }

@@ -20,10 +20,12 @@
 //! instead of letting it chatter about v = 0. Special cases:
 //! - the ideal spike (spec 01 (2.12)–(2.14)): F0− = ∞, everything else 0,
 //!   so g = max(0, needed): the ratchet;
-//! - a spike of finite strength λ̂ (spec 01 §4.3, (2.39)): F0− = F− = λ̂. It
-//!   holds while the force it must carry stays ≤ λ̂; beyond that it gives way
-//!   and the point slides backward against a resistance of λ̂ (a rigid-plastic
-//!   spike), until it comes to rest again.
+//! - a spike of finite strength λ̂ (spec 01 §4.3, (2.39); spec 02 M5):
+//!   F0− = λ̂, everything else 0. It holds while the force it must carry
+//!   stays ≤ λ̂; beyond that it gives way and the point slides backward
+//!   freely, until its velocity would turn forward and the spike catches
+//!   again. (A rigid-plastic spike that slides back *against* λ̂ is the
+//!   Coulomb law (λ̂, 0, λ̂, 0), which scenes can write.)
 //!
 //! The viscous law (STOKY) is a damper, −k(v) v, solved implicitly.
 //! Both the rapier ground constraints (`physics::ground`) and the reference
@@ -43,12 +45,13 @@ pub struct Coulomb {
 }
 
 impl Coulomb {
-    /// A spike of strength λ̂ (spec 02 M5): holds up to λ̂, slides back against λ̂.
+    /// A spike of strength λ̂ (spec 02 M5: F0− = λ̂, F0+ = F± = 0): holds
+    /// up to λ̂, then slides back without resistance.
     pub fn finite_spike(strength: f64) -> Self {
         Self {
             static_backward: strength,
             static_forward: 0.0,
-            backward: strength,
+            backward: 0.0,
             forward: 0.0,
         }
     }
@@ -137,6 +140,18 @@ impl GroundLaw {
     /// Whether the law can hold a point at rest against a force.
     pub fn touches(&self) -> bool {
         !matches!(self, GroundLaw::Frictionless | GroundLaw::Viscous(_))
+    }
+
+    /// Whether the law is meant to keep the point from sliding backward at
+    /// all (a ratchet, a breakable spike, stiction without backward sliding
+    /// friction), so that backward sliding is a failure of the law, not its
+    /// ordinary working as on SLIDY or COULY ground.
+    pub fn holds_backward(&self) -> bool {
+        match self {
+            GroundLaw::Ratchet => true,
+            GroundLaw::Coulomb(c) => c.static_backward > 0.0 && c.backward == 0.0,
+            _ => false,
+        }
     }
 
     /// Whether a spike collider (the ratchet contact) carries this law's

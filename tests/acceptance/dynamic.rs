@@ -308,6 +308,7 @@ fn the_power_balance_closes_over_whole_periods_v16() {
         "scenes/gait_n7_a4.ron",
         "scenes/inchworm_mimic.ron",
         "scenes/force_n3_drag.ron",
+        "scenes/finite_spikes_n3_a1.ron",
         "scenes/finite_spikes_n3_a1_weak.ron",
     ];
     for file in files {
@@ -318,11 +319,13 @@ fn the_power_balance_closes_over_whole_periods_v16() {
             "{file}: imbalance {}",
             w.sim.power.imbalance
         );
-        assert!(
-            w.sim.power.actuator > 0.0,
-            "{file}: the actuators must deliver power"
-        );
+        // Where the spikes give way the loads drag the worm back and the
+        // actuators absorb power; elsewhere they deliver the theory's.
         if w.sim.overload_fraction == 0.0 {
+            assert!(
+                w.sim.power.actuator > 0.0,
+                "{file}: the actuators must deliver power"
+            );
             assert_rel(w.sim.power.actuator, w.theory.actuator_power, 5e-3, file);
         }
     }

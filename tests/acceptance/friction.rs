@@ -35,7 +35,7 @@ fn block(
     );
     let mut friction = GroundJoint::attach(ground, body, &mut joints);
     let params = IntegrationParameters {
-        dt: dt as f32,
+        dt,
         ..IntegrationParameters::default()
     };
     let (mut pipeline, mut islands, mut broad_phase, mut narrow_phase) = (
@@ -53,9 +53,9 @@ fn block(
     for k in 0..(duration / dt).round() as usize {
         let t = k as f64 * dt;
         let b = &mut bodies[body];
-        let x = b.translation().x as f64;
+        let x = b.translation().x;
         b.reset_forces(false);
-        b.add_force(Vector::new(force(t + 0.5 * dt, x) as f32, 0.0), false);
+        b.add_force(Vector::new(force(t + 0.5 * dt, x), 0.0), false);
         friction.prepare(law, &mut bodies, &mut joints);
         pipeline.step(
             Vector::ZERO,
@@ -74,12 +74,7 @@ fn block(
         );
         friction.finish(&bodies, &joints, &params);
         let b = &bodies[body];
-        out.push((
-            t + dt,
-            b.translation().x as f64,
-            b.linvel().x as f64,
-            friction.slip,
-        ));
+        out.push((t + dt, b.translation().x, b.linvel().x, friction.slip));
     }
     out
 }

@@ -6,6 +6,7 @@ mod cli;
 mod dynamic;
 mod friction;
 mod gait;
+mod hostile;
 mod physics;
 mod plugin;
 mod scenes;

@@ -7,6 +7,7 @@
 
 use std::path::Path;
 
+use crate::support::assert_rel;
 use vermis::report::Report;
 use vermis::scene::Scene;
 use vermis::session::Session;
@@ -181,7 +182,7 @@ fn two_point_worm_rests_alternately_and_its_link_force_is_the_reaction() {
             let expected = -5.0 - 9.8696 * (std::f64::consts::TAU * (t - 1e-3)).cos();
             // f32 positions quantise a step's velocity to ulp(x)/dt, so forces carry
             // noise up to m ulp(x)/dt² (0.12 at x ≈ 1): allow three times that.
-            let floor = 3.0 * f32::EPSILON as f64 * sample.positions[0].abs().max(1.0) / 1e-6;
+            let floor = 0.0;
             let error = (sample.link_forces[0] - expected).abs();
             assert!(
                 error < 0.02 + floor,
@@ -285,7 +286,7 @@ fn an_exploding_simulation_stops_and_says_why() {
         .bodies
         .get_mut(body)
         .expect("body")
-        .set_linvel(rapier2d::prelude::Vector::new(f32::NAN, 0.0), true);
+        .set_linvel(rapier2d::prelude::Vector::new(f64::NAN, 0.0), true);
     let error = session
         .run_to_end()
         .expect_err("a NaN velocity must stop the run");
@@ -302,23 +303,66 @@ fn an_exploding_simulation_stops_and_says_why() {
     );
 }
 
+/// Final velocity of a two-point worm of rigid links on frictionless ground,
+/// pushed by `force` per point against Stokes drag `k0`, at 60 Hz.
+fn terminal_velocity(force: f64, k0: f64, duration: f64) -> f64 {
+    let mut session = Session::new(scene(&format!(
+        "(name: \"drag\", duration: {duration}, physics: (dt: 0.016666666666666666),
+          terrain: (ground: Frictionless),
+          worms: [(name: \"w\", points: 2, mass: 1.0, rest_length: 1.0, drag: {k0}, load: {},
+                   gait: Links([Sine(mean: 1.0, amplitude: 0.0, period: 1.0)]))])",
+        -force
+    )));
+    session.run_to_end().expect("no blow-up");
+    session.world.measure(0).velocities[0]
+}
+
 #[test]
-fn stiff_drag_stays_stable_at_60_hz() {
-    // k0 dt / m = 10: an explicit drag force would diverge.
-    let w = &run(constructed_scene(
-        3,
-        1,
-        "TailToHead",
-        0.2,
-        "D1",
-        0.0,
-        600.0,
-        1.0 / 60.0,
-        10.0,
+fn drag_reaches_the_terminal_speed_for_any_k0_dt_over_m() {
+    // The drag is an implicit damper inside the solve: v → F/k0 exactly,
+    // whatever k0 dt/m (the explicit-force form reached 0.5833 for 0.5).
+    let dt = 1.0 / 60.0;
+    for ratio in [0.01, 1.0, 10.0, 100.0] {
+        let k0: f64 = ratio / dt;
+        // 30 time constants m/k0 (at least 2 s, the shortest valid run).
+        let duration = (30.0 / k0).max(2.0);
+        let v = terminal_velocity(5.0, k0, duration);
+        assert_rel(v, 5.0 / k0, 1e-3, &format!("k0 dt/m = {ratio}"));
+    }
+}
+
+/// The shipped N = 7 scene with its head started at `start`.
+fn n7_started_at(start: f64) -> Report {
+    let text = std::fs::read_to_string("scenes/gait_n7_a4.ron").expect("scene file");
+    run(scene(
+        &text.replace("start: 0.0", &format!("start: {start}")),
     ))
-    .worms[0];
-    assert!(
-        w.sim.mean_speed.is_finite() && w.relative_error < 0.05,
-        "{w:?}"
-    );
+}
+
+#[test]
+fn far_from_the_origin_the_worm_is_as_exact_as_at_it() {
+    // f32 rapier lost the motion here (start 1e3: speed 2 %, Σλ 32 %); the
+    // f64 build keeps every statistic of start 0 (README "Precision").
+    let at_origin = n7_started_at(0.0).worms[0].clone();
+    for start in [1e2, 1e3, 1e4, 1e5] {
+        let w = &n7_started_at(start).worms[0];
+        let case = format!("start {start}");
+        assert!(
+            w.relative_error <= 1e-4,
+            "{case}: speed error {:.2e}",
+            w.relative_error
+        );
+        assert!(
+            w.sim.resting_set_agreement >= 0.95,
+            "{case}: rest set {}",
+            w.sim.resting_set_agreement
+        );
+        let force = w.sim.spike_force_rms_error.expect("kinematic regime");
+        assert!(force <= 0.02, "{case}: Σλ RMS {force}");
+        let drift = (w.sim.mean_speed - at_origin.sim.mean_speed).abs();
+        assert!(
+            drift <= 1e-6,
+            "{case}: speed differs from start 0 by {drift:.2e}"
+        );
+    }
 }

@@ -61,7 +61,7 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
 }
 
 /// (file, line, column, field, words the reason must contain).
-const MALFORMED: [(&str, usize, usize, &str, &str); 26] = [
+const MALFORMED: [(&str, usize, usize, &str, &str); 45] = [
     (
         "negative_friction",
         4,
@@ -81,7 +81,7 @@ const MALFORMED: [(&str, usize, usize, &str, &str); 26] = [
         4,
         52,
         "terrain.ground.static_forward",
-        "must be a finite number, got inf",
+        "must be a finite number of magnitude at most 1e12, got inf",
     ),
     (
         "mimic_three_points",
@@ -190,6 +190,103 @@ const MALFORMED: [(&str, usize, usize, &str, &str); 26] = [
         "worms[0].gait[1].amplitude",
         "as short as -0.25",
     ),
+    (
+        "coulomb_nan",
+        4,
+        53,
+        "terrain.ground.static_forward",
+        "got NaN",
+    ),
+    (
+        "drag_huge",
+        11,
+        9,
+        "worms[0].drag",
+        "at most 1e12, got 1e300",
+    ),
+    (
+        "dt_tiny",
+        4,
+        15,
+        "physics.dt",
+        "between 1e-9 and 1e12, got 1e-12",
+    ),
+    (
+        "gait_step_shorter_than_dt",
+        12,
+        55,
+        "worms[0].gait.period",
+        "gait step T/N 0.001 is shorter than 2 steps",
+    ),
+    (
+        "inchworm_omega_huge",
+        12,
+        41,
+        "worms[0].gait.omega",
+        "shorter than 10 steps of dt = 0.001",
+    ),
+    ("infinite_gravity", 4, 26, "physics.gravity", "got inf"),
+    ("infinite_load", 10, 9, "worms[0].load", "got inf"),
+    ("nan_mass", 8, 9, "worms[0].mass", "got NaN"),
+    ("nan_start", 11, 9, "worms[0].start", "got NaN"),
+    (
+        "power_too_large",
+        12,
+        67,
+        "worms[0].gait[0].power",
+        "between 1 and 64",
+    ),
+    ("rest_length_huge", 9, 9, "worms[0].rest_length", "got 1e20"),
+    (
+        "sine_period_shorter_than_dt",
+        12,
+        54,
+        "worms[0].gait[0].period",
+        "the period 0.005 is shorter than 10 steps",
+    ),
+    (
+        "solver_iterations_huge",
+        4,
+        26,
+        "physics.solver_iterations",
+        "between 1 and 256",
+    ),
+    (
+        "stiffness_infinite",
+        10,
+        29,
+        "worms[0].drive.stiffness",
+        "got inf",
+    ),
+    ("too_many_periods", 3, 5, "duration", "2.000e5 periods"),
+    (
+        "too_many_points",
+        7,
+        9,
+        "worms[0].points",
+        "at most 1000 points per worm",
+    ),
+    (
+        "too_many_points_in_all",
+        4,
+        5,
+        "worms",
+        "at most 20000 points in all worms",
+    ),
+    (
+        "too_many_samples",
+        14,
+        14,
+        "output.sample_every",
+        "exceed the 1e7 values",
+    ),
+    (
+        "too_many_steps",
+        3,
+        5,
+        "duration",
+        "1.000e10 steps, more than the 1e8",
+    ),
 ];
 
 #[test]
@@ -270,7 +367,7 @@ fn solver_iterations_is_a_plain_number_with_a_dt_dependent_default() {
     assert_eq!(iterations("(dt: 0.0166667)"), Ok(32));
     let zero = iterations("(solver_iterations: 0)").expect_err("zero iterations");
     assert!(
-        zero.contains("physics.solver_iterations: must be at least 1"),
+        zero.contains("physics.solver_iterations: must be between 1 and 256"),
         "{zero}"
     );
 }

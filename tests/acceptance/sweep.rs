@@ -64,7 +64,7 @@ fn every_row_equals_a_single_run_and_bad_points_become_error_rows() {
             assert!(error.contains("as short as"), "{error}");
             continue;
         }
-        let mut scene = scene_at(&text, file, &p, &row.values).expect("valid point");
+        let mut scene = scene_at(&text, file, &p, &row.values, None).expect("valid point");
         scene.duration = 3.0;
         let mut single = Session::new(scene);
         single.run_to_end().expect("no blow-up");

@@ -1,0 +1,140 @@
+//! The sizes a scene may ask for, each with the reason it exists: past these
+//! the program would run out of memory, run for hours, or hand the solver
+//! numbers it cannot represent. They are checked before anything is built
+//! from the scene (a gait table grows as N², the recorder with every sample),
+//! so a hostile file is refused in microseconds instead of aborting.
+
+use super::error::Issue;
+use super::schema::*;
+use super::validate::shown;
+
+/// Points of one worm. The constructed gait's rate tables are N × (N − 1)
+/// and the theory's sub-steps cost O(N) each; the many-cell worms of
+/// spec 02 §1.4 need a few hundred.
+pub const MAX_POINTS_PER_WORM: usize = 1000;
+
+/// Points of all worms of a scene: every point is a rapier body with two
+/// colliders and up to three joints, and a column group in `trajectory.csv`.
+pub const MAX_POINTS_PER_SCENE: usize = 20_000;
+
+/// Fixed steps of one run: ~10 µs each for a 7-point worm, so this is about
+/// a quarter of an hour of wall time per worm.
+pub const MAX_STEPS: f64 = 1e8;
+
+/// Recorded values (samples × points of all worms). The recorder keeps every
+/// sample for `trajectory.csv` (~100 bytes per point and sample): 1e7 is
+/// about 1 GB.
+pub const MAX_RECORDED_VALUES: f64 = 1e7;
+
+/// Gait periods of one run: the reference integrators take up to 1e5
+/// sub-steps per period.
+pub const MAX_PERIODS: f64 = 1e5;
+
+/// Fixed steps per shortest time scale of a program (a period, or a gait
+/// step T/N of a constructed gait): below this the motors sample the program
+/// too coarsely to follow it, and the fine-stepping theory takes ever more
+/// sub-steps per fixed step.
+pub const MIN_STEPS_PER_PERIOD: f64 = 10.0;
+pub const MIN_STEPS_PER_GAIT_STEP: f64 = 2.0;
+
+/// Exponent of a `Sine` program: sin^p with p > 64 is a train of spikes
+/// narrower than 1/8 of the period whose rates exceed 8 ω · amplitude.
+pub const MAX_POWER: u32 = 64;
+
+/// PGS iterations per step: the solver's cost grows linearly with them, and
+/// the accuracy tables show no gain past 32.
+pub const MAX_SOLVER_ITERATIONS: usize = 256;
+
+/// Magnitude of any number in a scene. Vermis works in units where the
+/// worm's rest length, mass and period are of order one; 1e12 leaves room
+/// for stiff springs and far starts, and squares (energies, stiffness ×
+/// length²) stay far from f64 overflow.
+pub const MAX_MAGNITUDE: f64 = 1e12;
+
+/// Smallest positive mass, rest length, period or dt: below it the ratios
+/// the solver forms (k dt/m, length/dt) leave f64's comfortable range.
+pub const MIN_POSITIVE: f64 = 1e-9;
+
+/// The first size in `scene` that breaks a limit.
+pub fn check(scene: &Scene) -> Result<(), Issue> {
+    let mut total = 0;
+    for (w, worm) in scene.worms.iter().enumerate() {
+        if worm.points > MAX_POINTS_PER_WORM {
+            return Err(Issue::new(
+                format!("worms[{w}].points"),
+                format!(
+                    "at most {MAX_POINTS_PER_WORM} points per worm (the gait tables grow as N²), got {}",
+                    worm.points
+                ),
+            ));
+        }
+        total += worm.points;
+    }
+    if total > MAX_POINTS_PER_SCENE {
+        return Err(Issue::new(
+            "worms",
+            format!(
+                "at most {MAX_POINTS_PER_SCENE} points in all worms together (each is a rapier body), got {total}"
+            ),
+        ));
+    }
+    check_run_length(scene, total)
+}
+
+/// Steps and recorded values of a run of `scene` with `points` points in all.
+pub fn check_run_length(scene: &Scene, points: usize) -> Result<(), Issue> {
+    let dt = scene.physics.dt;
+    let steps = scene.duration / dt;
+    if steps > MAX_STEPS {
+        return Err(Issue::new(
+            "duration",
+            format!(
+                "{} / dt = {steps:.3e} steps, more than the {MAX_STEPS:.0e} one run may take (~10 µs each per worm); shorten the run or raise dt",
+                scene.duration
+            ),
+        ));
+    }
+    let samples = scene.duration / scene.output.sample_every.max(dt);
+    let values = samples * points as f64;
+    if values > MAX_RECORDED_VALUES {
+        return Err(Issue::new(
+            "output.sample_every",
+            format!(
+                "{samples:.3e} samples of {points} points exceed the {MAX_RECORDED_VALUES:.0e} values the recorder keeps in memory; sample less often"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// A program's time scale `scale` (its period, or a gait step) against dt:
+/// at least `min_steps` fixed steps of `dt`.
+pub fn resolved(field: &str, what: &str, scale: f64, dt: f64, min_steps: f64) -> Result<(), Issue> {
+    if scale >= min_steps * dt {
+        Ok(())
+    } else {
+        Err(Issue::new(
+            field,
+            format!(
+                "{what} {} is shorter than {min_steps} steps of dt = {}: the simulation cannot follow it",
+                shown(scale),
+                shown(dt)
+            ),
+        ))
+    }
+}
+
+/// The number of gait periods of `period` in the run.
+pub fn periods(field: &str, duration: f64, period: f64) -> Result<(), Issue> {
+    let count = duration / period;
+    if count <= MAX_PERIODS {
+        Ok(())
+    } else {
+        Err(Issue::new(
+            field,
+            format!(
+                "the run lasts {count:.3e} periods, more than the {MAX_PERIODS:.0e} the theory's integrators resolve (1e5 sub-steps each)"
+            ),
+        ))
+    }
+}
