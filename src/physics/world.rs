@@ -144,7 +144,7 @@ impl PhysicsWorld {
         let params = IntegrationParameters {
             dt: scene.physics.dt,
             num_solver_iterations: 1,
-            num_internal_pgs_iterations: scene.physics.pgs_iterations(),
+            num_internal_pgs_iterations: scene.terrain.pgs_iterations(&scene.physics),
             static_contact_softness: SpringCoefficients::new(
                 GROUND_CONTACT_HZ,
                 GROUND_CONTACT_DAMPING,

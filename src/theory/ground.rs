@@ -154,6 +154,14 @@ impl GroundLaw {
         }
     }
 
+    /// Whether the law holds a point up to a finite bound and, once that
+    /// gives way, offers no backward resistance at all (a breakable spike,
+    /// STICKY): where several points rest, which of them breaks first
+    /// decides the motion.
+    pub fn breaks_free(&self) -> bool {
+        matches!(self, GroundLaw::Coulomb(c) if self.holds_backward() && c.static_backward.is_finite())
+    }
+
     /// Whether a spike collider (the ratchet contact) carries this law's
     /// unbounded backward resistance.
     pub fn needs_ratchet(&self) -> bool {

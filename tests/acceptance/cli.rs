@@ -177,3 +177,33 @@ fn bad_input_exits_1_with_a_reason() {
     assert!(vermis(&["--help"]).status.success(), "help is not an error");
     assert!(!Path::new("out/none").exists());
 }
+
+#[test]
+fn hostile_arguments_end_in_a_located_error_not_a_panic() {
+    let cases: [&[&str]; 5] = [
+        &["run", "scenes/two_point.ron", "--duration", "1e300"],
+        &["run", "scenes/two_point.ron", "--duration", "NaN"],
+        &["theory", "scenes/two_point.ron", "--duration", "-1"],
+        &[
+            "sweep",
+            "scenes/two_point.ron",
+            "--param",
+            "worms[0].load=1:2:18446744073709551615",
+        ],
+        &[
+            "sweep",
+            "scenes/two_point.ron",
+            "--param",
+            "worms[0].gait[0]=1:2:3",
+        ],
+    ];
+    for args in cases {
+        let result = vermis(args);
+        let stderr = text(&result.stderr);
+        assert_eq!(result.status.code(), Some(1), "{args:?}: {stderr}");
+        assert!(
+            stderr.starts_with("error: ") && !stderr.contains("panicked"),
+            "{args:?}: {stderr}"
+        );
+    }
+}

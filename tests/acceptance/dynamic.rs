@@ -98,23 +98,26 @@ fn the_reference_integrator_reproduces_the_v13_closed_forms() {
 #[test]
 fn force_driven_worms_move_as_v13_says() {
     // Data 2: closed form; data 1 (k0 = 0.5, Γ = 0.1): the spec's [D] values.
+    // Limits (theory, rapier): 3× the README's errors (6 digits of the spec).
     let cases = [
         (
             force_scene(20.0, -60.0, 0.5, 0.0, 0.0, 5.0),
             [1.59155, 6.36620, 4.77465],
+            (1.1e-6, 2e-5),
         ),
         (
             force_scene(50.0, -25.0, 0.2, 0.5, 0.1, 4.0),
             [1.51290, 2.27352, 0.75232],
+            (1.3e-5, 6.5e-4),
         ),
     ];
-    for (text, expected) in cases {
+    for (text, expected, (theory_tol, sim_tol)) in cases {
         let report = run(scene(&text));
         let w = &report.worms[0];
         assert_eq!(w.theory.model, "spiky-force");
         for (i, expected) in expected.into_iter().enumerate() {
-            assert_rel(w.theory.point_speeds[i], expected, 1e-3, "theory");
-            assert_rel(w.sim.point_speeds[i], expected, 2e-2, "rapier");
+            assert_rel(w.theory.point_speeds[i], expected, theory_tol, "theory");
+            assert_rel(w.sim.point_speeds[i], expected, sim_tol, "rapier");
         }
         // A ratcheted point never slides back.
         assert!(w.sim.max_backslip < 1e-5, "backslip {}", w.sim.max_backslip);
@@ -128,8 +131,9 @@ fn the_inchworm_mimic_drive_realises_its_gait_for_all_four_actuators_v14() {
         let s = session(&inchworm_scene(1.2337, 1.0, ratio * PI, k, 10.0));
         let w = &s.report(1.0).worms[0];
         let what = format!("ω0 = {ratio} Ω, k = {k}");
-        assert_rel(w.sim.mean_speed, 0.25, 2e-2, &what);
-        assert_rel(w.theory.mean_speed, 0.25, 1e-3, &what);
+        // Limits: 3× the worst case over the four actuators (README "V14").
+        assert_rel(w.sim.mean_speed, 0.25, 1.7e-2, &what);
+        assert_rel(w.theory.mean_speed, 0.25, 3.3e-5, &what);
         // The link follows l(t) = 1 − 0.25 (1 − cos πt).
         assert!(
             w.sim.link_tracking_error < 5e-3,
@@ -137,7 +141,7 @@ fn the_inchworm_mimic_drive_realises_its_gait_for_all_four_actuators_v14() {
             w.sim.link_tracking_error
         );
         let last = &s.recorder.samples.last().expect("samples").1[0].sim;
-        assert_rel(last.positions[1], 2.5, 2e-2, &format!("{what}: x_1(10)"));
+        assert_rel(last.positions[1], 2.5, 1.5e-2, &format!("{what}: x_1(10)"));
         // Head rests on (0, 1) mod 2, tail on (1, 2): checked away from the switches.
         let mut peak: (f64, f64) = (0.0, 0.0);
         for (t, row) in &s.recorder.samples {
@@ -160,7 +164,7 @@ fn the_inchworm_mimic_drive_realises_its_gait_for_all_four_actuators_v14() {
             }
         }
         // λ_0 peaks at 5.0566 at t ≈ 0.098 (mod 2); the samples are 0.01 apart.
-        assert_rel(peak.0, 5.0566, 2e-2, &format!("{what}: peak λ_0"));
+        assert_rel(peak.0, 5.0566, 3.3e-3, &format!("{what}: peak λ_0"));
         assert!(
             (peak.1 % 2.0 - 0.098).abs() < 0.03,
             "{what}: peak at {}",
@@ -176,7 +180,7 @@ fn the_inchworm_mimic_drive_realises_its_gait_for_all_four_actuators_v14() {
         assert_rel(
             w.theory.actuator_power,
             0.92523,
-            1e-3,
+            1.7e-4,
             &format!("{what}: theory ⟨P_a⟩"),
         );
     }
@@ -184,22 +188,22 @@ fn the_inchworm_mimic_drive_realises_its_gait_for_all_four_actuators_v14() {
 
 #[test]
 fn the_inchworm_mimic_cases_of_spec_02_c2() {
-    // (Γ, k0, x*(8)/8, peak spike force or None).
+    // (Γ, k0, x*(8)/8, peak spike force or None, limits: 3× the README's errors).
     let cases = [
-        (INCHWORM_GAMMA0, 0.0, 0.25, Some(4.935)),
-        (INCHWORM_GAMMA0, 2.5, 0.25, Some(5.621)),
-        (INCHWORM_GAMMA0 / 4.0, 0.0, 0.2955, None),
+        (INCHWORM_GAMMA0, 0.0, 0.25, Some(4.935), (4e-3, 4.8e-3)),
+        (INCHWORM_GAMMA0, 2.5, 0.25, Some(5.621), (2.8e-3, 1.3e-3)),
+        (INCHWORM_GAMMA0 / 4.0, 0.0, 0.2955, None, (4.2e-3, 0.0)),
     ];
-    for (load, drag, speed, peak) in cases {
+    for (load, drag, speed, peak, (speed_tol, peak_tol)) in cases {
         let s = session(&inchworm_scene(load, drag, PI, 1.0, 8.0));
         let what = format!("Γ = {load:.4}, k0 = {drag}");
-        assert_rel(book_mean_speed(&s), speed, 2e-2, &what);
+        assert_rel(book_mean_speed(&s), speed, speed_tol, &what);
         let w = &s.report(1.0).worms[0];
         if let Some(peak) = peak {
             assert_rel(
                 w.sim.max_spike_force,
                 peak,
-                2e-2,
+                peak_tol,
                 &format!("{what}: peak λ"),
             );
             assert_eq!(w.theory.model, "spiky-viscoelastic");
@@ -263,12 +267,12 @@ fn spikes_slightly_above_the_strength_bound_hold_and_clearly_below_give_way() {
     assert_rel(w.theory.spike_strength_bound, 49.268, 1e-4, "bound");
     assert_eq!(w.theory.spikes_hold, Some(true));
     assert!(
-        w.sim.max_backslip < 1e-5,
+        w.sim.max_backslip < 1e-8,
         "strong spikes slipped {}",
         w.sim.max_backslip
     );
     assert_eq!(w.sim.overload_fraction, 0.0);
-    assert_rel(w.sim.mean_speed, 0.4, 1e-3, "strong spikes, speed");
+    assert_rel(w.sim.mean_speed, 0.4, 2.6e-6, "strong spikes, speed");
 
     let weak = finite_spikes("scenes/finite_spikes_n3_a1_weak.ron");
     let w = &weak.worms[0];
@@ -285,7 +289,15 @@ fn spikes_slightly_above_the_strength_bound_hold_and_clearly_below_give_way() {
         "λ = {}",
         w.sim.max_spike_force
     );
-    assert!(w.sim.mean_speed < 0.95 * 0.4);
+    // Spec 02 M5: a broken spike slides back freely, and at λ̂ = 40 the
+    // loads win: the worm walks backwards, as the theory on the same law says.
+    assert_rel(
+        w.sim.mean_speed,
+        w.theory.mean_speed,
+        1.2e-2,
+        "λ̂ = 40 vs its theory",
+    );
+    assert_rel(w.theory.mean_speed, -0.19286, 3e-5, "λ̂ = 40, theory");
     assert!(weak.table().contains("OVERLOADED"));
     // The ideal spike is the limit λ̂ → ∞: the same motion as the ratchet.
     let ideal = run(scene(
@@ -296,37 +308,43 @@ fn spikes_slightly_above_the_strength_bound_hold_and_clearly_below_give_way() {
     assert_rel(
         strong.worms[0].sim.mean_speed,
         ideal.worms[0].sim.mean_speed,
-        1e-5,
+        // Finite spikes solve with 96 PGS iterations, the ratchet with 16.
+        5.2e-5,
         "λ̂ vs ratchet",
     );
 }
 
 #[test]
 fn the_power_balance_closes_over_whole_periods_v16() {
-    // ⟨P_a⟩ = ⟨k0 Σẋ²⟩ + ⟨Σ Γ ẋ⟩ + ⟨ground⟩ + ΔE/T, for every kind of drive.
-    let files = [
-        "scenes/gait_n7_a4.ron",
-        "scenes/inchworm_mimic.ron",
-        "scenes/force_n3_drag.ron",
-        "scenes/finite_spikes_n3_a1.ron",
-        "scenes/finite_spikes_n3_a1_weak.ron",
-    ];
+    // ⟨P_a⟩ = ⟨k0 Σẋ²⟩ + ⟨Σ Γ ẋ⟩ + ⟨ground⟩ + ΔE/T in every shipped scene.
+    // With the drag inside the solve the discrete balance is exact: the
+    // imbalance is round-off (≤ 1.2e-12 measured).
+    let mut files: Vec<_> = std::fs::read_dir("scenes")
+        .expect("scenes/")
+        .map(|e| e.expect("entry").path())
+        .collect();
+    files.sort();
     for file in files {
-        let report = finite_spikes(file);
-        let w = &report.worms[0];
+        let name = file.display().to_string();
+        let scene = vermis::scene::Scene::load(&file).expect("a shipped scene");
+        let kinematic = scene.worms[0].drive == vermis::scene::Drive::Kinematic;
+        let w = &run(scene).worms[0];
         assert!(
-            w.sim.power.imbalance < 1e-3,
-            "{file}: imbalance {}",
+            w.sim.power.imbalance < 4e-12,
+            "{name}: imbalance {:.2e}",
             w.sim.power.imbalance
         );
         // Where the spikes give way the loads drag the worm back and the
-        // actuators absorb power; elsewhere they deliver the theory's.
-        if w.sim.overload_fraction == 0.0 {
+        // actuators absorb power; elsewhere they deliver the theory's: to
+        // 2.2e-4 under kinematic drive, 3.4e-3 under dynamic drives and on
+        // friction ground (the O(dt) of their speeds), limits 3× that.
+        if w.sim.overload_fraction == 0.0 && w.theory.actuator_power.abs() > 1e-9 {
+            let limit = if kinematic { 7e-4 } else { 1.1e-2 };
             assert!(
                 w.sim.power.actuator > 0.0,
-                "{file}: the actuators must deliver power"
+                "{name}: the actuators must deliver power"
             );
-            assert_rel(w.sim.power.actuator, w.theory.actuator_power, 5e-3, file);
+            assert_rel(w.sim.power.actuator, w.theory.actuator_power, limit, &name);
         }
     }
 }

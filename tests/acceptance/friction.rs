@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 use rapier2d::prelude::*;
 
 use crate::physics::{run, scene};
-use crate::support::assert_rel;
+use crate::support::{assert_abs, assert_rel};
 use vermis::physics::ground::GroundJoint;
 use vermis::session::Session;
 use vermis::theory::ground::{Coulomb, GroundLaw, Slip};
@@ -98,19 +98,34 @@ fn velocity_at(run: &[(f64, f64, f64, Slip)], t: f64) -> f64 {
 
 #[test]
 fn a_coulomb_block_follows_the_closed_forms_of_c8() {
-    // f(t) = 2 (e^{−2t} − 1) ≤ 0; (F0−, F0+, F−, F+) and v(1), v(2) from spec 02 §3.2.
+    // f(t) = 2 (e^{−2t} − 1) ≤ 0; (F0−, F0+, F−, F+) and v(1), v(2) from
+    // spec 02 §3.2, and the limits of the rapier block at t = 1, 2 (3× the
+    // README's errors: the O(dt) of the stiction break-away).
     let cases = [
-        (coulomb(1.0, 1.5, 0.5, 0.5), -0.61547, -1.99846, "COULY"),
-        (coulomb(1.0, 1.5, 0.0, 0.0), -0.94219, -2.82517, "STICKY"),
+        (
+            coulomb(1.0, 1.5, 0.5, 0.5),
+            -0.61547,
+            -1.99846,
+            "COULY",
+            (6e-3, 1.9e-3),
+        ),
+        (
+            coulomb(1.0, 1.5, 0.0, 0.0),
+            -0.94219,
+            -2.82517,
+            "STICKY",
+            (7.8e-3, 2.6e-3),
+        ),
         (
             coulomb(0.0, 0.0, 0.5, 0.5),
             -0.66957,
             -2.05255,
             "SLIDY (Filippov start)",
+            (1.8e-5, 6e-6),
         ),
     ];
     let f = |t: f64| 2.0 * ((-2.0 * t).exp() - 1.0);
-    for (law, v1, v2, what) in cases {
+    for (law, v1, v2, what, (tol1, tol2)) in cases {
         // The theory's exact non-smooth stepping reproduces the closed forms …
         for (t, expected) in [(1.0, v1), (2.0, v2)] {
             let theory = coulomb_block::block_velocity(law, 1.0, f, t, 1e-5);
@@ -118,8 +133,8 @@ fn a_coulomb_block_follows_the_closed_forms_of_c8() {
         }
         // … and the rapier block follows them.
         let run = block(law, 2.0, |t, _| f(t));
-        assert_rel(velocity_at(&run, 1.0), v1, 1e-2, what);
-        assert_rel(velocity_at(&run, 2.0), v2, 1e-2, what);
+        assert_rel(velocity_at(&run, 1.0), v1, tol1, what);
+        assert_rel(velocity_at(&run, 2.0), v2, tol2, what);
     }
     // Stuck until |f| exceeds the hold: t* = ln 2 / 2 (F0− = 1) and ½ ln(4/3) (F− = 0.5).
     for (law, onset) in [
@@ -158,9 +173,10 @@ fn stick_slip_starts_and_repeats_on_time_c9() {
     assert_eq!(onsets.len(), 3, "slip onsets {onsets:?}");
     for (k, (onset, expected)) in onsets.iter().zip([10.0, 23.5364, 37.0728]).enumerate() {
         assert_rel(theory.slip_onset(k), expected, 1e-4, "theory slip onset");
-        assert_rel(*onset, theory.slip_onset(k), 1e-2, "slip onset");
+        // One step late per break-away, and the slips accumulate it: ≤ 1.4e-3.
+        assert_rel(*onset, theory.slip_onset(k), 4.3e-3, "slip onset");
     }
-    assert_rel(onsets[2] - onsets[1], 13.5364, 1e-2, "stick-slip period");
+    assert_rel(onsets[2] - onsets[1], 13.5364, 4.8e-3, "stick-slip period");
 }
 
 #[test]
@@ -169,8 +185,8 @@ fn sliding_friction_holds_a_point_at_rest_without_drift() {
     for f in [-0.9, 0.5, 0.99] {
         let run = block(coulomb(0.0, 0.0, 1.0, 1.0), 10.0, |_, _| f);
         let x = run.last().expect("steps").1;
-        // Sliding it would travel |f| − F … 5 m; f32 resolves 1e-7.
-        assert!(x.abs() < 1e-6, "f = {f}: drifted to {x}");
+        // Sliding it would travel |f| − F … 5 m; it does not move at all.
+        assert!(x.abs() < 3e-8, "f = {f}: drifted to {x}");
     }
     // Beyond the bound it slides with acceleration f − F.
     let run = block(coulomb(0.0, 0.0, 1.0, 1.0), 1.0, |_, _| 1.5);
@@ -227,49 +243,74 @@ const GAMMA0: f64 = PI * PI / 8.0;
 
 #[test]
 fn the_friction_inchworms_of_c3_to_c6_move_as_the_book_says() {
-    // (ground, k0, x*(8)/8 expected).
+    // (ground, k0, the spec's x*(8)/8 (the book's five digits for C3, the
+    // [D] value for C5), one unit of its last digit, the limit of the
+    // simulation against the exact reference: 3× the README's error).
     let cases = [
         (
             "Coulomb(static_backward: inf, static_forward: 0.0, backward: 0.0, forward: 2.5)",
             0.0,
-            0.0910,
+            0.09105,
+            1e-5,
+            5.1e-3,
         ),
         (
             "Sticky(static_backward: 4.962, static_forward: 0.0)",
             0.0,
-            0.25,
+            0.2500,
+            1e-4,
+            4e-3,
         ),
         (
             "Sticky(static_backward: 5.631, static_forward: 0.0)",
             2.5,
-            0.25,
+            0.2500,
+            1e-4,
+            2.8e-3,
         ),
         (
             "Coulomb(static_backward: 7.735, static_forward: 0.0, backward: 0.0, forward: 2.5)",
             0.0,
             0.0910,
+            1e-4,
+            5.1e-3,
         ),
         (
             "Sticky(static_backward: 9.962, static_forward: 5.0)",
             0.0,
-            0.219,
+            0.21926,
+            1e-5,
+            9.6e-3,
         ),
-        ("Slidy(backward: 3.5, forward: 0.0)", 0.0, 0.1705),
-        ("Slidy(backward: 5.962, forward: 1.0)", 0.0, 0.183),
-        ("Slidy(backward: 9.962, forward: 5.0)", 0.0, 0.012),
+        (
+            "Slidy(backward: 3.5, forward: 0.0)",
+            0.0,
+            0.1705,
+            1e-4,
+            2.2e-3,
+        ),
+        (
+            "Slidy(backward: 5.962, forward: 1.0)",
+            0.0,
+            0.183,
+            1e-3,
+            4.4e-3,
+        ),
+        (
+            "Slidy(backward: 9.962, forward: 5.0)",
+            0.0,
+            0.012,
+            1e-3,
+            1.7e-3,
+        ),
     ];
-    for (ground, drag, expected) in cases {
+    for (ground, drag, expected, digit, limit) in cases {
         let (sim, theory) = book_speeds(&inchworm(ground, GAMMA0, drag, 1e-3));
-        // 3 %, and at least 1e-3 absolute for the nearly immobile worm.
-        let tolerance = (0.03 * expected).max(1e-3);
-        assert!(
-            (sim - expected).abs() <= tolerance,
-            "{ground}, k0 = {drag}: sim {sim} vs {expected}"
-        );
-        assert!(
-            (theory - expected).abs() <= tolerance,
-            "{ground}: theory {theory} vs {expected}"
-        );
+        let what = format!("{ground}, k0 = {drag}");
+        assert_rel(sim, theory, limit, &what);
+        // The reference agrees with every digit the spec prints, to one unit
+        // of the last (`digit`).
+        assert_abs(theory, expected, digit, &format!("{what}: theory"));
     }
 }
 
@@ -288,8 +329,8 @@ fn too_little_stiction_makes_the_inchworm_run_backwards_c4() {
         sim < 0.0 && theory < 0.0,
         "runs backward: sim {sim}, theory {theory}"
     );
-    assert_rel(sim, theory, 3e-2, "catastrophe speed");
-    assert_rel(8.0 * theory, -11.4, 3e-2, "x*(8)");
+    assert_rel(sim, theory, 9.5e-3, "catastrophe speed");
+    assert_rel(8.0 * theory, -11.4, 9.5e-3, "x*(8)");
     // And it keeps accelerating backwards: the last period is faster than the first.
     assert!(window_speed(&session, 6.0, 8.0) < window_speed(&session, 0.0, 2.0));
 }
@@ -347,19 +388,19 @@ fn stoky_worms_reach_the_speeds_of_c10() {
     assert_rel(
         window_speed(&n1, 39.0, 40.0),
         0.4924,
-        2e-2,
+        4.6e-4,
         "n = 1 steady speed",
     );
     // Transient from rest: v*(1) = 0.282, v*(5) = 0.481 (means over the period ending there).
-    assert_rel(window_speed(&n1, 0.0, 1.0), 0.1646, 2e-2, "x*(1)");
+    assert_rel(window_speed(&n1, 0.0, 1.0), 0.1646, 1.8e-3, "x*(1)");
     let v_star = |t| sample_at(&n1, t).velocities.iter().sum::<f64>() / 2.0;
-    assert_rel(v_star(1.0), 0.282, 2e-2, "v*(1)");
-    assert_rel(v_star(5.0), 0.481, 2e-2, "v*(5)");
+    assert_rel(v_star(1.0), 0.282, 1.8e-3, "v*(1)");
+    assert_rel(v_star(5.0), 0.481, 3.2e-4, "v*(5)");
     let n2 = run_file("scenes/stoky_n2.ron", ("", ""));
     assert_rel(
         window_speed(&n2, 39.0, 40.0),
         0.8674,
-        2e-2,
+        1.3e-4,
         "n = 2 steady speed",
     );
     // Isotropic viscosity, k+ = k−: no net motion at all.
@@ -461,4 +502,50 @@ fn on_level_ground_spikes_beat_stiction_beat_coulomb_beat_sliding_c7() {
             w.theory.mean_speed
         );
     }
+}
+
+#[test]
+fn c3_peaks_at_6_48_and_c6_dips_to_minus_0_18() {
+    // C3: spikes plus F+ = 2.5, peak spike force 6.48 ("exact" in the spec).
+    let c3 = inchworm(
+        "Coulomb(static_backward: inf, static_forward: 0.0, backward: 0.0, forward: 2.5)",
+        GAMMA0,
+        0.0,
+        1e-3,
+    );
+    let peak = c3.report(1.0).worms[0].sim.max_spike_force;
+    assert_rel(peak, 6.48, 4e-4, "C3 peak spike force");
+    // C6: SLIDY F− = 3.5 has intervals of backward motion down to about −0.18.
+    let c6 = inchworm("Slidy(backward: 3.5, forward: 0.0)", GAMMA0, 0.0, 1e-3);
+    let slowest = c6
+        .recorder
+        .samples
+        .iter()
+        .flat_map(|(_, row)| row[0].sim.velocities.clone())
+        .fold(f64::INFINITY, f64::min);
+    assert_abs(slowest, -0.18, 5e-3, "C6 minimum point speed");
+}
+
+#[test]
+fn a_thousand_seconds_of_stoky_keep_the_accuracy_of_forty() {
+    // The worm travels ~490 l0: far from the origin, where f32 rapier lost
+    // the motion; the last period's speed is the steady 0.4924 as at t = 40.
+    let text = std::fs::read_to_string("scenes/stoky_n1.ron")
+        .expect("scene file")
+        .replace("duration: 40.0", "duration: 1000.0");
+    let mut session = Session::new(scene(&text));
+    session.run_to_end().unwrap_or_else(|e| panic!("{e}"));
+    assert!(sample_at(&session, 1000.0).centre_of_mass() > 480.0);
+    assert_rel(
+        window_speed(&session, 999.0, 1000.0),
+        0.4924,
+        4.6e-4,
+        "steady speed at t = 1000",
+    );
+    let w = &session.report(1.0).worms[0];
+    assert!(
+        w.relative_error < 3e-4,
+        "sim vs theory over 1000 s: {:.2e}",
+        w.relative_error
+    );
 }

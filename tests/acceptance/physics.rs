@@ -7,7 +7,7 @@
 
 use std::path::Path;
 
-use crate::support::assert_rel;
+use crate::support::{assert_abs, assert_rel};
 use vermis::report::Report;
 use vermis::scene::Scene;
 use vermis::session::Session;
@@ -64,100 +64,249 @@ fn kinematic_load(
     .no_skid_load
 }
 
-const SMALL_WORMS: [(usize, usize); 7] = [(2, 1), (3, 1), (3, 2), (4, 1), (4, 2), (4, 3), (7, 4)];
+/// Worst-case statistics of a kinematic-regime run (README "Accuracy").
+#[derive(Clone, Copy, Debug)]
+struct Kinematic {
+    speed: f64,
+    backslip: f64,
+    tracking: f64,
+    /// The resting-set agreement's shortfall, 1 − agreement.
+    rest_miss: f64,
+    force: f64,
+}
 
-#[test]
-fn kinematic_regime_matches_theory_for_small_worms_in_both_wave_directions() {
-    for (n, a) in SMALL_WORMS {
-        for wave in ["HeadToTail", "TailToHead"] {
-            let load = kinematic_load(n, a, wave, 0.1, "D2");
-            let report = run(constructed_scene(
-                n, a, wave, 0.1, "D2", load, 0.0, 1e-3, 8.0,
-            ));
-            let w = &report.worms[0];
-            let case = format!("N={n} a={a} {wave}");
-            assert_eq!(w.theory.model, "spiky-kinematic", "{case}");
-            assert!(
-                w.relative_error <= 1e-3,
-                "{case}: mean speed error {:.2e} > 0.1 %",
-                w.relative_error
-            );
-            assert!(
-                w.sim.max_backslip <= 1e-5,
-                "{case}: backslip {:.2e} > 1e-5 l0",
-                w.sim.max_backslip
-            );
-            assert!(
-                w.sim.link_tracking_error <= 1e-4,
-                "{case}: tracking {:.2e} > 1e-4 l0",
-                w.sim.link_tracking_error
-            );
-            assert!(
-                w.sim.resting_set_agreement >= 0.95,
-                "{case}: resting set {:.3} < 95 %",
-                w.sim.resting_set_agreement
-            );
-            let force = w.sim.spike_force_rms_error.expect("kinematic regime");
-            assert!(force <= 0.02, "{case}: Σλ vs Nσ RMS {force:.3} > 2 %");
+impl Kinematic {
+    const ZERO: Self = Self {
+        speed: 0.0,
+        backslip: 0.0,
+        tracking: 0.0,
+        rest_miss: 0.0,
+        force: 0.0,
+    };
+
+    fn of(w: &vermis::report::WormReport) -> Self {
+        Self {
+            speed: w.relative_error,
+            backslip: w.sim.max_backslip,
+            tracking: w.sim.link_tracking_error,
+            rest_miss: 1.0 - w.sim.resting_set_agreement,
+            force: w.sim.spike_force_rms_error.expect("kinematic regime"),
+        }
+    }
+
+    fn worst(self, o: Self) -> Self {
+        Self {
+            speed: self.speed.max(o.speed),
+            backslip: self.backslip.max(o.backslip),
+            tracking: self.tracking.max(o.tracking),
+            rest_miss: self.rest_miss.max(o.rest_miss),
+            force: self.force.max(o.force),
+        }
+    }
+
+    /// Fails on the first statistic above its limit.
+    #[track_caller]
+    fn within(self, limit: Self, case: &str) {
+        let pairs = [
+            ("speed error", self.speed, limit.speed),
+            ("backslip", self.backslip, limit.backslip),
+            ("tracking", self.tracking, limit.tracking),
+            ("rest-set miss", self.rest_miss, limit.rest_miss),
+            ("Σλ RMS", self.force, limit.force),
+        ];
+        for (what, value, max) in pairs {
+            assert!(value <= max, "{case}: {what} {value:.2e} > {max:.1e}");
         }
     }
 }
 
-/// Skidding cases with the spec's values (V5, V8 skidding runs, V10's Γ = 0 row):
-/// the simulated speed against the central equation's.
-fn skidding_cases(dt: f64) -> Vec<(String, Scene, f64)> {
-    let mut cases = vec![(
-        "V5 two-point, k0 = Γ = 0".to_string(),
-        scene(&format!(
-            "(name: \"V5\", duration: 6.0, physics: (dt: {dt}), worms: [(name: \"duo\", points: 2, mass: 1.0, rest_length: 1.0,
-              gait: Links([Sine(mean: 1.25, amplitude: 0.25, period: 1.0, phase: -1.5707963267948966)]))])"
-        )),
-        std::f64::consts::FRAC_PI_4, // ε l0 ω / 2 = 0.785398
-    )];
-    for (k0, load, spec) in [
-        (5.0, 0.0, 0.45935),
-        (10.0, 0.0, 0.42414),
-        (5.0, 2.0, 0.41831),
-        (0.0, 0.0, 0.62832),
-    ] {
-        let s = constructed_scene(3, 1, "TailToHead", 0.2, "D1", load, k0, dt, 20.0);
-        cases.push((format!("V8 gait 1, k0 = {k0}, Γ = {load}"), s, spec));
+/// The worst case over both wave directions of the README's kinematic worms at `dt`.
+fn kinematic_worst(n: usize, a: usize, dt: f64) -> Kinematic {
+    ["HeadToTail", "TailToHead"]
+        .iter()
+        .fold(Kinematic::ZERO, |worst, wave| {
+            let load = kinematic_load(n, a, wave, 0.1, "D2");
+            let report = run(constructed_scene(n, a, wave, 0.1, "D2", load, 0.0, dt, 8.0));
+            let w = &report.worms[0];
+            assert_eq!(w.theory.model, "spiky-kinematic", "N={n} a={a} {wave}");
+            worst.worst(Kinematic::of(w))
+        })
+}
+
+const fn limits(speed: f64, backslip: f64, tracking: f64, rest_miss: f64, force: f64) -> Kinematic {
+    Kinematic {
+        speed,
+        backslip,
+        tracking,
+        rest_miss,
+        force,
     }
-    cases.push((
-        "V10 N=7 a=4, Γ = 0".to_string(),
-        constructed_scene(7, 4, "HeadToTail", 0.1, "D2", 0.0, 0.0, dt, 20.0),
-        0.6,
-    ));
-    cases
+}
+
+/// (N, a) and the limits at dt = 1e-3: about 3× the README's measured
+/// values (its "Accuracy" table), far inside the targets (speed 1e-3,
+/// backslip 1e-5, tracking 1e-4, rest set 95 %, Σλ 2 %).
+const KINEMATIC_1MS: [(usize, usize, Kinematic); 7] = [
+    (2, 1, limits(3e-5, 1.5e-6, 5e-7, 0.006, 0.009)),
+    (3, 1, limits(8e-5, 4e-6, 4e-6, 0.009, 0.02)),
+    (3, 2, limits(2.5e-5, 2.6e-6, 1.2e-6, 0.009, 0.011)),
+    (4, 1, limits(1.5e-4, 8e-6, 8e-6, 0.036, 0.02)),
+    (4, 2, limits(4.5e-5, 7e-6, 5e-6, 0.015, 0.02)),
+    (4, 3, limits(1.6e-5, 3e-6, 1e-6, 0.006, 0.0075)),
+    (7, 4, limits(4.3e-5, 1e-5, 2.8e-5, 0.05, 0.02)),
+];
+
+/// The same worms at dt = 1/60 (README: "At dt = 1/60 the kinematic cases
+/// stay within 1.2e-3 in speed, 5.8e-7 backslip, 6.8e-4 tracking, 91 % rest
+/// set and 2.2 % Σλ"), worst case over all of them.
+const KINEMATIC_60HZ: Kinematic = limits(3.6e-3, 1.8e-6, 2e-3, 0.1, 0.03);
+
+#[test]
+fn kinematic_regime_matches_theory_for_small_worms_in_both_wave_directions() {
+    for (n, a, limit) in KINEMATIC_1MS {
+        let worst = kinematic_worst(n, a, 1e-3);
+        eprintln!("kinematic 1e-3 N={n} a={a}: {worst:?}");
+        worst.within(limit, &format!("N={n} a={a}"));
+    }
 }
 
 #[test]
-fn skidding_regime_matches_the_central_equation_within_half_a_percent_at_1ms() {
-    for (case, scene, spec_value) in skidding_cases(1e-3) {
-        let w = &run(scene).worms[0];
-        assert_eq!(w.theory.model, "spiky-skidding", "{case}");
+fn kinematic_regime_at_60_hz_stays_within_the_readme_line() {
+    for (n, a, _) in KINEMATIC_1MS {
+        let worst = kinematic_worst(n, a, 1.0 / 60.0);
+        eprintln!("kinematic 1/60 N={n} a={a}: {worst:?}");
+        worst.within(KINEMATIC_60HZ, &format!("N={n} a={a} at 60 Hz"));
+    }
+}
+
+/// A skidding case: its name, its scene at a dt, the spec's steady speed
+/// (or, where the spec withholds it, the theory's as the README prints it),
+/// and the limits of the simulation's error against the central equation at
+/// dt = 1e-3 and 1/60 (about 3× the README's measured values).
+struct Skidding {
+    name: &'static str,
+    scene: fn(f64) -> Scene,
+    expected: f64,
+    limit_1ms: f64,
+    limit_60hz: f64,
+}
+
+fn v8(dt: f64, k0: f64, load: f64) -> Scene {
+    constructed_scene(3, 1, "TailToHead", 0.2, "D1", load, k0, dt, 20.0)
+}
+
+fn v10(dt: f64, k0: f64, load: f64) -> Scene {
+    constructed_scene(7, 4, "HeadToTail", 0.1, "D2", load, k0, dt, 20.0)
+}
+
+const SKIDDING: [Skidding; 9] = [
+    Skidding {
+        name: "V5 two-point, k0 = Γ = 0",
+        scene: |dt| {
+            scene(&format!(
+                "(name: \"V5\", duration: 6.0, physics: (dt: {dt}), worms: [(name: \"duo\", points: 2, mass: 1.0, rest_length: 1.0,
+                  gait: Links([Sine(mean: 1.25, amplitude: 0.25, period: 1.0, phase: -1.5707963267948966)]))])"
+            ))
+        },
+        expected: std::f64::consts::FRAC_PI_4, // ε l0 ω / 2 = 0.785398
+        limit_1ms: 2.5e-5,
+        limit_60hz: 5.5e-3,
+    },
+    Skidding {
+        name: "V8 gait 1, k0 = 5, Γ = 0",
+        scene: |dt| v8(dt, 5.0, 0.0),
+        expected: 0.45935,
+        limit_1ms: 0.001,
+        limit_60hz: 0.0086,
+    },
+    Skidding {
+        name: "V8 gait 1, k0 = 10, Γ = 0",
+        scene: |dt| v8(dt, 10.0, 0.0),
+        expected: 0.42414,
+        limit_1ms: 0.0013,
+        limit_60hz: 0.014,
+    },
+    Skidding {
+        name: "V8 gait 1, k0 = 5, Γ = 2",
+        scene: |dt| v8(dt, 5.0, 2.0),
+        expected: 0.41831,
+        limit_1ms: 0.0008,
+        limit_60hz: 0.01,
+    },
+    Skidding {
+        name: "V8 gait 1, k0 = Γ = 0",
+        scene: |dt| v8(dt, 0.0, 0.0),
+        expected: 0.62832,
+        limit_1ms: 2.2e-05,
+        limit_60hz: 0.0125,
+    },
+    Skidding {
+        name: "V10 N = 7, Γ = 0",
+        scene: |dt| v10(dt, 0.0, 0.0),
+        expected: 0.6,
+        limit_1ms: 0.0017,
+        limit_60hz: 0.0185,
+    },
+    Skidding {
+        name: "V10 N = 7, Γ = 5",
+        scene: |dt| v10(dt, 0.0, 5.0),
+        expected: 0.39672,
+        limit_1ms: 0.00076,
+        limit_60hz: 0.05,
+    },
+    Skidding {
+        name: "V10 N = 7, k0 = 5, Γ = 0",
+        scene: |dt| v10(dt, 5.0, 0.0),
+        expected: 0.47629,
+        limit_1ms: 0.002,
+        limit_60hz: 0.032,
+    },
+    Skidding {
+        name: "V10 N = 7, k0 = Γ = 5",
+        scene: |dt| v10(dt, 5.0, 5.0),
+        expected: 0.35490,
+        limit_1ms: 0.003,
+        limit_60hz: 0.0117,
+    },
+];
+
+#[test]
+fn skidding_regime_matches_the_central_equation_at_1ms() {
+    for case in &SKIDDING {
+        let w = &run((case.scene)(1e-3)).worms[0];
+        let name = case.name;
+        eprintln!(
+            "skidding 1e-3 {name}: error {:.2e}, theory {:.6}",
+            w.relative_error, w.theory.mean_speed
+        );
+        assert_eq!(w.theory.model, "spiky-skidding", "{name}");
         assert!(
-            w.relative_error <= 5e-3,
-            "{case}: sim {} vs theory {}: {:.2e}",
+            w.relative_error <= case.limit_1ms,
+            "{name}: sim {} vs theory {}: {:.2e}",
             w.sim.mean_speed,
             w.theory.mean_speed,
             w.relative_error
         );
-        // The theory itself reproduces the spec's steady speed (window from T on, so 2e-3).
-        let theory_error = (w.theory.mean_speed - spec_value).abs() / spec_value;
-        assert!(
-            theory_error <= 2e-3,
-            "{case}: theory {} vs spec {spec_value}",
-            w.theory.mean_speed
-        );
+        // Five printed digits (±5e-6) plus the first periods' transient: the
+        // theory's window starts at T, the spec's [D] values are steady states.
+        assert_abs(w.theory.mean_speed, case.expected, 2e-5, name);
     }
 }
 
 #[test]
-fn skidding_regime_stays_within_5_percent_at_60_hz() {
-    for (case, scene, _) in skidding_cases(1.0 / 60.0) {
-        let w = &run(scene).worms[0];
-        assert!(w.relative_error <= 0.05, "{case}: {:.2e}", w.relative_error);
+fn skidding_regime_at_60_hz_stays_within_its_readme_column() {
+    for case in &SKIDDING {
+        let w = &run((case.scene)(1.0 / 60.0)).worms[0];
+        eprintln!(
+            "skidding 1/60 {}: error {:.2e}",
+            case.name, w.relative_error
+        );
+        assert!(
+            w.relative_error <= case.limit_60hz,
+            "{}: {:.2e}",
+            case.name,
+            w.relative_error
+        );
     }
 }
 

@@ -152,3 +152,75 @@ fn cli_sweep_writes_csv_and_png() {
     assert_eq!(bad.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("`worms[0].masss` is not written out"));
 }
+
+#[test]
+fn a_swept_path_changes_exactly_the_value_it_names() {
+    use vermis::scene::overrides::set_number;
+    use vermis::scene::{Load, Scene, Spikes};
+    let file = Path::new("scenes/harmonic_n5_spikes_134.ron");
+    let text = std::fs::read_to_string(file).expect("scene");
+    let base = Scene::parse(&text, file).expect("valid");
+    let changed = |path: &str, value: f64| {
+        let text = set_number(&text, path, value).unwrap_or_else(|e| panic!("{path}: {e}"));
+        Scene::parse(&text, file).unwrap_or_else(|e| panic!("{path}: {e}"))
+    };
+    // A list element: the second spike, nothing else (it used to rewrite `load`).
+    let mut expected = base.clone();
+    expected.worms[0].spikes = Spikes::Points(vec![1, 2, 4]);
+    assert_eq!(changed("worms[0].spikes[1]", 2.0), expected);
+    // A field of one list element of a `Links` gait.
+    let swept = changed("worms[0].gait[2].amplitude", 0.125);
+    let link = |s: &Scene, j| match &s.worms[0].gait {
+        Some(vermis::scene::GaitSpec::Links(links)) => links[j],
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(link(&swept, 2).amplitude, 0.125);
+    for j in [0, 1, 3] {
+        assert_eq!(link(&swept, j), link(&base, j), "link {j} untouched");
+    }
+    assert_eq!(swept.worms[0].load, Load::Uniform(11.9764));
+    // A whole program is not a number: refused with what it holds.
+    let refused = set_number(&text, "worms[0].gait[0]", 1.0).expect_err("not a number");
+    assert!(refused.contains("holds `Sine(mean"), "{refused}");
+    // A patch bound.
+    let patches = std::fs::read_to_string("scenes/patches.ron").expect("scene");
+    let moved = set_number(&patches, "terrain.patches[1].from", 8.5).expect("a number");
+    let moved = Scene::parse(&moved, Path::new("patches.ron")).expect("valid");
+    assert_eq!(moved.terrain.patches[1].from, 8.5);
+    assert_eq!(moved.terrain.patches[0].from, 2.0);
+}
+
+#[test]
+fn hostile_grids_are_refused_before_they_run() {
+    assert!(SweepParam::parse("a=1:2:18446744073709551615").is_err());
+    let scene = vermis::scene::Scene::load(Path::new(SCENE)).expect("scene");
+    let wide = params(&["a=1:2:200", "b=1:2:200"]);
+    let error = vermis::sweep::check_size(&wide, &scene).expect_err("40000 runs");
+    assert!(error.contains("more than 10000 points"), "{error}");
+    let long = params(&["a=1:2:5000"]);
+    let long_scene = scene.clone().with_duration(2e4).expect("a valid duration");
+    let error = vermis::sweep::check_size(&long, &long_scene).expect_err("1e11 steps");
+    assert!(error.contains("more than the 2e9"), "{error}");
+}
+
+#[test]
+fn the_theory_curve_honours_the_sweeps_duration() {
+    use vermis::report::prediction::predict;
+    use vermis::sweep::theory_curve;
+    // STOKY starts from rest: its mean speed over 3 s is below that over 40 s.
+    let file = Path::new("scenes/stoky_n1.ron");
+    let text = std::fs::read_to_string(file).expect("scene");
+    let p = params(&["worms[0].mass=0.5:1.5:2"]);
+    let curve = |duration| theory_curve(&text, file, &p, &[], 3, duration);
+    let short = curve(Some(3.0));
+    let whole = curve(None);
+    for (k, (x, v)) in short.iter().enumerate() {
+        let scene = scene_at(&text, file, &p, &[*x], Some(3.0)).expect("valid");
+        assert_eq!(*v, predict(&scene)[0].mean_speed, "mass {x}");
+        assert!(
+            *v < whole[k].1 - 1e-3,
+            "mass {x}: 3 s {v} vs 40 s {}",
+            whole[k].1
+        );
+    }
+}
