@@ -36,9 +36,12 @@ fn scene_with_period(worms: usize, points: usize, dt: f64, period: f64) -> Scene
         )
     };
     let list: Vec<String> = (0..worms).map(worm).collect();
+    // Long enough never to finish under criterion, within the run limits.
+    let duration = 0.5 * vermis::scene::limits::MAX_STEPS * dt;
     let text = format!(
-        "(name: \"bench\", duration: 1e7, physics: (dt: {dt}), worms: [{}])",
-        list.join(",")
+        "(name: \"bench\", duration: {duration}, physics: (dt: {dt}), worms: [{}], output: (sample_every: {}))",
+        list.join(","),
+        duration / 1e3
     );
     Scene::parse(&text, Path::new("bench.ron")).unwrap_or_else(|e| panic!("{e}"))
 }
@@ -157,7 +160,9 @@ fn real_time(c: &mut Criterion) {
     ] {
         let mut scene = base.clone();
         scene.physics.dt = dt;
-        scene.duration = 1e7;
+        // The real-time runs record as the shipped scene does; criterion's
+        // few thousand updates stay far inside this duration.
+        scene.duration = 1e6 * dt * STEPS as f64;
         let mut app = headless_app(scene, STEPS);
         app.update();
         group.throughput(Throughput::Elements(STEPS as u64));

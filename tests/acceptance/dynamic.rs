@@ -348,3 +348,32 @@ fn the_power_balance_closes_over_whole_periods_v16() {
         }
     }
 }
+
+#[test]
+fn breakable_spikes_need_the_converged_load_share_of_96_pgs_iterations() {
+    // λ̂ = 25 < 26.6 = N Γ*: no spike holds the worm alone, two together do.
+    let text = std::fs::read_to_string("scenes/finite_spikes_n3_a1.ron")
+        .expect("scene file")
+        .replace("strength: 50.3", "strength: 25.0")
+        .replace("duration: 10.0", "duration: 6.0");
+    let w = &run(scene(&text)).worms[0];
+    assert_rel(w.theory.mean_speed, -0.2, 1e-6, "theory");
+    assert_rel(
+        w.sim.mean_speed,
+        w.theory.mean_speed,
+        1e-6,
+        "96 iterations (default)",
+    );
+    // At 16 iterations one hold saturates before the load is shared, and the
+    // broken point hands its share on: the worm runs away backwards.
+    let sixteen = text.replace(
+        "duration: 6.0,",
+        "duration: 6.0, physics: (solver_iterations: 16),",
+    );
+    let w = &run(scene(&sixteen)).worms[0];
+    assert!(
+        w.sim.mean_speed < -20.0,
+        "16 iterations: {}",
+        w.sim.mean_speed
+    );
+}

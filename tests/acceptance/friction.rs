@@ -129,7 +129,7 @@ fn a_coulomb_block_follows_the_closed_forms_of_c8() {
         // The theory's exact non-smooth stepping reproduces the closed forms …
         for (t, expected) in [(1.0, v1), (2.0, v2)] {
             let theory = coulomb_block::block_velocity(law, 1.0, f, t, 1e-5);
-            assert_rel(theory, expected, 1e-4, &format!("{what}: theory v({t})"));
+            assert_rel(theory, expected, 3e-5, &format!("{what}: theory v({t})"));
         }
         // … and the rapier block follows them.
         let run = block(law, 2.0, |t, _| f(t));
@@ -414,14 +414,27 @@ fn the_stoky_asymptotic_formula_matches_its_ode_c11() {
     assert_rel(
         stoky::asymptotic_speed(0.3),
         0.4154,
-        1e-3,
+        2.5e-4,
         "(3.21), k = 0.3",
     );
     assert_rel(
         stoky::asymptotic_speed(0.409),
         0.6271,
-        1e-3,
+        8.1e-4,
         "(3.21), k = 0.409",
+    );
+    // The README's five digits of (3.21) and of Ex. 3.15's power.
+    assert_abs(
+        stoky::asymptotic_speed(0.3),
+        0.41543,
+        5e-6,
+        "(3.21), k = 0.3, README",
+    );
+    assert_abs(
+        stoky::asymptotic_speed(0.409),
+        0.62693,
+        5e-6,
+        "(3.21), k = 0.409, README",
     );
     for (m, k) in [(5.0, 0.3), (2.5, 0.3), (5.712, 0.40909)] {
         let ode = stoky::normalised_mean(m, k, 60, 2000);
@@ -445,6 +458,12 @@ fn the_stoky_asymptotic_formula_matches_its_ode_c11() {
         0.266,
         2e-3,
         "Ex. 3.15 power",
+    );
+    assert_abs(
+        stoky::asymptotic_actuator_power(k, 1.1, PI / 4.0),
+        0.26631,
+        5e-6,
+        "Ex. 3.15 power, README",
     );
 }
 
@@ -495,8 +514,9 @@ fn on_level_ground_spikes_beat_stiction_beat_coulomb_beat_sliding_c7() {
     for ground in &grounds {
         let session = inchworm(ground, 0.0, 0.0, 1e-3);
         let w = &session.report(1.0).worms[0];
+        // README: "agree to 0.2 %".
         assert!(
-            w.relative_error <= 3e-2,
+            w.relative_error <= 6e-3,
             "{ground}: {} vs {}",
             w.sim.mean_speed,
             w.theory.mean_speed

@@ -224,3 +224,27 @@ fn the_theory_curve_honours_the_sweeps_duration() {
         );
     }
 }
+
+#[test]
+fn the_spike_strength_sweep_agrees_with_its_theory_at_every_point() {
+    // README's sweep figure: λ̂ from 25 to 60 on Example 2.19's gait 1.
+    let file = Path::new("scenes/finite_spikes_n3_a1.ron");
+    let text = std::fs::read_to_string(file).expect("scene");
+    let p = params(&["terrain.ground.strength=25:60:15"]);
+    for row in run_sweep(&text, file, &p, Some(6.0), &|| {}) {
+        let strength = row.values[0];
+        let r = row.result.expect("every point runs");
+        // Limits 3× the README's: above the bound (2.50) = 49.27, at or
+        // below 30 (two spikes must share the load), and between.
+        let limit = match strength {
+            s if s > 49.27 => 2.6e-6,
+            s if s <= 30.0 => 3.9e-4,
+            _ => 6.4e-2,
+        };
+        assert!(
+            r.relative_error <= limit,
+            "λ̂ = {strength}: {:.2e}",
+            r.relative_error
+        );
+    }
+}
