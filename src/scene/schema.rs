@@ -52,9 +52,10 @@ pub struct PhysicsSettings {
 impl PhysicsSettings {
     /// The PGS iterations to use: `solver_iterations` if given, else 16 up to
     /// dt = 2e-3 and 32 above. The motors' velocity change per step grows with
-    /// dt and the sweeps needed to settle it with it. Measured worst cases
-    /// over the acceptance gaits (speed error, rest-set agreement, Σλ RMS,
-    /// skidding error; µs per N = 7 step):
+    /// dt and the sweeps needed to settle it with it. Ground that breaks
+    /// free raises it further ([`Terrain::pgs_iterations`]). Measured worst
+    /// cases over the acceptance gaits on the f32 build (speed error,
+    /// rest-set agreement, Σλ RMS, skidding error; µs per N = 7 step):
     /// - dt = 1e-3: 8 → 5.6e-5, 95.2 %, 2.0 %, 1.9e-3, 10.2 µs;
     ///   16 → 2.4e-5, 98.0 %, 1.1 %, 7.1e-4, 12.2 µs; 32 → 1.7e-5, 98.8 %, 0.7 %, 4.3e-4, 16.9 µs.
     /// - dt = 1/60: 16 → 1.6e-3, 83.6 %, 7.5 %, 1.8e-2; 32 → 1.2e-3, 91.1 %, 2.2 %, 2.2e-2.

@@ -569,3 +569,26 @@ fn a_thousand_seconds_of_stoky_keep_the_accuracy_of_forty() {
         w.relative_error
     );
 }
+
+#[test]
+fn ordinary_backward_sliding_is_no_overload() {
+    // SLIDY slides back by design (C6): overload counts only laws meant to
+    // hold a point (spikes, stiction without sliding friction).
+    let mut slidy = Session::new(scene(
+        &std::fs::read_to_string("scenes/inchworm_slidy.ron").expect("scene"),
+    ));
+    slidy.run_to_end().expect("no blow-up");
+    let w = &slidy.report(1.0).worms[0];
+    assert!(
+        w.sim.max_backslip > 1e-2,
+        "SLIDY slides back: {}",
+        w.sim.max_backslip
+    );
+    assert_eq!(w.sim.overload_fraction, 0.0);
+    // The STICKY catastrophe breaks its stiction: that is overload.
+    let mut sticky = Session::new(scene(
+        &std::fs::read_to_string("scenes/inchworm_sticky_catastrophe.ron").expect("scene"),
+    ));
+    sticky.run_to_end().expect("no blow-up");
+    assert!(sticky.report(1.0).worms[0].sim.overload_fraction > 0.0);
+}

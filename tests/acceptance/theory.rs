@@ -47,15 +47,35 @@ fn v1_example_2_13_head_positions_and_mean_speed() {
 
 #[test]
 fn v1_some_spike_rests_at_every_instant_theorem_1() {
-    let gait = example_2_13(1);
-    for i in 0..2000 {
-        let state = KinematicState::at(&gait, &[true; 5], i as f64 * 1.3e-3);
-        assert!(
-            state.resting.iter().any(|r| *r),
-            "no resting spike at t = {}",
-            i as f64 * 1.3e-3
-        );
-    }
+    // Theorem 1 on the rapier worm, not on the theory's construction (which
+    // rests a point by definition): in Example 2.13 every sample has a point
+    // that stands still.
+    let scene =
+        vermis::scene::Scene::load(std::path::Path::new("scenes/harmonic_n5.ron")).expect("scene");
+    let mut session = vermis::session::Session::new(scene);
+    session.run_to_end().expect("no blow-up");
+    let slowest: Vec<(f64, f64)> = session
+        .recorder
+        .samples
+        .iter()
+        // From the first period on: before t = 0.6 the links start one by
+        // one, and at each onset the rates jump (the theorem needs a gait).
+        .filter(|(t, _)| *t >= 1.0)
+        .map(|(t, row)| {
+            let v = row[0].sim.velocities.iter().map(|v| v.abs());
+            (*t, v.fold(f64::INFINITY, f64::min))
+        })
+        .collect();
+    // A resting ratcheted point stands still to round-off (measured ≤ 4e-18).
+    let resting = slowest.iter().filter(|(_, v)| *v < 1e-12).count();
+    let worst = slowest
+        .iter()
+        .fold((0.0, 0.0), |w, s| if s.1 > w.1 { *s } else { w });
+    assert_eq!(
+        resting,
+        slowest.len(),
+        "worst (t, slowest point speed) {worst:?}"
+    );
 }
 
 #[test]
