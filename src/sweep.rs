@@ -150,13 +150,17 @@ pub fn scene_at(
     }
 }
 
-/// The text of a caught panic's payload.
-fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
-    payload
-        .downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| payload.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "(no message)".to_string())
+/// Runs `run`, turning a panic into an error that names it, so that one
+/// grid point's bug cannot take the sweep's other points down.
+pub fn isolated<T>(run: impl FnOnce() -> T) -> Result<T, String> {
+    std::panic::catch_unwind(AssertUnwindSafe(run)).map_err(|payload| {
+        let message = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "(no message)".to_string());
+        format!("internal error: the run panicked: {message}")
+    })
 }
 
 /// Runs the whole grid in parallel; `done()` is called after each run. Rows
@@ -201,21 +205,16 @@ fn run_point(
     // A panic in one run (a bug, not bad input: that is refused above) must
     // not take the other grid points down: it becomes this point's error.
     let started = Instant::now();
-    let outcome = std::panic::catch_unwind(AssertUnwindSafe(|| {
+    let outcome = isolated(|| {
         let mut session = Session::new(scene);
         session
             .run_to_end()
             .map(|()| session.report(started.elapsed().as_secs_f64()))
-    }));
+    });
     let report = match outcome {
         Ok(Ok(report)) => report,
         Ok(Err(error)) => return all_failed(error.to_string()),
-        Err(panic) => {
-            return all_failed(format!(
-                "internal error: the run panicked: {}",
-                panic_message(&panic)
-            ));
-        }
+        Err(panic) => return all_failed(panic),
     };
     report
         .worms

@@ -319,12 +319,7 @@ fn the_power_balance_closes_over_whole_periods_v16() {
     // ⟨P_a⟩ = ⟨k0 Σẋ²⟩ + ⟨Σ Γ ẋ⟩ + ⟨ground⟩ + ΔE/T in every shipped scene.
     // With the drag inside the solve the discrete balance is exact: the
     // imbalance is round-off (≤ 1.2e-12 measured).
-    let mut files: Vec<_> = std::fs::read_dir("scenes")
-        .expect("scenes/")
-        .map(|e| e.expect("entry").path())
-        .collect();
-    files.sort();
-    for file in files {
+    for file in crate::support::shipped_scenes() {
         let name = file.display().to_string();
         let scene = vermis::scene::Scene::load(&file).expect("a shipped scene");
         let kinematic = scene.worms[0].drive == vermis::scene::Drive::Kinematic;

@@ -153,13 +153,7 @@ fn parse_and_step(text: &str, file: &Path) -> Result<(), String> {
 }
 
 fn shipped() -> Vec<(std::path::PathBuf, String)> {
-    let mut files: Vec<_> = std::fs::read_dir("scenes")
-        .expect("scenes/")
-        .map(|e| e.expect("entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
-        .collect();
-    files.sort();
-    files
+    crate::support::shipped_scenes()
         .into_iter()
         .map(|p| {
             let text = std::fs::read_to_string(&p).expect("scene text");
@@ -197,8 +191,8 @@ impl Rng {
     }
 }
 
-/// Cases of the property test: a few thousand, well under a minute.
-const CASES: u64 = 3000;
+/// Cases of the property test: ~10 s on two cores.
+const CASES: u64 = 10_000;
 
 #[test]
 fn mutated_shipped_scenes_never_panic() {

@@ -1,21 +1,13 @@
 //! Scene files: every shipped scene loads and runs to its theory; malformed
 //! files are refused with file, line, column, field and reason.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use vermis::scene::locate::{FieldIndex, line_column};
 use vermis::scene::{Scene, SceneError};
 use vermis::session::Session;
 
-fn shipped_scenes() -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir("scenes")
-        .expect("scenes/ exists")
-        .map(|e| e.expect("dir entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
-        .collect();
-    files.sort();
-    files
-}
+use crate::support::shipped_scenes;
 
 #[test]
 fn every_shipped_scene_loads_and_matches_its_theory() {

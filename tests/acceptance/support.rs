@@ -101,6 +101,17 @@ pub fn theory_mean_speed(
     (theory.centre_of_mass() - start.expect("window start inside the run")) / (to - from)
 }
 
+/// The scene files in `scenes/`, sorted.
+pub fn shipped_scenes() -> Vec<std::path::PathBuf> {
+    let mut files: Vec<_> = std::fs::read_dir("scenes")
+        .expect("scenes/ exists")
+        .map(|e| e.expect("dir entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+        .collect();
+    files.sort();
+    files
+}
+
 /// |a − b| ≤ tol·|b|, with a readable failure.
 #[track_caller]
 pub fn assert_rel(actual: f64, expected: f64, tol: f64, what: &str) {

@@ -248,3 +248,13 @@ fn the_spike_strength_sweep_agrees_with_its_theory_at_every_point() {
         );
     }
 }
+
+#[test]
+fn a_run_that_panics_becomes_an_error_not_the_end_of_the_sweep() {
+    let caught = vermis::sweep::isolated(|| -> f64 { panic!("a bug in one run") });
+    assert_eq!(
+        caught,
+        Err("internal error: the run panicked: a bug in one run".to_string())
+    );
+    assert_eq!(vermis::sweep::isolated(|| 4.0), Ok(4.0));
+}
