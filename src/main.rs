@@ -30,6 +30,10 @@ struct Cli {
     command: Option<Command>,
 }
 
+/// Trajectory plots `run` writes at most: a herd of 1000 worms wrote 100 MB
+/// of PNGs in 24 s after a 23 s run.
+const MAX_PLOTS: usize = 16;
+
 /// The scene the app opens when none is given.
 const DEFAULT_SCENE: &str = "scenes/gait_n7_a4.ron";
 
@@ -170,11 +174,18 @@ fn run(path: &Path, duration: Option<f64>, out: Option<PathBuf>) -> Result<(), F
     write_report(&report, &report_path).map_err(write_error(&report_path))?;
     let csv_path = out.join("trajectory.csv");
     write_trajectory(&run.session.recorder, &csv_path).map_err(write_error(&csv_path))?;
-    for (w, name) in run.session.recorder.names.iter().enumerate() {
+    let names = &run.session.recorder.names;
+    for (w, name) in names.iter().enumerate().take(MAX_PLOTS) {
         let png = out.join(format!("trajectory-{}.png", slug(name)));
         plot_worm(&run.session.recorder, w, &png).map_err(write_error(&png))?;
     }
     emit(&report.table());
+    if names.len() > MAX_PLOTS {
+        emit(&format!(
+            "plotted the first {MAX_PLOTS} of {} worms; trajectory.csv holds them all\n",
+            names.len()
+        ));
+    }
     emit(&format!(
         "wrote {} and {}\n",
         report_path.display(),

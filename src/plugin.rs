@@ -7,8 +7,10 @@
 //! 3. [`VermisSet::Measure`]: read-back, blow-up check, theory advanced to
 //!    the same t, recorder.
 //!
-//! A user system can run between them (`.after(VermisSet::Measure)
-//! .before(VermisSet::Drive)` for a controller). The plugin renders nothing
+//! A controller runs `.after(VermisSet::Measure)`: it sees this step's
+//! measurement, and what it sets acts in the next fixed step's `Drive` (the
+//! sets are chained Drive → Step → Measure within one step, so asking for
+//! `.before(VermisSet::Drive)` as well would be a cycle). The plugin renders nothing
 //! and runs under `MinimalPlugins`; [`headless`] drives such an app to the
 //! end of a scene.
 

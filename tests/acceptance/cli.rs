@@ -207,3 +207,43 @@ fn hostile_arguments_end_in_a_located_error_not_a_panic() {
         );
     }
 }
+
+#[test]
+fn a_herd_gets_sixteen_plots_and_every_worm_in_the_csv() {
+    let out = tempfile::tempdir().expect("temp dir");
+    let worm = |w: usize| {
+        format!(
+            "(name: \"w{w}\", points: 2, mass: 1.0, rest_length: 1.0, load: 5.0,
+              gait: Links([Sine(mean: 1.25, amplitude: 0.25, period: 1.0, phase: -1.5707963267948966)]))"
+        )
+    };
+    let worms: Vec<String> = (0..17).map(worm).collect();
+    let scene = out.path().join("herd.ron");
+    std::fs::write(
+        &scene,
+        format!(
+            "(name: \"herd\", duration: 2.0, worms: [{}])",
+            worms.join(",")
+        ),
+    )
+    .expect("scene written");
+    let dir = out.path().join("run");
+    let result = vermis(&[
+        "run",
+        scene.to_str().expect("utf-8"),
+        "--out",
+        dir.to_str().expect("utf-8"),
+    ]);
+    assert!(result.status.success(), "{}", text(&result.stderr));
+    assert!(text(&result.stdout).contains("plotted the first 16 of 17 worms"));
+    let pngs = std::fs::read_dir(&dir)
+        .expect("out dir")
+        .filter(|e| {
+            e.as_ref()
+                .is_ok_and(|e| e.path().extension().is_some_and(|x| x == "png"))
+        })
+        .count();
+    assert_eq!(pngs, 16);
+    let csv = std::fs::read_to_string(dir.join("trajectory.csv")).expect("csv");
+    assert!(csv.lines().next().is_some_and(|h| h.contains("w16.x0")));
+}
