@@ -18,6 +18,10 @@ const SHORT: Color = Color::srgb(0.35, 0.55, 1.00);
 const LONG: Color = Color::srgb(1.00, 0.35, 0.35);
 const GHOST: Color = Color::srgba(0.85, 0.85, 0.95, 0.45);
 const GROUND: Color = Color::srgb(0.55, 0.50, 0.42);
+/// Patches under the ground line: ice (no grip), friction laws, viscous ground.
+const ICE: Color = Color::srgb(0.55, 0.85, 1.00);
+const FRICTION: Color = Color::srgb(0.90, 0.75, 0.35);
+const VISCOUS: Color = Color::srgb(0.35, 0.75, 0.70);
 
 /// Height of the theory's ghost worm above the simulated one, in rest lengths.
 const GHOST_LIFT: f32 = 0.45;
@@ -146,6 +150,12 @@ fn draw(sim: Res<Simulation>, camera: Single<&Transform, With<WorldCamera>>, mut
             ground(centre + 100.0 * l0),
             GROUND,
         );
+        draw_patches(
+            &mut gizmos,
+            &session.scene.terrain.patches,
+            (lane, beta),
+            l0,
+        );
         // Ground hatching moves with the ground, so motion is visible when the camera follows.
         let first = ((centre - 20.0 * l0) / (0.5 * l0)).floor() as i32;
         for k in first..first + 80 {
@@ -205,6 +215,30 @@ fn draw(sim: Res<Simulation>, camera: Single<&Transform, With<WorldCamera>>, mut
             0.1 * l0,
             GHOST,
         );
+    }
+}
+
+/// Each friction patch as a coloured band just under the ground line, by
+/// its law (ideal spikes, the default ground, get none).
+fn draw_patches(
+    gizmos: &mut Gizmos,
+    patches: &[crate::scene::PatchSpec],
+    (lane, beta): (f32, f32),
+    l0: f32,
+) {
+    use crate::scene::GroundLaw;
+    for patch in patches {
+        let color = match patch.ground {
+            GroundLaw::Spikes => continue,
+            GroundLaw::Frictionless => ICE,
+            GroundLaw::Viscous { .. } => VISCOUS,
+            _ => FRICTION,
+        };
+        let (from, to) = (patch.from as f32, patch.to as f32);
+        for k in 1..=4 {
+            let y = lane - 0.03 * k as f32 * l0;
+            gizmos.line_2d(to_view(from, y, beta), to_view(to, y, beta), color);
+        }
     }
 }
 
