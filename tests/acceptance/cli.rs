@@ -180,29 +180,31 @@ fn bad_input_exits_1_with_a_reason() {
 
 #[test]
 fn hostile_arguments_end_in_a_located_error_not_a_panic() {
-    let cases: [&[&str]; 5] = [
-        &["run", "scenes/two_point.ron", "--duration", "1e300"],
-        &["run", "scenes/two_point.ron", "--duration", "NaN"],
-        &["theory", "scenes/two_point.ron", "--duration", "-1"],
-        &[
-            "sweep",
-            "scenes/two_point.ron",
-            "--param",
-            "worms[0].load=1:2:18446744073709551615",
-        ],
-        &[
-            "sweep",
-            "scenes/two_point.ron",
-            "--param",
-            "worms[0].gait[0]=1:2:3",
-        ],
+    let sweep = |param: &'static str| -> Vec<&'static str> {
+        vec!["sweep", "scenes/two_point.ron", "--param", param]
+    };
+    let cases: Vec<Vec<&str>> = vec![
+        vec!["run", "scenes/two_point.ron", "--duration", "1e300"],
+        vec!["run", "scenes/two_point.ron", "--duration", "NaN"],
+        vec!["run", "scenes/two_point.ron", "--duration", "inf"],
+        vec!["theory", "scenes/two_point.ron", "--duration", "-1"],
+        sweep("worms[0].load=1:2:18446744073709551615"),
+        sweep("worms[0].gait[0]=1:2:3"),
+        sweep("worms[9].load=1:2:3"),
+        sweep("worms[0].load=NaN:2:3"),
+        [
+            sweep("worms[0].load=1:2:3"),
+            vec!["--param", "worms[0].mass=1:2:10000"],
+        ]
+        .concat(),
+        vec!["check", "scenes/no_such_file.ron"],
     ];
     for args in cases {
-        let result = vermis(args);
+        let result = vermis(&args);
         let stderr = text(&result.stderr);
         assert_eq!(result.status.code(), Some(1), "{args:?}: {stderr}");
         assert!(
-            stderr.starts_with("error: ") && !stderr.contains("panicked"),
+            stderr.lines().any(|l| l.starts_with("error: ")) && !stderr.contains("panicked"),
             "{args:?}: {stderr}"
         );
     }
