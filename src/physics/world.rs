@@ -49,9 +49,6 @@ pub struct SimWorm {
     pub rest_length: f64,
     /// Γ_i from the scene (the slope's share comes from tilted gravity).
     pub loads: Vec<f64>,
-    pub drag: f64,
-    /// Mass m of every point.
-    pub mass: f64,
     /// Height of a point's centre when it rests on the ground.
     pub support_height: f64,
 }
@@ -132,8 +129,6 @@ impl PhysicsWorld {
                     contact,
                     rest_length: spec.rest_length,
                     loads: spec.loads(),
-                    drag: spec.drag,
-                    mass: spec.mass,
                     support_height,
                 }
             })
