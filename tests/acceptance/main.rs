@@ -1,7 +1,8 @@
 //! Vermis acceptance tests: one test binary (Bevy links once), one module per layer.
 
-#[cfg(feature = "gui")]
+#[cfg(all(feature = "gui", feature = "cli"))]
 mod app;
+#[cfg(feature = "cli")]
 mod cli;
 mod dynamic;
 mod friction;

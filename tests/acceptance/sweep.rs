@@ -2,7 +2,6 @@
 //! grid points as error rows, determinism, and the CLI.
 
 use std::path::Path;
-use std::process::Command;
 
 use vermis::session::Session;
 use vermis::sweep::{SweepParam, grid, run_sweep, scene_at};
@@ -104,8 +103,10 @@ fn the_same_sweep_gives_the_same_rows_but_for_wall_time() {
     assert_eq!(a, b);
 }
 
+#[cfg(feature = "cli")]
 #[test]
 fn cli_sweep_writes_csv_and_png() {
+    use std::process::Command;
     let out = tempfile::tempdir().expect("temp dir");
     let dir = out.path().to_str().expect("utf-8");
     let run = |args: &[&str]| {
