@@ -152,11 +152,10 @@ fn main() -> ExitCode {
 
 /// Loads a scene, with the `--duration` override validated like the file.
 fn load(path: &Path, duration: Option<f64>) -> Result<Scene, Failure> {
-    let scene = Scene::load(path).map_err(|e| Failure::BadInput(e.to_string()))?;
-    match duration {
-        Some(duration) => scene.with_duration(duration).map_err(Failure::BadInput),
-        None => Ok(scene),
-    }
+    Scene::load(path)
+        .map_err(|e| Failure::BadInput(e.to_string()))?
+        .with_duration(duration)
+        .map_err(Failure::BadInput)
 }
 
 fn run(path: &Path, duration: Option<f64>, out: Option<PathBuf>) -> Result<(), Failure> {

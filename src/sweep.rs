@@ -31,11 +31,11 @@ pub fn check_size(params: &[SweepParam], scene: &Scene) -> Result<(), String> {
         .try_fold(1usize, |n, p| n.checked_mul(p.values.len()))
         .filter(|&n| n <= MAX_RUNS)
         .ok_or_else(|| format!("the grid has more than {MAX_RUNS} points; sweep fewer values"))?;
-    let steps = runs as f64 * (scene.duration / scene.physics.dt);
+    let per_run = (scene.duration / scene.physics.dt).round();
+    let steps = runs as f64 * per_run;
     if steps > MAX_TOTAL_STEPS {
         return Err(format!(
-            "{runs} runs of {} steps are {steps:.3e} steps, more than the {MAX_TOTAL_STEPS:.0e} a sweep may take; sweep fewer values or shorten --duration",
-            (scene.duration / scene.physics.dt).round()
+            "{runs} runs of {per_run} steps are {steps:.3e} steps, more than the {MAX_TOTAL_STEPS:.0e} a sweep may take; sweep fewer values or shorten --duration"
         ));
     }
     Ok(())
@@ -143,11 +143,9 @@ pub fn scene_at(
     for (p, v) in params.iter().zip(values) {
         text = set_number(&text, &p.path, *v)?;
     }
-    let scene = Scene::parse(&text, file).map_err(|e| e.to_string())?;
-    match duration {
-        Some(duration) => scene.with_duration(duration),
-        None => Ok(scene),
-    }
+    Scene::parse(&text, file)
+        .map_err(|e| e.to_string())?
+        .with_duration(duration)
 }
 
 /// Runs `run`, turning a panic into an error that names it, so that one

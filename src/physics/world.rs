@@ -339,12 +339,8 @@ impl PhysicsWorld {
         // each other ("collisions between points must be disabled").
         let actuator =
             matches!(&worm.drive, Drive::Actuated(a) if a.stiffness > 0.0 || a.damping > 0.0);
-        if let Some((j, l)) = m
-            .lengths()
-            .iter()
-            .enumerate()
-            .find(|(_, l)| actuator && **l <= 0.0)
-        {
+        let lengths = m.lengths();
+        if actuator && let Some((j, l)) = lengths.iter().enumerate().find(|(_, l)| **l <= 0.0) {
             return fail(format!("link {} collapsed to length {l:.4} ≤ 0", j + 1));
         }
         Ok(())

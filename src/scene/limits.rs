@@ -35,6 +35,7 @@ pub const MAX_PERIODS: f64 = 1e5;
 /// too coarsely to follow it, and the fine-stepping theory takes ever more
 /// sub-steps per fixed step.
 pub const MIN_STEPS_PER_PERIOD: f64 = 10.0;
+/// Fixed steps per gait step T/N of a constructed gait (see above).
 pub const MIN_STEPS_PER_GAIT_STEP: f64 = 2.0;
 
 /// Exponent of a `Sine` program: sin^p with p > 64 is a train of spikes
@@ -82,7 +83,7 @@ pub fn check(scene: &Scene) -> Result<(), Issue> {
 }
 
 /// Steps and recorded values of a run of `scene` with `points` points in all.
-pub fn check_run_length(scene: &Scene, points: usize) -> Result<(), Issue> {
+fn check_run_length(scene: &Scene, points: usize) -> Result<(), Issue> {
     let dt = scene.physics.dt;
     let steps = scene.duration / dt;
     if steps > MAX_STEPS {
@@ -122,6 +123,12 @@ pub fn resolved(field: &str, what: &str, scale: f64, dt: f64, min_steps: f64) ->
             ),
         ))
     }
+}
+
+/// A program's period `period` against dt: at least
+/// [`MIN_STEPS_PER_PERIOD`] fixed steps.
+pub fn period_resolved(field: &str, what: &str, period: f64, dt: f64) -> Result<(), Issue> {
+    resolved(field, what, period, dt, MIN_STEPS_PER_PERIOD)
 }
 
 /// The number of gait periods of `period` in the run.

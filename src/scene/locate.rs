@@ -60,12 +60,8 @@ impl FieldIndex {
                 i += 1;
                 continue;
             }
-            if c == b'/' && bytes.get(i + 1) == Some(&b'/') {
-                i = text[i..].find('\n').map_or(bytes.len(), |n| i + n);
-                continue;
-            }
-            if c == b'/' && bytes.get(i + 1) == Some(&b'*') {
-                i = text[i + 2..].find("*/").map_or(bytes.len(), |n| i + n + 4);
+            if let Some(end) = comment_end(text, i) {
+                i = end;
                 continue;
             }
             if let Some(top) = stack.last_mut()
@@ -169,19 +165,25 @@ impl FieldIndex {
     }
 }
 
+/// Where the comment starting at byte `i` ends, if one starts there.
+fn comment_end(text: &str, i: usize) -> Option<usize> {
+    let rest = &text[i..];
+    if rest.starts_with("//") {
+        Some(rest.find('\n').map_or(text.len(), |n| i + n))
+    } else {
+        let body = rest.strip_prefix("/*")?;
+        Some(body.find("*/").map_or(text.len(), |n| i + n + 4))
+    }
+}
+
 /// The first offset at or after `from` that is neither white space nor inside a comment.
 fn skip_blank(text: &str, from: usize) -> usize {
-    let mut i = from;
+    let mut i = from.min(text.len());
     loop {
-        let rest = &text[i.min(text.len())..];
-        let trimmed = rest.trim_start();
-        i += rest.len() - trimmed.len();
-        if trimmed.starts_with("//") {
-            i = text[i..].find('\n').map_or(text.len(), |n| i + n);
-        } else if trimmed.starts_with("/*") {
-            i = text[i + 2..].find("*/").map_or(text.len(), |n| i + n + 4);
-        } else {
-            return i;
+        i = text.len() - text[i..].trim_start().len();
+        match comment_end(text, i) {
+            Some(end) => i = end,
+            None => return i,
         }
     }
 }

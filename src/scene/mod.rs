@@ -40,9 +40,12 @@ impl Scene {
         Ok(scene)
     }
 
-    /// The scene with its duration replaced (the `--duration` of `run`,
-    /// `theory` and `sweep`), validated like the file.
-    pub fn with_duration(mut self, duration: f64) -> Result<Scene, String> {
+    /// The scene with its duration replaced if `duration` is given (the
+    /// `--duration` of `run`, `theory` and `sweep`), validated like the file.
+    pub fn with_duration(mut self, duration: Option<f64>) -> Result<Scene, String> {
+        let Some(duration) = duration else {
+            return Ok(self);
+        };
         self.duration = duration;
         validate::validate(&self)
             .map_err(|issue| format!("--duration {duration}: {}: {}", issue.field, issue.reason))?;

@@ -88,7 +88,8 @@ impl Terrain {
     /// indeterminate; at 16 iterations PGS has not spread it yet, saturates one
     /// hold, and the broken point drops its share on the next: λ̂ = 25 under
     /// Example 2.19's gait 1 ran away backwards at −26.7 against the theory's
-    /// −0.200. 96 iterations agree to 3e-7, at 1.4× the cost of a step.
+    /// −0.200. 96 iterations agree to 3e-7; that scene's run takes 1.4× as long
+    /// (the physics step alone 4.6×, BENCHMARKS.md).
     pub fn pgs_iterations(&self, physics: &PhysicsSettings) -> usize {
         let base = physics.pgs_iterations();
         match physics.solver_iterations {

@@ -247,13 +247,7 @@ fn validate_force_links(
 fn validate_sine(at: &str, link: &SineSpec, dt: f64) -> Result<(), Issue> {
     let f = |name: &str| format!("{at}.{name}");
     positive(&f("period"), link.period)?;
-    limits::resolved(
-        &f("period"),
-        "the period",
-        link.period,
-        dt,
-        limits::MIN_STEPS_PER_PERIOD,
-    )?;
+    limits::period_resolved(&f("period"), "the period", link.period, dt)?;
     finite(&f("mean"), link.mean)?;
     finite(&f("amplitude"), link.amplitude)?;
     finite(&f("phase"), link.phase)?;
@@ -305,13 +299,7 @@ fn validate_gait(at: &str, worm: &WormSpec, gait: &GaitSpec, dt: f64) -> Result<
                 dt,
                 limits::MIN_STEPS_PER_GAIT_STEP,
             )?;
-            limits::resolved(
-                &field("period"),
-                "the period",
-                *period,
-                dt,
-                limits::MIN_STEPS_PER_PERIOD,
-            )?;
+            limits::period_resolved(&field("period"), "the period", *period, dt)?;
         }
         GaitSpec::Links(links) => {
             if links.len() != worm.points - 1 {
@@ -359,13 +347,7 @@ fn validate_gait(at: &str, worm: &WormSpec, gait: &GaitSpec, dt: f64) -> Result<
             }
             positive(&field("omega"), *omega)?;
             let period = std::f64::consts::TAU / omega;
-            limits::resolved(
-                &field("omega"),
-                "the period 2π/ω",
-                period,
-                dt,
-                limits::MIN_STEPS_PER_PERIOD,
-            )?;
+            limits::period_resolved(&field("omega"), "the period 2π/ω", period, dt)?;
         }
     }
     Ok(())

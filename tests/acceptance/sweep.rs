@@ -199,7 +199,10 @@ fn hostile_grids_are_refused_before_they_run() {
     let error = vermis::sweep::check_size(&wide, &scene).expect_err("40000 runs");
     assert!(error.contains("more than 10000 points"), "{error}");
     let long = params(&["a=1:2:5000"]);
-    let long_scene = scene.clone().with_duration(2e4).expect("a valid duration");
+    let long_scene = scene
+        .clone()
+        .with_duration(Some(2e4))
+        .expect("a valid duration");
     let error = vermis::sweep::check_size(&long, &long_scene).expect_err("1e11 steps");
     assert!(error.contains("more than the 2e9"), "{error}");
 }
