@@ -7,16 +7,20 @@
 //! - [`harmonic`]: l_j(t) = mean + amplitude·sin^p(2π(t − delay)/T + phase)
 //!   per link, held before its onset delay (Examples 2.13–2.15, the 2-point
 //!   worm of §4.5).
+//! - [`soliton`]: a travelling strain wave through the cells of the
+//!   earthworm model (spec 02 §1.4–§1.7).
 //!
 //! Both implement [`LinkProgram`], which is all the theory and the drives read.
 
 pub mod constructed;
 pub mod drive;
 pub mod harmonic;
+pub mod soliton;
 
 pub use constructed::{ConstructedGait, Wave};
 pub use drive::{Drive, MimicInput, SineForces};
 pub use harmonic::{HarmonicGait, Sine};
+pub use soliton::{Profile, Soliton};
 
 use crate::theory::{LinkProgram, LinkState};
 
@@ -25,6 +29,7 @@ use crate::theory::{LinkProgram, LinkState};
 pub enum Gait {
     Constructed(ConstructedGait),
     Harmonic(HarmonicGait),
+    Soliton(Soliton),
 }
 
 impl Gait {
@@ -32,6 +37,7 @@ impl Gait {
         match self {
             Gait::Constructed(g) => g,
             Gait::Harmonic(g) => g,
+            Gait::Soliton(g) => g,
         }
     }
 
@@ -40,6 +46,22 @@ impl Gait {
         match self {
             Gait::Constructed(g) => g.length_range(j),
             Gait::Harmonic(g) => g.links[j].range(),
+            Gait::Soliton(g) => g.length_range(),
+        }
+    }
+
+    /// How far a point typically moves in a period: the scale of its speed
+    /// times T. Constructed gaits: the stroke ε l0; harmonic ones: the largest
+    /// amplitude; strain waves: |ε̂| c T, c the phase speed.
+    pub fn stroke(&self) -> f64 {
+        match self {
+            Gait::Constructed(g) => g.data().amplitude * g.data().rest_length,
+            Gait::Harmonic(h) => h
+                .links
+                .iter()
+                .map(|l| l.amplitude.abs())
+                .fold(0.0, f64::max),
+            Gait::Soliton(s) => s.amplitude.abs() * s.phase_speed() * s.run_time(),
         }
     }
 }
@@ -62,5 +84,8 @@ impl LinkProgram for Gait {
     }
     fn periodic_from(&self) -> f64 {
         self.program().periodic_from()
+    }
+    fn time_scale(&self) -> f64 {
+        self.program().time_scale()
     }
 }

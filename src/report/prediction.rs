@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 use crate::gait::Gait;
 use crate::scene::Scene;
+use crate::theory::continuum::{Continuum, Medium, RunPrediction, SpikeSet};
 use crate::theory::thresholds::{Bump, MaximalSpeed, PeriodScan, maximal_speed, scan_period};
 use crate::theory::{LinkProgram, WormTheory, stoky};
 
@@ -35,6 +36,18 @@ pub struct WormPrediction {
     /// Per-point results, where the theory resolves every point (dynamic
     /// drives, and kinematic drive on ground other than ideal spikes).
     pub dynamic: Option<DynamicPrediction>,
+    /// Strain-wave gaits: the continuum theory (spec 02 §1).
+    pub continuum: Option<ContinuumPrediction>,
+}
+
+/// The continuum theory of a strain-wave worm (spec 02 §1.2–§1.7), per unit
+/// reference length: ρ0 = m/r, k0/r and Γ*/r for cells of length r.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContinuumPrediction {
+    /// K = the spiked cell centres.
+    pub actual: RunPrediction,
+    /// K = [0, l0], the dense limit of §1.6.
+    pub dense: RunPrediction,
 }
 
 /// Per-point results of a dynamic drive over the averaging window.
@@ -95,7 +108,7 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
                         ),
                     })
                 }
-                Gait::Harmonic(_) => None,
+                Gait::Harmonic(_) | Gait::Soliton(_) => None,
             };
             let period = gait.period();
             let settle = spec.gait_settle_time();
@@ -127,6 +140,7 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
                 has_gait: spec.gait.is_some() && scene.terrain.spiky(),
                 stoky: stoky_asymptotics(scene, spec, &gait),
                 dynamic,
+                continuum: continuum_prediction(spec, &gait, mean_load),
             }
         })
         .collect()
@@ -155,6 +169,35 @@ fn stoky_asymptotics(
         a0 * stoky::asymptotic_speed(k),
         stoky::asymptotic_actuator_power(k, k0, a0),
     ))
+}
+
+/// The continuum theory for a strain-wave gait, on the worm's spike set and on the dense one.
+fn continuum_prediction(
+    spec: &crate::scene::WormSpec,
+    gait: &Gait,
+    mean_load: f64,
+) -> Option<ContinuumPrediction> {
+    let Gait::Soliton(wave) = gait else {
+        return None;
+    };
+    let r = wave.cell_length;
+    let medium = Medium {
+        density: spec.mass / r,
+        drag: spec.drag / r,
+        load: mean_load / r,
+    };
+    let centres = spec
+        .spike_mask()
+        .iter()
+        .enumerate()
+        .filter(|(_, k)| **k)
+        .map(|(i, _)| wave.centre(i))
+        .collect();
+    let on = |spikes| Continuum::new(wave, spikes).predict(medium);
+    Some(ContinuumPrediction {
+        actual: on(SpikeSet::Points(centres)),
+        dense: on(SpikeSet::Dense),
+    })
 }
 
 /// Runs a theory that resolves every point's ground force over
@@ -264,6 +307,10 @@ impl fmt::Display for WormPrediction {
                 d.skid_fraction
             )?;
         }
+        if let Some(c) = &self.continuum {
+            continuum_lines(f, "continuum, K = the spikes", &c.actual)?;
+            continuum_lines(f, "continuum, K = [0, l0]", &c.dense)?;
+        }
         if let Some(c) = &self.closed_form {
             writeln!(
                 f,
@@ -280,6 +327,24 @@ impl fmt::Display for WormPrediction {
         }
         Ok(())
     }
+}
+
+/// One spike set's continuum prediction (per unit reference length).
+fn continuum_lines(f: &mut fmt::Formatter<'_>, title: &str, p: &RunPrediction) -> fmt::Result {
+    writeln!(f, "  {title}:")?;
+    writeln!(f, "    mean speed per run          {:>12.6}", p.mean_speed)?;
+    writeln!(
+        f,
+        "    peak head speed V0          {:>12.6}",
+        p.peak_head_speed
+    )?;
+    writeln!(
+        f,
+        "    W0 over a run               [{:.6}, {:.6}]",
+        p.com_speed_range.0, p.com_speed_range.1
+    )?;
+    writeln!(f, "    σ_min (2.80), per length    {:>12.6}", p.sigma_min)?;
+    writeln!(f, "    load needed for σ ≥ 0       {:>12.6}", p.load_needed)
 }
 
 impl WormPrediction {

@@ -37,18 +37,10 @@ impl TrackSetup {
         settle: f64,
     ) -> Self {
         let period = gait.period();
-        let (stroke, gait_step) = match gait {
-            Gait::Constructed(g) => {
-                let d = g.data();
-                (d.amplitude * d.rest_length, Some(period / d.points as f64))
-            }
-            Gait::Harmonic(h) => (
-                h.links
-                    .iter()
-                    .map(|l| l.amplitude.abs())
-                    .fold(0.0, f64::max),
-                None,
-            ),
+        let stroke = gait.stroke();
+        let gait_step = match gait {
+            Gait::Constructed(g) => Some(period / g.data().points as f64),
+            Gait::Harmonic(_) | Gait::Soliton(_) => None,
         };
         // Links held at l0 (prescribed forces): a tenth of l0 per period.
         let stroke = if stroke > 0.0 {

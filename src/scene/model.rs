@@ -5,7 +5,8 @@ use std::sync::Arc;
 
 use super::schema::*;
 use crate::gait::{
-    ConstructedGait, Drive as LinkDrive, Gait, HarmonicGait, MimicInput, Sine, SineForces, Wave,
+    ConstructedGait, Drive as LinkDrive, Gait, HarmonicGait, MimicInput, Profile, Sine, SineForces,
+    Soliton, Wave,
 };
 use crate::theory::dynamic::DynamicTheory;
 use crate::theory::dynamic::{Actuators, DynamicModel, ForceProgram};
@@ -182,14 +183,30 @@ impl WormSpec {
                         Smoothness::D2 => Bump::D2,
                     },
                 };
-                let wave = match wave {
-                    WaveSpec::HeadToTail => Wave::HeadToTail,
-                    WaveSpec::TailToHead => Wave::TailToHead,
-                };
-                Gait::Constructed(ConstructedGait::new(data, wave))
+                Gait::Constructed(ConstructedGait::new(data, wave_of(*wave)))
             }
             GaitSpec::Links(links) => Gait::Harmonic(HarmonicGait {
                 links: links.iter().map(|l| Sine::from(*l)).collect(),
+            }),
+            GaitSpec::Soliton {
+                amplitude,
+                wave_number,
+                omega,
+                direction,
+                reflect,
+                profile,
+            } => Gait::Soliton(Soliton {
+                profile: match profile {
+                    ProfileSpec::SinSquared => Profile::SinSquared,
+                    ProfileSpec::Quartic => Profile::Quartic,
+                },
+                amplitude: *amplitude,
+                wave_number: *wave_number,
+                omega: *omega,
+                direction: wave_of(*direction),
+                reflect: *reflect,
+                cells: self.points,
+                cell_length: self.rest_length,
             }),
         }
     }
@@ -303,6 +320,13 @@ impl WormSpec {
         let gait = self.gait();
         let period = gait.period();
         period * (gait.periodic_from() / period).ceil().max(1.0)
+    }
+}
+
+fn wave_of(wave: WaveSpec) -> Wave {
+    match wave {
+        WaveSpec::HeadToTail => Wave::HeadToTail,
+        WaveSpec::TailToHead => Wave::TailToHead,
     }
 }
 

@@ -250,6 +250,34 @@ pub enum GaitSpec {
     Links(Vec<SineSpec>),
     /// The inch-worm gait of spec 01 §6.2 (N = 2): l(t) = l0 [1 − amplitude (1 − cos(omega t))].
     Inchworm { amplitude: f64, omega: f64 },
+    /// A travelling strain wave ε = amplitude · p(wave_number · ξ − omega · t)
+    /// (spec 02 §1.5–§1.7) through a body of N cells of length `rest_length`,
+    /// the N points at the cell centres (the earthworm model, §1.4).
+    Soliton {
+        /// ε̂: < 0 a contraction wave, > 0 an extension wave, |ε̂| < 1.
+        amplitude: f64,
+        /// κ > 0.
+        wave_number: f64,
+        /// ω > 0.
+        omega: f64,
+        #[serde(default)]
+        direction: WaveSpec,
+        /// Reflected at the far end with a phase jump (Example 2.33).
+        #[serde(default)]
+        reflect: bool,
+        #[serde(default)]
+        profile: ProfileSpec,
+    },
+}
+
+/// The strain profile p of a `Soliton` on [−π, 0].
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+pub enum ProfileSpec {
+    /// sin² u, the book's.
+    #[default]
+    SinSquared,
+    /// 16 v² (1 − v)², v = (u + π)/π.
+    Quartic,
 }
 
 /// Direction of the resting-point wave.

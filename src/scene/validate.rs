@@ -349,8 +349,43 @@ fn validate_gait(at: &str, worm: &WormSpec, gait: &GaitSpec, dt: f64) -> Result<
             let period = std::f64::consts::TAU / omega;
             limits::period_resolved(&field("omega"), "the period 2π/ω", period, dt)?;
         }
+        GaitSpec::Soliton {
+            amplitude,
+            wave_number,
+            omega,
+            ..
+        } => validate_soliton(at, *amplitude, *wave_number, *omega, dt)?,
     }
     Ok(())
+}
+
+/// A strain wave needs |ε̂| < 1 (a material segment keeps a positive
+/// length, spec 02 §1.1: ε ∈ (−1, 1); the reflected wave has the opposite
+/// sign and cannot add to it), κ > 0 and ω > 0, and a crest passage π/ω
+/// that the time step resolves. A wave longer than the body (κ l0 ≤ π) is
+/// allowed: the gait and both theories take the general formulas, not the
+/// short-soliton closed forms.
+fn validate_soliton(
+    at: &str,
+    amplitude: f64,
+    wave_number: f64,
+    omega: f64,
+    dt: f64,
+) -> Result<(), Issue> {
+    let field = |name: &str| format!("{at}.{name}");
+    if !(amplitude.is_finite() && amplitude != 0.0 && amplitude.abs() < 1.0) {
+        return Err(Issue::new(
+            field("amplitude"),
+            format!(
+                "must be non-zero with |ε̂| < 1: the strain ε must stay in (−1, 1) so that every piece of the body keeps a positive length, got {}",
+                shown(amplitude)
+            ),
+        ));
+    }
+    positive(&field("wave_number"), wave_number)?;
+    positive(&field("omega"), omega)?;
+    let passage = crate::gait::soliton::WIDTH / omega;
+    limits::period_resolved(&field("omega"), "the crest's passage π/ω", passage, dt)
 }
 
 /// Ground-law values: forces and drag coefficients are ≥ 0 and finite; only

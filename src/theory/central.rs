@@ -11,7 +11,7 @@
 //! sub-step midpoint, then the projection w ≥ 0. It converges to the
 //! event-driven complementarity solution. Sub-steps never straddle a break
 //! point of the program (gait-step boundaries, link onsets), where σ jumps,
-//! so the scheme stays second order; at T/(N·500) its error (~1e-5
+//! so the scheme stays second order; at 1/500 of the program's time scale (the gait step T/N) its error (~1e-5
 //! relative) is far below every tolerance the simulation is held to.
 
 use std::sync::Arc;
@@ -19,7 +19,7 @@ use std::sync::Arc;
 use super::kinematics::{KinematicState, WormModel};
 use super::program::LinkProgram;
 
-/// Sub-steps per gait step (T/N). The linear part is solved exactly with σ
+/// Sub-steps per [`LinkProgram::time_scale`] (the gait step T/N of the book's gaits). The linear part is solved exactly with σ
 /// at sub-step midpoints, sub-steps end at the program's break points (where
 /// σ jumps), and a sub-step in which w reaches 0 is integrated only up to
 /// that instant. Without the last two the scheme is first order (V8's
@@ -77,11 +77,10 @@ pub struct CentralEquation {
 impl CentralEquation {
     /// Starts at t = 0 at rest (w = 0) with the head at `head`.
     pub fn new(worm: WormModel, program: Arc<dyn LinkProgram>, head: f64) -> Self {
-        let gait_step = program.period() / worm.points() as f64;
         let kinematics = KinematicState::at(program.as_ref(), &worm.spiked, 0.0);
         let sigma = kinematics.sigma(&worm);
         Self {
-            max_substep: gait_step / SUBSTEPS_PER_GAIT_STEP,
+            max_substep: program.time_scale() / SUBSTEPS_PER_GAIT_STEP,
             state: TheoryState {
                 t: 0.0,
                 w: 0.0,
@@ -108,7 +107,7 @@ impl CentralEquation {
         &self.state
     }
 
-    /// Advances the theory by `dt`, in sub-steps of at most T/(N·500) that
+    /// Advances the theory by `dt`, in sub-steps of at most 1/500 of the program's time scale that
     /// never straddle a break point of the program (see [`LinkProgram::next_break`]).
     pub fn advance(&mut self, dt: f64) {
         let start = self.state.t;

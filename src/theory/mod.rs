@@ -11,6 +11,8 @@
 //!   central equation (2.33)–(2.34) with its complementarity w ≥ 0, λ* ≥ 0,
 //!   w·λ* = 0, integrated in time. It predicts skidding phases and the motion
 //!   of every point for any mass, Stokes drag and load.
+//! - [`continuum`]: the continuous worm under a strain wave (spec 02 §1):
+//!   head speed, mean speed per run and feasibility for any spike set.
 //! - [`ground`]: the tangential ground laws (ratchet, finite spike,
 //!   anisotropic Coulomb) as bounds on the ground force of a step.
 //! - [`coulomb_block`]: one degree of freedom on Coulomb ground: the
@@ -30,6 +32,7 @@
 //! forward motion. Links are indexed 0..n in code: `links[j - 1]` is link j.
 
 pub mod central;
+pub mod continuum;
 pub mod coulomb_block;
 pub mod dynamic;
 pub mod ground;

@@ -41,6 +41,13 @@ pub trait LinkProgram: Send + Sync {
     /// The period T of the gait once every link has started.
     fn period(&self) -> f64;
 
+    /// The time over which the rates change by their own size: the gait step
+    /// T/N of the book's gaits (the default), where the resting set moves on
+    /// by one point. The central equation takes 500 sub-steps per scale.
+    fn time_scale(&self) -> f64 {
+        self.period() / (self.link_count() + 1) as f64
+    }
+
     /// The time from which the program is T-periodic (0 unless links start late).
     fn periodic_from(&self) -> f64 {
         0.0

@@ -11,6 +11,7 @@ mod hostile;
 mod physics;
 mod plugin;
 mod scenes;
+mod soliton;
 mod support;
 mod sweep;
 mod theory;
