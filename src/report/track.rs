@@ -8,6 +8,14 @@ use crate::theory::{LinkProgram, WormTheory};
 /// 1e-2 of the gait's characteristic speed (stroke / period).
 const REST_THRESHOLD: f64 = 1e-2;
 
+/// Points whose theoretical speed lies within this factor of the threshold
+/// (either way) are not judged in the resting-set comparison. Under a
+/// smooth gait (a strain wave) points come to rest and leave it gradually,
+/// so a few always sit at the threshold, where a velocity error of 1e-6 of
+/// the speed scale decides the sharp classification; with 200 cells that was
+/// most steps. Constructed gaits rest exactly or move fast and lose nothing.
+const REST_BAND: f64 = 2.0;
+
 /// What a track needs to know about the worm and its gait.
 #[derive(Clone, Debug)]
 pub struct TrackSetup {
@@ -398,7 +406,12 @@ impl WormTrack {
             }
         }
         self.rest_compared += 1;
-        if sim == resting(theory_v) {
+        let threshold = self.setup.rest_speed;
+        let undecided = |v: f64| v.abs() > threshold / REST_BAND && v.abs() < threshold * REST_BAND;
+        let theory = resting(theory_v);
+        let agree = (sim.iter().zip(&theory).zip(theory_v))
+            .all(|((sim, theory), &v)| sim == theory || undecided(v));
+        if agree {
             self.rest_equal += 1;
         }
     }
