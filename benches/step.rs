@@ -13,6 +13,8 @@
 //!   Bevy app on the shipped N = 7 scene.
 //! - `scaling`: 1–1000 worms of 7 points, one worm of 8–512 points (same
 //!   gait-step length for all, T = N/7).
+//! - `soliton_cells`: the earthworm of Example 2.32 with 8–1000 cells: the
+//!   whole session step against its drive + rapier step alone.
 
 use std::hint::black_box;
 use std::path::Path;
@@ -209,5 +211,52 @@ fn scaling(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, overhead, ratchet, ground_laws, real_time, scaling);
+/// Example 2.32's wave on a body of `cells` cells (M = 1, l0 = 1, Γ = 0.6 per length).
+fn earthworm(cells: usize) -> Scene {
+    let (m, dt) = (1.0 / cells as f64, 1e-3);
+    let duration = 0.5 * vermis::scene::limits::MAX_STEPS * dt;
+    let text = format!(
+        "(name: \"bench\", duration: {duration}, output: (sample_every: {}),
+          worms: [(name: \"w\", points: {cells}, mass: {m}, rest_length: {m}, load: {},
+                   gait: Soliton(amplitude: -0.25, wave_number: 4.71238898038469,
+                                 omega: 3.14159265358979))])",
+        duration / 1e3,
+        0.6 * m
+    );
+    Scene::parse(&text, Path::new("bench.ron")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn soliton_cells(c: &mut Criterion) {
+    let mut group = c.benchmark_group("soliton_cells");
+    group.sample_size(20);
+    for cells in [8, 50, 200, 1000] {
+        let mut s = warmed_up(earthworm(cells));
+        group.throughput(Throughput::Elements(cells as u64));
+        group.bench_with_input(BenchmarkId::new("session_step", cells), &cells, |b, _| {
+            b.iter(|| black_box(&mut s).advance())
+        });
+        let mut world = warmed_up(earthworm(cells)).world;
+        group.bench_with_input(
+            BenchmarkId::new("drive_and_rapier_step", cells),
+            &cells,
+            |b, _| {
+                b.iter(|| {
+                    world.apply_drives();
+                    world.step();
+                })
+            },
+        );
+    }
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    overhead,
+    ratchet,
+    ground_laws,
+    real_time,
+    scaling,
+    soliton_cells
+);
 criterion_main!(benches);

@@ -181,32 +181,31 @@ impl Soliton {
             .sum()
     }
 
+    /// ∫_0^ξ ε dη up to a constant, and its first two time derivatives:
+    /// differences of it are exact strain integrals. With u = κ d(ξ) − φ,
+    /// ∫ Π(u) dξ = ±F(u)/κ, + for d(ξ) = ξ, − for d(ξ) = l0 − ξ; ∂u/∂t = −ω.
+    fn primitive(&self, xi: f64, t: f64) -> LinkState {
+        let (k, w) = (self.wave_number, self.omega);
+        let mut state = LinkState::default();
+        for c in self.components(t) {
+            let u = self.argument(&c, xi);
+            let orientation = match c.direction {
+                Wave::HeadToTail => 1.0,
+                Wave::TailToHead => -1.0,
+            };
+            let scale = orientation * c.sign * self.amplitude / k;
+            let (p, dp) = self.profile.value(u);
+            state.length += scale * self.profile.antiderivative(u);
+            state.rate -= scale * w * p;
+            state.accel += scale * w * w * dp;
+        }
+        state
+    }
+
     /// ∫_a^b (1 + ε) dξ and its first two time derivatives: the current length
     /// of the material segment [a, b] (a < b).
     pub fn segment(&self, a: f64, b: f64, t: f64) -> LinkState {
-        let (k, w, eps) = (self.wave_number, self.omega, self.amplitude);
-        let mut state = LinkState {
-            length: b - a,
-            rate: 0.0,
-            accel: 0.0,
-        };
-        for c in self.components(t) {
-            let (ua, ub) = (self.argument(&c, a), self.argument(&c, b));
-            // dξ = ±du/κ; the orientation flips the integral's limits.
-            let (lo, hi) = match c.direction {
-                Wave::HeadToTail => (ua, ub),
-                Wave::TailToHead => (ub, ua),
-            };
-            let (p_lo, dp_lo) = self.profile.value(lo);
-            let (p_hi, dp_hi) = self.profile.value(hi);
-            let scale = c.sign * eps;
-            let area = self.profile.antiderivative(hi) - self.profile.antiderivative(lo);
-            state.length += scale * area / k;
-            // ∂u/∂t = −ω at both limits.
-            state.rate -= scale * (w / k) * (p_hi - p_lo);
-            state.accel += scale * (w * w / k) * (dp_hi - dp_lo);
-        }
-        state
+        difference(b - a, self.primitive(a, t), self.primitive(b, t))
     }
 
     /// The range [min, max] of any segment of length r (a link, or a cell)
@@ -239,6 +238,15 @@ impl Soliton {
     }
 }
 
+/// The segment state from the primitives at its two ends.
+fn difference(length: f64, from: LinkState, to: LinkState) -> LinkState {
+    LinkState {
+        length: length + to.length - from.length,
+        rate: to.rate - from.rate,
+        accel: to.accel - from.accel,
+    }
+}
+
 impl LinkProgram for Soliton {
     fn link_count(&self) -> usize {
         self.cells - 1
@@ -249,14 +257,27 @@ impl LinkProgram for Soliton {
         self.segment(self.centre(j), self.centre(j + 1), t)
     }
 
+    /// Every link from one primitive per cell centre (half the work of
+    /// evaluating the links one by one, which the theory does several times a step).
+    fn links(&self, t: f64, out: &mut Vec<LinkState>) {
+        out.clear();
+        let mut before = self.primitive(self.centre(0), t);
+        for i in 1..self.cells {
+            let after = self.primitive(self.centre(i), t);
+            out.push(difference(self.cell_length, before, after));
+            before = after;
+        }
+    }
+
     fn period(&self) -> f64 {
         self.run_time()
     }
 
-    /// The wave's passage over one crest, π/ω, over 10: the program's rates
-    /// change on this scale whatever the number of cells, so the theory's
-    /// sub-steps do not shrink as cells are added.
+    /// A quarter of the crest's passage π/ω: the program's rates change on
+    /// this scale whatever the number of cells, so the theory's sub-steps do
+    /// not shrink as cells are added. (The central equation then agrees with
+    /// the continuum on the cell centres to 2e-7; at π/ω, 9e-7.)
     fn time_scale(&self) -> f64 {
-        0.1 * WIDTH / self.omega
+        0.25 * WIDTH / self.omega
     }
 }

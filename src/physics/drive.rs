@@ -37,9 +37,11 @@ pub fn drive_links(
     bodies: &RigidBodySet,
     joints: &mut ImpulseJointSet,
 ) {
-    for (j, &handle) in worm.links.iter().enumerate() {
+    let mut targets = Vec::with_capacity(worm.links.len());
+    program.links(t_next, &mut targets);
+    for ((j, &handle), target) in worm.links.iter().enumerate().zip(&targets) {
         let length = x_of(bodies, worm.points[j]) - x_of(bodies, worm.points[j + 1]);
-        let target = program.link(j, t_next).length;
+        let target = target.length;
         if let Some(joint) = joints.get_mut(handle, false) {
             joint
                 .data
