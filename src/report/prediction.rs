@@ -6,7 +6,7 @@ use std::fmt;
 use std::sync::Arc;
 
 use crate::gait::Gait;
-use crate::scene::Scene;
+use crate::scene::{Scene, limits};
 use crate::theory::continuum::{Continuum, Medium, RunPrediction, SpikeSet};
 use crate::theory::thresholds::{Bump, MaximalSpeed, PeriodScan, maximal_speed, scan_period};
 use crate::theory::{LinkProgram, WormTheory, stoky};
@@ -112,7 +112,7 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
             };
             let period = gait.period();
             let settle = spec.gait_settle_time();
-            let periods = ((scene.duration - settle) / period).floor().max(1.0);
+            let periods = limits::whole_periods(scene.duration - settle, period).max(1.0);
             let span = periods * period;
             let (mean_speed, dynamic) = match scene.worm_theory(w, &gait) {
                 WormTheory::Kinematic(mut theory) => {
@@ -272,7 +272,7 @@ impl fmt::Display for WormPrediction {
         }
         writeln!(
             f,
-            "  mean speed of the theory      {:>12.6}   (t = {} to {})",
+            "  mean speed of the theory      {:>12.6}   (t = {:.4} to {:.4})",
             self.mean_speed, self.window.0, self.window.1
         )?;
         if let Some((speed, power)) = self.stoky {

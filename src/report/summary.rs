@@ -204,7 +204,8 @@ impl Report {
             self.scene,
             self.steps,
             self.dt,
-            self.duration,
+            // steps · dt, shown without its last-bit rounding (5.1, not 5.1000000000000005).
+            (self.duration * 1e9).round() / 1e9,
             self.wall_seconds,
             self.real_time_factor
         );

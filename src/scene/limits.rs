@@ -131,6 +131,16 @@ pub fn period_resolved(field: &str, what: &str, period: f64, dt: f64) -> Result<
     resolved(field, what, period, dt, MIN_STEPS_PER_PERIOD)
 }
 
+/// Relative slack when counting whole periods in a duration: a period
+/// computed from decimals (a wave's run (κ l0 + π)/ω) can come out 1e-15
+/// longer than the duration's multiple the user wrote.
+pub const PERIOD_SLACK: f64 = 1e-9;
+
+/// The number of whole periods of `period` in `span`, up to [`PERIOD_SLACK`].
+pub fn whole_periods(span: f64, period: f64) -> f64 {
+    (span / period + PERIOD_SLACK).floor()
+}
+
 /// The number of gait periods of `period` in the run.
 pub fn periods(field: &str, duration: f64, period: f64) -> Result<(), Issue> {
     let count = duration / period;

@@ -272,6 +272,7 @@ pub enum GaitSpec {
 
 /// The strain profile p of a `Soliton` on [−π, 0].
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename = "Profile")]
 pub enum ProfileSpec {
     /// sin² u, the book's.
     #[default]

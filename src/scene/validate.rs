@@ -143,7 +143,9 @@ fn validate_worm(at: &str, worm: &WormSpec, scene: &Scene) -> Result<(), Issue> 
     let settle = worm.gait_settle_time();
     let period = worm.gait().period();
     limits::periods("duration", duration, period)?;
-    if duration < settle + period {
+    // Relative slack: a period computed from rounded decimals (κ l0/ω of
+    // 4.71238898038469/3.14159265358979) may exceed the one the user meant.
+    if duration < (settle + period) * (1.0 - limits::PERIOD_SLACK) {
         return Err(Issue::new(
             "duration",
             format!(

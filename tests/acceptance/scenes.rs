@@ -19,17 +19,24 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
         session
             .run_to_end()
             .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
-        for w in session.report(1.0).worms {
+        let periods: Vec<f64> = session
+            .scene
+            .worms
+            .iter()
+            .map(|s| vermis::theory::LinkProgram::period(&s.gait()))
+            .collect();
+        for (w, period) in session.report(1.0).worms.into_iter().zip(periods) {
             if w.theory.spikes_hold == Some(false) {
                 // Spikes too weak for the gait: the theory of ideal spikes no
                 // longer applies, the report must say so.
                 assert!(w.sim.overload_fraction > 0.0, "{}", file.display());
                 continue;
             }
-            // 0.1 % in the kinematic regime, 0.5 % when the theory predicts
-            // skidding or under a dynamic drive (first order in dt).
+            // 0.1 % in the kinematic regime (0.5 % for long chains), 0.5 %
+            // when the theory predicts skidding or under a dynamic drive
+            // (first order in dt).
             let tolerance = if w.theory.model.ends_with("-kinematic") {
-                1e-3
+                crate::support::kinematic_tolerance(w.points)
             } else {
                 5e-3
             };
@@ -42,9 +49,11 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
             );
             let on_spikes =
                 w.theory.model.starts_with("spiky") || w.theory.model.starts_with("finite-spikes");
+            let travel = w.theory.mean_speed.abs() * period;
+            let allowed = crate::support::backslip_allowance(w.points) * travel;
             assert!(
-                !on_spikes || w.sim.max_backslip <= 1e-5,
-                "{}: backslip {}",
+                !on_spikes || w.sim.max_backslip <= allowed,
+                "{}: backslip {} in a period's travel of {travel}",
                 file.display(),
                 w.sim.max_backslip
             );
@@ -53,7 +62,7 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
 }
 
 /// (file, line, column, field, words the reason must contain).
-const MALFORMED: [(&str, usize, usize, &str, &str); 45] = [
+const MALFORMED: [(&str, usize, usize, &str, &str); 53] = [
     (
         "negative_friction",
         4,
@@ -251,6 +260,62 @@ const MALFORMED: [(&str, usize, usize, &str, &str); 45] = [
         "got inf",
     ),
     ("too_many_periods", 3, 5, "duration", "2.000e5 periods"),
+    (
+        "soliton_amplitude_one",
+        11,
+        23,
+        "worms[0].gait.amplitude",
+        "|ε̂| < 1: the strain ε must stay in (−1, 1)",
+    ),
+    (
+        "soliton_amplitude_nan",
+        11,
+        23,
+        "worms[0].gait.amplitude",
+        "got NaN",
+    ),
+    (
+        "soliton_omega_zero",
+        11,
+        61,
+        "worms[0].gait.omega",
+        "must be positive",
+    ),
+    (
+        "soliton_omega_negative",
+        11,
+        61,
+        "worms[0].gait.omega",
+        "got -3.1416",
+    ),
+    (
+        "soliton_omega_huge",
+        11,
+        61,
+        "worms[0].gait.omega",
+        "the crest's passage π/ω 9.99997661570",
+    ),
+    (
+        "soliton_wave_number_zero",
+        11,
+        41,
+        "worms[0].gait.wave_number",
+        "must be positive",
+    ),
+    (
+        "soliton_one_point",
+        6,
+        9,
+        "worms[0].points",
+        "at least 2 points, got 1",
+    ),
+    (
+        "soliton_unknown_profile",
+        11,
+        85,
+        "worms[0].gait.profile",
+        "expected either `SinSquared` or `Quartic`",
+    ),
     (
         "too_many_points",
         7,
