@@ -1,7 +1,9 @@
 //! Live plots (egui_plot) of simulation against theory, in the manner of the
-//! book's figures: x_i(t) solid and dashed (Fig. 2.14), the centre-of-mass
-//! speed against the theory's mean, σ(t) with its zero line and skidding
-//! intervals shaded (Fig. 2.10), and the spike resultant.
+//! book's figures: x_i(t) solid and dashed (Fig. 2.14), or for a strain-wave
+//! worm the space–time picture of material points and spikes (Figs.
+//! 2.32–2.35), the centre-of-mass speed against the theory's mean, σ(t) with
+//! its zero line and skidding intervals shaded (Fig. 2.10), and the spike
+//! resultant.
 
 use bevy_egui::egui;
 use egui_plot::{FilledArea, HLine, Legend, Line, LineStyle, Plot, PlotPoints};
@@ -28,8 +30,17 @@ pub fn bottom_panel(viewport: &mut egui::Ui, sim: &Simulation) {
     egui::Panel::bottom("vermis-plots")
         .exact_size(super::view::BOTTOM_PANEL)
         .show(viewport, |ui| {
+            let strain_wave = matches!(
+                session.world.worms.first().map(|w| w.gait.as_ref()),
+                Some(crate::gait::Gait::Soliton(_))
+            );
             ui.columns(4, |columns| {
-                positions(&mut columns[0], &shown);
+                if strain_wave {
+                    let spiked = &session.tracks[0].setup().spiked;
+                    space_time(&mut columns[0], &shown, spiked);
+                } else {
+                    positions(&mut columns[0], &shown);
+                }
                 speed(&mut columns[1], &shown, mean_speed);
                 sigma(&mut columns[2], &shown);
                 spike_forces(&mut columns[3], &shown);
@@ -69,6 +80,50 @@ fn positions(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
             );
         }
     });
+}
+
+/// Material points traced per space–time plot: a dozen, head and tail included.
+const TRACED: usize = 12;
+/// Body outlines drawn per space–time plot (one per run of the wave roughly).
+const OUTLINES: usize = 16;
+
+/// The book's space–time picture (Figs. 2.32–2.35): time upward, a dozen
+/// material points as solid lines, the spiked points dashed (all of them
+/// when there are a few; the traced ones when every point is spiked), and
+/// the body from tail to head at regular times.
+fn space_time(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)], spiked: &[bool]) {
+    ui.label("space–time: material points solid, spikes dashed");
+    let points = spiked.len();
+    let step = points.div_ceil(TRACED).max(1);
+    let traced: Vec<usize> = (0..points).step_by(step).chain([points - 1]).collect();
+    let few_spikes = spiked.iter().filter(|k| **k).count() <= TRACED;
+    let path = |i: usize| -> PlotPoints<'static> {
+        shown
+            .iter()
+            .map(|(t, row)| [row[0].sim.positions[i], *t])
+            .collect::<Vec<[f64; 2]>>()
+            .into()
+    };
+    Plot::new("space-time")
+        .allow_scroll(false)
+        .show(ui, |plot| {
+            for &i in &traced {
+                plot.line(Line::new(format!("ξ{i}"), path(i)).color(egui::Color32::LIGHT_BLUE));
+            }
+            for i in (0..points).filter(|&i| spiked[i] && (few_spikes || traced.contains(&i))) {
+                plot.line(
+                    Line::new(format!("spike {i}"), path(i))
+                        .color(egui::Color32::from_rgb(120, 230, 140))
+                        .style(LineStyle::dashed_loose()),
+                );
+            }
+            let every = (shown.len() / OUTLINES).max(1);
+            for (t, row) in shown.iter().step_by(every) {
+                let x = &row[0].sim.positions;
+                let outline = vec![[x[points - 1], *t], [x[0], *t]];
+                plot.line(Line::new("body", PlotPoints::from(outline)).color(egui::Color32::GRAY));
+            }
+        });
 }
 
 fn speed(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)], kinematic_mean: f64) {

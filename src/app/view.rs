@@ -1,7 +1,10 @@
 //! The worm view: terrain, mass points and spikes, links as actuators, the
 //! resting/sliding mode at a glance, the centre of mass, and the theory's
-//! ghost worm beside the simulated one. Drawn with gizmos in the scene's
-//! length units; the camera follows the worm, zooms and pans.
+//! ghost worm beside the simulated one. A worm driven by a strain wave is
+//! drawn as one continuous body instead, each cell shaded by its strain and
+//! as thick as its area requires, so the wave is seen running through it.
+//! Drawn with gizmos in the scene's length units; the camera follows the
+//! worm, zooms and pans.
 
 use bevy::camera::ScalingMode;
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll};
@@ -9,6 +12,8 @@ use bevy::prelude::*;
 use bevy_egui::input::egui_wants_any_pointer_input;
 
 use super::AppState;
+use crate::gait::Gait;
+use crate::physics::world::SimWorm;
 use crate::plugin::Simulation;
 
 /// Colours: resting points, sliding points, links (contracted → extended), ghost.
@@ -16,6 +21,8 @@ const RESTING: Color = Color::srgb(0.30, 0.85, 0.45);
 const SLIDING: Color = Color::srgb(1.00, 0.60, 0.15);
 const SHORT: Color = Color::srgb(0.35, 0.55, 1.00);
 const LONG: Color = Color::srgb(1.00, 0.35, 0.35);
+/// A relaxed cell of a continuous body.
+const RELAXED: Color = Color::srgb(0.62, 0.60, 0.64);
 const GHOST: Color = Color::srgba(0.85, 0.85, 0.95, 0.45);
 const GROUND: Color = Color::srgb(0.55, 0.50, 0.42);
 /// Patches under the ground line: ice (no grip), friction laws, viscous ground.
@@ -55,13 +62,7 @@ impl Plugin for ViewPlugin {
 struct WorldCamera;
 
 fn spawn_camera(mut commands: Commands, sim: Res<Simulation>) {
-    let l0 = sim
-        .0
-        .world
-        .worms
-        .iter()
-        .map(|w| w.rest_length)
-        .fold(0.0, f64::max) as f32;
+    let l0 = sim.0.world.worms.iter().map(view_unit).fold(0.0, f32::max);
     // About 11 rest lengths across the window: a 7-point worm and room to move.
     let projection = OrthographicProjection {
         scaling_mode: ScalingMode::FixedHorizontal {
@@ -119,11 +120,21 @@ fn follow(
     };
     let per_pixel = world_per_pixel(ortho, window.width());
     let m = sim.0.world.measure(0);
-    let l0 = sim.0.world.worms[0].rest_length as f32;
+    let l0 = view_unit(&sim.0.world.worms[0]);
     let worm = to_view(m.centre_of_mass() as f32, 0.3 * l0, inclination(&sim));
     let target = worm + Vec2::new(0.5 * SIDE_PANEL, -0.5 * BOTTOM_PANEL) * per_pixel;
     camera.translation.x += 0.2 * (target.x - camera.translation.x);
     camera.translation.y += 0.2 * (target.y - camera.translation.y);
+}
+
+/// The length the drawing scales with: a link's rest length, or for a
+/// strain-wave worm of many cells a seventh of its body, so that any body
+/// fills the view as a seven-point worm does.
+fn view_unit(worm: &SimWorm) -> f32 {
+    match worm.gait.as_ref() {
+        Gait::Soliton(wave) => (wave.body_length() / 7.0) as f32,
+        _ => worm.rest_length as f32,
+    }
 }
 
 fn inclination(sim: &Simulation) -> f32 {
@@ -142,7 +153,7 @@ fn draw(sim: Res<Simulation>, camera: Single<&Transform, With<WorldCamera>>, mut
         .rotate(camera.translation.truncate())
         .x;
     for (w, worm) in session.world.worms.iter().enumerate() {
-        let l0 = worm.rest_length as f32;
+        let l0 = view_unit(worm);
         let lane = -(w as f32) * LANE * l0;
         let ground = |x: f32| to_view(x, lane, beta);
         gizmos.line_2d(
@@ -170,30 +181,23 @@ fn draw(sim: Res<Simulation>, camera: Single<&Transform, With<WorldCamera>>, mut
         let height = worm.support_height as f32 + lane;
         let rest_speed = session.tracks[w].setup().rest_speed;
         let spiked = &session.tracks[w].setup().spiked;
-        let radius = 0.07 * l0;
-        for pair in m.positions.windows(2) {
-            let (a, b) = (pair[0] as f32, pair[1] as f32);
-            // Blue when contracted, red when extended (±10 % of l0 spans the scale).
-            let stretch = ((a - b) / l0 - 1.0) * 5.0;
-            let color = SHORT.mix(&LONG, (0.5 + stretch).clamp(0.0, 1.0));
-            draw_actuator(
-                &mut gizmos,
-                to_view(b, height, beta),
-                to_view(a, height, beta),
-                radius,
-                color,
-            );
+        let cell = worm.rest_length as f32;
+        let radius = 0.07 * l0.min(3.0 * cell);
+        let body = Body {
+            height,
+            lane,
+            beta,
+            l0,
+            cell,
+        };
+        let resting = |i: usize| spiked[i] && m.velocities[i].abs() < rest_speed;
+        match worm.gait.as_ref() {
+            Gait::Soliton(wave) => body.continuous(&mut gizmos, &m.positions, wave.amplitude),
+            _ => body.actuators(&mut gizmos, &m.positions, radius, &resting),
         }
         for (i, &x) in m.positions.iter().enumerate() {
-            let x = x as f32;
-            let resting = spiked[i] && m.velocities[i].abs() < rest_speed;
-            let color = if resting { RESTING } else { SLIDING };
-            gizmos.circle_2d(to_view(x, height, beta), radius, color);
             if spiked[i] {
-                // The spike: a barb pointing backward, which is the way it digs in.
-                let tip = to_view(x - 0.12 * l0, lane, beta);
-                gizmos.line_2d(to_view(x, height - radius, beta), tip, color);
-                gizmos.line_2d(tip, to_view(x + 0.02 * l0, lane, beta), color);
+                body.spike(&mut gizmos, x as f32, radius, resting(i));
             }
         }
         let com = m.centre_of_mass() as f32;
@@ -215,6 +219,105 @@ fn draw(sim: Res<Simulation>, camera: Single<&Transform, With<WorldCamera>>, mut
             0.1 * l0,
             GHOST,
         );
+    }
+}
+
+/// Where one worm is drawn: its support height and lane, the slope, the
+/// drawing's length unit and the worm's rest length.
+struct Body {
+    height: f32,
+    lane: f32,
+    beta: f32,
+    l0: f32,
+    cell: f32,
+}
+
+impl Body {
+    fn at(&self, x: f32, y: f32) -> Vec2 {
+        to_view(x, y, self.beta)
+    }
+
+    /// Points as circles (green resting, orange sliding) and links as actuators.
+    fn actuators(
+        &self,
+        gizmos: &mut Gizmos,
+        x: &[f64],
+        radius: f32,
+        resting: &dyn Fn(usize) -> bool,
+    ) {
+        for pair in x.windows(2) {
+            let (a, b) = (pair[0] as f32, pair[1] as f32);
+            // Blue when contracted, red when extended (±10 % of l0 spans the scale).
+            let stretch = ((a - b) / self.l0 - 1.0) * 5.0;
+            let color = SHORT.mix(&LONG, (0.5 + stretch).clamp(0.0, 1.0));
+            let (rear, front) = (self.at(b, self.height), self.at(a, self.height));
+            draw_actuator(gizmos, rear, front, radius, color);
+        }
+        for (i, &x) in x.iter().enumerate() {
+            let color = if resting(i) { RESTING } else { SLIDING };
+            gizmos.circle_2d(self.at(x as f32, self.height), radius, color);
+        }
+    }
+
+    /// The body as one band: cell i spans the midpoints to its neighbours
+    /// (half a link beyond the end centres), its strain ε = length/r − 1
+    /// colours it from blue (contracted by |ε̂|) to red (extended by |ε̂|),
+    /// and its thickness is inversely proportional to its length: a cell
+    /// keeps its area, as a fluid-filled segment keeps its volume.
+    fn continuous(&self, gizmos: &mut Gizmos, x: &[f64], amplitude: f64) {
+        let x: Vec<f32> = x.iter().map(|&x| x as f32).collect();
+        let n = x.len();
+        let edge = |i: usize| match i {
+            0 => x[0] + 0.5 * (x[0] - x[1]),
+            _ if i == n => x[n - 1] - 0.5 * (x[n - 2] - x[n - 1]),
+            _ => 0.5 * (x[i - 1] + x[i]),
+        };
+        let thickness = 0.25 * self.l0;
+        let scale = amplitude.abs().max(1e-3) as f32;
+        let (mut top, mut bottom) = (Vec::with_capacity(n + 1), Vec::with_capacity(n + 1));
+        for i in 0..n {
+            let (front, rear) = (edge(i), edge(i + 1));
+            let length = (front - rear).max(1e-6 * self.cell);
+            let strain = length / self.cell - 1.0;
+            let color = strain_color((strain / scale).clamp(-1.0, 1.0));
+            let half = 0.5 * thickness * self.cell / length;
+            let (y0, y1) = (
+                self.height + 0.2 * thickness - half,
+                self.height + 0.2 * thickness + half,
+            );
+            // Fill the cell with vertical strokes: three, or more for long cells.
+            let strokes = 3.max((40.0 * length / self.l0) as usize);
+            for k in 0..=strokes {
+                let xs = rear + (front - rear) * k as f32 / strokes as f32;
+                gizmos.line_2d(self.at(xs, y0), self.at(xs, y1), color);
+            }
+            top.push(self.at(front, y1));
+            bottom.push(self.at(front, y0));
+            if i + 1 == n {
+                top.push(self.at(rear, y1));
+                bottom.push(self.at(rear, y0));
+            }
+        }
+        gizmos.linestrip_2d(top, Color::WHITE);
+        gizmos.linestrip_2d(bottom, Color::WHITE);
+    }
+
+    /// A spike: a barb pointing backward, the way it digs in, green while it rests.
+    fn spike(&self, gizmos: &mut Gizmos, x: f32, radius: f32, resting: bool) {
+        let color = if resting { RESTING } else { SLIDING };
+        let size = self.l0.min(3.0 * self.cell);
+        let tip = self.at(x - 0.12 * size, self.lane);
+        gizmos.line_2d(self.at(x, self.height - radius), tip, color);
+        gizmos.line_2d(tip, self.at(x + 0.02 * size, self.lane), color);
+    }
+}
+
+/// Blue at full contraction (−1), grey at rest (0), red at full extension (+1).
+fn strain_color(relative: f32) -> Color {
+    if relative < 0.0 {
+        RELAXED.mix(&SHORT, -relative)
+    } else {
+        RELAXED.mix(&LONG, relative)
     }
 }
 
