@@ -1,7 +1,7 @@
 //! Ground laws as a rapier contact modifier (`PhysicsHooks::modify_solver_contacts`).
 //!
 //! **Ideal spike (ratchet, spec 01 (2.2), (2.12)).** Each spiked point has a
-//! small *spike collider* that reaches slightly below its support, so it is
+//! small *spike collider* that reaches slightly into the ground, so it is
 //! always in contact with the ground. The hook turns that contact into a
 //! one-sided velocity constraint along the ground's forward tangent:
 //!
@@ -16,8 +16,9 @@
 //!   if positive, a speculative gap that lets the point slip back.
 //! - friction and restitution are 0: the ratchet is the whole tangential law.
 //!
-//! The support colliders carry the weight and are frictionless, so a point
-//! that has no spike (not in K) feels no tangential ground force at all.
+//! The ground carries the weight through a lock of the points' normal
+//! translation ([`super::worm`]), which does nothing along the ground, so a
+//! point that has no spike (not in K) feels no tangential ground force at all.
 //!
 //! With friction patches the hook looks up the law under the spike's body
 //! and drops the contact where the ground is not a ratchet.

@@ -145,7 +145,7 @@ impl PhysicsWorld {
                 GROUND_CONTACT_DAMPING,
             ),
             length_unit,
-            // No CCD: points move a fraction of their support per step and
+            // No CCD: points move a fraction of a rest length per step and
             // rest on a half-space, which cannot be tunnelled through, but
             // their spike balls are small enough that rapier counted a
             // 200-cell worm's points as fast and swept them (4 % of its step).

@@ -1,7 +1,14 @@
 //! Builds one worm in a rapier world: a dynamic body per mass point, a
-//! prismatic joint per link, support colliders, and per point the ground
-//! law's constraint: a spike collider (ratchet) or a ground friction joint
-//! (Coulomb laws, see [`super::ground`]).
+//! prismatic joint per link, and per point the ground law's constraint: a
+//! spike collider (ratchet) or a ground friction joint (Coulomb laws, see
+//! [`super::ground`]).
+//!
+//! On flat ground and straight slopes the ground carries the points by a
+//! lock of their translation normal to it: the normal reaction is the lock's
+//! and does nothing along the ground (the tangential part of a slope's
+//! gravity still acts). Frictionless support balls did the same job with a
+//! contact each; the lock gives the same trajectories bit for bit and spares
+//! the narrow phase and the solver half their ground contacts.
 
 use rapier2d::prelude::*;
 
@@ -13,7 +20,7 @@ pub const GROUND_GROUP: Group = Group::GROUP_1;
 /// Collision group of all worm colliders: they touch the ground, never each other.
 pub const WORM_GROUP: Group = Group::GROUP_2;
 
-/// Support ball radius, relative to the rest length.
+/// Height of a point's centre above the ground, relative to the rest length.
 const SUPPORT_RADIUS: f64 = 0.05;
 /// Spike ball radius, relative to the rest length.
 const SPIKE_RADIUS: f64 = 0.0125;
@@ -96,18 +103,11 @@ pub fn build(
     for (&x, &contact) in layout.positions.iter().zip(layout.contact) {
         let body = RigidBodyBuilder::dynamic()
             .translation(Vector::new(x, radius))
-            .lock_rotations()
+            .locked_axes(LockedAxes::ROTATION_LOCKED | LockedAxes::TRANSLATION_LOCKED_Y)
             .additional_mass(layout.mass)
             .can_sleep(false)
             .build();
         let handle = bodies.insert(body);
-        let support = ColliderBuilder::ball(radius)
-            .density(0.0)
-            .friction(0.0)
-            .friction_combine_rule(CoefficientCombineRule::Min)
-            .restitution(0.0)
-            .collision_groups(groups);
-        colliders.insert_with_parent(support, handle, bodies);
         let spike = (contact && ratchet_somewhere).then(|| {
             let r = SPIKE_RADIUS * l0;
             let spike = ColliderBuilder::ball(r)
