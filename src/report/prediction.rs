@@ -338,6 +338,8 @@ fn continuum_lines(f: &mut fmt::Formatter<'_>, title: &str, p: &RunPrediction) -
         "    peak head speed V0          {:>12.6}",
         p.peak_head_speed
     )?;
+    let course: Vec<String> = p.head_speeds.iter().map(|v| format!("{v:.4}")).collect();
+    writeln!(f, "    V0 at t = 0, T/8, …, T      [{}]", course.join(", "))?;
     writeln!(
         f,
         "    W0 over a run               [{:.6}, {:.6}]",

@@ -41,6 +41,8 @@ pub struct RunPrediction {
     pub mean_speed: f64,
     /// max V0 over the run.
     pub peak_head_speed: f64,
+    /// V0 at t = k T/8, k = 0..=8: the head speed's course over a run.
+    pub head_speeds: [f64; 9],
     /// The range of W0 over the run.
     pub com_speed_range: (f64, f64),
     /// min σ over the run with the medium's load.
@@ -160,6 +162,7 @@ impl<'a> Continuum<'a> {
         RunPrediction {
             mean_speed: self.mean_speed(),
             peak_head_speed: peak,
+            head_speeds: std::array::from_fn(|k| self.head_speed(run * k as f64 / 8.0)),
             com_speed_range: range,
             sigma_min: medium.load - needed,
             load_needed: needed.max(0.0),
