@@ -16,7 +16,8 @@ use vermis::report::prediction::predict;
 use vermis::report::write::{slug, write_report, write_trajectory};
 use vermis::scene::Scene;
 use vermis::scene::overrides::set_number;
-use vermis::sweep::{SweepParam, csv as sweep_csv, grid, plot as plot_sweep, run_sweep};
+use vermis::sweep::shard::{self, Manifest};
+use vermis::sweep::{Shard, SweepParam, csv as sweep_csv, grid, plot as plot_sweep, run_sweep};
 
 #[derive(Parser)]
 #[command(
@@ -77,6 +78,19 @@ enum Command {
         /// Output directory (default: out/<scene name>).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Run only grid points I, I+N, I+2N, … (1 ≤ I ≤ N), for a cluster's
+        /// job array; join the shards with `vermis sweep-merge`.
+        #[arg(long, value_name = "I/N")]
+        shard: Option<String>,
+    },
+    /// Join the shards of one sweep into DIR/sweep.csv and DIR/sweep.png.
+    SweepMerge {
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+        /// The shards' output directories (each with sweep.csv and sweep.json).
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
     },
     /// Print the analytic prediction for a scene, without simulating it.
     Theory {
@@ -127,7 +141,9 @@ fn main() -> ExitCode {
             params,
             duration,
             out,
-        } => sweep(&scene, &params, duration, out),
+            shard,
+        } => sweep(&scene, &params, duration, out, shard.as_deref()),
+        Command::SweepMerge { out, shards } => sweep_merge(&out, &shards),
         Command::Theory { scene, duration } => load(&scene, duration).map(|scene| {
             emit(
                 &predict(&scene)
@@ -221,6 +237,7 @@ fn sweep(
     specs: &[String],
     duration: Option<f64>,
     out: Option<PathBuf>,
+    shard: Option<&str>,
 ) -> Result<(), Failure> {
     let scene = load(path, duration)?;
     let text = std::fs::read_to_string(path)
@@ -230,6 +247,9 @@ fn sweep(
         .map(|s| SweepParam::parse(s))
         .collect::<Result<Vec<_>, _>>()
         .map_err(Failure::BadInput)?;
+    let shard = shard
+        .map_or(Ok(Shard::WHOLE), Shard::parse)
+        .map_err(Failure::BadInput)?;
     vermis::sweep::check_size(&params, &scene).map_err(Failure::BadInput)?;
     // A path that names no number is an error of the command, not of one grid point.
     for p in &params {
@@ -237,22 +257,63 @@ fn sweep(
             .map_err(|e| Failure::BadInput(format!("--param {}: {e}", p.path)))?;
     }
     let out = output_dir(&scene, out)?;
-    let runs = grid(&params).len() as u64;
+    let runs = (1..=grid(&params).len()).filter(|r| shard.owns(*r)).count() as u64;
     let bar = progress_bar(runs, "{bar:40} {pos}/{len} runs, ETA {eta}");
-    let rows = run_sweep(&text, path, &params, duration, &|| bar.inc(1));
+    let rows = run_sweep(&text, path, &params, duration, shard, &|| bar.inc(1));
     bar.finish_and_clear();
-    let csv_path = out.join("sweep.csv");
-    std::fs::write(&csv_path, sweep_csv(&params, &rows)).map_err(write_error(&csv_path))?;
-    let png_path = out.join("sweep.png");
-    plot_sweep(&text, path, &params, duration, &rows, &png_path).map_err(write_error(&png_path))?;
+    let manifest = Manifest::new(path, &text, &params, duration, shard);
+    let written = write_sweep(&out, &manifest, &rows, shard == Shard::WHOLE)?;
     let failed = rows.iter().filter(|r| r.result.is_err()).count();
     emit(&format!(
-        "{runs} runs ({failed} rows with errors) on {} threads; wrote {} and {}\n",
+        "{runs} runs ({failed} rows with errors) on {} threads; wrote {written}\n",
         rayon::current_num_threads(),
-        csv_path.display(),
-        png_path.display()
     ));
     Ok(())
+}
+
+/// `vermis sweep-merge`: the shards' rows in grid order, and the plot.
+fn sweep_merge(out: &Path, shards: &[PathBuf]) -> Result<(), Failure> {
+    let (manifest, rows) = vermis::sweep::shard::merge(shards).map_err(Failure::BadInput)?;
+    std::fs::create_dir_all(out).map_err(write_error(out))?;
+    let whole = Manifest {
+        shard: Shard::WHOLE,
+        ..manifest
+    };
+    let written = write_sweep(out, &whole, &rows, true)?;
+    emit(&format!(
+        "merged {} shards, {} rows; wrote {written}\n",
+        shards.len(),
+        rows.len()
+    ));
+    Ok(())
+}
+
+/// Writes sweep.csv and sweep.json into `out`, and with `plot` sweep.png;
+/// returns the files written, for the message.
+fn write_sweep(
+    out: &Path,
+    manifest: &Manifest,
+    rows: &[vermis::sweep::SweepRow],
+    plot: bool,
+) -> Result<String, Failure> {
+    let params = manifest.sweep_params();
+    let csv_path = out.join(shard::ROWS_FILE);
+    std::fs::write(&csv_path, sweep_csv(&params, rows)).map_err(write_error(&csv_path))?;
+    let json_path = out.join(shard::MANIFEST_FILE);
+    let json = shard::manifest_json(manifest).map_err(Failure::BadInput)?;
+    std::fs::write(&json_path, json).map_err(write_error(&json_path))?;
+    let mut written = vec![
+        csv_path.display().to_string(),
+        json_path.display().to_string(),
+    ];
+    if plot {
+        let png_path = out.join("sweep.png");
+        let (text, file) = (&manifest.scene_text, &manifest.scene_file);
+        plot_sweep(text, file, &params, manifest.duration, rows, &png_path)
+            .map_err(write_error(&png_path))?;
+        written.push(png_path.display().to_string());
+    }
+    Ok(written.join(", "))
 }
 
 /// An I/O failure on an output file, naming the file.

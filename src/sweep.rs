@@ -2,7 +2,12 @@
 //! values of scene fields, one simulation per grid point, run in parallel on
 //! all cores (rayon), each a plain [`Session`] (bit-for-bit the same as a
 //! headless Bevy run). A grid point whose scene is invalid or whose run blows
-//! up becomes a row with its error; the sweep goes on.
+//! up becomes a row with its error; the sweep goes on. A sweep can be split
+//! into shards that run anywhere and are merged later ([`shard`]).
+
+pub mod shard;
+
+pub use shard::Shard;
 
 use std::panic::AssertUnwindSafe;
 use std::path::Path;
@@ -99,6 +104,8 @@ impl SweepParam {
 /// The outcome of one grid point for one worm.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepRow {
+    /// The grid point's number, 1-based, in grid order (the `run` column).
+    pub run: usize,
     /// The swept values, in `--param` order.
     pub values: Vec<f64>,
     pub worm: String,
@@ -161,20 +168,25 @@ pub fn isolated<T>(run: impl FnOnce() -> T) -> Result<T, String> {
     })
 }
 
-/// Runs the whole grid in parallel; `done()` is called after each run. Rows
-/// come in grid order whatever order the runs finish in.
+/// Runs the shard's grid points in parallel ([`Shard::WHOLE`]: all of
+/// them); `done()` is called after each run. Rows come in grid order
+/// whatever order the runs finish in.
 pub fn run_sweep(
     text: &str,
     file: &Path,
     params: &[SweepParam],
     duration: Option<f64>,
+    shard: Shard,
     done: &(dyn Fn() + Sync),
 ) -> Vec<SweepRow> {
-    let points = grid(params);
+    let points: Vec<(usize, Vec<f64>)> = (1..)
+        .zip(grid(params))
+        .filter(|(run, _)| shard.owns(*run))
+        .collect();
     let per_point: Vec<Vec<SweepRow>> = points
         .par_iter()
-        .map(|values| {
-            let rows = run_point(text, file, params, values, duration);
+        .map(|(run, values)| {
+            let rows = run_point(text, file, params, (*run, values), duration);
             done();
             rows
         })
@@ -186,10 +198,11 @@ fn run_point(
     text: &str,
     file: &Path,
     params: &[SweepParam],
-    values: &[f64],
+    (run, values): (usize, &[f64]),
     duration: Option<f64>,
 ) -> Vec<SweepRow> {
     let failed = |worm: &str, error: String| SweepRow {
+        run,
         values: values.to_vec(),
         worm: worm.to_string(),
         result: Err(error),
@@ -218,6 +231,7 @@ fn run_point(
         .worms
         .iter()
         .map(|w| SweepRow {
+            run,
             values: values.to_vec(),
             worm: w.name.clone(),
             result: Ok(RunSummary {
@@ -232,21 +246,32 @@ fn run_point(
         .collect()
 }
 
-/// `sweep.csv`: the parameters, the worm, the run's numbers and its error (empty if none).
+/// The columns of `sweep.csv` after the parameters: the worm, the run's
+/// numbers, its error (empty if none) and its grid point's number (last, so
+/// that scripts reading columns by position before it still work).
+pub const CSV_COLUMNS: [&str; 9] = [
+    "worm",
+    "sim_mean_speed",
+    "theory_mean_speed",
+    "relative_error",
+    "max_backslip",
+    "skid_fraction",
+    "real_time_factor",
+    "error",
+    "run",
+];
+
+/// `sweep.csv`: the parameters, then [`CSV_COLUMNS`].
 pub fn csv(params: &[SweepParam], rows: &[SweepRow]) -> String {
-    let mut out = params
-        .iter()
-        .map(|p| p.path.as_str())
-        .collect::<Vec<_>>()
-        .join(",");
-    out += ",worm,sim_mean_speed,theory_mean_speed,relative_error,max_backslip,skid_fraction,real_time_factor,error\n";
+    let header: Vec<&str> = params.iter().map(|p| p.path.as_str()).collect();
+    let mut out = format!("{},{}\n", header.join(","), CSV_COLUMNS.join(","));
     for row in rows {
         let values: Vec<String> = row.values.iter().map(|v| v.to_string()).collect();
         out += &format!("{},{},", values.join(","), row.worm);
         match &row.result {
             Ok(r) => {
                 out += &format!(
-                    "{},{},{},{},{},{},\n",
+                    "{},{},{},{},{},{},",
                     r.sim_mean_speed,
                     r.theory_mean_speed,
                     r.relative_error,
@@ -256,8 +281,9 @@ pub fn csv(params: &[SweepParam], rows: &[SweepRow]) -> String {
                 )
             }
             // Errors may hold commas and quotes: quote them the CSV way.
-            Err(e) => out += &format!(",,,,,,\"{}\"\n", e.replace('"', "\"\"").replace('\n', " ")),
+            Err(e) => out += &format!(",,,,,,\"{}\"", e.replace('"', "\"\"").replace('\n', " ")),
         }
+        out += &format!(",{}\n", row.run);
     }
     out
 }

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use vermis::session::Session;
-use vermis::sweep::{SweepParam, grid, run_sweep, scene_at};
+use vermis::sweep::{Shard, SweepParam, grid, run_sweep, scene_at};
 
 const SCENE: &str = "scenes/two_point.ron";
 
@@ -55,7 +55,7 @@ fn every_row_equals_a_single_run_and_bad_points_become_error_rows() {
         "worms[0].gait[0].amplitude=0.15:1.5:3",
         "worms[0].load=3:6:2",
     ]);
-    let rows = run_sweep(&text, file, &p, Some(3.0), &|| {});
+    let rows = run_sweep(&text, file, &p, Some(3.0), Shard::WHOLE, &|| {});
     assert_eq!(rows.len(), 6);
     for row in &rows {
         if row.values[0] > 1.0 {
@@ -98,9 +98,8 @@ fn the_same_sweep_gives_the_same_rows_but_for_wall_time() {
             })
             .collect::<Vec<_>>()
     };
-    let a = strip(run_sweep(&text, Path::new(SCENE), &p, Some(2.0), &|| {}));
-    let b = strip(run_sweep(&text, Path::new(SCENE), &p, Some(2.0), &|| {}));
-    assert_eq!(a, b);
+    let sweep = || run_sweep(&text, Path::new(SCENE), &p, Some(2.0), Shard::WHOLE, &|| {});
+    assert_eq!(strip(sweep()), strip(sweep()));
 }
 
 #[cfg(feature = "cli")]
@@ -235,7 +234,7 @@ fn the_spike_strength_sweep_agrees_with_its_theory_at_every_point() {
     let file = Path::new("scenes/finite_spikes_n3_a1.ron");
     let text = std::fs::read_to_string(file).expect("scene");
     let p = params(&["terrain.ground.strength=25:60:15"]);
-    for row in run_sweep(&text, file, &p, Some(6.0), &|| {}) {
+    for row in run_sweep(&text, file, &p, Some(6.0), Shard::WHOLE, &|| {}) {
         let strength = row.values[0];
         let r = row.result.expect("every point runs");
         // Limits 3× the README's: above the bound (2.50) = 49.27, at or
@@ -261,4 +260,103 @@ fn a_run_that_panics_becomes_an_error_not_the_end_of_the_sweep() {
         Err("internal error: the run panicked: a bug in one run".to_string())
     );
     assert_eq!(vermis::sweep::isolated(|| 4.0), Ok(4.0));
+}
+
+/// `sweep.csv` without its wall-clock column, the one that differs between
+/// identical sweeps.
+#[cfg(feature = "cli")]
+fn without_wall_time(csv: &str) -> Vec<String> {
+    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
+    let wall = header
+        .iter()
+        .position(|h| *h == "real_time_factor")
+        .expect("a real_time_factor column");
+    csv.lines()
+        .map(|line| {
+            let mut fields: Vec<&str> = line.split(',').collect();
+            fields[wall] = "";
+            fields.join(",")
+        })
+        .collect()
+}
+
+#[cfg(feature = "cli")]
+#[test]
+fn three_shards_merged_equal_the_unsharded_sweep_and_other_sweeps_are_refused() {
+    use std::process::Command;
+    let root = tempfile::tempdir().expect("temp dir");
+    let dir = |name: &str| root.path().join(name).to_str().expect("utf-8").to_string();
+    let vermis = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_vermis"))
+            .args(args)
+            .output()
+            .expect("runs")
+    };
+    let sweep = |out: &str, param: &str, shard: Option<&str>| {
+        let mut args = vec!["sweep", SCENE, "--param", param, "--param"];
+        args.extend(["worms[0].mass=1:2:2", "--duration", "2", "--out", out]);
+        if let Some(s) = shard {
+            args.extend(["--shard", s]);
+        }
+        let done = vermis(&args);
+        assert!(
+            done.status.success(),
+            "{}",
+            String::from_utf8_lossy(&done.stderr)
+        );
+    };
+    let param = "worms[0].load=3:6:4";
+    sweep(&dir("whole"), param, None);
+    for i in 1..=3 {
+        sweep(&dir(&format!("s{i}")), param, Some(&format!("{i}/3")));
+    }
+    let merge = |out: &str, shards: &[String]| {
+        let mut args = vec!["sweep-merge".to_string(), "--out".into(), out.into()];
+        args.extend(shards.iter().cloned());
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        vermis(&args)
+    };
+    // Shards given out of order still merge in grid order.
+    let merged = merge(&dir("merged"), &[dir("s3"), dir("s1"), dir("s2")]);
+    assert!(
+        merged.status.success(),
+        "{}",
+        String::from_utf8_lossy(&merged.stderr)
+    );
+    let read = |d: &str| std::fs::read_to_string(format!("{d}/sweep.csv")).expect("csv");
+    let whole = read(&dir("whole"));
+    assert_eq!(
+        whole.lines().count(),
+        9,
+        "8 grid points and a header: {whole}"
+    );
+    assert_eq!(
+        without_wall_time(&read(&dir("merged"))),
+        without_wall_time(&whole)
+    );
+    assert!(root.path().join("merged/sweep.png").exists());
+    // Shard 2 of 3 runs grid points 2, 5, 8 and nothing else.
+    let runs: Vec<String> = read(&dir("s2"))
+        .lines()
+        .skip(1)
+        .map(|l| l.rsplit(',').next().expect("run").to_string())
+        .collect();
+    assert_eq!(runs, ["2", "5", "8"]);
+    sweep(&dir("other"), "worms[0].load=3:7:4", Some("2/3"));
+    let refused = merge(&dir("bad"), &[dir("s1"), dir("other"), dir("s3")]);
+    assert_eq!(refused.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("of another sweep"));
+    let missing = merge(&dir("bad"), &[dir("s1"), dir("s3")]);
+    assert_eq!(missing.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("shards missing: 2/3"));
+    let twice = merge(&dir("bad"), &[dir("s1"), dir("s1"), dir("s2"), dir("s3")]);
+    assert!(String::from_utf8_lossy(&twice.stderr).contains("given twice"));
+}
+
+#[test]
+fn a_shard_is_i_of_n_with_one_at_least_and_n_at_most() {
+    assert_eq!(Shard::parse("2/5"), Ok(Shard { index: 2, count: 5 }));
+    for bad in ["0/3", "4/3", "1/0", "a/3", "3", "1/99999999", "-1/3"] {
+        assert!(Shard::parse(bad).is_err(), "{bad} accepted");
+    }
 }

@@ -1,0 +1,253 @@
+//! Sharded sweeps (DESIGN.md, CLI): `--shard I/N` runs grid points I, I+N,
+//! I+2N, … of a sweep, and `sweep-merge` joins the shards' rows in grid
+//! order. Each shard directory holds its `sweep.csv` and a `sweep.json`
+//! manifest naming the sweep (the scene's text, the parameters, the
+//! duration, N); shards merge only if their manifests name the same sweep
+//! and together cover every shard index once. So a cluster's job array runs
+//! a sweep with no scheduler of ours.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use super::{CSV_COLUMNS, RunSummary, SweepParam, SweepRow};
+
+/// Shard `index` (1-based) of `count`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole sweep as one shard.
+    pub const WHOLE: Shard = Shard { index: 1, count: 1 };
+
+    /// Parses `I/N` with 1 ≤ I ≤ N.
+    pub fn parse(spec: &str) -> Result<Self, String> {
+        let bad = |why: &str| format!("--shard `{spec}`: {why}");
+        let (i, n) = spec
+            .split_once('/')
+            .ok_or_else(|| bad("expected I/N, e.g. 3/8"))?;
+        let number = |s: &str| {
+            s.trim()
+                .parse::<usize>()
+                .map_err(|_| bad("I and N must be whole numbers"))
+        };
+        let (index, count) = (number(i)?, number(n)?);
+        if count == 0 || index == 0 || index > count {
+            return Err(bad("needs 1 ≤ I ≤ N"));
+        }
+        if count > super::MAX_RUNS {
+            return Err(bad(&format!(
+                "N may be at most {} (a sweep's grid points)",
+                super::MAX_RUNS
+            )));
+        }
+        Ok(Self { index, count })
+    }
+
+    /// Whether grid point `run` (1-based) belongs to this shard.
+    pub fn owns(&self, run: usize) -> bool {
+        (run - 1) % self.count == self.index - 1
+    }
+}
+
+/// What names a sweep, written beside each shard's rows.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// The scene file as given (for messages; the text is what counts).
+    pub scene_file: PathBuf,
+    pub scene_text: String,
+    pub params: Vec<(String, Vec<f64>)>,
+    pub duration: Option<f64>,
+    pub shard: Shard,
+}
+
+impl Manifest {
+    pub fn new(
+        scene_file: &Path,
+        scene_text: &str,
+        params: &[SweepParam],
+        duration: Option<f64>,
+        shard: Shard,
+    ) -> Self {
+        Self {
+            scene_file: scene_file.to_path_buf(),
+            scene_text: scene_text.to_string(),
+            params: params
+                .iter()
+                .map(|p| (p.path.clone(), p.values.clone()))
+                .collect(),
+            duration,
+            shard,
+        }
+    }
+
+    /// The sweep's parameters.
+    pub fn sweep_params(&self) -> Vec<SweepParam> {
+        self.params
+            .iter()
+            .map(|(path, values)| SweepParam {
+                path: path.clone(),
+                values: values.clone(),
+            })
+            .collect()
+    }
+
+    /// Whether `other` is a shard of the same sweep (only the index may differ).
+    fn same_sweep(&self, other: &Manifest) -> bool {
+        self.scene_text == other.scene_text
+            && self.params == other.params
+            && self.duration == other.duration
+            && self.shard.count == other.shard.count
+    }
+}
+
+/// File names inside a shard's directory.
+pub const MANIFEST_FILE: &str = "sweep.json";
+pub const ROWS_FILE: &str = "sweep.csv";
+
+/// The manifest as `sweep.json`.
+pub fn manifest_json(manifest: &Manifest) -> Result<String, String> {
+    serde_json::to_string_pretty(manifest).map_err(|e| format!("the sweep manifest: {e}"))
+}
+
+/// Reads the shards in `dirs` and joins their rows in grid order, refusing
+/// shards of different sweeps, a shard given twice and missing shards.
+pub fn merge(dirs: &[PathBuf]) -> Result<(Manifest, Vec<SweepRow>), String> {
+    let mut shards: Vec<(Manifest, Vec<SweepRow>)> = dirs
+        .iter()
+        .map(|d| read_shard(d))
+        .collect::<Result<_, _>>()?;
+    let Some((first, _)) = shards.first() else {
+        return Err("sweep-merge needs at least one shard directory".into());
+    };
+    let first = first.clone();
+    for (dir, (m, _)) in dirs.iter().zip(&shards) {
+        if !first.same_sweep(m) {
+            return Err(format!(
+                "{}: shard {}/{} of another sweep than {} (scene text, parameters, duration or shard count differ)",
+                dir.display(),
+                m.shard.index,
+                m.shard.count,
+                dirs[0].display()
+            ));
+        }
+    }
+    let mut seen = vec![false; first.shard.count];
+    for (dir, (m, _)) in dirs.iter().zip(&shards) {
+        if std::mem::replace(&mut seen[m.shard.index - 1], true) {
+            return Err(format!(
+                "{}: shard {}/{} is given twice",
+                dir.display(),
+                m.shard.index,
+                m.shard.count
+            ));
+        }
+    }
+    let missing: Vec<String> = (1..=first.shard.count)
+        .filter(|i| !seen[i - 1])
+        .map(|i| format!("{i}/{}", first.shard.count))
+        .collect();
+    if !missing.is_empty() {
+        return Err(format!("shards missing: {}", missing.join(", ")));
+    }
+    let mut rows: Vec<SweepRow> = shards.drain(..).flat_map(|(_, r)| r).collect();
+    // Stable: a grid point's worms keep their scene order.
+    rows.sort_by_key(|r| r.run);
+    Ok((first, rows))
+}
+
+/// One shard directory's manifest and rows.
+fn read_shard(dir: &Path) -> Result<(Manifest, Vec<SweepRow>), String> {
+    let read = |name: &str| {
+        let path = dir.join(name);
+        std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))
+    };
+    let manifest: Manifest = serde_json::from_str(&read(MANIFEST_FILE)?).map_err(|e| {
+        format!(
+            "{}: not a sweep manifest: {e}",
+            dir.join(MANIFEST_FILE).display()
+        )
+    })?;
+    let csv_path = dir.join(ROWS_FILE);
+    let rows = parse_rows(&read(ROWS_FILE)?, manifest.params.len())
+        .map_err(|(line, why)| format!("{}:{line}: {why}", csv_path.display()))?;
+    Ok((manifest, rows))
+}
+
+/// The rows of a `sweep.csv` with `params` parameter columns; errors carry
+/// the 1-based line.
+fn parse_rows(text: &str, params: usize) -> Result<Vec<SweepRow>, (usize, String)> {
+    let width = params + CSV_COLUMNS.len();
+    text.lines()
+        .enumerate()
+        .skip(1)
+        .filter(|(_, line)| !line.is_empty())
+        .map(|(k, line)| {
+            let fields = split_csv(line);
+            if fields.len() != width {
+                return Err((k + 1, format!("{} fields, expected {width}", fields.len())));
+            }
+            row_of(&fields, params).map_err(|why| (k + 1, why))
+        })
+        .collect()
+}
+
+/// One row from its fields: values, worm, six numbers, error, run.
+fn row_of(fields: &[String], params: usize) -> Result<SweepRow, String> {
+    let number = |s: &str| {
+        s.parse::<f64>()
+            .map_err(|_| format!("`{s}` is not a number"))
+    };
+    let values = fields[..params]
+        .iter()
+        .map(|s| number(s))
+        .collect::<Result<_, _>>()?;
+    let rest = &fields[params..];
+    let run = rest[8]
+        .parse::<usize>()
+        .map_err(|_| format!("run `{}` is not a grid point number", rest[8]))?;
+    let result = if rest[7].is_empty() {
+        let n: Vec<f64> = rest[1..7]
+            .iter()
+            .map(|s| number(s))
+            .collect::<Result<_, _>>()?;
+        Ok(RunSummary {
+            sim_mean_speed: n[0],
+            theory_mean_speed: n[1],
+            relative_error: n[2],
+            max_backslip: n[3],
+            skid_fraction: n[4],
+            real_time_factor: n[5],
+        })
+    } else {
+        Err(rest[7].clone())
+    };
+    Ok(SweepRow {
+        run,
+        values,
+        worm: rest[0].clone(),
+        result,
+    })
+}
+
+/// Splits a CSV line into fields, honouring double quotes ("" inside is ").
+fn split_csv(line: &str) -> Vec<String> {
+    let mut fields = vec![String::new()];
+    let mut quoted = false;
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match (c, quoted) {
+            ('"', true) if chars.peek() == Some(&'"') => {
+                chars.next();
+                fields.last_mut().expect("one field").push('"');
+            }
+            ('"', _) => quoted = !quoted,
+            (',', false) => fields.push(String::new()),
+            (c, _) => fields.last_mut().expect("one field").push(c),
+        }
+    }
+    fields
+}
