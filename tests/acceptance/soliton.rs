@@ -331,3 +331,38 @@ fn cells_tile_the_body_and_relax_between_runs() {
         }
     }
 }
+
+#[test]
+fn a_wave_longer_than_the_body_runs_under_the_general_formulas() {
+    // κ l0 = 0.8π < π: the crest never lies wholly inside the body, and the
+    // closed forms of §1.6 do not apply. V0 on the dense body against a
+    // brute-force maximum of s_t over 20 001 material points, and the
+    // discrete theory of the cell centres against the continuum on them.
+    let w = Soliton {
+        wave_number: 0.8 * PI,
+        ..wave(-0.25, Wave::HeadToTail, Profile::SinSquared, 8)
+    };
+    let dense = Continuum::new(&w, SpikeSet::Dense);
+    for k in 0..40 {
+        let t = w.run_time() * (k as f64 + 0.5) / 40.0;
+        let brute = (0..=20_000)
+            .map(|i| w.segment(0.0, i as f64 / 20_000.0, t).rate)
+            .fold(0.0_f64, f64::max);
+        // The grid's maximum lies below the true one, by its spacing squared.
+        let exact = dense.head_speed(t);
+        assert!(
+            exact >= brute - 1e-15,
+            "t = {t}: {exact} below the grid's {brute}"
+        );
+        assert_abs(exact, brute, 1e-8, &format!("V0 at t = {t}"));
+    }
+    let centres = (0..8).map(|i| w.centre(i)).collect();
+    let continuum = Continuum::new(&w, SpikeSet::Points(centres)).mean_speed();
+    let run = w.run_time();
+    let mut discrete = CentralEquation::new(worm(8, 0.125, 0.0, 1.0), Arc::new(w), 0.0);
+    discrete.advance(run);
+    let start = discrete.centre_of_mass();
+    discrete.advance(run);
+    let speed = (discrete.centre_of_mass() - start) / run;
+    assert_rel(speed, continuum, 5e-7, "a long wave, 8 cells");
+}
