@@ -169,18 +169,26 @@ fn theorem_4_and_the_observation_hold_for_two_profiles() {
     }
 }
 
+/// The mean speed of a run by the discrete central equation of the worm of
+/// cell centres (all spiked, the second run) and by the continuum on the
+/// same spikes.
+fn discrete_and_continuum(w: Soliton) -> (f64, f64) {
+    let cells = w.cells;
+    let centres = (0..cells).map(|i| w.centre(i)).collect();
+    let continuum = Continuum::new(&w, SpikeSet::Points(centres)).mean_speed();
+    let run = w.run_time();
+    let mut discrete = CentralEquation::new(worm(cells, 0.125, 0.0, 1.0), Arc::new(w), 0.0);
+    discrete.advance(run);
+    let start = discrete.centre_of_mass();
+    discrete.advance(run);
+    ((discrete.centre_of_mass() - start) / run, continuum)
+}
+
 #[test]
 fn the_discrete_theory_of_the_cell_centres_agrees_with_the_continuum() {
     for (cells, profile) in [(8, Profile::SinSquared), (50, Profile::Quartic)] {
         let w = wave(-0.25, Wave::HeadToTail, profile, cells);
-        let centres = (0..cells).map(|i| w.centre(i)).collect();
-        let continuum = Continuum::new(&w, SpikeSet::Points(centres)).mean_speed();
-        let run = w.run_time();
-        let mut discrete = CentralEquation::new(worm(cells, 0.125, 0.0, 1.0), Arc::new(w), 0.0);
-        discrete.advance(run);
-        let start = discrete.centre_of_mass();
-        discrete.advance(run);
-        let speed = (discrete.centre_of_mass() - start) / run;
+        let (speed, continuum) = discrete_and_continuum(w);
         // The central equation's sub-steps (1/500 of a quarter crest passage):
         // 2.0e-7 measured.
         assert_rel(
@@ -356,13 +364,6 @@ fn a_wave_longer_than_the_body_runs_under_the_general_formulas() {
         );
         assert_abs(exact, brute, 1e-8, &format!("V0 at t = {t}"));
     }
-    let centres = (0..8).map(|i| w.centre(i)).collect();
-    let continuum = Continuum::new(&w, SpikeSet::Points(centres)).mean_speed();
-    let run = w.run_time();
-    let mut discrete = CentralEquation::new(worm(8, 0.125, 0.0, 1.0), Arc::new(w), 0.0);
-    discrete.advance(run);
-    let start = discrete.centre_of_mass();
-    discrete.advance(run);
-    let speed = (discrete.centre_of_mass() - start) / run;
+    let (speed, continuum) = discrete_and_continuum(w);
     assert_rel(speed, continuum, 5e-7, "a long wave, 8 cells");
 }
