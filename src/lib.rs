@@ -15,3 +15,12 @@ pub mod scene;
 pub mod session;
 pub mod sweep;
 pub mod theory;
+
+/// What an app embedding Vermis needs most: `use vermis::prelude::*;`.
+pub mod prelude {
+    pub use crate::physics::PhysicsError;
+    pub use crate::plugin::headless::{headless_app, run_headless};
+    pub use crate::plugin::{Simulation, VermisPlugin, VermisSet, single_threaded_fixed_schedules};
+    pub use crate::scene::{Scene, SceneError};
+    pub use crate::session::{Session, Status};
+}
