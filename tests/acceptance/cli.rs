@@ -198,6 +198,14 @@ fn hostile_arguments_end_in_a_located_error_not_a_panic() {
         ]
         .concat(),
         vec!["check", "scenes/no_such_file.ron"],
+        [sweep("worms[0].load=1:2:3"), vec!["--shard", "0/2"]].concat(),
+        [
+            sweep("worms[0].load=1:2:3"),
+            vec!["--shard", "18446744073709551616/2"],
+        ]
+        .concat(),
+        vec!["sweep-merge", "--out", "/tmp", "scenes"],
+        vec!["sweep-merge", "--out", "/tmp", "no/such/shard"],
     ];
     for args in cases {
         let result = vermis(&args);
