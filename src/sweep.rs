@@ -15,7 +15,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::report::prediction::predict;
+use crate::report::prediction::theory_mean_speed;
 use crate::scene::Scene;
 use crate::scene::overrides::set_number;
 use crate::session::Session;
@@ -314,7 +314,7 @@ pub fn theory_curve(
             };
             let values: Vec<f64> = std::iter::once(x).chain(rest.iter().copied()).collect();
             let scene = scene_at(text, file, params, &values, duration).ok()?;
-            predict(&scene).first().map(|p| (x, p.mean_speed))
+            Some((x, theory_mean_speed(&scene, 0)))
         })
         .collect()
 }

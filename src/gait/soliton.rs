@@ -183,23 +183,40 @@ impl Soliton {
 
     /// ∫_0^ξ ε dη up to a constant, and its first two time derivatives:
     /// differences of it are exact strain integrals. With u = κ d(ξ) − φ,
-    /// ∫ Π(u) dξ = ±F(u)/κ, + for d(ξ) = ξ, − for d(ξ) = l0 − ξ; ∂u/∂t = −ω.
+    /// ∫ Π(u) dξ = ±F(u)/κ ([`Self::scale`]); ∂u/∂t = −ω.
     fn primitive(&self, xi: f64, t: f64) -> LinkState {
-        let (k, w) = (self.wave_number, self.omega);
+        let w = self.omega;
         let mut state = LinkState::default();
         for c in self.components(t) {
-            let u = self.argument(&c, xi);
-            let orientation = match c.direction {
-                Wave::HeadToTail => 1.0,
-                Wave::TailToHead => -1.0,
-            };
-            let scale = orientation * c.sign * self.amplitude / k;
+            let (u, scale) = (self.argument(&c, xi), self.scale(&c));
             let (p, dp) = self.profile.value(u);
             state.length += scale * self.profile.antiderivative(u);
             state.rate -= scale * w * p;
             state.accel += scale * w * w * dp;
         }
         state
+    }
+
+    /// The factor of ±F(u)/κ in a component's primitive: its sign, its
+    /// orientation (+ for d(ξ) = ξ, − for d(ξ) = l0 − ξ), ε̂ and 1/κ.
+    fn scale(&self, c: &Component) -> f64 {
+        let orientation = match c.direction {
+            Wave::HeadToTail => 1.0,
+            Wave::TailToHead => -1.0,
+        };
+        orientation * c.sign * self.amplitude / self.wave_number
+    }
+
+    /// s_t(ξ, t) = ∫_0^ξ ε_t dη: how fast material point ξ falls behind the
+    /// head (spec 02 §1.5), exact. The rate part of the primitive alone, for
+    /// the continuum theory, which needs nothing else and many of them.
+    pub fn lag_rate(&self, xi: f64, t: f64) -> f64 {
+        let rate = |x: f64| -> f64 {
+            self.components(t)
+                .map(|c| -self.scale(&c) * self.omega * self.profile.value(self.argument(&c, x)).0)
+                .sum()
+        };
+        rate(xi) - rate(0.0)
     }
 
     /// ∫_a^b (1 + ε) dξ and its first two time derivatives: the current length

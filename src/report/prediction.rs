@@ -110,31 +110,14 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
                 }
                 Gait::Harmonic(_) | Gait::Soliton(_) => None,
             };
-            let period = gait.period();
-            let settle = spec.gait_settle_time();
-            let periods = limits::whole_periods(scene.duration - settle, period).max(1.0);
-            let span = periods * period;
-            let (mean_speed, dynamic) = match scene.worm_theory(w, &gait) {
-                WormTheory::Kinematic(mut theory) => {
-                    theory.advance(settle);
-                    let start = theory.centre_of_mass();
-                    for _ in 0..periods as usize {
-                        theory.advance(period);
-                    }
-                    ((theory.centre_of_mass() - start) / span, None)
-                }
-                theory => {
-                    let (speed, prediction) = predict_per_point(theory, settle, span, period);
-                    (speed, Some(prediction))
-                }
-            };
+            let (mean_speed, window, dynamic) = theory_motion(scene, w, &gait);
             WormPrediction {
                 name: spec.name.clone(),
                 points: spec.points,
                 mean_load,
                 scan,
                 mean_speed,
-                window: (settle, settle + span),
+                window,
                 closed_form,
                 model: scene.theory_model(w, scan.sigma_min),
                 has_gait: spec.gait.is_some() && scene.terrain.spiky(),
@@ -144,6 +127,41 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
             }
         })
         .collect()
+}
+
+/// The theory's mean speed of worm `w` over whole periods after the first,
+/// alone: what a sweep's theory curve needs of [`predict`].
+pub fn theory_mean_speed(scene: &Scene, w: usize) -> f64 {
+    theory_motion(scene, w, &Arc::new(scene.worms[w].gait())).0
+}
+
+/// Runs worm `w`'s theory over whole periods after the first: its mean
+/// speed, the averaging window, and the per-point results where the theory
+/// resolves every point.
+fn theory_motion(
+    scene: &Scene,
+    w: usize,
+    gait: &Arc<Gait>,
+) -> (f64, (f64, f64), Option<DynamicPrediction>) {
+    let period = gait.period();
+    let settle = scene.worms[w].gait_settle_time();
+    let periods = limits::whole_periods(scene.duration - settle, period).max(1.0);
+    let span = periods * period;
+    let window = (settle, settle + span);
+    match scene.worm_theory(w, gait) {
+        WormTheory::Kinematic(mut theory) => {
+            theory.advance(settle);
+            let start = theory.centre_of_mass();
+            for _ in 0..periods as usize {
+                theory.advance(period);
+            }
+            ((theory.centre_of_mass() - start) / span, window, None)
+        }
+        theory => {
+            let (speed, prediction) = predict_per_point(theory, settle, span, period);
+            (speed, window, Some(prediction))
+        }
+    }
 }
 
 /// (3.21) for a two-point worm with one harmonic link on uniform viscous ground.

@@ -69,12 +69,12 @@ impl<'a> Continuum<'a> {
         Self { wave, spikes }
     }
 
-    /// s_{,t}(ξ, t) = ∫_0^ξ ε_{,t} dη: how fast ξ falls behind the head.
+    /// s_{,t}(ξ, t): how fast ξ falls behind the head.
     fn lag_rate(&self, xi: f64, t: f64) -> f64 {
         if xi <= 0.0 {
             return 0.0;
         }
-        self.wave.segment(0.0, xi, t).rate
+        self.wave.lag_rate(xi, t)
     }
 
     /// V0(t) = max_{ξ∈K} s_{,t}(ξ, t) (2.70): the head speed with w = 0.
@@ -130,7 +130,13 @@ impl<'a> Continuum<'a> {
 
     /// W0(t) = V0 − Ṡ (2.79): the centre of mass's speed with w = 0.
     pub fn com_speed(&self, t: f64) -> f64 {
-        self.head_speed(t) - self.mean_lag_rate(t)
+        self.speeds(t).1
+    }
+
+    /// (V0, W0) at `t`, V0 evaluated once.
+    fn speeds(&self, t: f64) -> (f64, f64) {
+        let v0 = self.head_speed(t);
+        (v0, v0 - self.mean_lag_rate(t))
     }
 
     /// v̄ over one run (§1.5): the head's and the centre of mass's, since the
@@ -148,13 +154,14 @@ impl<'a> Continuum<'a> {
         let mut peak = f64::NEG_INFINITY;
         let mut range = (f64::INFINITY, f64::NEG_INFINITY);
         let mut needed = f64::NEG_INFINITY;
-        let mut before = self.com_speed(0.0);
+        let (mut head, mut before) = self.speeds(0.0);
         for k in 0..SCAN_SAMPLES {
             let t = k as f64 * h;
-            let after = self.com_speed(t + h);
+            let (next_head, after) = self.speeds(t + h);
             // The right derivative over one sample: W0 is only D¹.
             let push = medium.density * (after - before) / h + medium.drag * before;
-            peak = peak.max(self.head_speed(t));
+            peak = peak.max(head);
+            head = next_head;
             range = (range.0.min(before), range.1.max(before));
             needed = needed.max(-push);
             before = after;
