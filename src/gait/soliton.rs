@@ -77,7 +77,9 @@ pub struct Soliton {
     /// Whether the wave is reflected at the far end with a phase jump, coming
     /// back as −Π (Example 2.33, spec 02 §1.7).
     pub reflect: bool,
+    /// N: cells, one mass point at each centre.
     pub cells: usize,
+    /// r: a cell's reference length (the scene's `rest_length`), l0 = N r.
     pub cell_length: f64,
 }
 

@@ -15,7 +15,9 @@ use super::{CSV_COLUMNS, RunSummary, SweepParam, SweepRow};
 /// Shard `index` (1-based) of `count`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Shard {
+    /// I, from 1.
     pub index: usize,
+    /// N, the number of shards.
     pub count: usize,
 }
 
@@ -58,13 +60,18 @@ impl Shard {
 pub struct Manifest {
     /// The scene file as given (for messages; the text is what counts).
     pub scene_file: PathBuf,
+    /// The scene file's text: what the merge plots the theory from.
     pub scene_text: String,
+    /// Each `--param`'s path and values.
     pub params: Vec<(String, Vec<f64>)>,
+    /// `--duration`, if given.
     pub duration: Option<f64>,
+    /// Which shard these rows are (1/1 for a whole or merged sweep).
     pub shard: Shard,
 }
 
 impl Manifest {
+    /// The manifest of shard `shard` of the sweep of `params` over a scene.
     pub fn new(
         scene_file: &Path,
         scene_text: &str,
@@ -104,8 +111,9 @@ impl Manifest {
     }
 }
 
-/// File names inside a shard's directory.
+/// The manifest's file name inside a shard's directory.
 pub const MANIFEST_FILE: &str = "sweep.json";
+/// The rows' file name inside a shard's (or any sweep's) directory.
 pub const ROWS_FILE: &str = "sweep.csv";
 
 /// The manifest as `sweep.json`.

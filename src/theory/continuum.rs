@@ -65,6 +65,7 @@ pub struct Continuum<'a> {
 }
 
 impl<'a> Continuum<'a> {
+    /// The theory of `wave` on the spike set `spikes`.
     pub fn new(wave: &'a Soliton, spikes: SpikeSet) -> Self {
         Self { wave, spikes }
     }
