@@ -1,12 +1,13 @@
 //! The README's plugin snippet as a program: your own Bevy app with
-//! `MinimalPlugins`, [`VermisPlugin`] simulating a scene in `FixedUpdate`,
-//! and your own system ordered after [`VermisSet::Measure`], where it sees
-//! each step's measurement (a controller would set what the next step's
-//! `Drive` uses). Here it reports the worm's centre of mass against the
-//! theory's every half second of simulated time.
+//! `MinimalPlugins` and [`VermisPlugin`], a worm spawned from a scene file
+//! as an entity, your own system reading the worm's components after the
+//! plugin's writeback, and the app ending on the plugin's [`RunFinished`]
+//! message. It prints the worm's centre of mass against the theory's every
+//! half second of simulated time.
 //!
-//! Time advances by exactly 100 fixed steps per update (not by the wall
-//! clock), so the run is the same on every machine and ends with the scene.
+//! The app sets `Time<Fixed>` to the scene's dt itself (the plugin never
+//! touches it), and time advances by exactly 100 fixed steps per update
+//! (not by the wall clock), so the run is the same on every machine.
 //!
 //! Run with `cargo run --release --example plugin_app [SCENE]`.
 
@@ -20,39 +21,40 @@ fn main() -> Result<(), SceneError> {
         .unwrap_or("scenes/gait_n7_a4.ron".into());
     let scene = Scene::load(path.as_ref())?;
     let mut app = App::new();
-    app.add_plugins((MinimalPlugins, VermisPlugin::new(scene)))
+    app.add_plugins((MinimalPlugins, VermisPlugin::default()))
+        .insert_resource(Time::<Fixed>::from_seconds(scene.physics.dt))
         .insert_resource(TimeUpdateStrategy::FixedTimesteps(100))
-        .add_systems(FixedUpdate, report.after(VermisSet::Measure));
+        .add_systems(FixedUpdate, report.after(VermisSet::Writeback))
+        .add_systems(Update, exit_when_finished);
     // Virtual time is clamped to 250 ms per update by default, which would
     // drop fixed steps from a batch of 100 at dt = 1/60.
     app.world_mut()
         .resource_mut::<Time<Virtual>>()
         .set_max_delta(std::time::Duration::MAX);
     single_threaded_fixed_schedules(&mut app);
-    app.finish();
-    app.cleanup();
-    loop {
-        app.update();
-        let session = &app.world().resource::<Simulation>().0;
-        if !session.is_running() {
-            println!("finished: {:?}", session.status);
-            return Ok(());
-        }
+    app.world_mut().spawn(Simulation::new(scene));
+    app.run();
+    Ok(())
+}
+
+/// Your system: the worm entities' components after each step.
+fn report(time: Res<Time>, worms: Query<(&Worm, &WormMotion, &TheoryMotion)>) {
+    let t = time.elapsed_secs_f64();
+    let every = 0.5;
+    if ((t / every).round() * every - t).abs() > 0.5 * time.delta_secs_f64() {
+        return;
+    }
+    for (worm, sim, theory) in &worms {
+        println!(
+            "t = {t:5.2}  {}: x* = {:9.5} ({:?})  theory {:9.5}",
+            worm.name, sim.centre_of_mass, sim.mode, theory.centre_of_mass
+        );
     }
 }
 
-/// Your system: reads the simulation after each step's measurement.
-fn report(sim: Res<Simulation>) {
-    let session = &sim.0;
-    let steps = session.world.steps();
-    let every = (0.5 / session.world.dt()).round() as u64;
-    if !steps.is_multiple_of(every) {
-        return;
+fn exit_when_finished(mut finished: MessageReader<RunFinished>, mut exit: MessageWriter<AppExit>) {
+    for run in finished.read() {
+        println!("finished at t = {}", run.time);
+        exit.write(AppExit::Success);
     }
-    let sim_com = session.world.measure(0).centre_of_mass();
-    let theory_com = session.theories[0].centre_of_mass();
-    println!(
-        "t = {:5.2}  x* = {sim_com:9.5}  theory {theory_com:9.5}",
-        session.world.time()
-    );
 }

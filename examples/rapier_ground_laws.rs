@@ -3,8 +3,9 @@
 //! same force F(t) = 2 sin(2π t).
 //!
 //! - Sled A carries a *spike collider*: a small ball tagged with
-//!   [`SPIKE_TAG`] whose contact Vermis's hook ([`GroundHooks`]) turns into a
-//!   one-way ratchet, ẋ ≥ 0 (spec 01 (2.12)). It only ever moves forward.
+//!   [`SPIKE_TAG`] whose contact with the ground (tagged [`GROUND_TAG`])
+//!   Vermis's hook ([`GroundHooks`]) turns into a one-way ratchet, ẋ ≥ 0
+//!   (spec 01 (2.12)). It only ever moves forward.
 //! - Sled B has a *ground friction joint* ([`GroundJoint`]) with anisotropic
 //!   Coulomb friction (spec 02 §3.2): it holds until the push exceeds the
 //!   stiction bound of its direction, then slides against the sliding
@@ -20,7 +21,7 @@ use std::f64::consts::TAU;
 use std::sync::Arc;
 
 use rapier2d::prelude::*;
-use vermis::physics::ground::{GroundHooks, GroundJoint, SPIKE_TAG};
+use vermis::physics::ground::{GROUND_TAG, GroundHooks, GroundJoint, SPIKE_TAG};
 use vermis::theory::ground::{Coulomb, GroundLaw, GroundMap};
 
 fn main() {
@@ -28,8 +29,9 @@ fn main() {
     let mut colliders = ColliderSet::new();
     let mut joints = ImpulseJointSet::new();
     let ground = bodies.insert(RigidBodyBuilder::fixed());
-    let halfspace =
-        ColliderBuilder::halfspace(rapier2d::na::Unit::new_unchecked(Vector::Y)).friction(0.0);
+    let halfspace = ColliderBuilder::halfspace(rapier2d::na::Unit::new_unchecked(Vector::Y))
+        .friction(0.0)
+        .user_data(GROUND_TAG);
     colliders.insert_with_parent(halfspace, ground, &mut bodies);
 
     // Your own bodies: boxes resting on the ground, frictionless themselves.

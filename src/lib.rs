@@ -20,7 +20,11 @@ pub mod theory;
 pub mod prelude {
     pub use crate::physics::PhysicsError;
     pub use crate::plugin::headless::{headless_app, run_headless};
-    pub use crate::plugin::{Simulation, VermisPlugin, VermisSet, single_threaded_fixed_schedules};
+    pub use crate::plugin::{
+        BlowUp, GroundForce, Point, PointForce, PointMode, PointPosition, PointVelocity,
+        RunFinished, Simulation, TheoryMotion, TheoryPoint, VermisPlugin, VermisSet, Worm,
+        WormMode, WormMotion, single_threaded_fixed_schedules,
+    };
     pub use crate::scene::{Scene, SceneError};
     pub use crate::session::{Session, Status};
 }

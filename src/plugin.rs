@@ -1,81 +1,148 @@
-//! The Bevy plugin: a [`Session`] as a resource, advanced in `FixedUpdate`
-//! by three public, ordered system sets (DESIGN.md "Data flow of one fixed
-//! step"):
+//! The Bevy plugin: scenes simulated as entities (DESIGN.md "The plugin").
 //!
-//! 1. [`VermisSet::Drive`]: motor targets for t + dt, loads and drag;
-//! 2. [`VermisSet::Step`]: one rapier step with the ground hooks;
-//! 3. [`VermisSet::Measure`]: read-back, blow-up check, theory advanced to
-//!    the same t, recorder.
+//! Spawn an entity with a [`Simulation`] (a scene file, or a scene built in
+//! code with [`crate::scene::builder`]); the plugin gives it a child entity
+//! per worm ([`Worm`], [`WormMotion`], [`TheoryMotion`]) and a grandchild per
+//! mass point ([`Point`], `Transform`, [`PointVelocity`], [`GroundForce`]),
+//! all written back every step. Several simulations may run at once, each
+//! its own rapier world; despawning the entity ends its run and removes its
+//! worms. Each step runs in the plugin's schedule (`FixedUpdate` unless
+//! [`VermisPlugin::in_schedule`] says otherwise) as five ordered, public sets:
 //!
-//! A controller runs `.after(VermisSet::Measure)`: it sees this step's
-//! measurement, and what it sets acts in the next fixed step's `Drive` (the
-//! sets are chained Drive → Step → Measure within one step, so asking for
-//! `.before(VermisSet::Drive)` as well would be a cycle). The plugin renders nothing
-//! and runs under `MinimalPlugins`; [`headless`] drives such an app to the
-//! end of a scene.
+//! 1. [`VermisSet::Control`]: empty; your controllers go here. What they
+//!    put in a point's [`PointForce`] acts in this step.
+//! 2. [`VermisSet::Drive`]: motor targets for t + dt, loads, ground laws,
+//!    the points' [`PointForce`]s.
+//! 3. [`VermisSet::Step`]: one rapier step with the ground hooks.
+//! 4. [`VermisSet::Measure`]: read-back, blow-up check, the theory advanced
+//!    to the same t, the recorder; [`RunFinished`] and [`BlowUp`] messages.
+//! 5. [`VermisSet::Writeback`]: the components above.
+//!
+//! Simulations do not interact, so Drive, Step and Measure run them in
+//! parallel on Bevy's compute task pool; each one's trajectory is the plain
+//! [`Session`]'s, bit for bit, at any thread count.
+//!
+//! **Time.** Every run of the schedule advances every simulation by one step
+//! of its scene's dt. The plugin never writes `Time<Fixed>`: set it to your
+//! scenes' dt for real time (the headless runner and the desktop app do);
+//! a simulation whose dt differs from it is warned about when it spawns.
+//!
+//! **Your own rapier bodies** go into a simulation's world
+//! (`Simulation::session_mut().world`): a payload jointed to a worm's tail,
+//! an obstacle on the ground. The ground admits every collision group;
+//! Vermis's hook turns only spike–ground contacts into ratchets.
 
+pub mod entities;
 pub mod headless;
+pub mod messages;
 
 use bevy::app::{FixedFirst, FixedLast, FixedMain, FixedPostUpdate, FixedPreUpdate};
+use bevy::ecs::intern::Interned;
 use bevy::ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
 use bevy::prelude::*;
+
+pub use entities::{
+    GroundForce, Point, PointForce, PointMode, PointPosition, PointVelocity, TheoryMotion,
+    TheoryPoint, Worm, WormMode, WormMotion,
+};
+pub use messages::{BlowUp, RunFinished};
 
 use crate::scene::Scene;
 use crate::session::Session;
 
-/// The simulation resource: one scene's world, theory and recorder.
-#[derive(Resource)]
+/// A scene being simulated: put it on an entity to run it. The plugin adds
+/// its worm and point entities as children.
+#[derive(Component)]
+#[require(messages::Announced, Transform)]
 pub struct Simulation(pub Session);
 
-/// The ordered phases of one fixed step.
-#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum VermisSet {
-    Drive,
-    Step,
-    Measure,
+impl Simulation {
+    /// A simulation of a validated scene at t = 0.
+    pub fn new(scene: Scene) -> Self {
+        Self(Session::new(scene))
+    }
+
+    /// The engine underneath: world, theory, recorder.
+    pub fn session(&self) -> &Session {
+        &self.0
+    }
+
+    /// The engine, mutably: add your own bodies to `session_mut().world`.
+    pub fn session_mut(&mut self) -> &mut Session {
+        &mut self.0
+    }
 }
 
-/// Simulates a scene in `FixedUpdate` at the scene's dt.
+/// The ordered phases of one step; see the module docs.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum VermisSet {
+    /// Your controllers: read the last step's components, set [`PointForce`].
+    Control,
+    /// Motor targets, loads, ground laws and point forces for the coming step.
+    Drive,
+    /// One rapier step per simulation.
+    Step,
+    /// Read-back, blow-up check, theory, recorder, messages.
+    Measure,
+    /// Worm and point components from this step's measurement.
+    Writeback,
+}
+
+/// Simulates every [`Simulation`] entity, one step per run of its schedule.
 pub struct VermisPlugin {
-    scene: Scene,
+    schedule: Interned<dyn ScheduleLabel>,
+}
+
+impl Default for VermisPlugin {
+    /// The plugin in `FixedUpdate`.
+    fn default() -> Self {
+        Self::in_schedule(FixedUpdate)
+    }
 }
 
 impl VermisPlugin {
-    /// The plugin for a validated scene.
-    pub fn new(scene: Scene) -> Self {
-        Self { scene }
+    /// The plugin running in `schedule` (e.g. `FixedPostUpdate`, or `Update`
+    /// for one step per frame).
+    pub fn in_schedule(schedule: impl ScheduleLabel) -> Self {
+        Self {
+            schedule: schedule.intern(),
+        }
     }
 }
 
 impl Plugin for VermisPlugin {
     fn build(&self, app: &mut App) {
-        app.insert_resource(Time::<Fixed>::from_seconds(self.scene.physics.dt))
-            .insert_resource(Simulation(Session::new(self.scene.clone())))
+        use VermisSet::*;
+        app.add_message::<RunFinished>()
+            .add_message::<BlowUp>()
+            .insert_resource(entities::PluginSchedule(self.schedule))
+            .add_observer(entities::spawn_worms)
             .configure_sets(
-                FixedUpdate,
-                (VermisSet::Drive, VermisSet::Step, VermisSet::Measure).chain(),
+                self.schedule,
+                (Control, Drive, Step, Measure, Writeback).chain(),
             )
             .add_systems(
-                FixedUpdate,
+                self.schedule,
                 (
-                    drive.in_set(VermisSet::Drive),
-                    step.in_set(VermisSet::Step),
-                    measure.in_set(VermisSet::Measure),
+                    (drive, entities::apply_point_forces).chain().in_set(Drive),
+                    step.in_set(Step),
+                    (measure, messages::announce).chain().in_set(Measure),
+                    (entities::write_points, entities::write_worms).in_set(Writeback),
                 ),
             );
     }
 }
 
-fn drive(mut sim: ResMut<Simulation>) {
-    sim.0.drive();
+fn drive(mut sims: Query<&mut Simulation>) {
+    sims.par_iter_mut().for_each(|mut sim| sim.0.drive());
 }
 
-fn step(mut sim: ResMut<Simulation>) {
-    sim.0.step();
+fn step(mut sims: Query<&mut Simulation>) {
+    sims.par_iter_mut().for_each(|mut sim| sim.0.step());
 }
 
-fn measure(mut sim: ResMut<Simulation>) {
-    sim.0.measure();
+fn measure(mut sims: Query<&mut Simulation>) {
+    sims.par_iter_mut().for_each(|mut sim| sim.0.measure());
 }
 
 /// Runs the fixed schedules on the single-threaded executor.
@@ -83,8 +150,10 @@ fn measure(mut sim: ResMut<Simulation>) {
 /// They run once per physics step (1000 times per simulated second at the
 /// default dt) and Vermis's systems in them are a chain with nothing to run
 /// in parallel. The multi-threaded executor's wake-ups then dominate: ~125 µs
-/// per fixed step on 2 cores, 5× the step itself (N = 7). Headless runs call
-/// this; an app whose own fixed-step systems profit from parallelism should not.
+/// per fixed step on 2 cores, 5× the step itself (N = 7). Simulations are
+/// still stepped in parallel (on the compute task pool, not the executor).
+/// Headless runs call this; an app whose own fixed-step systems profit from
+/// the parallel executor should not.
 pub fn single_threaded_fixed_schedules(app: &mut App) {
     fn single(app: &mut App, label: impl ScheduleLabel) {
         app.edit_schedule(label, |schedule| {

@@ -5,6 +5,7 @@
 
 use std::sync::Arc;
 
+use crate::physics::measure::WormMeasurement;
 use crate::physics::{PhysicsError, PhysicsWorld};
 use crate::report::summary::WormContext;
 use crate::report::track::TrackSetup;
@@ -31,6 +32,8 @@ pub struct Session {
     pub recorder: Recorder,
     /// σ over one period of each worm (thresholds of the theory).
     pub scans: Vec<PeriodScan>,
+    /// Each worm's measurement after the last step (at t = 0 before the first).
+    pub latest: Vec<WormMeasurement>,
     pub status: Status,
     total_steps: u64,
 }
@@ -53,9 +56,8 @@ impl Session {
         }
         let names = scene.worms.iter().map(|w| w.name.clone()).collect();
         let mut recorder = Recorder::new(names, scene.output.sample_every, scene.physics.dt);
-        let start: Vec<_> = (0..theories.len())
-            .map(|w| (world.measure(w), &theories[w]))
-            .collect();
+        let latest: Vec<_> = (0..theories.len()).map(|w| world.measure(w)).collect();
+        let start: Vec<_> = latest.iter().zip(&theories).collect();
         recorder.push(0.0, &start);
         let total_steps = (scene.duration / scene.physics.dt).round() as u64;
         Self {
@@ -65,6 +67,7 @@ impl Session {
             tracks,
             recorder,
             scans,
+            latest,
             status: Status::Running,
             total_steps,
         }
@@ -113,9 +116,10 @@ impl Session {
             measurements.push(m);
         }
         if self.recorder.wants(self.world.steps()) {
-            let rows: Vec<_> = measurements.into_iter().zip(&self.theories).collect();
+            let rows: Vec<_> = measurements.iter().zip(&self.theories).collect();
             self.recorder.push(t, &rows);
         }
+        self.latest = measurements;
         if self.world.steps() >= self.total_steps {
             self.tracks.iter_mut().for_each(WormTrack::finish);
             self.status = Status::Finished;

@@ -9,10 +9,9 @@ use bevy_egui::input::egui_wants_any_keyboard_input;
 
 use super::AppState;
 use super::panel::EditForm;
-use crate::plugin::Simulation;
+use crate::plugin::{BlowUp, Simulation};
 use crate::report::write::write_trajectory;
 use crate::scene::Scene;
-use crate::session::{Session, Status};
 
 /// Restart the run with this scene (reset, an applied edit, a reloaded file).
 #[derive(Message, Clone, Debug)]
@@ -21,6 +20,10 @@ pub struct Restart(pub Scene);
 /// Save a screenshot and the trajectory under `out/<scene name>/`.
 #[derive(Message, Clone, Debug)]
 pub struct Export;
+
+/// Advance the paused run by one step.
+#[derive(Message, Clone, Debug)]
+pub struct StepOnce;
 
 /// The keyboard shortcuts, as the panel lists them.
 pub const SHORTCUTS: [(&str, &str); 5] = [
@@ -58,11 +61,16 @@ impl Plugin for ControlsPlugin {
     fn build(&self, app: &mut App) {
         app.add_message::<Restart>()
             .add_message::<Export>()
+            .add_message::<StepOnce>()
+            .add_systems(Startup, |mut commands: Commands, state: Res<AppState>| {
+                commands.spawn(Simulation::new(state.scene.clone()));
+            })
             .add_systems(
                 Update,
                 (
                     keyboard.run_if(not(egui_wants_any_keyboard_input)),
                     apply_restarts,
+                    step_once,
                     apply_clock,
                     report_failure,
                     export,
@@ -85,7 +93,7 @@ impl Plugin for ControlsPlugin {
 fn keyboard(
     keys: Res<ButtonInput<KeyCode>>,
     mut state: ResMut<AppState>,
-    mut sim: ResMut<Simulation>,
+    mut step: MessageWriter<StepOnce>,
     mut restart: MessageWriter<Restart>,
     mut export: MessageWriter<Export>,
 ) {
@@ -93,7 +101,7 @@ fn keyboard(
         state.paused = !state.paused;
     }
     if keys.just_pressed(KeyCode::KeyS) && state.paused {
-        sim.0.advance();
+        step.write(StepOnce);
     }
     if keys.just_pressed(KeyCode::KeyR) {
         restart.write(Restart(state.scene.clone()));
@@ -106,15 +114,18 @@ fn keyboard(
     }
 }
 
-/// The last restart request of the frame replaces the session.
+/// The last restart request of the frame replaces the simulation entity
+/// (and with it the worm and point entities).
 fn apply_restarts(
+    mut commands: Commands,
     mut requests: MessageReader<Restart>,
-    mut sim: ResMut<Simulation>,
+    sims: Query<Entity, With<Simulation>>,
     mut fixed: ResMut<Time<Fixed>>,
     mut state: ResMut<AppState>,
 ) {
     if let Some(Restart(scene)) = requests.read().last() {
-        sim.0 = Session::new(scene.clone());
+        sims.iter().for_each(|sim| commands.entity(sim).despawn());
+        commands.spawn(Simulation::new(scene.clone()));
         fixed.set_timestep_seconds(scene.physics.dt);
         state.edit = EditForm::from_scene(scene);
         state.scene = scene.clone();
@@ -134,12 +145,18 @@ fn apply_clock(state: Res<AppState>, mut time: ResMut<Time<Virtual>>) {
     time.set_relative_speed_f64(state.time_scale);
 }
 
+/// A single step while paused: the plugin's schedule, run once.
+fn step_once(world: &mut World) {
+    let requested = world.resource_mut::<Messages<StepOnce>>().drain().count();
+    if requested > 0 && world.resource::<AppState>().paused {
+        world.run_schedule(FixedUpdate);
+    }
+}
+
 /// A blow-up stops the run and says so in the panel.
-fn report_failure(sim: Res<Simulation>, mut state: ResMut<AppState>) {
-    if let Status::Failed(error) = &sim.0.status
-        && state.error.is_none()
-    {
-        state.error = Some(error.to_string());
+fn report_failure(mut blow_ups: MessageReader<BlowUp>, mut state: ResMut<AppState>) {
+    if let Some(blow_up) = blow_ups.read().last() {
+        state.error = Some(blow_up.error.to_string());
         state.paused = true;
     }
 }
@@ -147,7 +164,7 @@ fn report_failure(sim: Res<Simulation>, mut state: ResMut<AppState>) {
 fn export(
     mut requests: MessageReader<Export>,
     mut commands: Commands,
-    sim: Res<Simulation>,
+    sim: Single<&Simulation>,
     mut state: ResMut<AppState>,
 ) {
     if requests.read().last().is_none() {
@@ -170,15 +187,15 @@ fn export(
 /// In screenshot mode the simulation runs as fast as frames allow: a fixed
 /// number of steps per frame (~90 frames to reach the time), independent of
 /// the wall clock, so the picture is the same on every machine.
-fn fast_forward(mut commands: Commands, plan: Res<ScreenshotPlan>, sim: Res<Simulation>) {
-    let steps = (plan.after / sim.0.world.dt() / 90.0).ceil().max(1.0) as u32;
+fn fast_forward(mut commands: Commands, plan: Res<ScreenshotPlan>, state: Res<AppState>) {
+    let steps = (plan.after / state.scene.physics.dt / 90.0).ceil().max(1.0) as u32;
     commands.insert_resource(TimeUpdateStrategy::FixedTimesteps(steps));
 }
 
 fn take_screenshot(
     mut commands: Commands,
     mut plan: ResMut<ScreenshotPlan>,
-    sim: Res<Simulation>,
+    sim: Single<&Simulation>,
     mut state: ResMut<AppState>,
 ) {
     plan.frames += 1;

@@ -3,7 +3,10 @@
 //! simulation against theory.
 //!
 //! The app is a shell around the same [`VermisPlugin`] and [`Session`] as
-//! headless runs: no physics or theory logic lives here.
+//! headless runs, and uses the plugin as any app would: it spawns one
+//! simulation entity (replaced on restart), steps only through the plugin's
+//! schedule, draws the worm and point entities the plugin writes back, and
+//! hears of blow-ups by message. No physics or theory logic lives here.
 //!
 //! - [`scene_asset`]: scene files as Bevy assets, hot reloaded; a broken file
 //!   shows its error and the last good scene keeps running.
@@ -84,7 +87,9 @@ pub fn run(options: AppOptions) -> Result<(), String> {
                 ..default()
             }),
     )
-    .add_plugins((EguiPlugin::default(), VermisPlugin::new(scene.clone())))
+    .add_plugins((EguiPlugin::default(), VermisPlugin::default()))
+    // The app owns its clock: one fixed step per scene dt is real time.
+    .insert_resource(Time::<Fixed>::from_seconds(scene.physics.dt))
     .insert_resource(ClearColor(Color::srgb(0.09, 0.10, 0.12)))
     .insert_resource(AppState {
         edit: panel::EditForm::from_scene(&scene),

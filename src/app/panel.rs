@@ -8,7 +8,7 @@ use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
 
 use super::AppState;
-use super::controls::{Export, Restart, SHORTCUTS};
+use super::controls::{Export, Restart, SHORTCUTS, StepOnce};
 use super::scene_asset::WatchedScene;
 use crate::plugin::Simulation;
 use crate::scene::validate::validate;
@@ -118,16 +118,22 @@ impl SceneList {
     }
 }
 
-#[allow(clippy::too_many_arguments)]
+/// What the panel's buttons ask of the run.
+#[derive(bevy::ecs::system::SystemParam)]
+pub struct Requests<'w> {
+    restart: MessageWriter<'w, Restart>,
+    export: MessageWriter<'w, Export>,
+    step: MessageWriter<'w, StepOnce>,
+}
+
 /// The app's egui layout: plots at the bottom, the panel on the right.
 pub fn panels(
     mut contexts: EguiContexts,
     mut state: ResMut<AppState>,
-    mut sim: ResMut<Simulation>,
+    sim: Single<&Simulation>,
     assets: Res<AssetServer>,
     mut watched: ResMut<WatchedScene>,
-    mut restart: MessageWriter<Restart>,
-    mut export: MessageWriter<Export>,
+    mut requests: Requests,
     mut list: Local<SceneList>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?;
@@ -152,11 +158,11 @@ pub fn panels(
                 }
                 scene_picker(ui, &mut state, &assets, &mut watched, &mut list);
                 ui.separator();
-                run_controls(ui, &mut state, &mut sim, &mut restart, &mut export);
+                run_controls(ui, &mut state, &sim, &mut requests);
                 ui.separator();
                 status(ui, &sim);
                 ui.separator();
-                editor(ui, &mut state, &mut restart);
+                editor(ui, &mut state, &mut requests.restart);
                 ui.separator();
                 ui.label(egui::RichText::new("Keys").strong());
                 for (key, what) in SHORTCUTS {
@@ -209,9 +215,8 @@ fn scene_picker(
 fn run_controls(
     ui: &mut egui::Ui,
     state: &mut AppState,
-    sim: &mut Simulation,
-    restart: &mut MessageWriter<Restart>,
-    export: &mut MessageWriter<Export>,
+    sim: &Simulation,
+    requests: &mut Requests,
 ) {
     ui.horizontal(|ui| {
         if ui
@@ -224,14 +229,13 @@ fn run_controls(
             .add_enabled(state.paused, egui::Button::new("step"))
             .clicked()
         {
-            // One fixed step: the same three phases the plugin runs.
-            sim.0.advance();
+            requests.step.write(StepOnce);
         }
         if ui.button("reset").clicked() {
-            restart.write(Restart(state.scene.clone()));
+            requests.restart.write(Restart(state.scene.clone()));
         }
         if ui.button("export").clicked() {
-            export.write(Export);
+            requests.export.write(Export);
         }
     });
     ui.add(

@@ -13,8 +13,7 @@ use bevy_egui::input::egui_wants_any_pointer_input;
 
 use super::AppState;
 use crate::gait::Gait;
-use crate::physics::world::SimWorm;
-use crate::plugin::Simulation;
+use crate::plugin::{Point, PointMode, PointPosition, TheoryPoint, Worm, WormMotion};
 
 /// Colours: resting points, sliding points, links (contracted → extended), ghost.
 const RESTING: Color = Color::srgb(0.30, 0.85, 0.45);
@@ -61,8 +60,13 @@ impl Plugin for ViewPlugin {
 #[derive(Component)]
 struct WorldCamera;
 
-fn spawn_camera(mut commands: Commands, sim: Res<Simulation>) {
-    let l0 = sim.0.world.worms.iter().map(view_unit).fold(0.0, f32::max);
+fn spawn_camera(mut commands: Commands, state: Res<AppState>) {
+    let l0 = state
+        .scene
+        .worms
+        .iter()
+        .map(|spec| view_unit(&spec.gait(), spec.rest_length))
+        .fold(0.0, f32::max);
     // About 11 rest lengths across the window: a 7-point worm and room to move.
     let projection = OrthographicProjection {
         scaling_mode: ScalingMode::FixedHorizontal {
@@ -107,11 +111,14 @@ fn world_per_pixel(ortho: &OrthographicProjection, window_width: f32) -> f32 {
 /// region the panels leave free.
 fn follow(
     state: Res<AppState>,
-    sim: Res<Simulation>,
+    worms: Query<(&Worm, &WormMotion)>,
     mut camera: Single<(&mut Transform, &Projection), With<WorldCamera>>,
     window: Single<&Window>,
 ) {
-    if !state.follow || sim.0.theories.is_empty() {
+    let Some((worm, motion)) = worms.iter().find(|(worm, _)| worm.index == 0) else {
+        return;
+    };
+    if !state.follow {
         return;
     }
     let (camera, projection) = &mut *camera;
@@ -119,10 +126,10 @@ fn follow(
         return;
     };
     let per_pixel = world_per_pixel(ortho, window.width());
-    let m = sim.0.world.measure(0);
-    let l0 = view_unit(&sim.0.world.worms[0]);
-    let worm = to_view(m.centre_of_mass() as f32, 0.3 * l0, inclination(&sim));
-    let target = worm + Vec2::new(0.5 * SIDE_PANEL, -0.5 * BOTTOM_PANEL) * per_pixel;
+    let l0 = view_unit(&worm.gait, worm.rest_length);
+    let beta = state.scene.terrain.shape.inclination() as f32;
+    let target = to_view(motion.centre_of_mass as f32, 0.3 * l0, beta)
+        + Vec2::new(0.5 * SIDE_PANEL, -0.5 * BOTTOM_PANEL) * per_pixel;
     camera.translation.x += 0.2 * (target.x - camera.translation.x);
     camera.translation.y += 0.2 * (target.y - camera.translation.y);
 }
@@ -130,15 +137,11 @@ fn follow(
 /// The length the drawing scales with: a link's rest length, or for a
 /// strain-wave worm of many cells a seventh of its body, so that any body
 /// fills the view as a seven-point worm does.
-fn view_unit(worm: &SimWorm) -> f32 {
-    match worm.gait.as_ref() {
+fn view_unit(gait: &Gait, rest_length: f64) -> f32 {
+    match gait {
         Gait::Soliton(wave) => (wave.body_length() / 7.0) as f32,
-        _ => worm.rest_length as f32,
+        _ => rest_length as f32,
     }
-}
-
-fn inclination(sim: &Simulation) -> f32 {
-    sim.0.scene.terrain.shape.inclination() as f32
 }
 
 /// Simulation frame (x along the ground, y up from it) to the view, tilted by the slope.
@@ -146,41 +149,33 @@ fn to_view(x: f32, y: f32, beta: f32) -> Vec2 {
     Vec2::from_angle(beta).rotate(Vec2::new(x, y))
 }
 
-fn draw(sim: Res<Simulation>, camera: Single<&Transform, With<WorldCamera>>, mut gizmos: Gizmos) {
-    let session = &sim.0;
-    let beta = inclination(&sim);
+/// One point as the plugin wrote it back.
+type PointView<'a> = (&'a Point, &'a PointPosition, &'a PointMode, &'a TheoryPoint);
+
+fn draw(
+    state: Res<AppState>,
+    worms: Query<(&Worm, &WormMotion, &Children)>,
+    points: Query<PointView>,
+    camera: Single<&Transform, With<WorldCamera>>,
+    mut gizmos: Gizmos,
+) {
+    let beta = state.scene.terrain.shape.inclination() as f32;
     let centre = Vec2::from_angle(-beta)
         .rotate(camera.translation.truncate())
         .x;
-    for (w, worm) in session.world.worms.iter().enumerate() {
-        let l0 = view_unit(worm);
-        let lane = -(w as f32) * LANE * l0;
-        let ground = |x: f32| to_view(x, lane, beta);
-        gizmos.line_2d(
-            ground(centre - 100.0 * l0),
-            ground(centre + 100.0 * l0),
-            GROUND,
-        );
-        draw_patches(
+    for (worm, motion, children) in &worms {
+        let mut worm_points: Vec<_> = points.iter_many(children).collect();
+        worm_points.sort_by_key(|(p, ..)| p.index);
+        let x: Vec<f64> = worm_points.iter().map(|(_, p, ..)| p.0.x).collect();
+        let l0 = view_unit(&worm.gait, worm.rest_length);
+        let lane = -(worm.index as f32) * LANE * l0;
+        draw_ground(
             &mut gizmos,
-            &session.scene.terrain.patches,
+            &state.scene.terrain.patches,
             (lane, beta),
-            l0,
+            (centre, l0),
         );
-        // Ground hatching moves with the ground, so motion is visible when the camera follows.
-        let first = ((centre - 20.0 * l0) / (0.5 * l0)).floor() as i32;
-        for k in first..first + 80 {
-            let x = k as f32 * 0.5 * l0;
-            gizmos.line_2d(
-                ground(x),
-                to_view(x - 0.12 * l0, lane - 0.12 * l0, beta),
-                GROUND,
-            );
-        }
-        let m = session.world.measure(w);
-        let height = worm.support_height as f32 + lane;
-        let rest_speed = session.tracks[w].setup().rest_speed;
-        let spiked = &session.tracks[w].setup().spiked;
+        let height = worm_points.first().map_or(0.0, |(_, p, ..)| p.0.y as f32) + lane;
         let cell = worm.rest_length as f32;
         let radius = 0.07 * l0.min(3.0 * cell);
         let body = Body {
@@ -190,36 +185,69 @@ fn draw(sim: Res<Simulation>, camera: Single<&Transform, With<WorldCamera>>, mut
             l0,
             cell,
         };
-        let resting = |i: usize| spiked[i] && m.velocities[i].abs() < rest_speed;
+        let resting = |i: usize| *worm_points[i].2 == PointMode::Resting;
         match worm.gait.as_ref() {
-            Gait::Soliton(wave) => body.continuous(&mut gizmos, &m.positions, wave.amplitude),
-            _ => body.actuators(&mut gizmos, &m.positions, radius, &resting),
+            Gait::Soliton(wave) => body.continuous(&mut gizmos, &x, wave.amplitude),
+            _ => body.actuators(&mut gizmos, &x, radius, &resting),
         }
-        for (i, &x) in m.positions.iter().enumerate() {
-            if spiked[i] {
-                body.spike(&mut gizmos, x as f32, radius, resting(i));
+        for (i, (_, p, mode, _)) in worm_points.iter().enumerate() {
+            if **mode != PointMode::Free {
+                body.spike(&mut gizmos, p.0.x as f32, radius, resting(i));
             }
         }
-        let com = m.centre_of_mass() as f32;
         gizmos.cross_2d(
-            Isometry2d::from_translation(to_view(com, height, beta)),
+            Isometry2d::from_translation(to_view(motion.centre_of_mass as f32, height, beta)),
             0.15 * l0,
             Color::WHITE,
         );
-        // The theory's ghost worm, lifted above the simulated one.
-        let ghost = session.theories[w].positions();
-        let lift = height + GHOST_LIFT * l0;
-        gizmos.linestrip_2d(ghost.iter().map(|&x| to_view(x as f32, lift, beta)), GHOST);
-        for &x in &ghost {
-            gizmos.circle_2d(to_view(x as f32, lift, beta), 0.6 * radius, GHOST);
-        }
-        let ghost_com = ghost.iter().sum::<f64>() as f32 / ghost.len() as f32;
-        gizmos.cross_2d(
-            Isometry2d::from_translation(to_view(ghost_com, lift, beta)),
-            0.1 * l0,
-            GHOST,
+        let ghost: Vec<f64> = worm_points.iter().map(|(.., theory)| theory.x).collect();
+        draw_ghost(
+            &mut gizmos,
+            &ghost,
+            height + GHOST_LIFT * l0,
+            (beta, l0, radius),
         );
     }
+}
+
+/// The ground line, its patches, and a hatching that moves with the ground,
+/// so motion is visible when the camera follows.
+fn draw_ground(
+    gizmos: &mut Gizmos,
+    patches: &[crate::scene::PatchSpec],
+    (lane, beta): (f32, f32),
+    (centre, l0): (f32, f32),
+) {
+    let ground = |x: f32| to_view(x, lane, beta);
+    gizmos.line_2d(
+        ground(centre - 100.0 * l0),
+        ground(centre + 100.0 * l0),
+        GROUND,
+    );
+    draw_patches(gizmos, patches, (lane, beta), l0);
+    let first = ((centre - 20.0 * l0) / (0.5 * l0)).floor() as i32;
+    for k in first..first + 80 {
+        let x = k as f32 * 0.5 * l0;
+        gizmos.line_2d(
+            ground(x),
+            to_view(x - 0.12 * l0, lane - 0.12 * l0, beta),
+            GROUND,
+        );
+    }
+}
+
+/// The theory's ghost worm, lifted above the simulated one.
+fn draw_ghost(gizmos: &mut Gizmos, ghost: &[f64], lift: f32, (beta, l0, radius): (f32, f32, f32)) {
+    gizmos.linestrip_2d(ghost.iter().map(|&x| to_view(x as f32, lift, beta)), GHOST);
+    for &x in ghost {
+        gizmos.circle_2d(to_view(x as f32, lift, beta), 0.6 * radius, GHOST);
+    }
+    let ghost_com = ghost.iter().sum::<f64>() as f32 / ghost.len() as f32;
+    gizmos.cross_2d(
+        Isometry2d::from_translation(to_view(ghost_com, lift, beta)),
+        0.1 * l0,
+        GHOST,
+    );
 }
 
 /// Where one worm is drawn: its support height and lane, the slope, the

@@ -57,6 +57,10 @@ use crate::theory::ground::{GroundLaw, GroundMap, Slip, slip_of};
 
 /// Collider `user_data` tag of a spike collider.
 pub const SPIKE_TAG: u128 = 0x0053_5049_4b45; // "SPIKE"
+/// Collider `user_data` tag of the ground whose contacts with spikes are
+/// ratchets. A spike touching anything else (an obstacle, a payload) keeps
+/// rapier's ordinary contact.
+pub const GROUND_TAG: u128 = 0x4752_4f55_4e44; // "GROUND"
 
 /// Relative margin under which a friction joint's impulse counts as saturated.
 const SATURATION: f64 = 1e-5;
@@ -73,16 +77,11 @@ pub struct GroundHooks {
 
 impl PhysicsHooks for GroundHooks {
     fn modify_solver_contacts(&self, ctx: &mut ContactModificationContext) {
-        let spike_body = |h: ColliderHandle| {
-            ctx.colliders
-                .get(h)
-                .filter(|c| c.user_data == SPIKE_TAG)
-                .and_then(|c| c.parent())
-        };
-        let (spike_first, body) = match (spike_body(ctx.collider1), spike_body(ctx.collider2)) {
-            (Some(body), _) => (true, body),
-            (None, Some(body)) => (false, body),
-            (None, None) => return,
+        let tag = |h: ColliderHandle| ctx.colliders.get(h).map(|c| (c.user_data, c.parent()));
+        let (spike_first, body) = match (tag(ctx.collider1), tag(ctx.collider2)) {
+            (Some((SPIKE_TAG, Some(body))), Some((GROUND_TAG, _))) => (true, body),
+            (Some((GROUND_TAG, _)), Some((SPIKE_TAG, Some(body)))) => (false, body),
+            _ => return,
         };
         let x = ctx.bodies.get(body).map_or(0.0, |b| b.translation().x);
         let ratchet_here = self.ground.law_at(x).needs_ratchet();

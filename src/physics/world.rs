@@ -61,6 +61,9 @@ pub struct PhysicsWorld {
     pub narrow_phase: NarrowPhase,
     pub params: IntegrationParameters,
     pub gravity: Vector,
+    /// The fixed body the ground collider and the ground joints hang on.
+    pub ground_body: RigidBodyHandle,
+    /// The ground collider (tagged [`super::ground::GROUND_TAG`]).
     pub ground: ColliderHandle,
     pub worms: Vec<SimWorm>,
     pipeline: PhysicsPipeline,
@@ -159,6 +162,7 @@ impl PhysicsWorld {
             narrow_phase: NarrowPhase::new(),
             params,
             gravity: Vector::new(-g * beta.sin(), -g * beta.cos()),
+            ground_body,
             ground,
             worms,
             pipeline: PhysicsPipeline::new(),
@@ -219,6 +223,20 @@ impl PhysicsWorld {
                     ground.prepare(law, &mut self.bodies, &mut self.joints);
                 }
             }
+        }
+    }
+
+    /// The rapier body of point `i` (head 0) of worm `w`.
+    pub fn point_body(&self, w: usize, i: usize) -> RigidBodyHandle {
+        self.worms[w].bodies.points[i]
+    }
+
+    /// Adds a force on point `i` of worm `w` for the coming step, on top of
+    /// what [`Self::apply_drives`] set (call it after that).
+    pub fn add_point_force(&mut self, w: usize, i: usize, force: Vector) {
+        let handle = self.point_body(w, i);
+        if let Some(body) = self.bodies.get_mut(handle) {
+            body.add_force(force, false);
         }
     }
 

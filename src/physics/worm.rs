@@ -12,7 +12,7 @@
 
 use rapier2d::prelude::*;
 
-use super::ground::{GroundJoint, SPIKE_TAG};
+use super::ground::{GROUND_TAG, GroundJoint, SPIKE_TAG};
 use crate::theory::ground::{GroundLaw, GroundMap};
 
 /// Collision group of the ground.
@@ -177,7 +177,8 @@ fn drag_joint(k0: f64) -> GenericJoint {
 }
 
 /// The ground: a fixed half-space below y = 0, frictionless for everything
-/// but what the hooks make of spike contacts.
+/// but what the hooks make of spike contacts. It collides with worms and
+/// with any body of the user's whose groups admit [`GROUND_GROUP`].
 pub fn build_ground(
     bodies: &mut RigidBodySet,
     colliders: &mut ColliderSet,
@@ -186,9 +187,10 @@ pub fn build_ground(
     let collider = ColliderBuilder::halfspace(rapier2d::na::Unit::new_unchecked(Vector::Y))
         .friction(0.0)
         .restitution(0.0)
+        .user_data(GROUND_TAG)
         .collision_groups(InteractionGroups::new(
             GROUND_GROUP,
-            WORM_GROUP,
+            Group::ALL,
             InteractionTestMode::And,
         ));
     (

@@ -1,6 +1,7 @@
-//! Headless Bevy runs: `MinimalPlugins`, the Vermis plugin, and a fixed
-//! number of fixed steps per `App::update`, so a run is deterministic and
-//! independent of the wall clock.
+//! Headless Bevy runs: `MinimalPlugins`, the Vermis plugin, one simulation
+//! entity, `Time<Fixed>` at the scene's dt and a fixed number of fixed steps
+//! per `App::update`, so a run is deterministic and independent of the wall
+//! clock.
 
 use std::time::{Duration, Instant};
 
@@ -23,11 +24,12 @@ pub struct HeadlessRun {
     pub wall_seconds: f64,
 }
 
-/// A headless app for `scene`: `MinimalPlugins` plus [`VermisPlugin`], each
-/// update running exactly `steps_per_update` fixed steps.
-pub fn headless_app(scene: Scene, steps_per_update: u32) -> App {
+/// An app with `MinimalPlugins` and [`VermisPlugin`] whose every update runs
+/// exactly `steps_per_update` fixed steps of `dt`, with no simulation yet.
+pub fn headless_app_with_dt(dt: f64, steps_per_update: u32) -> App {
     let mut app = App::new();
-    app.add_plugins((MinimalPlugins, VermisPlugin::new(scene)))
+    app.add_plugins((MinimalPlugins, VermisPlugin::default()))
+        .insert_resource(Time::<Fixed>::from_seconds(dt))
         .insert_resource(TimeUpdateStrategy::FixedTimesteps(steps_per_update));
     // Virtual time is clamped to 250 ms per update by default, which would
     // silently drop fixed steps from a large batch.
@@ -40,6 +42,27 @@ pub fn headless_app(scene: Scene, steps_per_update: u32) -> App {
     app
 }
 
+/// [`headless_app_with_dt`] at the scene's dt, with the scene's simulation
+/// spawned.
+pub fn headless_app(scene: Scene, steps_per_update: u32) -> App {
+    let mut app = headless_app_with_dt(scene.physics.dt, steps_per_update);
+    app.world_mut().spawn(Simulation::new(scene));
+    app
+}
+
+/// The session of an app's only simulation.
+///
+/// # Panics
+/// If the app has no simulation or several.
+pub fn single_session(app: &mut App) -> &Session {
+    let world = app.world_mut();
+    let mut query = world.query::<&Simulation>();
+    query
+        .single(world)
+        .map(Simulation::session)
+        .expect("one simulation")
+}
+
 /// Runs `scene` to its end in a headless app; `progress(done, total)` is
 /// called after every update.
 pub fn run_headless(
@@ -50,15 +73,20 @@ pub fn run_headless(
     let started = Instant::now();
     loop {
         app.update();
-        let session = &app.world().resource::<Simulation>().0;
+        let session = single_session(&mut app);
         progress(session.world.steps(), session.total_steps());
         if !session.is_running() {
             break;
         }
     }
     let wall_seconds = started.elapsed().as_secs_f64();
-    let Some(Simulation(session)) = app.world_mut().remove_resource::<Simulation>() else {
-        unreachable!("the plugin inserts the simulation resource");
+    let world = app.world_mut();
+    let entity = world
+        .query_filtered::<Entity, With<Simulation>>()
+        .single(world)
+        .expect("one simulation");
+    let Some(Simulation(session)) = world.entity_mut(entity).take::<Simulation>() else {
+        unreachable!("the entity holds the simulation");
     };
     match &session.status {
         Status::Failed(error) => Err(error.clone()),

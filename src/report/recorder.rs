@@ -42,11 +42,11 @@ impl Recorder {
     }
 
     /// Adds a sample at `t` from every worm's measurement and theory.
-    pub fn push(&mut self, t: f64, worms: &[(WormMeasurement, &WormTheory)]) {
+    pub fn push(&mut self, t: f64, worms: &[(&WormMeasurement, &WormTheory)]) {
         let row = worms
             .iter()
             .map(|(m, theory)| WormSample {
-                sim: m.clone(),
+                sim: (*m).clone(),
                 theory_positions: theory.positions(),
                 theory_spike_sum: theory.ground_sum(),
                 sigma: theory.central().map(|(sigma, _)| sigma),

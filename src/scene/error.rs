@@ -23,7 +23,8 @@ pub enum SceneError {
 }
 
 /// A value that breaks a rule of the model, by field path.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{field}: {reason}")]
 pub struct Issue {
     /// Path of the field, e.g. `worms[0].gait.resting`.
     pub field: String,

@@ -8,6 +8,7 @@
 //! and [`locate`] finds the offending field in the source text, so a
 //! semantic error points at the same line a syntax error would.
 
+pub mod builder;
 pub mod error;
 pub mod limits;
 pub mod locate;

@@ -1,15 +1,61 @@
-//! The Bevy plugin under `MinimalPlugins`, driven by `app.update()`.
+//! The Bevy plugin under `MinimalPlugins`: simulations as entities, driven
+//! by `app.update()`.
 
+use bevy::math::DVec2;
 use bevy::prelude::*;
 
-use vermis::plugin::headless::{headless_app, run_headless};
-use vermis::plugin::{Simulation, VermisSet};
-use vermis::session::Session;
+use vermis::plugin::headless::{headless_app, headless_app_with_dt, run_headless, single_session};
+use vermis::prelude::*;
+use vermis::scene::GaitSpec;
+use vermis::scene::builder::{SceneBuilder, WormBuilder};
 
 use crate::physics::constructed_scene;
 
-fn scene() -> vermis::scene::Scene {
+fn scene() -> Scene {
     constructed_scene(4, 2, "TailToHead", 0.1, "D2", 4.0, 1.0, 1e-3, 2.0)
+}
+
+/// Two worms of the book's examples, built in code.
+fn two_worms_from_code() -> Scene {
+    SceneBuilder::new("from code", 2.0)
+        .worm(
+            WormBuilder::new("seven", 7)
+                .load(19.792)
+                .gait(GaitSpec::constructed(4, 0.1, 1.0)),
+        )
+        .worm(
+            WormBuilder::new("three", 3)
+                .start(4.0)
+                .load(2.0)
+                .gait(GaitSpec::constructed(1, 0.1, 1.0)),
+        )
+        .build()
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Updates until every simulation has finished; the messages on the way.
+fn run_all(app: &mut App) -> Vec<RunFinished> {
+    #[derive(Resource, Default)]
+    struct Finished(Vec<RunFinished>);
+    app.init_resource::<Finished>().add_systems(
+        FixedUpdate,
+        (|mut read: MessageReader<RunFinished>, mut all: ResMut<Finished>| {
+            all.0.extend(read.read().cloned())
+        })
+        .after(VermisSet::Writeback),
+    );
+    for _ in 0..1000 {
+        app.update();
+        let world = app.world_mut();
+        if world
+            .query::<&Simulation>()
+            .iter(world)
+            .all(|s| !s.session().is_running())
+        {
+            return std::mem::take(&mut app.world_mut().resource_mut::<Finished>().0);
+        }
+    }
+    panic!("the simulations did not finish");
 }
 
 #[test]
@@ -19,8 +65,11 @@ fn each_update_runs_the_requested_fixed_steps_in_order() {
     let mut app = headless_app(scene(), 25);
     app.init_resource::<Seen>().add_systems(
         FixedUpdate,
-        (|sim: Res<Simulation>, mut seen: ResMut<Seen>| seen.0.push(sim.0.world.steps()))
-            .after(VermisSet::Measure),
+        (|sims: Query<&Simulation>, mut seen: ResMut<Seen>| {
+            seen.0
+                .extend(sims.iter().map(|s| s.session().world.steps()))
+        })
+        .after(VermisSet::Measure),
     );
     // Bevy's first update only starts the clock; every later one runs 25 steps.
     for _ in 0..5 {
@@ -39,8 +88,8 @@ fn each_update_runs_the_requested_fixed_steps_in_order() {
 fn a_headless_bevy_run_equals_the_plain_session_bit_for_bit() {
     // A kinematic drive on spikes, and a dynamic drive on stiction, whose
     // ground joints carry a slip state from step to step.
-    let sticky = vermis::scene::Scene::load("scenes/inchworm_sticky.ron".as_ref())
-        .unwrap_or_else(|e| panic!("{e}"));
+    let sticky =
+        Scene::load("scenes/inchworm_sticky.ron".as_ref()).unwrap_or_else(|e| panic!("{e}"));
     for (scene, steps) in [(scene(), 2000), (sticky, 8000)] {
         let bevy_run = run_headless(scene.clone(), |_, _| {}).expect("no blow-up");
         let mut plain = Session::new(scene);
@@ -49,6 +98,181 @@ fn a_headless_bevy_run_equals_the_plain_session_bit_for_bit() {
         assert_eq!(bevy_run.session.recorder.samples, plain.recorder.samples);
         let (a, b) = (bevy_run.session.report(1.0), plain.report(1.0));
         assert_eq!(a.worms, b.worms);
+    }
+}
+
+#[test]
+fn two_worms_from_code_and_one_from_a_scene_file_share_an_app_as_entities() {
+    let file = Scene::load("scenes/gait_n3_a1.ron".as_ref())
+        .map(|s| s.with_duration(Some(2.0)).expect("valid duration"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let code = two_worms_from_code();
+    let mut app = headless_app_with_dt(1e-3, 100);
+    let from_code = app.world_mut().spawn(Simulation::new(code.clone())).id();
+    let from_file = app.world_mut().spawn(Simulation::new(file.clone())).id();
+    let finished = run_all(&mut app);
+
+    let mut ends: Vec<_> = finished.iter().map(|f| (f.simulation, f.time)).collect();
+    ends.sort_by_key(|(e, _)| *e);
+    let mut expected = vec![(from_code, 2.0), (from_file, 2.0)];
+    expected.sort_by_key(|(e, _)| *e);
+    assert_eq!(
+        ends, expected,
+        "one RunFinished per simulation, at its duration"
+    );
+
+    let world = app.world_mut();
+    let mut worms: Vec<_> = world
+        .query::<&Worm>()
+        .iter(world)
+        .map(|w| (w.simulation, w.index, w.name.clone()))
+        .collect();
+    worms.sort();
+    let mut want = vec![
+        (from_code, 0, "seven".to_string()),
+        (from_code, 1, "three".into()),
+        (from_file, 0, file.worms[0].name.clone()),
+    ];
+    want.sort();
+    assert_eq!(worms, want, "a worm entity per worm of each scene");
+
+    for (entity, scene) in [(from_code, code), (from_file, file)] {
+        let mut plain = Session::new(scene);
+        plain.run_to_end().expect("no blow-up");
+        let session = world
+            .get::<Simulation>(entity)
+            .expect("simulation")
+            .session();
+        assert_eq!(
+            session.recorder.samples, plain.recorder.samples,
+            "each simulation is its plain session"
+        );
+        let mut points = world.query::<(&Point, &PointPosition, &Transform, &TheoryPoint)>();
+        let mine: Vec<_> = points
+            .iter(world)
+            .filter(|(p, ..)| p.simulation == entity)
+            .collect();
+        let total: usize = plain.scene.worms.iter().map(|w| w.points).sum();
+        assert_eq!(mine.len(), total, "a point entity per mass point");
+        for (point, position, transform, theory) in mine {
+            let x = plain.latest[point.worm].positions[point.index];
+            assert_eq!(position.0.x, x, "written back in f64");
+            assert_eq!(transform.translation.x, x as f32, "and in the Transform");
+            assert_eq!(
+                theory.x,
+                plain.theories[point.worm].positions()[point.index]
+            );
+        }
+        let mut motions = world.query::<(&Worm, &WormMotion, &TheoryMotion)>();
+        for (worm, motion, theory) in motions.iter(world).filter(|(w, ..)| w.simulation == entity) {
+            assert_eq!(motion.mode, WormMode::Finished);
+            assert_eq!(
+                motion.centre_of_mass,
+                plain.latest[worm.index].centre_of_mass()
+            );
+            assert_eq!(
+                theory.centre_of_mass,
+                plain.theories[worm.index].centre_of_mass()
+            );
+        }
+    }
+
+    world.entity_mut(from_code).despawn();
+    let left: Vec<_> = world
+        .query::<&Point>()
+        .iter(world)
+        .map(|p| p.simulation)
+        .collect();
+    assert!(
+        !left.is_empty() && left.iter().all(|&s| s == from_file),
+        "despawning a simulation removes its worms and points"
+    );
+}
+
+#[test]
+fn the_plugin_leaves_the_apps_fixed_timestep_alone() {
+    let mut app = App::new();
+    app.add_plugins(MinimalPlugins)
+        .insert_resource(Time::<Fixed>::from_hz(240.0))
+        .add_plugins(VermisPlugin::default());
+    app.world_mut().spawn(Simulation::new(scene()));
+    for _ in 0..3 {
+        app.update();
+    }
+    let fixed = app.world().resource::<Time<Fixed>>();
+    assert_eq!(fixed.timestep(), Time::<Fixed>::from_hz(240.0).timestep());
+}
+
+#[test]
+fn a_blow_up_arrives_as_a_message_and_fails_the_worm() {
+    #[derive(Resource, Default)]
+    struct BlowUps(Vec<BlowUp>);
+    let mut app = headless_app(scene(), 10);
+    app.init_resource::<BlowUps>().add_systems(
+        FixedUpdate,
+        (|mut read: MessageReader<BlowUp>, mut all: ResMut<BlowUps>| {
+            all.0.extend(read.read().cloned())
+        })
+        .after(VermisSet::Writeback),
+    );
+    app.update();
+    app.update();
+    // Your own hand in the world: a NaN velocity on point 1.
+    let world = app.world_mut();
+    let mut sims = world.query::<&mut Simulation>();
+    let mut sim = sims.single_mut(world).expect("one simulation");
+    let session = sim.session_mut();
+    let body = session.world.point_body(0, 1);
+    session.world.bodies[body].set_linvel(rapier2d::prelude::Vector::new(f64::NAN, 0.0), true);
+    for _ in 0..3 {
+        app.update();
+    }
+    let blow_ups = &app.world().resource::<BlowUps>().0;
+    assert_eq!(blow_ups.len(), 1, "one message, not one per step");
+    let text = blow_ups[0].error.to_string();
+    assert!(
+        text.contains("blew up at t = 0.0110") && text.contains("non-finite"),
+        "{text}"
+    );
+    let world = app.world_mut();
+    let modes: Vec<_> = world
+        .query::<&WormMotion>()
+        .iter(world)
+        .map(|m| m.mode)
+        .collect();
+    assert_eq!(modes, [WormMode::Failed]);
+}
+
+#[test]
+fn a_point_force_of_minus_gamma_on_every_point_is_the_load_gamma() {
+    let loaded = scene();
+    let mut unloaded = loaded.clone();
+    unloaded.worms[0].load = vermis::scene::Load::Uniform(0.0);
+    let gamma = 4.0;
+    let mut app = headless_app(unloaded, 100);
+    let world = app.world_mut();
+    let points: Vec<Entity> = world
+        .query_filtered::<Entity, With<Point>>()
+        .iter(world)
+        .collect();
+    for point in points {
+        world
+            .entity_mut(point)
+            .insert(PointForce(DVec2::new(-gamma, 0.0)));
+    }
+    for _ in 0..25 {
+        app.update();
+    }
+    let pushed = single_session(&mut app);
+    let mut reference = Session::new(loaded);
+    reference.run_to_end().expect("no blow-up");
+    assert_eq!(pushed.world.steps(), reference.world.steps());
+    for (a, b) in pushed.latest[0]
+        .positions
+        .iter()
+        .zip(&reference.latest[0].positions)
+    {
+        assert!((a - b).abs() < 1e-12, "{a} vs {b}");
     }
 }
 

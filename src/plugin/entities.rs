@@ -1,0 +1,335 @@
+//! Worms and mass points as entities: spawned when a [`Simulation`] is
+//! added, written back every step, and the one way in for forces of your
+//! own ([`PointForce`]).
+//!
+//! Coordinates are the simulation's: x along the ground (forward, f64, as
+//! the world has it), y normal to it. `Transform` carries the same in f32,
+//! relative to the simulation entity, for drawing and for systems that work
+//! in Bevy's types.
+
+use std::sync::Arc;
+
+use bevy::app::{FixedFirst, FixedLast, FixedMain, FixedPostUpdate, FixedPreUpdate};
+use bevy::ecs::intern::Interned;
+use bevy::ecs::schedule::ScheduleLabel;
+use bevy::math::DVec2;
+use bevy::prelude::*;
+use rapier2d::prelude::Vector;
+
+use super::Simulation;
+use crate::gait::Gait;
+use crate::session::{Session, Status};
+
+/// The schedule the plugin runs in, for the time-step check at spawn.
+#[derive(Resource)]
+pub(crate) struct PluginSchedule(pub Interned<dyn ScheduleLabel>);
+
+/// A worm of a simulation; child of the simulation entity.
+#[derive(Component, Clone, Debug)]
+#[require(Transform, WormMotion, TheoryMotion)]
+pub struct Worm {
+    /// The simulation entity.
+    pub simulation: Entity,
+    /// Index in the scene's `worms`.
+    pub index: usize,
+    /// The scene's name for it.
+    pub name: String,
+    /// Rest length l0 of a link.
+    pub rest_length: f64,
+    /// The link program the worm follows (its gait; l0 held for prescribed forces).
+    pub gait: Arc<Gait>,
+}
+
+/// What a worm is doing in the last step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum WormMode {
+    /// Not stepped yet.
+    #[default]
+    Starting,
+    /// At least one point of the ground law's set K at rest: the worm holds
+    /// on (the kinematic mode of the theory on spikes).
+    Holding,
+    /// No point at rest: the whole worm slides.
+    Skidding,
+    /// The scene's duration is reached.
+    Finished,
+    /// The simulation blew up ([`super::BlowUp`] says why).
+    Failed,
+}
+
+/// The simulated worm after the last step.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct WormMotion {
+    pub mode: WormMode,
+    /// Points of K at rest (speed below the report's rest threshold).
+    pub resting: usize,
+    /// Centre of mass x*.
+    pub centre_of_mass: f64,
+    /// ẋ*.
+    pub velocity: f64,
+    /// (x*(t) − x*(0)) / t.
+    pub mean_speed: f64,
+}
+
+/// The theory's worm at the same time (the prediction the run is checked
+/// against).
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct TheoryMotion {
+    /// Centre of mass x*.
+    pub centre_of_mass: f64,
+    /// ẋ*.
+    pub velocity: f64,
+    /// (x*(t) − x*(0)) / t.
+    pub mean_speed: f64,
+}
+
+/// A mass point of a worm (head 0); child of its [`Worm`] entity.
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]
+#[require(
+    Transform,
+    PointPosition,
+    PointVelocity,
+    PointMode,
+    GroundForce,
+    TheoryPoint
+)]
+pub struct Point {
+    /// The simulation entity.
+    pub simulation: Entity,
+    /// The worm's index in the scene.
+    pub worm: usize,
+    /// The point's index, head 0.
+    pub index: usize,
+}
+
+/// The point's position (x along the ground, y normal to it).
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct PointPosition(pub DVec2);
+
+/// The point's velocity.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct PointVelocity(pub DVec2);
+
+/// How the point meets the ground in the last step.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PointMode {
+    /// Not in the ground law's set K: the ground does not hold it.
+    #[default]
+    Free,
+    /// In K and at rest (speed below the report's rest threshold).
+    Resting,
+    /// In K and moving.
+    Sliding,
+}
+
+/// The ground's force along the ground on the point over the last step,
+/// forward positive: a spike's reaction λ_i, a friction or viscous force.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct GroundForce(pub f64);
+
+/// The theory's x and ẋ of the same point.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct TheoryPoint {
+    pub x: f64,
+    pub velocity: f64,
+}
+
+/// A force of your own on the point, applied in every step's Drive until
+/// you change it (insert it on the point entity).
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+pub struct PointForce(pub DVec2);
+
+/// Spawns the worm and point entities of a new simulation.
+pub(crate) fn spawn_worms(
+    add: On<Add, Simulation>,
+    sims: Query<&Simulation>,
+    schedule: Res<PluginSchedule>,
+    fixed: Option<Res<Time<Fixed>>>,
+    mut commands: Commands,
+) {
+    let simulation = add.entity;
+    let Ok(sim) = sims.get(simulation) else {
+        return;
+    };
+    let session = sim.session();
+    warn_on_timestep_mismatch(session, &schedule, fixed.as_deref());
+    for (w, spec) in session.scene.worms.iter().enumerate() {
+        let worm = commands
+            .spawn((
+                Worm {
+                    simulation,
+                    index: w,
+                    name: spec.name.clone(),
+                    rest_length: spec.rest_length,
+                    gait: Arc::clone(&session.world.worms[w].gait),
+                },
+                ChildOf(simulation),
+            ))
+            .id();
+        for index in 0..spec.points {
+            let point = Point {
+                simulation,
+                worm: w,
+                index,
+            };
+            let mut entity = commands.spawn((point, ChildOf(worm)));
+            entity.insert(point_state(session, &point));
+        }
+    }
+}
+
+/// One step per schedule run is real time only if the schedule runs at the
+/// scene's dt.
+fn warn_on_timestep_mismatch(
+    session: &Session,
+    schedule: &PluginSchedule,
+    fixed: Option<&Time<Fixed>>,
+) {
+    let fixed_schedules = [
+        FixedMain.intern(),
+        FixedFirst.intern(),
+        FixedPreUpdate.intern(),
+        FixedUpdate.intern(),
+        FixedPostUpdate.intern(),
+        FixedLast.intern(),
+    ];
+    let dt = session.world.dt();
+    if let Some(fixed) = fixed
+        && fixed_schedules.contains(&schedule.0)
+        && (fixed.timestep().as_secs_f64() - dt).abs() > 1e-9 * dt
+    {
+        warn!(
+            "scene `{}` steps dt = {dt} s once per fixed step of {} s: it runs at {:.3}× real time",
+            session.scene.name,
+            fixed.timestep().as_secs_f64(),
+            dt / fixed.timestep().as_secs_f64()
+        );
+    }
+}
+
+type PointState = (
+    Transform,
+    PointPosition,
+    PointVelocity,
+    PointMode,
+    GroundForce,
+    TheoryPoint,
+);
+
+/// A point's components from the session's latest measurement and theory.
+fn point_state(session: &Session, point: &Point) -> PointState {
+    let m = &session.latest[point.worm];
+    let i = point.index;
+    let position = DVec2::new(m.positions[i], m.heights[i]);
+    let theory = &session.theories[point.worm];
+    let setup = session.tracks[point.worm].setup();
+    let mode = match (setup.spiked[i], m.velocities[i].abs() < setup.rest_speed) {
+        (false, _) => PointMode::Free,
+        (true, true) => PointMode::Resting,
+        (true, false) => PointMode::Sliding,
+    };
+    (
+        Transform::from_xyz(position.x as f32, position.y as f32, 0.0),
+        PointPosition(position),
+        PointVelocity(DVec2::new(m.velocities[i], 0.0)),
+        mode,
+        GroundForce(m.spike_forces[i]),
+        TheoryPoint {
+            x: theory.positions()[i],
+            velocity: theory.velocities()[i],
+        },
+    )
+}
+
+/// Adds every [`PointForce`] to its body for the coming step.
+pub(crate) fn apply_point_forces(
+    points: Query<(&Point, &PointForce)>,
+    mut sims: Query<&mut Simulation>,
+) {
+    for (point, force) in &points {
+        if let Ok(mut sim) = sims.get_mut(point.simulation)
+            && sim.0.is_running()
+        {
+            let force = Vector::new(force.0.x, force.0.y);
+            sim.0.world.add_point_force(point.worm, point.index, force);
+        }
+    }
+}
+
+type PointComponents<'a> = (
+    &'a Point,
+    &'a mut Transform,
+    &'a mut PointPosition,
+    &'a mut PointVelocity,
+    &'a mut PointMode,
+    &'a mut GroundForce,
+    &'a mut TheoryPoint,
+);
+
+/// Writes every point's components.
+pub(crate) fn write_points(mut points: Query<PointComponents>, sims: Query<&Simulation>) {
+    points.par_iter_mut().for_each(
+        |(point, mut t, mut x, mut v, mut mode, mut f, mut theory)| {
+            if let Ok(sim) = sims.get(point.simulation) {
+                (*t, *x, *v, *mode, *f, *theory) = point_state(sim.session(), point);
+            }
+        },
+    );
+}
+
+/// Writes every worm's motion and its theory's.
+pub(crate) fn write_worms(
+    mut worms: Query<(&Worm, &mut WormMotion, &mut TheoryMotion)>,
+    sims: Query<&Simulation>,
+) {
+    for (worm, mut motion, mut theory) in &mut worms {
+        if let Ok(sim) = sims.get(worm.simulation) {
+            *motion = worm_motion(sim.session(), worm.index);
+            *theory = theory_motion(sim.session(), worm.index);
+        }
+    }
+}
+
+fn mean(values: &[f64]) -> f64 {
+    values.iter().sum::<f64>() / values.len() as f64
+}
+
+/// (x*(t) − x*(0)) / t, 0 at t = 0.
+fn mean_speed(now: f64, start: f64, t: f64) -> f64 {
+    if t > 0.0 { (now - start) / t } else { 0.0 }
+}
+
+fn worm_motion(session: &Session, w: usize) -> WormMotion {
+    let m = &session.latest[w];
+    let setup = session.tracks[w].setup();
+    let resting = (m.velocities.iter().zip(&setup.spiked))
+        .filter(|(v, k)| **k && v.abs() < setup.rest_speed)
+        .count();
+    let mode = match (&session.status, session.world.steps(), resting) {
+        (Status::Failed(_), _, _) => WormMode::Failed,
+        (Status::Finished, _, _) => WormMode::Finished,
+        (_, 0, _) => WormMode::Starting,
+        (_, _, 0) => WormMode::Skidding,
+        _ => WormMode::Holding,
+    };
+    let start = session.recorder.samples[0].1[w].sim.centre_of_mass();
+    let centre_of_mass = m.centre_of_mass();
+    WormMotion {
+        mode,
+        resting,
+        centre_of_mass,
+        velocity: mean(&m.velocities),
+        mean_speed: mean_speed(centre_of_mass, start, session.world.time()),
+    }
+}
+
+fn theory_motion(session: &Session, w: usize) -> TheoryMotion {
+    let theory = &session.theories[w];
+    let start = mean(&session.recorder.samples[0].1[w].theory_positions);
+    let centre_of_mass = theory.centre_of_mass();
+    TheoryMotion {
+        centre_of_mass,
+        velocity: mean(&theory.velocities()),
+        mean_speed: mean_speed(centre_of_mass, start, session.world.time()),
+    }
+}
