@@ -8,6 +8,7 @@ mod dynamic;
 mod friction;
 mod gait;
 mod hostile;
+mod payload;
 mod physics;
 mod plugin;
 mod scenes;
