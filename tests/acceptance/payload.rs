@@ -32,7 +32,7 @@ fn scene(tail_extra: f64) -> Scene {
 
 /// A box half a rest length behind the tail, on Coulomb friction F both
 /// ways, joined rigidly to the tail.
-fn attach_payload(session: &mut Session, friction: f64) -> (GroundJoint, RigidBodyHandle) {
+fn attach_payload(session: &mut Session, friction: f64) -> GroundJoint {
     let world = &mut session.world;
     let tail = world.point_body(0, POINTS - 1);
     let at = world.bodies[tail].translation() - Vector::new(0.5, 0.0);
@@ -53,7 +53,7 @@ fn attach_payload(session: &mut Session, friction: f64) -> (GroundJoint, RigidBo
         forward: friction,
     });
     ground.prepare(law, &mut world.bodies, &mut world.joints);
-    (ground, payload)
+    ground
 }
 
 struct Comparison {
@@ -73,7 +73,7 @@ struct Comparison {
 /// The worm with its payload against the theory with the end force F.
 fn compare(friction: f64) -> Comparison {
     let mut sim = Session::new(scene(0.0));
-    let (mut ground, payload) = attach_payload(&mut sim, friction);
+    let mut ground = attach_payload(&mut sim, friction);
     let mut theory = Session::new(scene(friction)).theories.remove(0);
     let dt = sim.world.dt();
     let (mut squared, mut reference, mut worst, mut sliding) = (0.0, 0.0, 0.0_f64, 0);
