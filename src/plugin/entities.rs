@@ -163,6 +163,8 @@ pub(crate) fn spawn_worms(
                     rest_length: spec.rest_length,
                     gait: Arc::clone(&session.world.worms[w].gait),
                 },
+                worm_motion(session, w),
+                theory_motion(session, w),
                 ChildOf(simulation),
             ))
             .id();

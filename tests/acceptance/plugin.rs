@@ -282,3 +282,37 @@ fn progress_reaches_the_total() {
     run_headless(scene(), |done, total| last = (done, total)).expect("no blow-up");
     assert_eq!(last, (2000, 2000));
 }
+
+#[test]
+fn the_builder_refuses_what_a_scene_file_refuses_with_the_same_field_and_reason() {
+    let file = |resting: usize, mass: f64| {
+        format!(
+            "(name: \"b\", duration: 2.0, worms: [(name: \"w\", points: 7, mass: {mass:?}, rest_length: 1.0,
+               gait: Constructed(resting: {resting}, amplitude: 0.1, period: 1.0))])"
+        )
+    };
+    let built = |resting: usize, mass: f64| {
+        SceneBuilder::new("b", 2.0)
+            .worm(
+                WormBuilder::new("w", 7)
+                    .mass(mass)
+                    .gait(GaitSpec::constructed(resting, 0.1, 1.0)),
+            )
+            .build()
+    };
+    for (resting, mass) in [(7, 1.0), (4, -1.0), (0, 1.0)] {
+        let issue = built(resting, mass).expect_err("refused");
+        match Scene::parse(&file(resting, mass), "b.ron".as_ref()) {
+            Err(vermis::scene::SceneError::Invalid { field, reason, .. }) => {
+                assert_eq!((issue.field, issue.reason), (field, reason));
+            }
+            other => panic!("the file must be refused too: {other:?}"),
+        }
+    }
+    let from_file = Scene::parse(&file(4, 1.0), "b.ron".as_ref()).expect("valid");
+    assert_eq!(
+        built(4, 1.0).expect("valid"),
+        from_file,
+        "same defaults as a file"
+    );
+}
