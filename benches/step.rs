@@ -250,8 +250,64 @@ fn soliton_cells(c: &mut Criterion) {
     group.finish();
 }
 
+/// 1–1000 worms of 7 points at dt = 1/60 (the shipped N = 7 worm): one
+/// simulation each, stepped one after the other in a plain loop on one
+/// thread; the same through the plugin (simulations in parallel on Bevy's
+/// compute pool, here 2 threads); the plugin with the worms in simulations
+/// of 10; and all worms in one simulation (one world). One iteration is one
+/// step of every worm.
+fn herd(c: &mut Criterion) {
+    let mut group = c.benchmark_group("herd_dt1_60");
+    group.sample_size(10);
+    let shipped = Scene::load(Path::new("scenes/gait_n7_a4.ron")).unwrap_or_else(|e| panic!("{e}"));
+    let herd_of = |worms: usize| {
+        let mut scene = shipped.clone();
+        scene.physics.dt = 1.0 / 60.0;
+        scene.duration = 1e5;
+        scene.worms = (0..worms)
+            .map(|i| renamed_copy(&shipped.worms[0], i))
+            .collect();
+        scene
+    };
+    for worms in [1, 10, 100, 1000] {
+        group.throughput(Throughput::Elements(worms as u64));
+        let mut plain: Vec<Session> = (0..worms).map(|_| warmed_up(herd_of(1))).collect();
+        group.bench_with_input(
+            BenchmarkId::new("plain_one_thread", worms),
+            &worms,
+            |b, _| b.iter(|| plain.iter_mut().for_each(Session::advance)),
+        );
+        drop(plain);
+        let groups = [(worms, 1), (worms / 10, 10)];
+        for (name, (simulations, each)) in ["plugin_parallel", "plugin_groups_of_10"]
+            .into_iter()
+            .zip(groups)
+        {
+            if simulations == 0 || (each > 1 && worms < 100) {
+                continue;
+            }
+            let mut app = vermis::plugin::headless::headless_app_with_dt(1.0 / 60.0, 1);
+            for _ in 0..simulations {
+                app.world_mut()
+                    .spawn(vermis::plugin::Simulation::new(herd_of(each)));
+            }
+            app.update();
+            app.update();
+            group.bench_with_input(BenchmarkId::new(name, worms), &worms, |b, _| {
+                b.iter(|| app.update())
+            });
+        }
+        let mut world = warmed_up(herd_of(worms));
+        group.bench_with_input(BenchmarkId::new("one_world", worms), &worms, |b, _| {
+            b.iter(|| world.advance())
+        });
+    }
+    group.finish();
+}
+
 criterion_group!(
     benches,
+    herd,
     overhead,
     ratchet,
     ground_laws,

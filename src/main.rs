@@ -184,6 +184,7 @@ fn run(path: &Path, duration: Option<f64>, out: Option<PathBuf>) -> Result<(), F
     });
     bar.finish_and_clear();
     let run = run.map_err(|e| Failure::Simulation(e.to_string()))?;
+    let writing = std::time::Instant::now();
     let report = run.session.report(run.wall_seconds);
     let report_path = out.join("report.json");
     write_report(&report, &report_path).map_err(write_error(&report_path))?;
@@ -202,9 +203,11 @@ fn run(path: &Path, duration: Option<f64>, out: Option<PathBuf>) -> Result<(), F
         ));
     }
     emit(&format!(
-        "wrote {} and {}\n",
+        "wrote {} and {} in {:.2} s (the run took {:.2} s)\n",
         report_path.display(),
-        csv_path.display()
+        csv_path.display(),
+        writing.elapsed().as_secs_f64(),
+        run.wall_seconds
     ));
     Ok(())
 }

@@ -36,7 +36,10 @@ pub mod entities;
 pub mod headless;
 pub mod messages;
 
-use bevy::app::{FixedFirst, FixedLast, FixedMain, FixedPostUpdate, FixedPreUpdate};
+use bevy::app::{
+    FixedFirst, FixedLast, FixedMain, FixedPostUpdate, FixedPreUpdate, TaskPoolOptions,
+    TaskPoolThreadAssignmentPolicy,
+};
 use bevy::ecs::intern::Interned;
 use bevy::ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
 use bevy::prelude::*;
@@ -143,6 +146,32 @@ fn step(mut sims: Query<&mut Simulation>) {
 
 fn measure(mut sims: Query<&mut Simulation>) {
     sims.par_iter_mut().for_each(|mut sim| sim.0.measure());
+}
+
+/// Bevy's task pools with every core in the compute pool, which steps the
+/// simulations in parallel. Bevy's default gives a quarter of the cores
+/// each to I/O and async tasks, at least one each: on 2 cores that leaves
+/// the compute pool one thread, and 1000 worms ran no faster on two cores
+/// than on one (BENCHMARKS.md). Here those two pools get one thread each
+/// (idle in a headless run).
+pub fn simulation_task_pools() -> TaskPoolPlugin {
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    let one = || TaskPoolThreadAssignmentPolicy {
+        min_threads: 1,
+        max_threads: 1,
+        percent: 0.0,
+        on_thread_spawn: None,
+        on_thread_destroy: None,
+    };
+    TaskPoolPlugin {
+        task_pool_options: TaskPoolOptions {
+            min_total_threads: cores + 2,
+            max_total_threads: cores + 2,
+            io: one(),
+            async_compute: one(),
+            ..TaskPoolOptions::default()
+        },
+    }
 }
 
 /// Runs the fixed schedules on the single-threaded executor.

@@ -154,6 +154,7 @@ pub(crate) fn spawn_worms(
     let session = sim.session();
     warn_on_timestep_mismatch(session, &schedule, fixed.as_deref());
     for (w, spec) in session.scene.worms.iter().enumerate() {
+        let theory = TheoryPoints::of(session, w);
         let worm = commands
             .spawn((
                 Worm {
@@ -175,7 +176,7 @@ pub(crate) fn spawn_worms(
                 index,
             };
             let mut entity = commands.spawn((point, ChildOf(worm)));
-            entity.insert(point_state(session, &point));
+            entity.insert(point_state(session, &theory, &point));
         }
     }
 }
@@ -218,12 +219,27 @@ type PointState = (
     TheoryPoint,
 );
 
+/// The theory's x_i and ẋ_i of one worm, computed once for all its points.
+struct TheoryPoints {
+    positions: Vec<f64>,
+    velocities: Vec<f64>,
+}
+
+impl TheoryPoints {
+    fn of(session: &Session, w: usize) -> Self {
+        let theory = &session.theories[w];
+        Self {
+            positions: theory.positions(),
+            velocities: theory.velocities(),
+        }
+    }
+}
+
 /// A point's components from the session's latest measurement and theory.
-fn point_state(session: &Session, point: &Point) -> PointState {
+fn point_state(session: &Session, theory: &TheoryPoints, point: &Point) -> PointState {
     let m = &session.latest[point.worm];
     let i = point.index;
     let position = DVec2::new(m.positions[i], m.heights[i]);
-    let theory = &session.theories[point.worm];
     let setup = session.tracks[point.worm].setup();
     let mode = match (setup.spiked[i], m.velocities[i].abs() < setup.rest_speed) {
         (false, _) => PointMode::Free,
@@ -237,8 +253,8 @@ fn point_state(session: &Session, point: &Point) -> PointState {
         mode,
         GroundForce(m.spike_forces[i]),
         TheoryPoint {
-            x: theory.positions()[i],
-            velocity: theory.velocities()[i],
+            x: theory.positions[i],
+            velocity: theory.velocities[i],
         },
     )
 }
@@ -268,15 +284,24 @@ type PointComponents<'a> = (
     &'a mut TheoryPoint,
 );
 
-/// Writes every point's components.
-pub(crate) fn write_points(mut points: Query<PointComponents>, sims: Query<&Simulation>) {
-    points.par_iter_mut().for_each(
-        |(point, mut t, mut x, mut v, mut mode, mut f, mut theory)| {
-            if let Ok(sim) = sims.get(point.simulation) {
-                (*t, *x, *v, *mode, *f, *theory) = point_state(sim.session(), point);
-            }
-        },
-    );
+/// Writes every point's components, worm by worm (the theory's points are
+/// computed once per worm).
+pub(crate) fn write_points(
+    worms: Query<(&Worm, &Children)>,
+    mut points: Query<PointComponents>,
+    sims: Query<&Simulation>,
+) {
+    for (worm, children) in &worms {
+        let Ok(sim) = sims.get(worm.simulation) else {
+            continue;
+        };
+        let session = sim.session();
+        let theory = TheoryPoints::of(session, worm.index);
+        let mut each = points.iter_many_mut(children);
+        while let Some((point, mut t, mut x, mut v, mut mode, mut f, mut th)) = each.fetch_next() {
+            (*t, *x, *v, *mode, *f, *th) = point_state(session, &theory, point);
+        }
+    }
 }
 
 /// Writes every worm's motion and its theory's.

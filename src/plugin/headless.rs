@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 
-use super::{Simulation, VermisPlugin, single_threaded_fixed_schedules};
+use super::{Simulation, VermisPlugin, simulation_task_pools, single_threaded_fixed_schedules};
 use crate::physics::PhysicsError;
 use crate::scene::Scene;
 use crate::session::{Session, Status};
@@ -24,13 +24,17 @@ pub struct HeadlessRun {
     pub wall_seconds: f64,
 }
 
-/// An app with `MinimalPlugins` and [`VermisPlugin`] whose every update runs
+/// An app with `MinimalPlugins` (every core stepping simulations, see
+/// [`simulation_task_pools`]) and [`VermisPlugin`] whose every update runs
 /// exactly `steps_per_update` fixed steps of `dt`, with no simulation yet.
 pub fn headless_app_with_dt(dt: f64, steps_per_update: u32) -> App {
     let mut app = App::new();
-    app.add_plugins((MinimalPlugins, VermisPlugin::default()))
-        .insert_resource(Time::<Fixed>::from_seconds(dt))
-        .insert_resource(TimeUpdateStrategy::FixedTimesteps(steps_per_update));
+    app.add_plugins((
+        MinimalPlugins.set(simulation_task_pools()),
+        VermisPlugin::default(),
+    ))
+    .insert_resource(Time::<Fixed>::from_seconds(dt))
+    .insert_resource(TimeUpdateStrategy::FixedTimesteps(steps_per_update));
     // Virtual time is clamped to 250 ms per update by default, which would
     // silently drop fixed steps from a large batch.
     app.world_mut()

@@ -4,7 +4,9 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::Path;
 
-use super::recorder::Recorder;
+use rayon::prelude::*;
+
+use super::recorder::{Recorder, WormSample};
 use super::summary::Report;
 
 /// Writes `report.json`.
@@ -42,33 +44,49 @@ pub fn csv_header(recorder: &Recorder) -> String {
 pub fn write_trajectory(recorder: &Recorder, path: &Path) -> std::io::Result<()> {
     let mut file = std::io::BufWriter::new(std::fs::File::create(path)?);
     writeln!(file, "{}", csv_header(recorder))?;
-    for (t, row) in &recorder.samples {
-        let mut line = format!("{t}");
-        // Empty where a value is undefined (σ and w under dynamic drives).
-        let mut put = |v: Option<f64>| {
-            let _ = match v {
-                Some(v) => write!(line, ",{v}"),
-                None => write!(line, ","),
-            };
-        };
-        for s in row {
-            s.sim.positions.iter().for_each(|v| put(Some(*v)));
+    // Formatting the numbers is most of the cost (a 1000-worm herd writes
+    // 360 MB): rows are formatted in parallel, a block at a time, and
+    // written in order.
+    for block in recorder.samples.chunks(ROWS_PER_BLOCK) {
+        let lines: Vec<String> = block.par_iter().map(|(t, row)| csv_line(*t, row)).collect();
+        for line in lines {
+            writeln!(file, "{line}")?;
         }
-        for s in row {
-            for column in [
-                &s.sim.velocities,
-                &s.sim.spike_forces,
-                &s.sim.link_forces,
-                &s.theory_positions,
-            ] {
-                column.iter().for_each(|v| put(Some(*v)));
-            }
-            put(s.sigma);
-            put(s.w);
-        }
-        writeln!(file, "{line}")?;
     }
     file.flush()
+}
+
+/// Rows formatted together: enough to keep both cores busy, few enough
+/// that a herd's block stays a few MB.
+const ROWS_PER_BLOCK: usize = 16;
+
+/// One CSV row: t, then every worm's x_i, then per worm its velocities,
+/// forces, theory positions, σ and w.
+fn csv_line(t: f64, row: &[WormSample]) -> String {
+    let mut line = format!("{t}");
+    // Empty where a value is undefined (σ and w under dynamic drives).
+    let mut put = |v: Option<f64>| {
+        let _ = match v {
+            Some(v) => write!(line, ",{v}"),
+            None => write!(line, ","),
+        };
+    };
+    for s in row {
+        s.sim.positions.iter().for_each(|v| put(Some(*v)));
+    }
+    for s in row {
+        for column in [
+            &s.sim.velocities,
+            &s.sim.spike_forces,
+            &s.sim.link_forces,
+            &s.theory_positions,
+        ] {
+            column.iter().for_each(|v| put(Some(*v)));
+        }
+        put(s.sigma);
+        put(s.w);
+    }
+    line
 }
 
 /// A directory name from a scene name: lowercase letters, digits and dashes.
