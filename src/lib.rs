@@ -5,6 +5,9 @@
 //! Layers, each depending only on those above it:
 //! [`theory`] → [`gait`] → [`scene`] → [`physics`] → [`plugin`] → [`report`].
 
+// Every public item is documented; an undocumented one fails the build.
+#![deny(missing_docs)]
+
 #[cfg(feature = "gui")]
 pub mod app;
 pub mod gait;

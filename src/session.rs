@@ -17,23 +17,31 @@ use crate::theory::thresholds::{PeriodScan, scan_period};
 /// Where a session stands.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Status {
+    /// Stepping.
     Running,
+    /// The duration is reached.
     Finished,
+    /// The simulation blew up.
     Failed(PhysicsError),
 }
 
 /// A scene being simulated and compared with its theory.
 pub struct Session {
+    /// The validated scene.
     pub scene: Scene,
+    /// The rapier world.
     pub world: PhysicsWorld,
     /// The theory of each worm, advanced in lockstep.
     pub theories: Vec<WormTheory>,
+    /// Per-step comparison statistics of each worm.
     pub tracks: Vec<WormTrack>,
+    /// The trajectory samples.
     pub recorder: Recorder,
     /// σ over one period of each worm (thresholds of the theory).
     pub scans: Vec<PeriodScan>,
     /// Each worm's measurement after the last step (at t = 0 before the first).
     pub latest: Vec<WormMeasurement>,
+    /// Where the run stands.
     pub status: Status,
     total_steps: u64,
 }

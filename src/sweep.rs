@@ -49,7 +49,9 @@ pub fn check_size(params: &[SweepParam], scene: &Scene) -> Result<(), String> {
 /// One swept field: `PATH=FROM:TO:COUNT`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepParam {
+    /// Dotted path of the scene field, e.g. `worms[0].load`.
     pub path: String,
+    /// The values it takes.
     pub values: Vec<f64>,
 }
 
@@ -108,17 +110,24 @@ pub struct SweepRow {
     pub run: usize,
     /// The swept values, in `--param` order.
     pub values: Vec<f64>,
+    /// The worm's name.
     pub worm: String,
+    /// The run's summary, or why it failed.
     pub result: Result<RunSummary, String>,
 }
 
 /// What a sweep keeps of a run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunSummary {
+    /// Simulated mean speed.
     pub sim_mean_speed: f64,
+    /// The theory's mean speed.
     pub theory_mean_speed: f64,
+    /// sim / theory − 1.
     pub relative_error: f64,
+    /// Largest backward slip of a spiked point per period.
     pub max_backslip: f64,
+    /// Fraction of the steps without a resting point.
     pub skid_fraction: f64,
     /// Wall-clock dependent: the one column that differs between identical sweeps.
     pub real_time_factor: f64,

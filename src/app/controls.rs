@@ -52,6 +52,7 @@ pub struct ControlsPlugin {
 }
 
 impl ControlsPlugin {
+    /// The controls; with `Some((file, after))` the app saves a screenshot after `after` simulated seconds and exits.
     pub fn new(screenshot: Option<(PathBuf, f64)>) -> Self {
         Self { screenshot }
     }

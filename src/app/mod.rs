@@ -52,7 +52,9 @@ pub struct AppState {
     pub scene: Scene,
     /// The latest error (a broken scene file, an invalid edit, a blow-up).
     pub error: Option<String>,
+    /// Whether the run is paused (virtual time stopped).
     pub paused: bool,
+    /// Whether the camera follows the first worm.
     pub follow: bool,
     /// Simulated seconds per wall-clock second.
     pub time_scale: f64,

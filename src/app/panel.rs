@@ -17,9 +17,13 @@ use crate::scene::{GaitSpec, GroundLaw, Load, Scene, WaveSpec};
 /// The editable fields of the first worm.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EditForm {
+    /// N: mass points.
     pub points: usize,
+    /// m: mass of every point.
     pub mass: f64,
+    /// k0: Stokes drag.
     pub drag: f64,
+    /// Γ: load on every point.
     pub load: f64,
     /// The ground law of the terrain.
     pub ground: GroundLaw,

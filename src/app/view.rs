@@ -38,6 +38,7 @@ const VIEW_WIDTH: f32 = 11.0;
 /// The panels' sizes in logical pixels (see `panel` and `plots`): the camera
 /// centres the worm in the part of the window they leave free.
 pub const SIDE_PANEL: f32 = 330.0;
+/// Height of the plot panel, logical pixels.
 pub const BOTTOM_PANEL: f32 = 250.0;
 
 /// The world camera and the drawing.

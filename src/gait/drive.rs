@@ -18,7 +18,9 @@ use crate::theory::dynamic::{Actuators, ForceProgram};
 /// The drive of one worm.
 #[derive(Clone)]
 pub enum Drive {
+    /// The joint motors track the link program (spec 01 §4).
     Kinematic,
+    /// Actuator forces drive the links (spec 01 §5, §6).
     Actuated(Actuators),
 }
 
@@ -48,13 +50,19 @@ impl ForceProgram for SineForces {
 /// for the wanted gait l(t). It solves (2.67), so while the modes alternate
 /// {0}, {1} (σ ≥ 0) the actuator realises the kinematic gait exactly.
 pub struct MimicInput {
+    /// The gait the input mimics.
     pub gait: Arc<Gait>,
+    /// Mass m of every point.
     pub mass: f64,
+    /// Stokes drag k0.
     pub drag: f64,
     /// Γ of each of the two points (equal in the book's model).
     pub load: f64,
+    /// Spring constant c.
     pub stiffness: f64,
+    /// Damper k00.
     pub damping: f64,
+    /// Rest length l0 of the spring.
     pub rest_length: f64,
 }
 

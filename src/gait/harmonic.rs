@@ -7,10 +7,15 @@ use std::f64::consts::PI;
 /// held at its t = delay value before.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sine {
+    /// Mean length.
     pub mean: f64,
+    /// Amplitude of the oscillation.
     pub amplitude: f64,
+    /// Period.
     pub period: f64,
+    /// Start time; the link holds its length before it.
     pub delay: f64,
+    /// Phase offset (radians).
     pub phase: f64,
     /// Exponent p ≥ 1: sin³ gives a D² program (Example 2.14).
     pub power: u32,
@@ -56,6 +61,7 @@ impl Sine {
 /// One [`Sine`] per link.
 #[derive(Clone, Debug, PartialEq)]
 pub struct HarmonicGait {
+    /// One program per link, head link first.
     pub links: Vec<Sine>,
 }
 

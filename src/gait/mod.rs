@@ -27,8 +27,11 @@ use crate::theory::{LinkProgram, LinkState};
 /// Any gait the scene can name.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Gait {
+    /// The constructed gait of spec 01 §4.4.
     Constructed(ConstructedGait),
+    /// One harmonic program per link.
     Harmonic(HarmonicGait),
+    /// A travelling strain wave (spec 02 §1.5–§1.7).
     Soliton(Soliton),
 }
 

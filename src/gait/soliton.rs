@@ -65,6 +65,7 @@ impl Profile {
 /// A travelling strain wave through a body of `cells` cells of length `cell_length`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Soliton {
+    /// The strain profile p.
     pub profile: Profile,
     /// ε̂: the strain at the crest; < 0 contracts, > 0 extends, |ε̂| < 1.
     pub amplitude: f64,

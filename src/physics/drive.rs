@@ -58,11 +58,14 @@ pub fn input_forces(actuators: &Actuators, links: usize, t: f64) -> Vec<f64> {
 /// The impressed forces of one step on a worm: Γ_i (backward) and the
 /// input pairs ±u_j, replacing last step's forces.
 pub struct ImpressedForces<'a> {
+    /// Γ_i of every point, head first.
     pub loads: &'a [f64],
+    /// u_j of every link (empty under kinematic drive).
     pub inputs: &'a [f64],
 }
 
 impl ImpressedForces<'_> {
+    /// Replaces the bodies' forces with these for the coming step.
     pub fn apply(&self, worm: &WormBodies, bodies: &mut RigidBodySet) {
         for (i, &handle) in worm.points.iter().enumerate() {
             // Point i is the front of link i (0-based) and the rear of link i − 1.

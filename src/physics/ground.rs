@@ -72,6 +72,7 @@ const REST_SPEED: f64 = 1e-9;
 /// The contact modifier for all ground laws of a world.
 #[derive(Clone, Debug)]
 pub struct GroundHooks {
+    /// The ground law along x.
     pub ground: Arc<GroundMap>,
 }
 
@@ -107,10 +108,13 @@ impl PhysicsHooks for GroundHooks {
 /// offset) and [`Self::finish`] after it.
 #[derive(Clone, Debug)]
 pub struct GroundJoint {
+    /// The friction joint.
     pub joint: ImpulseJointHandle,
+    /// The body it holds.
     pub body: RigidBodyHandle,
     /// The law of the current step and the slip state it started in.
     pub law: GroundLaw,
+    /// Slip state at the start of the step.
     pub slip: Slip,
     offset: f64,
 }

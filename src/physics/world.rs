@@ -28,24 +28,37 @@ const BLOW_UP_TOLERANCE: f64 = 0.5;
 /// Why a simulation stopped early.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PhysicsError {
+    /// The world left the model: a point off the ground, a link off its
+    /// program, a non-finite value.
     #[error("the simulation blew up at t = {t:.4}: worm `{worm}`: {what}")]
-    BlowUp { t: f64, worm: String, what: String },
+    BlowUp {
+        /// Simulated time.
+        t: f64,
+        /// The worm's name.
+        worm: String,
+        /// What happened.
+        what: String,
+    },
 }
 
 /// One worm in the world: its bodies and what drives them.
 pub struct SimWorm {
+    /// The scene's name for the worm.
     pub name: String,
+    /// Its rapier handles.
     pub bodies: WormBodies,
     /// The link program: prescribed (kinematic drive), mimicked, or l0 held
     /// (prescribed forces).
     pub gait: Arc<Gait>,
     /// Whether the links are meant to follow `gait` (false for prescribed forces).
     pub follows_gait: bool,
+    /// Kinematic or actuated links.
     pub drive: Drive,
     /// Which points touch the ground law (K).
     pub contact: Vec<bool>,
     /// The input forces u_j applied in the last step.
     inputs: Vec<f64>,
+    /// Rest length l0 of a link.
     pub rest_length: f64,
     /// Γ_i from the scene (the slope's share comes from tilted gravity).
     pub loads: Vec<f64>,
@@ -55,16 +68,23 @@ pub struct SimWorm {
 
 /// A rapier world with worms on the ground and the Vermis hooks.
 pub struct PhysicsWorld {
+    /// Rapier's bodies: the ground, the worms' points, and any of yours.
     pub bodies: RigidBodySet,
+    /// Rapier's colliders.
     pub colliders: ColliderSet,
+    /// Rapier's impulse joints: links, ground joints, drag, and any of yours.
     pub joints: ImpulseJointSet,
+    /// Rapier's narrow phase (contact pairs, their impulses).
     pub narrow_phase: NarrowPhase,
+    /// Rapier's integration parameters (dt, PGS iterations, softness).
     pub params: IntegrationParameters,
+    /// Gravity, tilted by the slope.
     pub gravity: Vector,
     /// The fixed body the ground collider and the ground joints hang on.
     pub ground_body: RigidBodyHandle,
     /// The ground collider (tagged [`super::ground::GROUND_TAG`]).
     pub ground: ColliderHandle,
+    /// The worms, in scene order.
     pub worms: Vec<SimWorm>,
     pipeline: PhysicsPipeline,
     islands: IslandManager,

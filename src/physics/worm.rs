@@ -36,6 +36,7 @@ pub const MOTOR_GAIN: f64 = 1e9;
 /// The rapier handles of one worm, head (point 0) first.
 #[derive(Clone, Debug)]
 pub struct WormBodies {
+    /// One body per mass point.
     pub points: Vec<RigidBodyHandle>,
     /// The spike collider of each ratchet point, `None` for the others.
     pub spikes: Vec<Option<ColliderHandle>>,
@@ -51,7 +52,9 @@ pub struct WormBodies {
 
 /// What the builder needs to know about a worm.
 pub struct WormLayout<'a> {
+    /// Mass m of every point.
     pub mass: f64,
+    /// Rest length l0 of a link.
     pub rest_length: f64,
     /// Stokes drag k0 on every point.
     pub drag: f64,
@@ -59,7 +62,9 @@ pub struct WormLayout<'a> {
     pub positions: &'a [f64],
     /// Which points touch the ground law (K).
     pub contact: &'a [bool],
+    /// The ground law along x.
     pub ground: &'a GroundMap,
+    /// How the link joints are motorised.
     pub links: LinkMotor,
 }
 
@@ -72,8 +77,11 @@ pub enum LinkMotor {
     /// force-based position motor: an implicit spring, stable for any
     /// stiffness (dynamic drive II).
     Spring {
+        /// Spring constant c.
         stiffness: f64,
+        /// Damper k00.
         damping: f64,
+        /// Rest length l0 of the spring.
         rest_length: f64,
     },
     /// Free along the axis: only impressed forces act (dynamic drive I).

@@ -60,6 +60,7 @@ pub enum WormMode {
 /// The simulated worm after the last step.
 #[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
 pub struct WormMotion {
+    /// What the worm is doing.
     pub mode: WormMode,
     /// Points of K at rest (speed below the report's rest threshold).
     pub resting: usize,
@@ -130,7 +131,9 @@ pub struct GroundForce(pub f64);
 /// The theory's x and ẋ of the same point.
 #[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
 pub struct TheoryPoint {
+    /// The theory's x_i.
     pub x: f64,
+    /// The theory's ẋ_i.
     pub velocity: f64,
 }
 

@@ -19,6 +19,7 @@ const STEPS_PER_UPDATE: u32 = 100;
 
 /// A finished headless run.
 pub struct HeadlessRun {
+    /// The session at its end.
     pub session: Session,
     /// Wall-clock time of the stepping loop.
     pub wall_seconds: f64,

@@ -14,7 +14,9 @@ use crate::theory::{LinkProgram, WormTheory, stoky};
 /// The theory of one worm of a scene.
 #[derive(Clone, Debug, PartialEq)]
 pub struct WormPrediction {
+    /// The worm's name.
     pub name: String,
+    /// N: mass points.
     pub points: usize,
     /// Γ* including the slope.
     pub mean_load: f64,
@@ -69,9 +71,13 @@ const SAMPLES_PER_PERIOD: f64 = 2000.0;
 /// (2.49), (2.50), (2.53) and, for D² gaits without drag, (2.54)–(2.56).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ClosedForm {
+    /// The load Γ0 below which the worm skids (2.49).
     pub no_skid_load: f64,
+    /// The spike strength λ̂ the gait needs (N σ_max).
     pub spike_strength_bound: f64,
+    /// The kinematical mean speed.
     pub mean_speed: f64,
+    /// The fastest gait of this kind, where the theory gives it.
     pub maximal: Option<MaximalSpeed>,
 }
 

@@ -6,12 +6,15 @@ use crate::theory::WormTheory;
 /// One sample of one worm.
 #[derive(Clone, Debug, PartialEq)]
 pub struct WormSample {
+    /// The simulation's measurement.
     pub sim: WormMeasurement,
+    /// The theory's x_i.
     pub theory_positions: Vec<f64>,
     /// The theory's spike resultant Σλ (N λ* under kinematic drive) over the last step.
     pub theory_spike_sum: f64,
     /// σ(t) and w of the central equation (kinematic drive only).
     pub sigma: Option<f64>,
+    /// The theory's skid speed w (kinematic drive only).
     pub w: Option<f64>,
 }
 

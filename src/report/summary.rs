@@ -8,23 +8,32 @@ use crate::theory::thresholds::PeriodScan;
 /// The whole run.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct Report {
+    /// The scene's name.
     pub scene: String,
     /// Simulated time.
     pub duration: f64,
+    /// The fixed step.
     pub dt: f64,
+    /// Steps taken.
     pub steps: u64,
+    /// Wall-clock seconds of the stepping loop.
     pub wall_seconds: f64,
     /// Simulated time per wall-clock time.
     pub real_time_factor: f64,
+    /// One report per worm, in scene order.
     pub worms: Vec<WormReport>,
 }
 
 /// One worm: simulation, theory and their difference.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct WormReport {
+    /// The worm's name.
     pub name: String,
+    /// N: mass points.
     pub points: usize,
+    /// What the simulation did.
     pub sim: SimSummary,
+    /// What the theory says.
     pub theory: TheorySummary,
     /// |sim.mean_speed − theory.mean_speed| / |theory.mean_speed|.
     pub relative_error: f64,
@@ -103,9 +112,11 @@ pub struct TheorySummary {
     /// `spiky-kinematic` when σ ≥ 0 throughout (the kinematical theory holds),
     /// `spiky-skidding` when the central equation predicts skidding phases.
     pub model: String,
+    /// Mean speed of the centre of mass over whole periods.
     pub mean_speed: f64,
     /// Every point's mean speed over the same periods.
     pub point_speeds: Vec<f64>,
+    /// Distance travelled by the centre of mass.
     pub distance: f64,
     /// Mean speed of the kinematical theory (w ≡ 0), the speed without skidding.
     pub kinematic_mean_speed: f64,
@@ -129,6 +140,7 @@ pub struct TheorySummary {
 
 /// What the report needs to know about a worm besides its track.
 pub struct WormContext<'a> {
+    /// The worm's name.
     pub name: &'a str,
     /// Γ* including the slope.
     pub mean_load: f64,

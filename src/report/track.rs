@@ -19,7 +19,9 @@ const REST_BAND: f64 = 2.0;
 /// What a track needs to know about the worm and its gait.
 #[derive(Clone, Debug)]
 pub struct TrackSetup {
+    /// Membership of each point in K.
     pub spiked: Vec<bool>,
+    /// Rest length l0 of a link.
     pub rest_length: f64,
     /// Gait period T.
     pub period: f64,
@@ -32,7 +34,9 @@ pub struct TrackSetup {
     pub rest_speed: f64,
     /// Point mass m, drag k0 and loads Γ_i (slope included), for the power balance.
     pub mass: f64,
+    /// Stokes drag k0.
     pub drag: f64,
+    /// Γ_i of every point.
     pub loads: Vec<f64>,
 }
 
@@ -154,6 +158,7 @@ pub struct PowerTally {
     pub actuator_magnitude: f64,
     /// Kinetic energy at the start of the window and now.
     pub kinetic: Option<(f64, f64)>,
+    /// Length of the window.
     pub time: f64,
 }
 

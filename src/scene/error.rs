@@ -7,17 +7,26 @@ use super::locate::{FieldIndex, line_column, offset_of};
 /// Why a scene file was refused.
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
+    /// The file could not be read.
     #[error("{}: cannot read the scene file: {source}", file.display())]
     Io {
+        /// The scene file.
         file: PathBuf,
+        /// What reading it gave.
         source: std::io::Error,
     },
+    /// The file is not a valid scene.
     #[error("{}:{line}:{column}: {field}: {reason}", file.display())]
     Invalid {
+        /// The scene file.
         file: PathBuf,
+        /// 1-based line of the offending text.
         line: usize,
+        /// 1-based column.
         column: usize,
+        /// Path of the field, e.g. `worms[0].gait.resting`.
         field: String,
+        /// Why it was refused.
         reason: String,
     },
 }
@@ -28,10 +37,12 @@ pub enum SceneError {
 pub struct Issue {
     /// Path of the field, e.g. `worms[0].gait.resting`.
     pub field: String,
+    /// Why the value is refused.
     pub reason: String,
 }
 
 impl Issue {
+    /// An issue with `field` for `reason`.
     pub fn new(field: impl Into<String>, reason: impl Into<String>) -> Self {
         Self {
             field: field.into(),

@@ -18,14 +18,19 @@ fn plain_some<'de, D: serde::Deserializer<'de>, T: Deserialize<'de>>(
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
+    /// Name used in reports and output directories.
     pub name: String,
     /// Simulated time to run (time units of the scene).
     pub duration: f64,
+    /// Time step and solver settings.
     #[serde(default)]
     pub physics: PhysicsSettings,
+    /// The ground: shape, law, patches.
     #[serde(default)]
     pub terrain: Terrain,
+    /// The worms, each its own chain of points.
     pub worms: Vec<WormSpec>,
+    /// What the recorder keeps.
     #[serde(default)]
     pub output: Output,
 }
@@ -79,8 +84,10 @@ impl Default for PhysicsSettings {
 #[derive(Clone, Debug, Default, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Terrain {
+    /// The terrain's shape.
     #[serde(default)]
     pub shape: Shape,
+    /// The ground law where no patch is.
     #[serde(default)]
     pub ground: GroundLaw,
     /// Friction patches over `ground` (the first one containing x wins).
@@ -92,11 +99,15 @@ pub struct Terrain {
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub enum Shape {
+    /// Level ground.
     #[default]
     Flat,
     /// A straight incline; positive degrees go uphill in the worm's forward
     /// direction and add Γ = m g sin β to every point (spec 01 §7).
-    Slope { degrees: f64 },
+    Slope {
+        /// β in degrees, |β| < 90.
+        degrees: f64,
+    },
 }
 
 /// The contact law between spiked points and the ground.
@@ -108,28 +119,47 @@ pub enum GroundLaw {
     /// Spikes of finite strength λ̂ (spec 01 §4.3, (2.39)): a spike holds while
     /// the force it must carry stays ≤ λ̂; beyond that it gives way and the
     /// point slides backward against λ̂ until it comes to rest again.
-    FiniteSpikes { strength: f64 },
+    FiniteSpikes {
+        /// λ̂.
+        strength: f64,
+    },
     /// Anisotropic Coulomb friction (COULY, spec 02 §3.2, (3.1)), absolute
     /// forces per contact point as in the book: stiction bounds F0− (holding
     /// against backward motion) and F0+ (against forward motion), sliding
     /// forces F− (while sliding backward) and F+ (while sliding forward).
     /// `static_backward: inf` with the rest 0 is the ideal spike.
     Coulomb {
+        /// F0−: the most it holds against backward motion.
         static_backward: f64,
+        /// F0+: the most it holds against forward motion.
         static_forward: f64,
+        /// F−: friction while sliding backward.
         backward: f64,
+        /// F+: friction while sliding forward.
         forward: f64,
     },
     /// Stiction only (STICKY): `Coulomb` with F± = 0.
     Sticky {
+        /// F0−: the most it holds against backward motion.
         static_backward: f64,
+        /// F0+: the most it holds against forward motion.
         static_forward: f64,
     },
     /// Sliding friction only (SLIDY): `Coulomb` with F0± = 0.
-    Slidy { backward: f64, forward: f64 },
+    Slidy {
+        /// F−: friction while sliding backward.
+        backward: f64,
+        /// F+: friction while sliding forward.
+        forward: f64,
+    },
     /// Anisotropic viscous friction (STOKY, spec 02 §3.5): force −k v with
     /// k = k− (`backward`) for v < 0 and k+ (`forward`) for v > 0.
-    Viscous { backward: f64, forward: f64 },
+    Viscous {
+        /// k−.
+        backward: f64,
+        /// k+.
+        forward: f64,
+    },
     /// No tangential force at all.
     Frictionless,
 }
@@ -138,8 +168,11 @@ pub enum GroundLaw {
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, rename = "Patch")]
 pub struct PatchSpec {
+    /// Start of the patch, x.
     pub from: f64,
+    /// End of the patch (exclusive), x.
     pub to: f64,
+    /// Its law.
     pub ground: GroundLaw,
 }
 
@@ -172,6 +205,7 @@ pub struct WormSpec {
     /// none: their links start at l0.
     #[serde(default, deserialize_with = "plain_some")]
     pub gait: Option<GaitSpec>,
+    /// How the links are actuated.
     #[serde(default)]
     pub drive: Drive,
 }
@@ -179,15 +213,19 @@ pub struct WormSpec {
 /// The spike set K.
 #[derive(Clone, Debug, Default, Deserialize, PartialEq)]
 pub enum Spikes {
+    /// Every point.
     #[default]
     All,
+    /// The listed points (head 0).
     Points(Vec<usize>),
 }
 
 /// Γ_i: one number for every point, or `Loads([Γ_0, …, Γ_n])`.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Load {
+    /// The same Γ on every point.
     Uniform(f64),
+    /// Γ_i per point, head first.
     Loads(Vec<f64>),
 }
 
@@ -237,19 +275,26 @@ pub enum GaitSpec {
     Constructed {
         /// a: number of resting points per step, 1 ≤ a ≤ N − 1.
         resting: usize,
+        /// Direction of the resting wave.
         #[serde(default)]
         wave: WaveSpec,
         /// ε: relative stroke per step, 0 < ε < 1.
         amplitude: f64,
         /// T: period of the cycle of N steps.
         period: f64,
+        /// Bump shape.
         #[serde(default)]
         smoothness: Smoothness,
     },
     /// One harmonic program per link, head link first.
     Links(Vec<SineSpec>),
     /// The inch-worm gait of spec 01 §6.2 (N = 2): l(t) = l0 [1 − amplitude (1 − cos(omega t))].
-    Inchworm { amplitude: f64, omega: f64 },
+    Inchworm {
+        /// ε.
+        amplitude: f64,
+        /// ω.
+        omega: f64,
+    },
     /// A travelling strain wave ε = amplitude · p(wave_number · ξ − omega · t)
     /// (spec 02 §1.5–§1.7) through a body of N cells of length `rest_length`,
     /// the N points at the cell centres (the earthworm model, §1.4).
@@ -260,11 +305,13 @@ pub enum GaitSpec {
         wave_number: f64,
         /// ω > 0.
         omega: f64,
+        /// Head to tail or tail to head.
         #[serde(default)]
         direction: WaveSpec,
         /// Reflected at the far end with a phase jump (Example 2.33).
         #[serde(default)]
         reflect: bool,
+        /// The strain profile.
         #[serde(default)]
         profile: ProfileSpec,
     },
@@ -284,15 +331,19 @@ pub enum ProfileSpec {
 /// Direction of the resting-point wave.
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
 pub enum WaveSpec {
+    /// The resting (or strain) wave runs from the head to the tail.
     #[default]
     HeadToTail,
+    /// It runs from the tail to the head.
     TailToHead,
 }
 
 /// Bump shape of a constructed gait.
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
 pub enum Smoothness {
+    /// sin bumps: C¹ lengths.
     D1,
+    /// sin² bumps: C² lengths.
     #[default]
     D2,
 }
@@ -301,13 +352,19 @@ pub enum Smoothness {
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, rename = "Sine")]
 pub struct SineSpec {
+    /// Mean length (or force).
     pub mean: f64,
+    /// Amplitude.
     pub amplitude: f64,
+    /// Period.
     pub period: f64,
+    /// Start time; held at the t = 0 value before it.
     #[serde(default = "default_zero")]
     pub delay: f64,
+    /// Phase offset (radians).
     #[serde(default = "default_zero")]
     pub phase: f64,
+    /// Power of the sine (odd powers keep the sign).
     #[serde(default = "default_power")]
     pub power: u32,
 }
@@ -325,13 +382,19 @@ pub enum Drive {
     Kinematic,
     /// Prescribed link forces μ_j(t), tension positive (spec 01 §5, dynamic
     /// drive I); the joints only keep the worm straight.
-    Force { links: Vec<SineSpec> },
+    Force {
+        /// μ_j(t), head link first.
+        links: Vec<SineSpec>,
+    },
     /// Spring c with rest length l0, damper k00 and an input force u_j(t) per
     /// link (spec 01 §6, (2.58)): μ_j = c (l_j − l0) + k00 l̇_j + u_j(t).
     #[serde(rename = "ViscoElastic")]
     ViscoElastic {
+        /// Spring constant c.
         stiffness: f64,
+        /// Damper k00.
         damping: f64,
+        /// The input force u_j(t).
         input: Input,
     },
 }

@@ -31,10 +31,15 @@ pub fn block_velocity(
 /// with the spring relaxed (Exercise 3.3). Closed forms of spec 02 C9.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StickSlip {
+    /// Mass of the block.
     pub mass: f64,
+    /// Spring constant of the pull.
     pub stiffness: f64,
+    /// Speed of the spring's far end.
     pub speed: f64,
+    /// Stiction bound.
     pub static_friction: f64,
+    /// Sliding friction.
     pub sliding_friction: f64,
 }
 

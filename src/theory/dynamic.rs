@@ -23,6 +23,7 @@ const SUBSTEPS_PER_PERIOD: f64 = 1e5;
 
 /// A prescribed force per link, u_j(t) (0-based j), tension positive.
 pub trait ForceProgram: Send + Sync {
+    /// u_j (0-based link) at t.
     fn force(&self, j: usize, t: f64) -> f64;
 }
 
@@ -50,6 +51,7 @@ impl Actuators {
 /// A worm under a dynamic drive.
 #[derive(Clone)]
 pub struct DynamicModel {
+    /// Mass m of every point.
     pub mass: f64,
     /// Stokes drag k0 on every point.
     pub drag: f64,
@@ -59,6 +61,7 @@ pub struct DynamicModel {
     pub ground: GroundMap,
     /// Which points touch it (the set K).
     pub contact: Vec<bool>,
+    /// The actuators and their input.
     pub actuators: Actuators,
 }
 
@@ -112,10 +115,12 @@ impl DynamicTheory {
         }
     }
 
+    /// x_i, head first.
     pub fn positions(&self) -> &[f64] {
         &self.x
     }
 
+    /// ẋ_i, head first.
     pub fn velocities(&self) -> &[f64] {
         &self.v
     }

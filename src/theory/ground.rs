@@ -60,9 +60,12 @@ impl Coulomb {
 /// How a contact point moves relative to the ground at the start of a step.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Slip {
+    /// At rest.
     #[default]
     Resting,
+    /// Sliding forward.
     Forward,
+    /// Sliding backward.
     Backward,
 }
 
@@ -83,7 +86,9 @@ pub enum GroundLaw {
     Frictionless,
     /// The ideal spike: ẋ ≥ 0, reaction ≥ 0 (spec 01 (2.12)).
     Ratchet,
+    /// Dry friction (stiction and sliding).
     Coulomb(Coulomb),
+    /// Viscous friction.
     Viscous(Viscous),
 }
 
@@ -105,6 +110,7 @@ pub struct StepLaw {
     pub forward: f64,
     /// k_f, k_b: viscous resistance while moving forward, backward.
     pub forward_drag: f64,
+    /// k−: drag while moving backward.
     pub backward_drag: f64,
 }
 
@@ -226,8 +232,11 @@ pub fn slip_of(velocity: f64) -> Slip {
 /// One stretch of ground with its own law (a friction patch: ice, sand, spikes).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Patch {
+    /// Start, x.
     pub from: f64,
+    /// End (exclusive), x.
     pub to: f64,
+    /// The law on [from, to).
     pub law: GroundLaw,
 }
 
@@ -235,7 +244,9 @@ pub struct Patch {
 /// containing x wins).
 #[derive(Clone, Debug, PartialEq)]
 pub struct GroundMap {
+    /// The law where no patch is.
     pub default: GroundLaw,
+    /// Patches; the first containing x wins.
     pub patches: Vec<Patch>,
 }
 

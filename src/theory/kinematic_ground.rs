@@ -64,6 +64,7 @@ impl KinematicGroundTheory {
         }
     }
 
+    /// The worm's mechanical data.
     pub fn worm(&self) -> &WormModel {
         &self.worm
     }

@@ -6,8 +6,11 @@
 /// book's D² class, spec 01 §0); the theory only needs it piecewise.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct LinkState {
+    /// l_j.
     pub length: f64,
+    /// l̇_j.
     pub rate: f64,
+    /// l̈_j.
     pub accel: f64,
 }
 

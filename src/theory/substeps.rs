@@ -50,8 +50,11 @@ pub fn advance_in_substeps(
 /// The clock of a fine-stepping integrator and what its last advance yielded.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct FineClock {
+    /// The integrator's time.
     pub t: f64,
+    /// Longest sub-step.
     pub max_substep: f64,
+    /// What the last advance yielded.
     pub tally: AdvanceTally,
     /// Work done during the last advance.
     pub work: Work,
@@ -74,8 +77,11 @@ impl FineClock {
 /// An integrator that advances in fine sub-steps: the reference integrator
 /// of dynamic drives and the kinematic drive on any ground.
 pub trait FineStepper {
+    /// The integrator's clock.
     fn clock(&self) -> &FineClock;
+    /// The clock, mutably.
     fn clock_mut(&mut self) -> &mut FineClock;
+    /// Mass points N.
     fn points(&self) -> usize;
     /// One sub-step [t, t + h]; adds every point's ground impulse and the work done.
     fn substep(&mut self, t: f64, h: f64, impulses: &mut [f64]);

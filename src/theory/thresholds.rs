@@ -16,12 +16,17 @@ pub enum Bump {
 /// Data of a constructed gait with constant card A = a (Assumption 2.20).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ConstructedGaitData {
+    /// N: mass points.
     pub points: usize,
+    /// a: resting points per step.
     pub resting: usize,
     /// Relative stroke ε per step.
     pub amplitude: f64,
+    /// Rest length l0.
     pub rest_length: f64,
+    /// Period T.
     pub period: f64,
+    /// Bump shape.
     pub bump: Bump,
 }
 
@@ -103,8 +108,11 @@ pub fn maximal_speed(
 /// The two-point worm with l̇ = ε l0 ω sin ωt (spec 01 §4.5).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TwoPointWorm {
+    /// ε.
     pub amplitude: f64,
+    /// Rest length l0.
     pub rest_length: f64,
+    /// ω.
     pub omega: f64,
 }
 

@@ -11,9 +11,11 @@ use super::substeps::{FineClock, FineStepper};
 
 /// The theory of one worm.
 pub enum WormTheory {
+    /// Kinematic drive on ideal spikes: the central equation.
     Kinematic(CentralEquation),
     /// Kinematic drive on ground other than ideal spikes.
     Ground(KinematicGroundTheory),
+    /// Dynamic drives: the reference integrator.
     Dynamic(DynamicTheory),
 }
 
