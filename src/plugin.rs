@@ -40,6 +40,7 @@ use bevy::app::{
     FixedFirst, FixedLast, FixedMain, FixedPostUpdate, FixedPreUpdate, TaskPoolOptions,
     TaskPoolThreadAssignmentPolicy,
 };
+use bevy::ecs::batching::BatchingStrategy;
 use bevy::ecs::intern::Interned;
 use bevy::ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
 use bevy::prelude::*;
@@ -136,16 +137,30 @@ impl Plugin for VermisPlugin {
     }
 }
 
+/// One simulation per task: with Bevy's default of one batch per thread the
+/// batches did not balance (the scope's own thread takes one too) and 1000
+/// worms in simulations of 10 ran only 1.2× faster on 2 cores than on one
+/// (15.8 against 18.3 ms a step with it; eight batches per thread: 21 ms).
+fn batches() -> BatchingStrategy {
+    BatchingStrategy::fixed(1)
+}
+
 fn drive(mut sims: Query<&mut Simulation>) {
-    sims.par_iter_mut().for_each(|mut sim| sim.0.drive());
+    sims.par_iter_mut()
+        .batching_strategy(batches())
+        .for_each(|mut sim| sim.0.drive());
 }
 
 fn step(mut sims: Query<&mut Simulation>) {
-    sims.par_iter_mut().for_each(|mut sim| sim.0.step());
+    sims.par_iter_mut()
+        .batching_strategy(batches())
+        .for_each(|mut sim| sim.0.step());
 }
 
 fn measure(mut sims: Query<&mut Simulation>) {
-    sims.par_iter_mut().for_each(|mut sim| sim.0.measure());
+    sims.par_iter_mut()
+        .batching_strategy(batches())
+        .for_each(|mut sim| sim.0.measure());
 }
 
 /// Bevy's task pools with every core in the compute pool, which steps the
