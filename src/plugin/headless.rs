@@ -5,6 +5,7 @@
 
 use std::time::{Duration, Instant};
 
+use bevy::ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 
@@ -42,9 +43,28 @@ pub fn headless_app_with_dt(dt: f64, steps_per_update: u32) -> App {
         .resource_mut::<Time<Virtual>>()
         .set_max_delta(Duration::MAX);
     single_threaded_fixed_schedules(&mut app);
+    single_threaded_main_schedules(&mut app);
     app.finish();
     app.cleanup();
     app
+}
+
+/// A headless app's per-frame schedules hold a few bookkeeping systems; the
+/// multi-threaded executor's wake-ups cost more than they do (an update of
+/// one simulation: 261 µs with it, 64 µs without). The simulations still
+/// step in parallel on the compute pool.
+fn single_threaded_main_schedules(app: &mut App) {
+    for label in [
+        First.intern(),
+        PreUpdate.intern(),
+        Update.intern(),
+        PostUpdate.intern(),
+        Last.intern(),
+    ] {
+        app.edit_schedule(label, |schedule| {
+            schedule.set_executor(SingleThreadedExecutor::new());
+        });
+    }
 }
 
 /// [`headless_app_with_dt`] at the scene's dt, with the scene's simulation
