@@ -202,7 +202,8 @@ fn warn_on_timestep_mismatch(
     let dt = session.world.dt();
     if let Some(fixed) = fixed
         && fixed_schedules.contains(&schedule.0)
-        && (fixed.timestep().as_secs_f64() - dt).abs() > 1e-9 * dt
+        // `Time::<Fixed>::from_seconds(dt)` rounds dt to nanoseconds this way.
+        && fixed.timestep() != std::time::Duration::from_secs_f64(dt)
     {
         warn!(
             "scene `{}` steps dt = {dt} s once per fixed step of {} s: it runs at {:.3}× real time",

@@ -316,3 +316,15 @@ fn the_builder_refuses_what_a_scene_file_refuses_with_the_same_field_and_reason(
         "same defaults as a file"
     );
 }
+
+#[test]
+fn the_plugin_steps_in_the_schedule_it_is_given() {
+    // In `Update`: one step per frame, whatever Time<Fixed> says.
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, VermisPlugin::in_schedule(Update)));
+    app.world_mut().spawn(Simulation::new(scene()));
+    for _ in 0..7 {
+        app.update();
+    }
+    assert_eq!(single_session(&mut app).world.steps(), 7);
+}
