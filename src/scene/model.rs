@@ -349,7 +349,10 @@ impl Scene {
                 let model = spec.model(&self.physics, self.terrain.shape);
                 let program: Arc<dyn LinkProgram> = gait.clone();
                 if self.terrain.all_spikes() {
-                    WormTheory::Kinematic(CentralEquation::new(model, program, spec.start))
+                    WormTheory::Kinematic(
+                        CentralEquation::new(model, program, spec.start)
+                            .beside_steps_of(self.physics.dt),
+                    )
                 } else {
                     WormTheory::Ground(KinematicGroundTheory::new(
                         model,
