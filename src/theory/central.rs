@@ -12,7 +12,9 @@
 //! event-driven complementarity solution. Sub-steps never straddle a break
 //! point of the program (gait-step boundaries, link onsets), where σ jumps,
 //! so the scheme stays second order; at 1/500 of the program's time scale (the gait step T/N) its error (~1e-5
-//! relative) is far below every tolerance the simulation is held to.
+//! relative) is far below every tolerance the simulation is held to. Beside
+//! a simulation of a coarse step the sub-steps may be up to dt/30 long
+//! ([`CentralEquation::beside_steps_of`]).
 
 use std::sync::Arc;
 
@@ -124,7 +126,7 @@ impl CentralEquation {
         &self.state
     }
 
-    /// Advances the theory by `dt`, in sub-steps of at most 1/500 of the program's time scale that
+    /// Advances the theory by `dt`, in sub-steps of at most 1/500 of the program's time scale (longer beside a coarse simulation, see [`Self::beside_steps_of`]) that
     /// never straddle a break point of the program (see [`LinkProgram::next_break`]).
     pub fn advance(&mut self, dt: f64) {
         let start = self.state.t;
