@@ -58,7 +58,7 @@ use crate::session::Session;
 /// its worm and point entities as children.
 #[derive(Component)]
 #[require(messages::Announced, Transform)]
-pub struct Simulation(pub Session);
+pub struct Simulation(Session);
 
 impl Simulation {
     /// A simulation of a validated scene at t = 0.
@@ -74,6 +74,11 @@ impl Simulation {
     /// The engine, mutably: add your own bodies to `session_mut().world`.
     pub fn session_mut(&mut self) -> &mut Session {
         &mut self.0
+    }
+
+    /// The engine, taken out (a finished run's report and recorder).
+    pub fn into_session(self) -> Session {
+        self.0
     }
 }
 
@@ -148,19 +153,19 @@ fn batches() -> BatchingStrategy {
 fn drive(mut sims: Query<&mut Simulation>) {
     sims.par_iter_mut()
         .batching_strategy(batches())
-        .for_each(|mut sim| sim.0.drive());
+        .for_each(|mut sim| sim.session_mut().drive());
 }
 
 fn step(mut sims: Query<&mut Simulation>) {
     sims.par_iter_mut()
         .batching_strategy(batches())
-        .for_each(|mut sim| sim.0.step());
+        .for_each(|mut sim| sim.session_mut().step());
 }
 
 fn measure(mut sims: Query<&mut Simulation>) {
     sims.par_iter_mut()
         .batching_strategy(batches())
-        .for_each(|mut sim| sim.0.measure());
+        .for_each(|mut sim| sim.session_mut().measure());
 }
 
 /// Bevy's task pools with every core in the compute pool, which steps the

@@ -171,9 +171,9 @@ fn export(
     if requests.read().last().is_none() {
         return;
     }
-    let dir = PathBuf::from("out").join(crate::report::write::slug(&sim.0.scene.name));
+    let dir = PathBuf::from("out").join(crate::report::write::slug(&sim.session().scene.name));
     let result = std::fs::create_dir_all(&dir)
-        .and_then(|_| write_trajectory(&sim.0.recorder, &dir.join("app-trajectory.csv")));
+        .and_then(|_| write_trajectory(&sim.session().recorder, &dir.join("app-trajectory.csv")));
     match result {
         Ok(()) => {
             commands
@@ -200,7 +200,9 @@ fn take_screenshot(
     mut state: ResMut<AppState>,
 ) {
     plan.frames += 1;
-    let reached = sim.0.world.time() >= plan.after - 0.5 * sim.0.world.dt() || !sim.0.is_running();
+    let session = sim.session();
+    let reached =
+        session.world.time() >= plan.after - 0.5 * session.world.dt() || !session.is_running();
     if reached {
         state.paused = true;
     }

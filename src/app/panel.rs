@@ -248,7 +248,7 @@ fn run_controls(
             .text("time scale"),
     );
     ui.checkbox(&mut state.follow, "follow the worm");
-    let session = &sim.0;
+    let session = sim.session();
     ui.label(format!(
         "t = {:.3} of {} (dt = {})",
         session.world.time(),
@@ -258,7 +258,7 @@ fn run_controls(
 }
 
 fn status(ui: &mut egui::Ui, sim: &Simulation) {
-    let session = &sim.0;
+    let session = sim.session();
     for (w, worm) in session.scene.worms.iter().enumerate() {
         let scan = &session.scans[w];
         ui.label(egui::RichText::new(format!("worm `{}`", worm.name)).strong());

@@ -16,7 +16,7 @@ const WINDOW: f64 = 8.0;
 
 /// The plot panel along the bottom of `viewport`.
 pub fn bottom_panel(viewport: &mut egui::Ui, sim: &Simulation) {
-    let session = &sim.0;
+    let session = sim.session();
     let samples = &session.recorder.samples;
     let t_end = samples.last().map_or(0.0, |s| s.0);
     let shown: Vec<&(f64, Vec<WormSample>)> = samples

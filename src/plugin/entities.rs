@@ -245,7 +245,7 @@ fn point_state(session: &Session, theory: &TheoryPoints, point: &Point) -> Point
     let i = point.index;
     let position = DVec2::new(m.positions[i], m.heights[i]);
     let setup = session.tracks[point.worm].setup();
-    let mode = match (setup.spiked[i], m.velocities[i].abs() < setup.rest_speed) {
+    let mode = match (setup.spiked[i], setup.rests(i, m.velocities[i])) {
         (false, _) => PointMode::Free,
         (true, true) => PointMode::Resting,
         (true, false) => PointMode::Sliding,
@@ -270,10 +270,12 @@ pub(crate) fn apply_point_forces(
 ) {
     for (point, force) in &points {
         if let Ok(mut sim) = sims.get_mut(point.simulation)
-            && sim.0.is_running()
+            && sim.session().is_running()
         {
             let force = Vector::new(force.0.x, force.0.y);
-            sim.0.world.add_point_force(point.worm, point.index, force);
+            sim.session_mut()
+                .world
+                .add_point_force(point.worm, point.index, force);
         }
     }
 }
@@ -333,8 +335,8 @@ fn mean_speed(now: f64, start: f64, t: f64) -> f64 {
 fn worm_motion(session: &Session, w: usize) -> WormMotion {
     let m = &session.latest[w];
     let setup = session.tracks[w].setup();
-    let resting = (m.velocities.iter().zip(&setup.spiked))
-        .filter(|(v, k)| **k && v.abs() < setup.rest_speed)
+    let resting = (m.velocities.iter().enumerate())
+        .filter(|(i, v)| setup.rests(*i, **v))
         .count();
     let mode = match (&session.status, session.world.steps(), resting) {
         (Status::Failed(_), _, _) => WormMode::Failed,

@@ -110,7 +110,11 @@ pub fn run_headless(
         .query_filtered::<Entity, With<Simulation>>()
         .single(world)
         .expect("one simulation");
-    let Some(Simulation(session)) = world.entity_mut(entity).take::<Simulation>() else {
+    let Some(session) = world
+        .entity_mut(entity)
+        .take::<Simulation>()
+        .map(Simulation::into_session)
+    else {
         unreachable!("the entity holds the simulation");
     };
     match &session.status {

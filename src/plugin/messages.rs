@@ -38,11 +38,12 @@ pub(crate) fn announce(
     mut blow_ups: MessageWriter<BlowUp>,
 ) {
     for (simulation, sim, mut announced) in &mut sims {
-        if announced.0 || sim.0.is_running() {
+        let session = sim.session();
+        if announced.0 || session.is_running() {
             continue;
         }
         announced.0 = true;
-        match &sim.0.status {
+        match &session.status {
             Status::Failed(error) => {
                 blow_ups.write(BlowUp {
                     simulation,
@@ -52,7 +53,7 @@ pub(crate) fn announce(
             _ => {
                 finished.write(RunFinished {
                     simulation,
-                    time: sim.0.world.time(),
+                    time: session.world.time(),
                 });
             }
         }

@@ -41,6 +41,13 @@ pub struct TrackSetup {
 }
 
 impl TrackSetup {
+    /// Whether point `i`, moving at `velocity`, counts as resting: in K and
+    /// slower than [`Self::rest_speed`] (the report's, the plugin's and the
+    /// app's one rule).
+    pub fn rests(&self, i: usize, velocity: f64) -> bool {
+        self.spiked[i] && velocity.abs() < self.rest_speed
+    }
+
     /// The setup for a gait on a worm with spike set `spiked` and rest length l0.
     pub fn new(
         gait: &Gait,
@@ -395,8 +402,8 @@ impl WormTrack {
     fn compare_resting(&mut self, t: f64, dt: f64, m: &WormMeasurement, theory_v: &[f64]) {
         let resting = |v: &[f64]| -> Vec<bool> {
             v.iter()
-                .zip(&self.setup.spiked)
-                .map(|(v, k)| *k && v.abs() < self.setup.rest_speed)
+                .enumerate()
+                .map(|(i, v)| self.setup.rests(i, *v))
                 .collect()
         };
         let sim = resting(&m.velocities);

@@ -137,7 +137,7 @@ fn compare(friction: f64) -> Comparison {
 #[test]
 fn a_payload_on_sliding_friction_is_the_end_force_of_remark_2_30() {
     let holding = compare(60.0);
-    assert!((holding.sim_speed / holding.theory_speed - 1.0).abs() < 1e-3);
+    assert!((holding.sim_speed / holding.theory_speed - 1.0).abs() < 2e-4);
     assert!((holding.theory_speed - 0.3).abs() < 1e-6, "kinematic");
     assert!(
         holding.spike_sum_error < 0.02,
@@ -147,7 +147,7 @@ fn a_payload_on_sliding_friction_is_the_end_force_of_remark_2_30() {
     assert!(holding.friction_error < 1e-9 && holding.sliding_steps > 500);
 
     let skidding = compare(10.0);
-    assert!((skidding.sim_speed / skidding.theory_speed - 1.0).abs() < 0.01);
+    assert!((skidding.sim_speed / skidding.theory_speed - 1.0).abs() < 5e-3);
     assert!((skidding.sim_skidding - skidding.theory_skidding).abs() < 0.02);
     assert!(skidding.theory_skidding > 0.3 && skidding.friction_error < 1e-9);
     let alone = compare(1e-9);

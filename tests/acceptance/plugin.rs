@@ -33,17 +33,24 @@ fn two_worms_from_code() -> Scene {
         .unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// Updates until every simulation has finished; the messages on the way.
-fn run_all(app: &mut App) -> Vec<RunFinished> {
-    #[derive(Resource, Default)]
-    struct Finished(Vec<RunFinished>);
-    app.init_resource::<Finished>().add_systems(
+/// Every message of type `M` the plugin sends, in order.
+#[derive(Resource)]
+struct Heard<M>(Vec<M>);
+
+/// Makes `app` keep every `M` in [`Heard<M>`], read after the writeback.
+fn listen<M: Message + Clone>(app: &mut App) {
+    app.insert_resource(Heard::<M>(Vec::new())).add_systems(
         FixedUpdate,
-        (|mut read: MessageReader<RunFinished>, mut all: ResMut<Finished>| {
-            all.0.extend(read.read().cloned())
+        (|mut read: MessageReader<M>, mut heard: ResMut<Heard<M>>| {
+            heard.0.extend(read.read().cloned())
         })
         .after(VermisSet::Writeback),
     );
+}
+
+/// Updates until every simulation has finished; the messages on the way.
+fn run_all(app: &mut App) -> Vec<RunFinished> {
+    listen::<RunFinished>(app);
     for _ in 0..1000 {
         app.update();
         let world = app.world_mut();
@@ -52,7 +59,7 @@ fn run_all(app: &mut App) -> Vec<RunFinished> {
             .iter(world)
             .all(|s| !s.session().is_running())
         {
-            return std::mem::take(&mut app.world_mut().resource_mut::<Finished>().0);
+            return std::mem::take(&mut app.world_mut().resource_mut::<Heard<RunFinished>>().0);
         }
     }
     panic!("the simulations did not finish");
@@ -205,16 +212,8 @@ fn the_plugin_leaves_the_apps_fixed_timestep_alone() {
 
 #[test]
 fn a_blow_up_arrives_as_a_message_and_fails_the_worm() {
-    #[derive(Resource, Default)]
-    struct BlowUps(Vec<BlowUp>);
     let mut app = headless_app(scene(), 10);
-    app.init_resource::<BlowUps>().add_systems(
-        FixedUpdate,
-        (|mut read: MessageReader<BlowUp>, mut all: ResMut<BlowUps>| {
-            all.0.extend(read.read().cloned())
-        })
-        .after(VermisSet::Writeback),
-    );
+    listen::<BlowUp>(&mut app);
     app.update();
     app.update();
     // Your own hand in the world: a NaN velocity on point 1.
@@ -227,7 +226,7 @@ fn a_blow_up_arrives_as_a_message_and_fails_the_worm() {
     for _ in 0..3 {
         app.update();
     }
-    let blow_ups = &app.world().resource::<BlowUps>().0;
+    let blow_ups = &app.world().resource::<Heard<BlowUp>>().0;
     assert_eq!(blow_ups.len(), 1, "one message, not one per step");
     let text = blow_ups[0].error.to_string();
     assert!(
