@@ -10,6 +10,7 @@
 
 #[cfg(feature = "gui")]
 pub mod app;
+pub mod control;
 pub mod gait;
 pub mod physics;
 pub mod plugin;
@@ -17,6 +18,7 @@ pub mod report;
 pub mod scene;
 pub mod session;
 pub mod sweep;
+pub mod terrain;
 pub mod theory;
 
 /// What an app embedding Vermis needs most: `use vermis::prelude::*;`.

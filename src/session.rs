@@ -54,7 +54,7 @@ impl Session {
         let mut tracks = Vec::new();
         let mut scans = Vec::new();
         for (w, spec) in scene.worms.iter().enumerate() {
-            let model = spec.model(&scene.physics, scene.terrain.shape);
+            let model = spec.model(&scene.physics, &scene.terrain);
             let gait = Arc::clone(&world.worms[w].gait);
             scans.push(scan_period(gait.as_ref(), &model));
             let theory = scene.worm_theory(w, &gait);
@@ -164,7 +164,7 @@ impl Session {
                 let context = WormContext {
                     name: &spec.name,
                     mean_load: spec
-                        .model(&self.scene.physics, self.scene.terrain.shape)
+                        .model(&self.scene.physics, &self.scene.terrain)
                         .mean_load(),
                     model: self.scene.theory_model(w, self.scans[w].sigma_min),
                     spike_strength: self.scene.terrain.ground.strength(),

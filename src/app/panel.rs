@@ -274,7 +274,7 @@ fn status(ui: &mut egui::Ui, sim: &Simulation) {
             continue;
         }
         let mean_load = worm
-            .model(&session.scene.physics, session.scene.terrain.shape)
+            .model(&session.scene.physics, &session.scene.terrain)
             .mean_load();
         ui.label(format!(
             "Γ* = {:.4}, no-skid threshold Γ0 = {:.4}",

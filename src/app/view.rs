@@ -128,7 +128,7 @@ fn follow(
     };
     let per_pixel = world_per_pixel(ortho, window.width());
     let l0 = view_unit(&worm.gait, worm.rest_length);
-    let beta = state.scene.terrain.shape.inclination() as f32;
+    let beta = view_inclination(&state);
     let target = to_view(motion.centre_of_mass as f32, 0.3 * l0, beta)
         + Vec2::new(0.5 * SIDE_PANEL, -0.5 * BOTTOM_PANEL) * per_pixel;
     camera.translation.x += 0.2 * (target.x - camera.translation.x);
@@ -143,6 +143,13 @@ fn view_unit(gait: &Gait, rest_length: f64) -> f32 {
         Gait::Soliton(wave) => (wave.body_length() / 7.0) as f32,
         _ => rest_length as f32,
     }
+}
+
+/// The angle the drawing is tilted by: a straight slope's (curved
+/// terrains are not simulated yet, see `Session::new`).
+fn view_inclination(state: &AppState) -> f32 {
+    let shape = &state.scene.terrain.shape;
+    shape.straight_inclination().unwrap_or(0.0) as f32
 }
 
 /// Simulation frame (x along the ground, y up from it) to the view, tilted by the slope.
@@ -160,7 +167,7 @@ fn draw(
     camera: Single<&Transform, With<WorldCamera>>,
     mut gizmos: Gizmos,
 ) {
-    let beta = state.scene.terrain.shape.inclination() as f32;
+    let beta = view_inclination(&state);
     let centre = Vec2::from_angle(-beta)
         .rotate(camera.translation.truncate())
         .x;

@@ -112,7 +112,7 @@ impl PhysicsWorld {
                 let gait = Arc::new(spec.gait());
                 let positions = spec.initial_positions(&gait);
                 let contact = spec.spike_mask();
-                let model = spec.model(&scene.physics, scene.terrain.shape);
+                let model = spec.model(&scene.physics, &scene.terrain);
                 let drive = spec.drive(&gait, &model);
                 let links = match &drive {
                     Drive::Kinematic => LinkMotor::Velocity,
@@ -156,7 +156,7 @@ impl PhysicsWorld {
                 }
             })
             .collect::<Vec<_>>();
-        let beta = scene.terrain.shape.inclination();
+        let beta = scene.terrain.shape.straight_inclination().unwrap_or(0.0);
         let g = scene.physics.gravity;
         let length_unit = worms.iter().map(|w| w.rest_length).fold(0.0, f64::max);
         let params = IntegrationParameters {

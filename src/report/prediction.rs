@@ -88,7 +88,7 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
         .iter()
         .enumerate()
         .map(|(w, spec)| {
-            let model = spec.model(&scene.physics, scene.terrain.shape);
+            let model = spec.model(&scene.physics, &scene.terrain);
             let gait = Arc::new(spec.gait());
             let scan = scan_period(gait.as_ref(), &model);
             let mean_load = model.mean_load();

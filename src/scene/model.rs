@@ -8,6 +8,7 @@ use crate::gait::{
     ConstructedGait, Drive as LinkDrive, Gait, HarmonicGait, MimicInput, Profile, Sine, SineForces,
     Soliton, Wave,
 };
+use crate::terrain::{self, ProfileError};
 use crate::theory::dynamic::DynamicTheory;
 use crate::theory::dynamic::{Actuators, DynamicModel, ForceProgram};
 use crate::theory::ground::{Coulomb, GroundLaw as PointLaw, GroundMap, Patch, Viscous};
@@ -128,11 +129,47 @@ impl GroundLaw {
 }
 
 impl Shape {
-    /// Inclination β in radians (0 on flat ground).
-    pub fn inclination(&self) -> f64 {
+    /// The terrain profile of this shape (refused shapes: see
+    /// [`ProfileError`]).
+    pub fn profile(&self) -> Result<terrain::Profile, ProfileError> {
         match self {
-            Shape::Flat => 0.0,
-            Shape::Slope { degrees } => degrees.to_radians(),
+            Shape::Flat => Ok(terrain::Profile::flat()),
+            Shape::Slope { degrees } => Ok(terrain::Profile::line(degrees.to_radians())),
+            Shape::Polyline { points } => terrain::Profile::polyline(points),
+            Shape::Function { expr, from, to } => terrain::Profile::function(expr, *from, *to),
+        }
+    }
+
+    /// β of a straight shape (0 on Flat, the Slope's angle), `None` for a
+    /// curved one. A straight shape is simulated in the frame of its line,
+    /// with gravity tilted (spec 01 §7); a curved one in the plane.
+    pub fn straight_inclination(&self) -> Option<f64> {
+        match self {
+            Shape::Flat => Some(0.0),
+            Shape::Slope { degrees } => Some(degrees.to_radians()),
+            Shape::Polyline { .. } | Shape::Function { .. } => None,
+        }
+    }
+}
+
+impl Terrain {
+    /// The profile of `shape`, built once and shared (DESIGN.md: nothing
+    /// re-derives it). Validation has built it already; a shape changed
+    /// in code since is rebuilt, and one that is invalid (a scene that was
+    /// never validated) falls back to flat ground.
+    pub fn profile(&self) -> Arc<terrain::Profile> {
+        let mut cache = self.built.0.lock().unwrap_or_else(|e| e.into_inner());
+        match cache.as_ref() {
+            Some((shape, profile)) if *shape == self.shape => Arc::clone(profile),
+            _ => {
+                let profile = Arc::new(
+                    self.shape
+                        .profile()
+                        .unwrap_or_else(|_| terrain::Profile::flat()),
+                );
+                *cache = Some((self.shape.clone(), Arc::clone(&profile)));
+                profile
+            }
         }
     }
 }
@@ -264,7 +301,7 @@ impl WormSpec {
 
     /// The dynamic-drive model of this worm, if its drive is dynamic.
     pub fn dynamic_model(&self, scene: &Scene, gait: &Arc<Gait>) -> Option<DynamicModel> {
-        let model = self.model(&scene.physics, scene.terrain.shape);
+        let model = self.model(&scene.physics, &scene.terrain);
         match self.drive(gait, &model) {
             LinkDrive::Kinematic => None,
             LinkDrive::Actuated(actuators) => Some(DynamicModel {
@@ -287,6 +324,20 @@ impl WormSpec {
         positions
     }
 
+    /// Initial arc lengths of every point on `profile`: the head at
+    /// `start`, each further point a chord l_j(0) behind the one before
+    /// (as the links span it; on a line the same as [`Self::initial_positions`]).
+    pub fn initial_arc_lengths(&self, gait: &Gait, profile: &terrain::Profile) -> Vec<f64> {
+        if profile.is_line() {
+            return self.initial_positions(gait);
+        }
+        let mut arcs = vec![self.start];
+        for j in 0..gait.link_count() {
+            arcs.push(profile.behind(arcs[j], gait.link(j, 0.0).length));
+        }
+        arcs
+    }
+
     /// Membership of each point in the spike set K.
     pub fn spike_mask(&self) -> Vec<bool> {
         match &self.spikes {
@@ -303,9 +354,12 @@ impl WormSpec {
         }
     }
 
-    /// The theory's worm: loads plus the slope's m g sin β on every point (spec 01 §7).
-    pub fn model(&self, physics: &PhysicsSettings, shape: Shape) -> WormModel {
-        let slope = self.mass * physics.gravity * shape.inclination().sin();
+    /// The theory's worm: loads plus a straight slope's m g sin β on every
+    /// point (spec 01 §7). On a curved terrain the weight's share depends
+    /// on where each point is and is added by the theory itself (spec 02 §2.1).
+    pub fn model(&self, physics: &PhysicsSettings, terrain: &Terrain) -> WormModel {
+        let beta = terrain.shape.straight_inclination().unwrap_or(0.0);
+        let slope = self.mass * physics.gravity * beta.sin();
         WormModel {
             mass: self.mass,
             drag: self.drag,
@@ -346,7 +400,7 @@ impl Scene {
                 gait.period(),
             )),
             None => {
-                let model = spec.model(&self.physics, self.terrain.shape);
+                let model = spec.model(&self.physics, &self.terrain);
                 let program: Arc<dyn LinkProgram> = gait.clone();
                 if self.terrain.all_spikes() {
                     WormTheory::Kinematic(

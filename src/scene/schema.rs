@@ -1,7 +1,11 @@
 //! Serde types of the scene file. Field names and variants are the public
 //! contract (DESIGN.md "Scene file"); every struct refuses unknown fields.
 
+use std::sync::{Arc, Mutex};
+
 use serde::Deserialize;
+
+use crate::terrain::Profile;
 
 fn default_zero() -> f64 {
     0.0
@@ -84,6 +88,9 @@ impl Default for PhysicsSettings {
 #[derive(Clone, Debug, Default, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Terrain {
+    /// The profile built from `shape` (see [`Terrain::profile`]).
+    #[serde(skip)]
+    pub(crate) built: BuiltProfile,
     /// The terrain's shape.
     #[serde(default)]
     pub shape: Shape,
@@ -96,7 +103,7 @@ pub struct Terrain {
 }
 
 /// Shape of the terrain along the worm's path.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub enum Shape {
     /// Level ground.
@@ -108,6 +115,39 @@ pub enum Shape {
         /// β in degrees, |β| < 90.
         degrees: f64,
     },
+    /// A profile through measured points (x, y), x strictly increasing:
+    /// straight between them. The points ride on it under real gravity,
+    /// bending at its vertices; Γ_i = m g sin β(s_i) (spec 02 §2.1).
+    Polyline {
+        /// The vertices, x increasing.
+        points: Vec<(f64, f64)>,
+    },
+    /// The profile y = h(x) on [from, to], h a formula in x (DESIGN.md:
+    /// `+ − * / ^`, parentheses, `sin cos tan exp ln sqrt abs`, `pi`).
+    Function {
+        /// h(x).
+        expr: String,
+        /// Left end.
+        from: f64,
+        /// Right end.
+        to: f64,
+    },
+}
+
+/// The profile of a terrain's shape, built on first use and rebuilt if
+/// the shape was changed since (a scene is validated before it is run,
+/// and validation builds the profile).
+#[derive(Clone, Debug, Default)]
+pub struct BuiltProfile(pub(crate) Arc<Mutex<Option<ShapeProfile>>>);
+
+/// A shape and the profile built from it.
+pub(crate) type ShapeProfile = (Shape, Arc<Profile>);
+
+/// A cache is no part of a scene's meaning.
+impl PartialEq for BuiltProfile {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 /// The contact law between spiked points and the ground.

@@ -31,14 +31,7 @@ pub fn validate(scene: &Scene) -> Result<(), Issue> {
         ));
     }
     non_negative("physics.gravity", physics.gravity)?;
-    if let Shape::Slope { degrees } = scene.terrain.shape
-        && !(degrees.is_finite() && degrees.abs() < 90.0)
-    {
-        return Err(Issue::new(
-            "terrain.shape.degrees",
-            format!("must lie strictly between -90 and 90, got {degrees}"),
-        ));
-    }
+    validate_shape(&scene.terrain.shape)?;
     validate_ground("terrain.ground", scene.terrain.ground)?;
     for (k, patch) in scene.terrain.patches.iter().enumerate() {
         let at = format!("terrain.patches[{k}]");
@@ -69,6 +62,59 @@ pub fn validate(scene: &Scene) -> Result<(), Issue> {
                 ),
             ));
         }
+    }
+    if scene.terrain.shape.straight_inclination().is_none() {
+        return Err(Issue::new(
+            "terrain.shape",
+            "is a valid profile, but Polyline and Function terrains are not simulated yet: the bending worm on them is being built (issue 11); the terrain and HILLY's controllers are available in the library (`vermis::terrain`, `vermis::control`)",
+        ));
+    }
+    Ok(())
+}
+
+/// The terrain's shape: a Slope's angle, a profile the worm can live on
+/// (builds it, so that [`Terrain::profile`] finds it built).
+fn validate_shape(shape: &Shape) -> Result<(), Issue> {
+    use crate::terrain::ProfileError as E;
+    if let Shape::Slope { degrees } = shape
+        && !(degrees.is_finite() && degrees.abs() < 90.0)
+    {
+        return Err(Issue::new(
+            "terrain.shape.degrees",
+            format!("must lie strictly between -90 and 90, got {degrees}"),
+        ));
+    }
+    shape.profile().map(drop).map_err(|error| {
+        let field = match &error {
+            E::TooFewPoints(_) => "terrain.shape.points".to_string(),
+            E::NotFinite { index, .. }
+            | E::Overhang { index, .. }
+            | E::Vertical { index, .. }
+            | E::TooSteep {
+                index: Some(index), ..
+            } => format!("terrain.shape.points[{index}]"),
+            E::EmptyRange { .. } => "terrain.shape.to".to_string(),
+            E::Formula(_) | E::FormulaNotFinite { .. } | E::TooSteep { index: None, .. } => {
+                "terrain.shape.expr".to_string()
+            }
+        };
+        Issue::new(field, error.to_string())
+    })
+}
+
+/// A worm on a finite profile must lie on it, head to tail, at the start.
+fn validate_placement(at: &str, worm: &WormSpec, terrain: &Terrain) -> Result<(), Issue> {
+    let profile = terrain.profile();
+    let (first, last) = profile.ends();
+    let tail = worm.initial_arc_lengths(&worm.gait(), &profile)[worm.points - 1];
+    if worm.start > last || tail < first {
+        return Err(Issue::new(
+            format!("{at}.start"),
+            format!(
+                "puts the worm off the terrain: head at s = {}, tail at s = {tail:.4}, but the profile runs from s = {first:.4} to {last:.4} (s is the arc length from x = 0)",
+                worm.start
+            ),
+        ));
     }
     Ok(())
 }
@@ -140,6 +186,7 @@ fn validate_worm(at: &str, worm: &WormSpec, scene: &Scene) -> Result<(), Issue> 
     if let Some(gait) = &worm.gait {
         validate_gait(&field("gait"), worm, gait, dt)?;
     }
+    validate_placement(at, worm, &scene.terrain)?;
     let settle = worm.gait_settle_time();
     let period = worm.gait().period();
     limits::periods("duration", duration, period)?;

@@ -57,11 +57,7 @@ fn kinematic_load(
         points, resting, wave, amplitude, smoothness, 0.0, 0.0, 1e-3, 5.0,
     );
     let spec = &probe.worms[0];
-    1.5 * scan_period(
-        &spec.gait(),
-        &spec.model(&probe.physics, probe.terrain.shape),
-    )
-    .no_skid_load
+    1.5 * scan_period(&spec.gait(), &spec.model(&probe.physics, &probe.terrain)).no_skid_load
 }
 
 /// Worst-case statistics of a kinematic-regime run (README "Accuracy").

@@ -62,7 +62,7 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
 }
 
 /// (file, line, column, field, words the reason must contain).
-const MALFORMED: [(&str, usize, usize, &str, &str); 53] = [
+const MALFORMED: [(&str, usize, usize, &str, &str); 67] = [
     (
         "negative_friction",
         4,
@@ -343,6 +343,105 @@ const MALFORMED: [(&str, usize, usize, &str, &str); 53] = [
         5,
         "duration",
         "1.000e10 steps, more than the 1e8",
+    ),
+    // Terrains (issue 11): formulas, polylines, worms off the profile.
+    (
+        "formula_syntax",
+        5,
+        31,
+        "terrain.shape.expr",
+        "syntax error: a binary operator",
+    ),
+    (
+        "formula_unknown_function",
+        5,
+        31,
+        "terrain.shape.expr",
+        "character 9 of the formula: unknown name `sinh`",
+    ),
+    (
+        "formula_unbalanced",
+        5,
+        31,
+        "terrain.shape.expr",
+        "parentheses mismatch",
+    ),
+    (
+        "formula_not_finite",
+        5,
+        31,
+        "terrain.shape.expr",
+        "h(x) is not finite at x = -5",
+    ),
+    (
+        "formula_minus_power",
+        5,
+        31,
+        "terrain.shape.expr",
+        "minus sign in front of a power",
+    ),
+    (
+        "formula_empty_range",
+        5,
+        58,
+        "terrain.shape.to",
+        "must be greater than `from` = 30",
+    ),
+    (
+        "formula_too_steep",
+        5,
+        31,
+        "terrain.shape.expr",
+        "85.04° steep at x = 14.77",
+    ),
+    (
+        "polyline_nan",
+        5,
+        53,
+        "terrain.shape.points[1]",
+        "point 1 is not finite: (0, NaN)",
+    ),
+    (
+        "polyline_overhang",
+        5,
+        66,
+        "terrain.shape.points[2]",
+        "an overhang",
+    ),
+    (
+        "polyline_vertical",
+        5,
+        66,
+        "terrain.shape.points[2]",
+        "a vertical wall (90°)",
+    ),
+    (
+        "polyline_too_steep",
+        5,
+        66,
+        "terrain.shape.points[2]",
+        "86.42° steep at x = 10.5",
+    ),
+    (
+        "polyline_one_point",
+        5,
+        31,
+        "terrain.shape.points",
+        "at least two points, got 1",
+    ),
+    (
+        "worm_beyond_terrain",
+        11,
+        9,
+        "worms[0].start",
+        "head at s = 40, tail at s = 37.0000, but the profile runs from s = -5.0183 to 30.1100",
+    ),
+    (
+        "worm_tail_off_terrain",
+        11,
+        9,
+        "worms[0].start",
+        "tail at s = -1.5000, but the profile runs from s = -1.0050",
     ),
 ];
 

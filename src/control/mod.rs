@@ -1,0 +1,16 @@
+//! Controllers that close a loop (DESIGN.md layer `control`): they read a
+//! worm's state at the end of each gait cycle and choose the next cycle's
+//! gait. The simulation and the theory each run their own instance on
+//! their own state, so the comparison stays honest.
+//!
+//! - [`hilly`]: HILLY's gear shift, brake and throttle (spec 02 §2.4–§2.5).
+//! - [`schedule`]: gear changes at given times (`GearSchedule`).
+//! - [`cycles`]: the cycles a controller chose, and the book's forecast chain.
+
+pub mod cycles;
+pub mod hilly;
+pub mod schedule;
+
+pub use cycles::{Cycle, CycleLog, forecast};
+pub use hilly::{Choice, Hilly, HillyWorm, Tools};
+pub use schedule::GearSchedule;

@@ -1,0 +1,82 @@
+//! The terrain layer: profiles by arc length (spec 02 §2.1) against
+//! closed forms computed here, and the height formulas' notation.
+
+use vermis::terrain::{Formula, Profile};
+
+/// Arc length of y = x + 0.95 sin x from 0 to `x` by composite Simpson on
+/// √(1 + y'²) with the exact derivative: independent of the profile's chords.
+fn example_2_36_arc(x: f64) -> f64 {
+    let f = |u: f64| (1.0 + (1.0 + 0.95 * u.cos()).powi(2)).sqrt();
+    let n = 20_000;
+    let h = x / n as f64;
+    let inner: f64 = (1..n)
+        .map(|k| f(k as f64 * h) * if k % 2 == 1 { 4.0 } else { 2.0 })
+        .sum();
+    h / 3.0 * (f(0.0) + inner + f(x))
+}
+
+#[test]
+fn a_polyline_is_parametrised_by_arc_length_from_x_zero() {
+    let profile = Profile::polyline(&[(-3.0, 0.0), (0.0, 0.0), (4.0, 3.0), (10.0, 3.0)]).unwrap();
+    assert_eq!(profile.ends(), (-3.0, 11.0));
+    let on_slope = profile.at(2.5);
+    assert!((on_slope.x - 2.0).abs() < 1e-12 && (on_slope.y - 1.5).abs() < 1e-12);
+    assert!((on_slope.beta - (0.75f64).atan()).abs() < 1e-12);
+    // At a vertex the segment ahead holds.
+    assert_eq!(profile.at(5.0).beta, 0.0);
+    assert_eq!(profile.curvature(2.5), 0.0);
+    for s in [-2.0, 0.7, 5.0, 8.25] {
+        let back = profile.arc_length_at(profile.at(s).x);
+        assert!((back - s).abs() < 1e-12, "s = {s}: back {back}");
+    }
+}
+
+#[test]
+fn a_formula_profile_has_the_books_inclination_arc_length_and_curvature() {
+    // Example 2.36's hill, spec 02 §2.4: sin β = y'/√(1 + y'²).
+    let profile = Profile::function("x + 0.95*sin(x)", -10.0, 60.0).unwrap();
+    for x in [-5.0, 0.0, 1.3, 3.0, 17.2, 40.0] {
+        let s = profile.arc_length_at(x);
+        let exact = example_2_36_arc(x);
+        assert!(
+            (s - exact).abs() < 1e-6 * (1.0 + exact.abs()),
+            "x = {x}: s {s} vs {exact}"
+        );
+        let place = profile.at(s);
+        assert!((place.x - x).abs() < 1e-9, "x = {x}: at(s).x = {}", place.x);
+        let slope = 1.0 + 0.95 * x.cos();
+        let sin_beta = slope / (1.0 + slope * slope).sqrt();
+        assert!((place.beta.sin() - sin_beta).abs() < 1e-7, "x = {x}: sin β");
+        let kappa = -0.95 * x.sin() / (1.0 + slope * slope).powf(1.5);
+        assert!((profile.curvature(s) - kappa).abs() < 1e-4, "x = {x}: κ");
+    }
+}
+
+#[test]
+fn a_rear_point_sits_a_chord_behind_on_a_curve() {
+    let profile = Profile::function("0.2*x^2", -5.0, 5.0).unwrap();
+    let s = profile.behind(1.0, 0.8);
+    let (a, b) = (profile.at(1.0), profile.at(s));
+    assert!(((a.x - b.x).hypot(a.y - b.y) - 0.8).abs() < 1e-9);
+    assert!(s < 1.0 - 0.8 + 1e-12, "the arc is longer than the chord");
+}
+
+#[test]
+fn formulas_read_as_written_in_the_scene_contract() {
+    let value = |text: &str, x: f64| Formula::parse(text).unwrap().at(x);
+    assert_eq!(value("-(x^2)", 3.0), -9.0);
+    assert_eq!(value("(-x)^2", 3.0), 9.0);
+    assert_eq!(value("2^-x", 1.0), 0.5);
+    assert_eq!(value("2*pi", 0.0), std::f64::consts::TAU);
+    assert!((value("exp(-(x^2)/2)", 1.0) - (-0.5f64).exp()).abs() < 1e-15);
+    assert!(
+        (value("sqrt(abs(x)) + ln(2) - tan(x)/cos(x)", -4.0)
+            - (2.0 + 2f64.ln() - (-4f64).tan() / (-4f64).cos()))
+        .abs()
+            < 1e-12
+    );
+    assert_eq!(value("1.5e-1*x", 2.0), 0.3);
+    for bad in ["-x^2", "exp(-x^2)", "3*-2^x", "sin x", "y", "x $ 2", ""] {
+        assert!(Formula::parse(bad).is_err(), "`{bad}` must be refused");
+    }
+}
