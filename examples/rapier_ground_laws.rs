@@ -60,9 +60,7 @@ fn main() {
         .active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS);
     colliders.insert_with_parent(spike, a, &mut bodies);
     // The hook needs the ground's law along x; spikes everywhere here.
-    let hooks = GroundHooks {
-        ground: Arc::new(GroundMap::uniform(GroundLaw::Ratchet)),
-    };
+    let hooks = GroundHooks::new(Arc::new(GroundMap::uniform(GroundLaw::Ratchet)));
 
     // Sled B's ground friction joint and its law.
     let mut friction = GroundJoint::attach(ground, b, &mut joints);

@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 use crate::physics::measure::WormMeasurement;
 use crate::physics::{PhysicsError, PhysicsWorld};
+use crate::report::recorder::TerrainColumns;
 use crate::report::summary::WormContext;
 use crate::report::track::TrackSetup;
 use crate::report::{Recorder, Report, WormReport, WormTrack};
@@ -64,6 +65,11 @@ impl Session {
         }
         let names = scene.worms.iter().map(|w| w.name.clone()).collect();
         let mut recorder = Recorder::new(names, scene.output.sample_every, scene.physics.dt);
+        recorder.terrain = match scene.terrain.shape.straight_inclination() {
+            Some(0.0) => TerrainColumns::Flat,
+            Some(beta) => TerrainColumns::Slope(beta),
+            None => TerrainColumns::Curve,
+        };
         let latest: Vec<_> = (0..theories.len()).map(|w| world.measure(w)).collect();
         let start: Vec<_> = latest.iter().zip(&theories).collect();
         recorder.push(0.0, &start);

@@ -28,19 +28,19 @@ use super::worm::{MOTOR_GAIN, WormBodies};
 use crate::theory::LinkProgram;
 use crate::theory::dynamic::Actuators;
 
-/// Sets the link motors of one worm so that l_j reaches L_j(`t_next`) after a step of `dt`.
+/// Sets the link motors of one worm so that l_j, measured now as
+/// `lengths`, reaches L_j(`t_next`) after a step of `dt`.
 pub fn drive_links(
     worm: &WormBodies,
     program: &dyn LinkProgram,
     t_next: f64,
     dt: f64,
-    bodies: &RigidBodySet,
+    lengths: &[f64],
     joints: &mut ImpulseJointSet,
 ) {
     let mut targets = Vec::with_capacity(worm.links.len());
     program.links(t_next, &mut targets);
-    for ((j, &handle), target) in worm.links.iter().enumerate().zip(&targets) {
-        let length = x_of(bodies, worm.points[j]) - x_of(bodies, worm.points[j + 1]);
+    for ((&handle, target), length) in worm.links.iter().zip(&targets).zip(lengths) {
         let target = target.length;
         if let Some(joint) = joints.get_mut(handle, false) {
             joint
@@ -62,6 +62,9 @@ pub struct ImpressedForces<'a> {
     pub loads: &'a [f64],
     /// u_j of every link (empty under kinematic drive).
     pub inputs: &'a [f64],
+    /// The terrain's forward tangent under every point: the direction the
+    /// loads and inputs act along (x on a straight terrain).
+    pub tangents: &'a [Vector],
 }
 
 impl ImpressedForces<'_> {
@@ -74,7 +77,7 @@ impl ImpressedForces<'_> {
             let force = -self.loads[i] - front_of + rear_of.unwrap_or(0.0);
             if let Some(body) = bodies.get_mut(handle) {
                 body.reset_forces(false);
-                body.add_force(Vector::new(force, 0.0), false);
+                body.add_force(force * self.tangents[i], false);
             }
         }
     }

@@ -52,6 +52,7 @@ use std::sync::Arc;
 
 use rapier2d::prelude::*;
 
+use super::terrain::Frame;
 use super::worm::MOTOR_GAIN;
 use crate::theory::ground::{GroundLaw, GroundMap, Slip, slip_of};
 
@@ -74,6 +75,21 @@ const REST_SPEED: f64 = 1e-9;
 pub struct GroundHooks {
     /// The ground law along x.
     pub ground: Arc<GroundMap>,
+    /// How the world maps onto the terrain: the ratchet acts along its
+    /// tangent under the spike.
+    pub frame: Frame,
+}
+
+impl GroundHooks {
+    /// The hooks of `ground` on a straight terrain (the world's x axis).
+    pub fn new(ground: Arc<GroundMap>) -> Self {
+        Self::on(ground, Frame::Line)
+    }
+
+    /// The hooks of `ground` on the terrain `frame`.
+    pub fn on(ground: Arc<GroundMap>, frame: Frame) -> Self {
+        Self { ground, frame }
+    }
 }
 
 impl PhysicsHooks for GroundHooks {
@@ -84,8 +100,13 @@ impl PhysicsHooks for GroundHooks {
             (Some((GROUND_TAG, _)), Some((SPIKE_TAG, Some(body)))) => (false, body),
             _ => return,
         };
-        let x = ctx.bodies.get(body).map_or(0.0, |b| b.translation().x);
-        let ratchet_here = self.ground.law_at(x).needs_ratchet();
+        let centre = ctx
+            .bodies
+            .get(body)
+            .map_or(Vector::ZERO, |b| b.translation());
+        let foot = self.frame.foot(centre);
+        let tangent = Vector::new(foot.beta.cos(), foot.beta.sin());
+        let ratchet_here = self.ground.law_at(foot.x).needs_ratchet();
         let Some(manifold) = ctx.rigid_mut() else {
             return;
         };
@@ -93,7 +114,10 @@ impl PhysicsHooks for GroundHooks {
             manifold.solver_contacts.clear();
             return;
         }
-        *manifold.normal = if spike_first { -Vector::X } else { Vector::X };
+        // The tangent under the spike, not the contact's own normal rotated:
+        // a ball touching a polyline near a vertex gets normals tilted by
+        // tens of degrees, which would turn part of the ratchet into a lift.
+        *manifold.normal = if spike_first { -tangent } else { tangent };
         *manifold.friction = 0.0;
         *manifold.restitution = 0.0;
         for contact in manifold.solver_contacts.iter_mut() {

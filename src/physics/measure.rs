@@ -12,8 +12,12 @@ pub struct WormMeasurement {
     pub positions: Vec<f64>,
     /// ẋ_i.
     pub velocities: Vec<f64>,
-    /// Heights of the point centres above the ground.
+    /// How far each point's support ball is off the ground (0 while it
+    /// rests on it).
     pub heights: Vec<f64>,
+    /// The terrain under each point: arc length (= `positions`), x, y and
+    /// inclination.
+    pub feet: Vec<crate::terrain::Place>,
     /// Spike reaction λ_i ≥ 0 (0 for points without spikes).
     pub spike_forces: Vec<f64>,
     /// Link force μ_j, tension positive (spec 01 §0), link 1 first.
@@ -76,5 +80,6 @@ pub fn measure(
         link_forces: worm.links.iter().map(link_force).collect(),
         link_errors: Vec::new(),
         sliding_back: Vec::new(),
+        feet: Vec::new(),
     }
 }

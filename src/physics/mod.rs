@@ -7,14 +7,18 @@
 //! programs into joint-motor targets and applies loads and drag; [`measure`]
 //! reads back positions, velocities, spike and link forces.
 //!
-//! Frame: the simulation's x axis runs along the ground in the worms' forward
-//! direction and y is the ground normal. A slope is the same flat ground with
-//! gravity tilted by the inclination, which adds exactly m g sin β to every
-//! point's backward load, as spec 01 §7 has it.
+//! Frame ([`terrain`]): on a straight terrain the simulation's x axis runs
+//! along the ground in the worms' forward direction and y is the ground
+//! normal; a slope is the same flat ground with gravity tilted by the
+//! inclination, which adds exactly m g sin β to every point's backward
+//! load, as spec 01 §7 has it. On a curved terrain the worms ride on the
+//! profile in the plane under real gravity, and every point is measured at
+//! its foot on the terrain (arc length, tangential velocity).
 
 pub mod drive;
 pub mod ground;
 pub mod measure;
+pub mod terrain;
 pub mod world;
 pub mod worm;
 

@@ -5,12 +5,14 @@ use std::sync::Arc;
 
 use rapier2d::prelude::*;
 
-use super::drive::{ImpressedForces, drive_links, input_forces, x_of};
+use super::drive::{ImpressedForces, drive_links, input_forces};
 use super::ground::GroundHooks;
 use super::measure::{WormMeasurement, measure};
-use super::worm::{LinkMotor, WormBodies, WormLayout, build, build_ground};
+use super::terrain::Frame;
+use super::worm::{LinkMotor, WormBodies, WormLayout, build, build_ground, support_radius};
 use crate::gait::{Drive, Gait};
 use crate::scene::Scene;
+use crate::terrain::Place;
 use crate::theory::LinkProgram;
 use crate::theory::ground::Slip;
 
@@ -20,6 +22,15 @@ use crate::theory::ground::Slip;
 /// back-slip drops to ~1e-7 l0.
 const GROUND_CONTACT_HZ: f64 = 1e4;
 const GROUND_CONTACT_DAMPING: f64 = 1.0;
+
+/// The shortest segment of a curved terrain's collider, relative to the
+/// shortest rest length (see [`super::terrain::ground_shape`]).
+const COLLIDER_SEGMENT: f64 = 0.1;
+
+/// How far a point on a curved terrain may be off it, relative to the
+/// rest length, before it counts as having lost contact (a crest too sharp
+/// for the gait throws it off): resting points sit within 1e-6 of it.
+const LOST_CONTACT: f64 = 0.02;
 
 /// How far a point may leave its support height or a link its program
 /// before the run counts as blown up, relative to the rest length.
@@ -62,8 +73,9 @@ pub struct SimWorm {
     pub rest_length: f64,
     /// Γ_i from the scene (the slope's share comes from tilted gravity).
     pub loads: Vec<f64>,
-    /// Height of a point's centre when it rests on the ground.
-    pub support_height: f64,
+    /// Radius of a point's support ball: its centre is this high above
+    /// the ground where it rests.
+    pub radius: f64,
 }
 
 /// A rapier world with worms on the ground and the Vermis hooks.
@@ -78,8 +90,10 @@ pub struct PhysicsWorld {
     pub narrow_phase: NarrowPhase,
     /// Rapier's integration parameters (dt, PGS iterations, softness).
     pub params: IntegrationParameters,
-    /// Gravity, tilted by the slope.
+    /// Gravity, tilted by a straight slope, down on a curved terrain.
     pub gravity: Vector,
+    /// How the world maps onto the terrain.
+    pub frame: Frame,
     /// The fixed body the ground collider and the ground joints hang on.
     pub ground_body: RigidBodyHandle,
     /// The ground collider (tagged [`super::ground::GROUND_TAG`]).
@@ -103,7 +117,18 @@ impl PhysicsWorld {
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
         let mut joints = ImpulseJointSet::new();
-        let (ground_body, ground) = build_ground(&mut bodies, &mut colliders);
+        let beta = scene.terrain.shape.straight_inclination();
+        let frame = match beta {
+            Some(_) => Frame::Line,
+            None => Frame::Curve(scene.terrain.profile()),
+        };
+        let shortest = scene
+            .worms
+            .iter()
+            .map(|w| w.rest_length)
+            .fold(f64::INFINITY, f64::min);
+        let min_segment = COLLIDER_SEGMENT * shortest;
+        let (ground_body, ground) = build_ground(&frame, min_segment, &mut bodies, &mut colliders);
         let ground_map = Arc::new(scene.terrain.ground_map());
         let worms = scene
             .worms
@@ -131,6 +156,7 @@ impl PhysicsWorld {
                     contact: &contact,
                     ground: &ground_map,
                     links,
+                    frame: &frame,
                 };
                 let worm_bodies = build(
                     &layout,
@@ -139,9 +165,6 @@ impl PhysicsWorld {
                     &mut colliders,
                     &mut joints,
                 );
-                let support_height = bodies
-                    .get(worm_bodies.points[0])
-                    .map_or(0.0, |b| b.translation().y);
                 SimWorm {
                     name: spec.name.clone(),
                     bodies: worm_bodies,
@@ -152,11 +175,10 @@ impl PhysicsWorld {
                     contact,
                     rest_length: spec.rest_length,
                     loads: spec.loads(),
-                    support_height,
+                    radius: support_radius(spec.rest_length),
                 }
             })
             .collect::<Vec<_>>();
-        let beta = scene.terrain.shape.straight_inclination().unwrap_or(0.0);
         let g = scene.physics.gravity;
         let length_unit = worms.iter().map(|w| w.rest_length).fold(0.0, f64::max);
         let params = IntegrationParameters {
@@ -181,7 +203,7 @@ impl PhysicsWorld {
             joints,
             narrow_phase: NarrowPhase::new(),
             params,
-            gravity: Vector::new(-g * beta.sin(), -g * beta.cos()),
+            gravity: frame.gravity(g, beta.unwrap_or(0.0)),
             ground_body,
             ground,
             worms,
@@ -191,7 +213,8 @@ impl PhysicsWorld {
             multibody_joints: MultibodyJointSet::new(),
             soft_bodies: SoftBodySet::new(),
             ccd: CCDSolver::new(),
-            hooks: GroundHooks { ground: ground_map },
+            hooks: GroundHooks::on(ground_map, frame.clone()),
+            frame,
             dt: scene.physics.dt,
             steps: 0,
         }
@@ -217,13 +240,14 @@ impl PhysicsWorld {
     pub fn apply_drives(&mut self) {
         let t_next = (self.steps + 1) as f64 * self.dt;
         for worm in &mut self.worms {
+            let feet = worm.feet(&self.frame, &self.bodies);
             match &worm.drive {
                 Drive::Kinematic => drive_links(
                     &worm.bodies,
                     worm.gait.as_ref(),
                     t_next,
                     self.dt,
-                    &self.bodies,
+                    &arc_lengths_between(&feet),
                     &mut self.joints,
                 ),
                 Drive::Actuated(actuators) => {
@@ -231,15 +255,19 @@ impl PhysicsWorld {
                     worm.inputs = input_forces(actuators, worm.bodies.links.len(), middle);
                 }
             }
+            let tangents: Vec<Vector> = feet
+                .iter()
+                .map(|p| Vector::new(p.beta.cos(), p.beta.sin()))
+                .collect();
             ImpressedForces {
                 loads: &worm.loads,
                 inputs: &worm.inputs,
+                tangents: &tangents,
             }
             .apply(&worm.bodies, &mut self.bodies);
             for (i, ground) in worm.bodies.friction.iter_mut().enumerate() {
                 if let Some(ground) = ground {
-                    let x = x_of(&self.bodies, ground.body);
-                    let law = self.hooks.ground.law_of(worm.contact[i], x);
+                    let law = self.hooks.ground.law_of(worm.contact[i], feet[i].x);
                     ground.prepare(law, &mut self.bodies, &mut self.joints);
                 }
             }
@@ -304,6 +332,21 @@ impl PhysicsWorld {
             &self.joints,
             &self.narrow_phase,
         );
+        m.feet = worm.feet(&self.frame, &self.bodies);
+        m.positions = m.feet.iter().map(|p| p.s).collect();
+        for ((v, p), &h) in m
+            .velocities
+            .iter_mut()
+            .zip(&m.feet)
+            .zip(&worm.bodies.points)
+        {
+            let velocity = self.bodies.get(h).map_or(Vector::NAN, |b| b.linvel());
+            *v = velocity.x * p.beta.cos() + velocity.y * p.beta.sin();
+        }
+        for (gap, &h) in m.heights.iter_mut().zip(&worm.bodies.points) {
+            let centre = self.bodies.get(h).map_or(Vector::NAN, |b| b.translation());
+            *gap = self.frame.gap(centre, worm.radius);
+        }
         m.sliding_back = vec![false; m.positions.len()];
         for (i, ground) in worm.bodies.friction.iter().enumerate() {
             if let Some(ground) = ground {
@@ -355,13 +398,33 @@ impl PhysicsWorld {
             return fail("a position or velocity is not finite".into());
         }
         let limit = BLOW_UP_TOLERANCE * worm.rest_length;
-        if let Some((i, h)) = m
+        let contact_limit = match self.frame {
+            Frame::Line => limit,
+            Frame::Curve(_) => LOST_CONTACT * worm.rest_length,
+        };
+        let lost = m
             .heights
             .iter()
             .enumerate()
-            .find(|(_, h)| (**h - worm.support_height).abs() > limit)
+            .find(|(_, h)| h.abs() > contact_limit);
+        if let Some((i, h)) = lost {
+            return fail(format!(
+                "point {i} lost contact with the ground (it is {h:.4} off it)"
+            ));
+        }
+        let (first, last) = match &self.frame {
+            Frame::Line => (f64::NEG_INFINITY, f64::INFINITY),
+            Frame::Curve(profile) => profile.ends(),
+        };
+        if let Some((i, s)) = m
+            .positions
+            .iter()
+            .enumerate()
+            .find(|(_, s)| !(first..=last).contains(*s))
         {
-            return fail(format!("point {i} left the ground (height {h:.4})"));
+            return fail(format!(
+                "point {i} ran off the end of the terrain (s = {s:.4}; the profile runs from {first:.4} to {last:.4})"
+            ));
         }
         // Only rigid motors promise to hold the program; a dynamic drive's
         // links may leave it (skidding changes the link dynamics).
@@ -388,4 +451,27 @@ impl PhysicsWorld {
         }
         Ok(())
     }
+}
+
+impl SimWorm {
+    /// The terrain place under each point now.
+    fn feet(&self, frame: &Frame, bodies: &RigidBodySet) -> Vec<Place> {
+        self.bodies
+            .points
+            .iter()
+            .map(|&h| {
+                let centre = bodies.get(h).map_or(Vector::NAN, |b| b.translation());
+                frame.foot(centre)
+            })
+            .collect()
+    }
+}
+
+/// The links' lengths as the theory has them: the arc lengths between the
+/// points' feet (x_{j−1} − x_j on a straight terrain). On a curve the
+/// pin-slot motors drive the chord between the centres, and their
+/// per-step feedback ((L − l)/dt with this l) makes the arcs follow the
+/// gait: the bead-on-a-wire worm of spec 02 §2.1, whose ζ_i are arcs.
+fn arc_lengths_between(feet: &[Place]) -> Vec<f64> {
+    feet.windows(2).map(|p| p[0].s - p[1].s).collect()
 }

@@ -3,6 +3,14 @@
 //! spike collider (ratchet) or a ground friction joint (Coulomb laws, see
 //! [`super::ground`]).
 //!
+//! On a curved terrain (see [`super::terrain`]) the points are free in the
+//! plane and rest on the terrain's collider under real gravity; each link
+//! is a pin-slot joint (translation along the rear point's axis, rotation
+//! free), whose axial motor keeps the prismatic joint's job, so the worm
+//! bends over crests and into valleys. A point's rotation follows its
+//! front link (the head's is locked: nothing else holds it), and spike and
+//! support are concentric balls, so that rotation moves neither.
+//!
 //! On flat ground and straight slopes the ground carries the points by a
 //! lock of their translation normal to it: the normal reaction is the lock's
 //! and does nothing along the ground (the tangential part of a slope's
@@ -13,6 +21,7 @@
 use rapier2d::prelude::*;
 
 use super::ground::{GROUND_TAG, GroundJoint, SPIKE_TAG};
+use super::terrain::{Frame, ground_shape};
 use crate::theory::ground::{GroundLaw, GroundMap};
 
 /// Collision group of the ground.
@@ -22,6 +31,14 @@ pub const WORM_GROUP: Group = Group::GROUP_2;
 
 /// Height of a point's centre above the ground, relative to the rest length.
 const SUPPORT_RADIUS: f64 = 0.05;
+/// A curved-terrain point's moment of inertia, in m r²: a solid disc's.
+/// Its rotation only carries the pin-slot axis; nothing torques it.
+const ROTATIONAL_INERTIA: f64 = 0.5;
+/// The support radius of a worm's points: how high their centres sit.
+pub fn support_radius(rest_length: f64) -> f64 {
+    SUPPORT_RADIUS * rest_length
+}
+
 /// Spike ball radius, relative to the rest length.
 const SPIKE_RADIUS: f64 = 0.0125;
 /// How far the spike reaches below the support, relative to the rest length:
@@ -58,8 +75,10 @@ pub struct WormLayout<'a> {
     pub rest_length: f64,
     /// Stokes drag k0 on every point.
     pub drag: f64,
-    /// Initial x of every point, head first.
+    /// Initial arc length of every point, head first (x on a straight terrain).
     pub positions: &'a [f64],
+    /// How the world maps onto the terrain.
+    pub frame: &'a Frame,
     /// Which points touch the ground law (K).
     pub contact: &'a [bool],
     /// The ground law along x.
@@ -108,18 +127,54 @@ pub fn build(
         .ground
         .laws()
         .any(|l| matches!(l, GroundLaw::Coulomb(_) | GroundLaw::Viscous(_)));
-    for (&x, &contact) in layout.positions.iter().zip(layout.contact) {
-        let body = RigidBodyBuilder::dynamic()
-            .translation(Vector::new(x, radius))
-            .locked_axes(LockedAxes::ROTATION_LOCKED | LockedAxes::TRANSLATION_LOCKED_Y)
-            .additional_mass(layout.mass)
-            .can_sleep(false)
-            .build();
+    let curved = layout.frame.is_curved();
+    for (i, (&s, &contact)) in layout.positions.iter().zip(layout.contact).enumerate() {
+        let centre = layout.frame.centre_at(s, radius);
+        let body = if curved {
+            // Along the chord to the front point: the pin-slot axis.
+            let ahead = i
+                .checked_sub(1)
+                .map(|front| layout.frame.centre_at(layout.positions[front], radius));
+            let angle = ahead.map_or(layout.frame.foot(centre).beta, |a| {
+                (a.y - centre.y).atan2(a.x - centre.x)
+            });
+            let inertia = ROTATIONAL_INERTIA * layout.mass * radius * radius;
+            let builder = RigidBodyBuilder::dynamic()
+                .pose(Pose::new(centre, angle))
+                .additional_mass_properties(MassProperties::new(Vector::ZERO, layout.mass, inertia))
+                .can_sleep(false);
+            if i == 0 {
+                builder.lock_rotations()
+            } else {
+                builder
+            }
+            .build()
+        } else {
+            RigidBodyBuilder::dynamic()
+                .translation(centre)
+                .locked_axes(LockedAxes::ROTATION_LOCKED | LockedAxes::TRANSLATION_LOCKED_Y)
+                .additional_mass(layout.mass)
+                .can_sleep(false)
+                .build()
+        };
         let handle = bodies.insert(body);
+        if curved {
+            let support = ColliderBuilder::ball(radius)
+                .density(0.0)
+                .friction(0.0)
+                .restitution(0.0)
+                .collision_groups(groups);
+            colliders.insert_with_parent(support, handle, bodies);
+        }
         let spike = (contact && ratchet_somewhere).then(|| {
-            let r = SPIKE_RADIUS * l0;
-            let spike = ColliderBuilder::ball(r)
-                .translation(Vector::new(0.0, -(radius - r) - SPIKE_DEPTH * l0))
+            let spike = if curved {
+                ColliderBuilder::ball(radius + SPIKE_DEPTH * l0)
+            } else {
+                let r = SPIKE_RADIUS * l0;
+                ColliderBuilder::ball(r)
+                    .translation(Vector::new(0.0, -(radius - r) - SPIKE_DEPTH * l0))
+            };
+            let spike = spike
                 .density(0.0)
                 .friction(0.0)
                 .collision_groups(groups)
@@ -130,7 +185,7 @@ pub fn build(
         let joint =
             (contact && joint_somewhere).then(|| GroundJoint::attach(ground, handle, joints));
         if layout.drag > 0.0 {
-            drag.push(joints.insert(ground, handle, drag_joint(layout.drag), true));
+            drag.push(joints.insert(ground, handle, drag_joint(layout.drag, curved), true));
         }
         points.push(handle);
         spikes.push(spike);
@@ -139,23 +194,18 @@ pub fn build(
     let links = points
         .windows(2)
         .map(|pair| {
-            let builder = PrismaticJointBuilder::new(Vector::X).contacts_enabled(false);
-            let joint = match layout.links {
-                LinkMotor::Velocity => builder
-                    .motor_model(MotorModel::AccelerationBased)
-                    .motor_velocity(0.0, MOTOR_GAIN),
-                LinkMotor::Spring {
-                    stiffness,
-                    damping,
-                    rest_length,
-                } => builder.motor_model(MotorModel::ForceBased).motor_position(
-                    rest_length,
-                    stiffness,
-                    damping,
-                ),
-                LinkMotor::Free => builder,
+            let joint = if curved {
+                link_joint(
+                    PinSlotJointBuilder::new(Vector::X).contacts_enabled(false),
+                    layout.links,
+                )
+            } else {
+                link_joint(
+                    PrismaticJointBuilder::new(Vector::X).contacts_enabled(false),
+                    layout.links,
+                )
             };
-            joints.insert(pair[1], pair[0], joint.build(), true)
+            joints.insert(pair[1], pair[0], joint, true)
         })
         .collect();
     WormBodies {
@@ -167,6 +217,57 @@ pub fn build(
     }
 }
 
+/// A link's motor on its axis, for either joint type.
+fn link_joint<B: LinkJointBuilder>(builder: B, motor: LinkMotor) -> GenericJoint {
+    let joint = match motor {
+        LinkMotor::Velocity => builder
+            .motor_model(MotorModel::AccelerationBased)
+            .motor_velocity(0.0, MOTOR_GAIN),
+        LinkMotor::Spring {
+            stiffness,
+            damping,
+            rest_length,
+        } => builder.motor_model(MotorModel::ForceBased).motor_position(
+            rest_length,
+            stiffness,
+            damping,
+        ),
+        LinkMotor::Free => builder,
+    };
+    joint.into_generic()
+}
+
+/// The two joint builders a link can be: prismatic on a straight terrain,
+/// pin-slot on a curved one.
+trait LinkJointBuilder: Sized {
+    fn motor_model(self, model: MotorModel) -> Self;
+    fn motor_velocity(self, velocity: f64, factor: f64) -> Self;
+    fn motor_position(self, target: f64, stiffness: f64, damping: f64) -> Self;
+    fn into_generic(self) -> GenericJoint;
+}
+
+macro_rules! link_joint_builder {
+    ($builder:ty) => {
+        impl LinkJointBuilder for $builder {
+            fn motor_model(self, model: MotorModel) -> Self {
+                <$builder>::motor_model(self, model)
+            }
+            fn motor_velocity(self, velocity: f64, factor: f64) -> Self {
+                <$builder>::motor_velocity(self, velocity, factor)
+            }
+            fn motor_position(self, target: f64, stiffness: f64, damping: f64) -> Self {
+                <$builder>::motor_position(self, target, stiffness, damping)
+            }
+            fn into_generic(self) -> GenericJoint {
+                self.build().into()
+            }
+        }
+    };
+}
+
+link_joint_builder!(PrismaticJointBuilder);
+link_joint_builder!(PinSlotJointBuilder);
+
 /// The Stokes drag −k0 ẋ as a joint from the ground, free in every
 /// direction, whose x motor is a force-based damper towards ẋ = 0. Rapier
 /// solves it as a soft velocity constraint with compliance 1/(k0 dt): the
@@ -176,23 +277,36 @@ pub fn build(
 /// computed before the step is explicit, and its implicit-Euler correction
 /// −k0 ẋ_k/(1 + k0 dt/m) is right only for pure decay: against a constant
 /// push it overshoots the terminal speed by 17 % at k0 dt/m = 1/6.)
-fn drag_joint(k0: f64) -> GenericJoint {
-    GenericJointBuilder::new(JointAxesMask::empty())
-        .motor_model(JointAxis::LinX, MotorModel::ForceBased)
-        .motor_velocity(JointAxis::LinX, 0.0, k0)
-        .motor_max_force(JointAxis::LinX, f64::MAX)
-        .build()
+///
+/// In the plane (a curved terrain) the drag is isotropic, −k0 v: the same
+/// damper on both axes.
+fn drag_joint(k0: f64, curved: bool) -> GenericJoint {
+    let axes: &[JointAxis] = if curved {
+        &[JointAxis::LinX, JointAxis::LinY]
+    } else {
+        &[JointAxis::LinX]
+    };
+    let mut builder = GenericJointBuilder::new(JointAxesMask::empty());
+    for &axis in axes {
+        builder = builder
+            .motor_model(axis, MotorModel::ForceBased)
+            .motor_velocity(axis, 0.0, k0)
+            .motor_max_force(axis, f64::MAX);
+    }
+    builder.build()
 }
 
 /// The ground: a fixed half-space below y = 0, frictionless for everything
 /// but what the hooks make of spike contacts. It collides with worms and
 /// with any body of the user's whose groups admit [`GROUND_GROUP`].
 pub fn build_ground(
+    frame: &Frame,
+    min_segment: f64,
     bodies: &mut RigidBodySet,
     colliders: &mut ColliderSet,
 ) -> (RigidBodyHandle, ColliderHandle) {
     let ground = bodies.insert(RigidBodyBuilder::fixed());
-    let collider = ColliderBuilder::halfspace(rapier2d::na::Unit::new_unchecked(Vector::Y))
+    let collider = ground_shape(frame, min_segment)
         .friction(0.0)
         .restitution(0.0)
         .user_data(GROUND_TAG)

@@ -18,11 +18,28 @@ pub struct WormSample {
     pub w: Option<f64>,
 }
 
+/// What the terrain adds to `trajectory.csv` (DESIGN.md): nothing on
+/// Flat; on a Slope `s<i>` (= the `x<i>` along it, as ever) and the height
+/// `y<i>`; on a curved terrain `x<i>` is the plane's x of each point's foot
+/// and `s<i>`, `y<i>` its arc length and height.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum TerrainColumns {
+    /// Level ground: no more columns.
+    #[default]
+    Flat,
+    /// A straight slope of this inclination (radians).
+    Slope(f64),
+    /// A curved terrain.
+    Curve,
+}
+
 /// Samples at a fixed stride of steps, starting with t = 0.
 #[derive(Clone, Debug)]
 pub struct Recorder {
     /// Worm names, in scene order.
     pub names: Vec<String>,
+    /// The terrain's columns.
+    pub terrain: TerrainColumns,
     stride: u64,
     /// (t, one sample per worm).
     pub samples: Vec<(f64, Vec<WormSample>)>,
@@ -34,6 +51,7 @@ impl Recorder {
         let stride = ((sample_every / dt).round() as u64).max(1);
         Self {
             names,
+            terrain: TerrainColumns::Flat,
             stride,
             samples: Vec::new(),
         }

@@ -38,6 +38,8 @@ pub struct TrackSetup {
     pub drag: f64,
     /// Γ_i of every point.
     pub loads: Vec<f64>,
+    /// A curved terrain's Γ(s) on top of `loads`.
+    pub terrain: Option<crate::theory::kinematics::TerrainLoad>,
 }
 
 impl TrackSetup {
@@ -72,6 +74,7 @@ impl TrackSetup {
             mass: model.mass,
             drag: model.drag,
             loads: model.loads.clone(),
+            terrain: model.terrain.clone(),
             rest_length,
             period,
             settle,
@@ -108,6 +111,7 @@ impl Work {
     pub fn of_step(
         setup: &TrackSetup,
         dt: f64,
+        positions: &[f64],
         before: &[f64],
         after: &[f64],
         mu: Option<&[f64]>,
@@ -120,11 +124,13 @@ impl Work {
             .collect();
         // The drag is the implicit damper −k0 v_{k+1} (physics::worm).
         let drag = setup.drag * after.iter().zip(&mid).map(|(v, m)| v * m).sum::<f64>() * dt;
+        let terrain = |s: f64| setup.terrain.as_ref().map_or(0.0, |load| (load.0)(s));
         let load = setup
             .loads
             .iter()
+            .zip(positions)
             .zip(&mid)
-            .map(|(l, v)| l * v)
+            .map(|((l, s), v)| (l + terrain(*s)) * v)
             .sum::<f64>()
             * dt;
         let ground = -g.iter().zip(&mid).map(|(g, v)| g * v).sum::<f64>() * dt;
@@ -383,6 +389,7 @@ impl WormTrack {
         let sim = Work::of_step(
             &self.setup,
             dt,
+            &m.positions,
             sim_before,
             &m.velocities,
             Some(&m.link_forces),
@@ -391,9 +398,10 @@ impl WormTrack {
         self.power
             .0
             .add(&self.setup, dt, sim, sim_before, &m.velocities);
-        let work = theory
-            .last_work()
-            .unwrap_or_else(|| Work::of_step(&self.setup, dt, theory_before, after, None, &[]));
+        let work = theory.last_work().unwrap_or_else(|| {
+            let positions = theory.positions();
+            Work::of_step(&self.setup, dt, &positions, theory_before, after, None, &[])
+        });
         self.power
             .1
             .add(&self.setup, dt, work, theory_before, after);

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use rayon::prelude::*;
 
-use super::recorder::{Recorder, WormSample};
+use super::recorder::{Recorder, TerrainColumns, WormSample};
 use super::summary::Report;
 
 /// Writes `report.json`.
@@ -17,7 +17,9 @@ pub fn write_report(report: &Report, path: &Path) -> std::io::Result<()> {
 
 /// The CSV header: `t`, every worm's positions `<worm>.x<i>`, then per worm
 /// velocities `v<i>`, spike forces `lambda<i>`, link forces `mu<j>` (j = 1..n),
-/// theory positions `theory_x<i>`, `sigma` and the theory's skid speed `w`.
+/// theory positions `theory_x<i>`, `sigma` and the theory's skid speed `w`,
+/// and on a terrain other than Flat arc lengths `s<i>` and heights `y<i>`
+/// (see [`TerrainColumns`]).
 pub fn csv_header(recorder: &Recorder) -> String {
     let mut cols = vec!["t".to_string()];
     let first = recorder
@@ -36,6 +38,10 @@ pub fn csv_header(recorder: &Recorder) -> String {
         cols.extend((0..n).map(|i| format!("{name}.theory_x{i}")));
         cols.push(format!("{name}.sigma"));
         cols.push(format!("{name}.w"));
+        if recorder.terrain != TerrainColumns::Flat {
+            cols.extend((0..n).map(|i| format!("{name}.s{i}")));
+            cols.extend((0..n).map(|i| format!("{name}.y{i}")));
+        }
     }
     cols.join(",")
 }
@@ -48,7 +54,10 @@ pub fn write_trajectory(recorder: &Recorder, path: &Path) -> std::io::Result<()>
     // 360 MB): rows are formatted in parallel, a block at a time, and
     // written in order.
     for block in recorder.samples.chunks(ROWS_PER_BLOCK) {
-        let lines: Vec<String> = block.par_iter().map(|(t, row)| csv_line(*t, row)).collect();
+        let lines: Vec<String> = block
+            .par_iter()
+            .map(|(t, row)| csv_line(*t, row, recorder.terrain))
+            .collect();
         for line in lines {
             writeln!(file, "{line}")?;
         }
@@ -62,7 +71,7 @@ const ROWS_PER_BLOCK: usize = 16;
 
 /// One CSV row: t, then every worm's x_i, then per worm its velocities,
 /// forces, theory positions, σ and w.
-fn csv_line(t: f64, row: &[WormSample]) -> String {
+fn csv_line(t: f64, row: &[WormSample], terrain: TerrainColumns) -> String {
     let mut line = format!("{t}");
     // Empty where a value is undefined (σ and w under dynamic drives).
     let mut put = |v: Option<f64>| {
@@ -72,7 +81,10 @@ fn csv_line(t: f64, row: &[WormSample]) -> String {
         };
     };
     for s in row {
-        s.sim.positions.iter().for_each(|v| put(Some(*v)));
+        match terrain {
+            TerrainColumns::Curve => s.sim.feet.iter().for_each(|p| put(Some(p.x))),
+            _ => s.sim.positions.iter().for_each(|v| put(Some(*v))),
+        }
     }
     for s in row {
         for column in [
@@ -85,6 +97,20 @@ fn csv_line(t: f64, row: &[WormSample]) -> String {
         }
         put(s.sigma);
         put(s.w);
+        match terrain {
+            TerrainColumns::Flat => {}
+            TerrainColumns::Slope(beta) => {
+                s.sim.positions.iter().for_each(|v| put(Some(*v)));
+                s.sim
+                    .positions
+                    .iter()
+                    .for_each(|v| put(Some(v * beta.sin())));
+            }
+            TerrainColumns::Curve => {
+                s.sim.feet.iter().for_each(|p| put(Some(p.s)));
+                s.sim.feet.iter().for_each(|p| put(Some(p.y)));
+            }
+        }
     }
     line
 }

@@ -13,6 +13,7 @@ use crate::theory::dynamic::DynamicTheory;
 use crate::theory::dynamic::{Actuators, DynamicModel, ForceProgram};
 use crate::theory::ground::{Coulomb, GroundLaw as PointLaw, GroundMap, Patch, Viscous};
 use crate::theory::kinematic_ground::KinematicGroundTheory;
+use crate::theory::kinematics::TerrainLoad;
 use crate::theory::thresholds::{Bump, ConstructedGaitData};
 use crate::theory::{CentralEquation, LinkProgram, WormModel, WormTheory};
 
@@ -315,27 +316,16 @@ impl WormSpec {
         }
     }
 
-    /// Initial x of every point: the head at `start`, links at the gait's l_j(0).
+    /// Initial position of every point: the head at `start`, links at the
+    /// gait's l_j(0). Positions are arc lengths along the terrain (x on
+    /// Flat): on a curve the links' l_j are the arcs between the points'
+    /// feet, as in the book's HILLY (spec 02 §2.1).
     pub fn initial_positions(&self, gait: &Gait) -> Vec<f64> {
         let mut positions = vec![self.start];
         for j in 0..gait.link_count() {
             positions.push(positions[j] - gait.link(j, 0.0).length);
         }
         positions
-    }
-
-    /// Initial arc lengths of every point on `profile`: the head at
-    /// `start`, each further point a chord l_j(0) behind the one before
-    /// (as the links span it; on a line the same as [`Self::initial_positions`]).
-    pub fn initial_arc_lengths(&self, gait: &Gait, profile: &terrain::Profile) -> Vec<f64> {
-        if profile.is_line() {
-            return self.initial_positions(gait);
-        }
-        let mut arcs = vec![self.start];
-        for j in 0..gait.link_count() {
-            arcs.push(profile.behind(arcs[j], gait.link(j, 0.0).length));
-        }
-        arcs
     }
 
     /// Membership of each point in the spike set K.
@@ -360,11 +350,17 @@ impl WormSpec {
     pub fn model(&self, physics: &PhysicsSettings, terrain: &Terrain) -> WormModel {
         let beta = terrain.shape.straight_inclination().unwrap_or(0.0);
         let slope = self.mass * physics.gravity * beta.sin();
+        let weight = self.mass * physics.gravity;
+        let on_curve = terrain.shape.straight_inclination().is_none().then(|| {
+            let profile = terrain.profile();
+            TerrainLoad(Arc::new(move |s| weight * profile.at(s).beta.sin()))
+        });
         WormModel {
             mass: self.mass,
             drag: self.drag,
             loads: self.loads().iter().map(|l| l + slope).collect(),
             spiked: self.spike_mask(),
+            terrain: on_curve,
         }
     }
 

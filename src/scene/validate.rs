@@ -63,12 +63,7 @@ pub fn validate(scene: &Scene) -> Result<(), Issue> {
             ));
         }
     }
-    if scene.terrain.shape.straight_inclination().is_none() {
-        return Err(Issue::new(
-            "terrain.shape",
-            "is a valid profile, but Polyline and Function terrains are not simulated yet: the bending worm on them is being built (issue 11); the terrain and HILLY's controllers are available in the library (`vermis::terrain`, `vermis::control`)",
-        ));
-    }
+    validate_curved(scene)?;
     Ok(())
 }
 
@@ -102,11 +97,40 @@ fn validate_shape(shape: &Shape) -> Result<(), Issue> {
     })
 }
 
+/// What the bending worm on a curved terrain does not do yet: ground other
+/// than ideal spikes (finite spikes and friction need their joints along
+/// the tangent), patches, dynamic drives (their theory has constant loads).
+fn validate_curved(scene: &Scene) -> Result<(), Issue> {
+    if scene.terrain.shape.straight_inclination().is_some() {
+        return Ok(());
+    }
+    let not_yet = |field: String, what: &str| {
+        Err(Issue::new(
+            field,
+            format!(
+                "{what} on a Polyline or Function terrain is not simulated yet (issue 11); there the ground is `Spikes` and the drive `Kinematic`"
+            ),
+        ))
+    };
+    if scene.terrain.ground != GroundLaw::Spikes {
+        return not_yet("terrain.ground".into(), "ground other than ideal spikes");
+    }
+    if !scene.terrain.patches.is_empty() {
+        return not_yet("terrain.patches".into(), "a patch");
+    }
+    for (w, worm) in scene.worms.iter().enumerate() {
+        if worm.drive != Drive::Kinematic {
+            return not_yet(format!("worms[{w}].drive"), "a dynamic drive");
+        }
+    }
+    Ok(())
+}
+
 /// A worm on a finite profile must lie on it, head to tail, at the start.
 fn validate_placement(at: &str, worm: &WormSpec, terrain: &Terrain) -> Result<(), Issue> {
     let profile = terrain.profile();
     let (first, last) = profile.ends();
-    let tail = worm.initial_arc_lengths(&worm.gait(), &profile)[worm.points - 1];
+    let tail = worm.initial_positions(&worm.gait())[worm.points - 1];
     if worm.start > last || tail < first {
         return Err(Issue::new(
             format!("{at}.start"),

@@ -295,13 +295,16 @@ impl Profile {
         }
     }
 
-    /// The arc length of the point where a ball of `radius` centred at
-    /// `centre` touches the terrain: the foot of the normal through the
-    /// centre (a few fixed-point steps x ← c_x + r sin β(x)).
-    pub fn foot(&self, centre: [f64; 2], radius: f64) -> f64 {
+    /// The arc length of the foot of the normal through `centre`: where a
+    /// ball centred there touches the terrain, whatever its radius and
+    /// however deep it presses in. Three steps s ← s + (c − p(s))·t(s)
+    /// from the point above c_x (exact on a straight piece after one).
+    pub fn foot(&self, centre: [f64; 2]) -> f64 {
         let mut s = self.arc_length_at(centre[0]);
         for _ in 0..3 {
-            s = self.arc_length_at(centre[0] + radius * self.at(s).beta.sin());
+            let p = self.at(s);
+            let [tx, ty] = p.tangent();
+            s += (centre[0] - p.x) * tx + (centre[1] - p.y) * ty;
         }
         s
     }
@@ -346,31 +349,6 @@ impl Profile {
     /// Whether the profile is a straight line (Flat or Slope).
     pub fn is_line(&self) -> bool {
         matches!(self.curve, Curve::Line { .. })
-    }
-
-    /// Arc length of the point `chord` behind the terrain point at `s`
-    /// (the straight distance, as a link spans it): the point a rear mass
-    /// sits at when its link has length `chord`.
-    pub fn behind(&self, s: f64, chord: f64) -> f64 {
-        let front = self.at(s);
-        let distance = |t: f64| {
-            let p = self.at(t);
-            (p.x - front.x).hypot(p.y - front.y)
-        };
-        // The arc is at least the chord, and on these profiles at most a few times it.
-        let (mut near, mut far) = (s - chord, s - chord);
-        while distance(far) < chord {
-            far -= chord;
-        }
-        for _ in 0..60 {
-            let middle = 0.5 * (near + far);
-            if distance(middle) < chord {
-                near = middle;
-            } else {
-                far = middle;
-            }
-        }
-        0.5 * (near + far)
     }
 }
 

@@ -84,7 +84,7 @@ impl CentralEquation {
     /// Starts at t = 0 at rest (w = 0) with the head at `head`.
     pub fn new(worm: WormModel, program: Arc<dyn LinkProgram>, head: f64) -> Self {
         let kinematics = KinematicState::at(program.as_ref(), &worm.spiked, 0.0);
-        let sigma = kinematics.sigma(&worm);
+        let sigma = kinematics.sigma(&worm, head);
         Self {
             max_substep: program.time_scale() / SUBSTEPS_PER_GAIT_STEP,
             state: TheoryState {
@@ -154,7 +154,7 @@ impl CentralEquation {
         self.state
             .kinematics
             .fill(self.program.as_ref(), &self.worm.spiked, end);
-        self.state.sigma = self.state.kinematics.sigma(&self.worm);
+        self.state.sigma = self.state.kinematics.sigma(&self.worm, self.state.head);
         self.state.lambda_star = acc.impulse / dt;
         let mean = |impulse: f64, time: f64| {
             if time > 1e-9 * dt {
@@ -186,8 +186,10 @@ impl CentralEquation {
         };
         self.scratch
             .fill(self.program.as_ref(), &self.worm.spiked, t0 + 0.5 * h);
-        let sigma = self.scratch.sigma(&self.worm);
         let w0 = self.state.w;
+        // The head at the sub-step's midpoint, for a σ that depends on position.
+        let head = self.state.head + 0.5 * h * (self.scratch.v0 + w0);
+        let sigma = self.scratch.sigma(&self.worm, head);
         let free = decay * w0 - gain * sigma;
         // Time spent skidding in this sub-step: all of it, or until w reaches 0
         // (w0 e^{−cτ} = (σ/k0)(1 − e^{−cτ}), c = k0/m; τ = m w0/σ as k0 → 0).

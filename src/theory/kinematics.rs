@@ -1,6 +1,27 @@
 //! The kinematical theory (spec 01 §2, §4.1 (2.32), §4.2 (2.34), Theorem 2).
 
+use std::sync::Arc;
+
 use super::program::{LinkProgram, LinkState};
+
+/// The load a curved terrain puts on a point at arc length s, Γ(s) =
+/// m g sin β(s) (spec 02 §2.1, (2.86)–(2.87)): on hills every point's load
+/// depends on where it is.
+#[derive(Clone)]
+pub struct TerrainLoad(pub Arc<dyn Fn(f64) -> f64 + Send + Sync>);
+
+impl std::fmt::Debug for TerrainLoad {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("TerrainLoad(..)")
+    }
+}
+
+/// Two loads are equal if they are the same function.
+impl PartialEq for TerrainLoad {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+}
 
 /// The mechanical data of one worm that the theory needs.
 ///
@@ -16,6 +37,9 @@ pub struct WormModel {
     pub loads: Vec<f64>,
     /// Membership of point i in K.
     pub spiked: Vec<bool>,
+    /// A curved terrain's load Γ(s) on top of `loads` (None on straight
+    /// terrains, whose slope is in `loads`).
+    pub terrain: Option<TerrainLoad>,
 }
 
 impl WormModel {
@@ -24,9 +48,19 @@ impl WormModel {
         self.loads.len()
     }
 
-    /// Γ* = (1/N) Σ Γ_i (spec 01 (2.20)).
+    /// Γ* = (1/N) Σ Γ_i (spec 01 (2.20)) of the constant loads.
     pub fn mean_load(&self) -> f64 {
         self.loads.iter().sum::<f64>() / self.points() as f64
+    }
+
+    /// Γ* with the head at `head` and the points at `head − S_i`: the
+    /// constant loads plus the terrain's Γ(s_i) of every point, no centre
+    /// approximation (spec 02 (2.88)).
+    pub fn mean_load_at(&self, head: f64, s: &[f64]) -> f64 {
+        let terrain = self.terrain.as_ref().map_or(0.0, |load| {
+            s.iter().map(|si| (load.0)(head - si)).sum::<f64>() / self.points() as f64
+        });
+        self.mean_load() + terrain
     }
 }
 
@@ -91,9 +125,11 @@ impl KinematicState {
         self.v0 = v0;
     }
 
-    /// σ = m Ẇ_0 + k0 W_0 + Γ* (2.34): the worm needs no skidding iff σ ≥ 0.
-    pub fn sigma(&self, worm: &WormModel) -> f64 {
-        worm.mass * self.w0_rate + worm.drag * self.w0 + worm.mean_load()
+    /// σ = m Ẇ_0 + k0 W_0 + Γ* (2.34) with the head at `head`: the worm
+    /// needs no skidding iff σ ≥ 0. On a curved terrain σ depends on where
+    /// the worm is (spec 02 (2.90)).
+    pub fn sigma(&self, worm: &WormModel, head: f64) -> f64 {
+        worm.mass * self.w0_rate + worm.drag * self.w0 + worm.mean_load_at(head, &self.s)
     }
 
     /// Point velocities ẋ_i = V_0 + w − Ṡ_i (2.6) for a rigid part `w`.

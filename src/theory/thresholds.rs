@@ -163,7 +163,7 @@ pub fn scan_period(program: &dyn LinkProgram, worm: &WormModel) -> PeriodScan {
         // Sample mid-cells so that no sample sits on a gait-step boundary.
         let t = start + period * (k as f64 + 0.5) / SCAN_SAMPLES as f64;
         let state = KinematicState::at(program, &worm.spiked, t);
-        let sigma = state.sigma(worm);
+        let sigma = state.sigma(worm, 0.0);
         w0_sum += state.w0;
         lo = lo.min(sigma);
         hi = hi.max(sigma);

@@ -322,6 +322,11 @@ fn the_power_balance_closes_over_whole_periods_v16() {
     for file in crate::support::shipped_scenes() {
         let name = file.display().to_string();
         let scene = vermis::scene::Scene::load(&file).expect("a shipped scene");
+        if scene.terrain.shape.straight_inclination().is_none() {
+            // In the plane the balance along the terrain leaves out the
+            // normal motion's share: `hills` holds it to 5e-3.
+            continue;
+        }
         let kinematic = scene.worms[0].drive == vermis::scene::Drive::Kinematic;
         let w = &run(scene).worms[0];
         assert!(

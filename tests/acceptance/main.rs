@@ -7,6 +7,7 @@ mod cli;
 mod dynamic;
 mod friction;
 mod gait;
+mod hills;
 mod hilly;
 mod hostile;
 mod payload;

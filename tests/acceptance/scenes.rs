@@ -15,6 +15,7 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
     assert!(files.len() >= 15, "scenes/ lost files: {files:?}");
     for file in files {
         let scene = Scene::load(&file).unwrap_or_else(|e| panic!("{e}"));
+        let curved = scene.terrain.shape.straight_inclination().is_none();
         let mut session = Session::new(scene);
         session
             .run_to_end()
@@ -35,7 +36,11 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
             // 0.1 % in the kinematic regime (0.5 % for long chains), 0.5 %
             // when the theory predicts skidding or under a dynamic drive
             // (first order in dt).
-            let tolerance = if w.theory.model.ends_with("-kinematic") {
+            // On a curved terrain 0.5 % (measured 1.6e-3 on the gentle hill,
+            // the target is 1 %; see the `hills` tests).
+            let tolerance = if curved {
+                5e-3
+            } else if w.theory.model.ends_with("-kinematic") {
                 crate::support::kinematic_tolerance(w.points)
             } else {
                 5e-3

@@ -11,6 +11,7 @@ pub const TAU: f64 = 2.0 * std::f64::consts::PI;
 /// A worm of `points` equal masses, all spiked unless `spiked` says otherwise.
 pub fn worm(points: usize, mass: f64, drag: f64, load: f64) -> WormModel {
     WormModel {
+        terrain: None,
         mass,
         drag,
         loads: vec![load; points],

@@ -53,15 +53,6 @@ fn a_formula_profile_has_the_books_inclination_arc_length_and_curvature() {
 }
 
 #[test]
-fn a_rear_point_sits_a_chord_behind_on_a_curve() {
-    let profile = Profile::function("0.2*x^2", -5.0, 5.0).unwrap();
-    let s = profile.behind(1.0, 0.8);
-    let (a, b) = (profile.at(1.0), profile.at(s));
-    assert!(((a.x - b.x).hypot(a.y - b.y) - 0.8).abs() < 1e-9);
-    assert!(s < 1.0 - 0.8 + 1e-12, "the arc is longer than the chord");
-}
-
-#[test]
 fn formulas_read_as_written_in_the_scene_contract() {
     let value = |text: &str, x: f64| Formula::parse(text).unwrap().at(x);
     assert_eq!(value("-(x^2)", 3.0), -9.0);

@@ -1,0 +1,98 @@
+//! The bending worm on curved terrains (issue 11): points in the plane on
+//! the terrain's collider under real gravity, links as pin-slot joints,
+//! against the same worm on a tilted flat ground and against HILLY's
+//! theory with Γ_i = m g sin β(s_i) per point (spec 02 §2.1).
+
+use std::path::Path;
+
+use crate::physics::{run, scene};
+use vermis::report::WormReport;
+use vermis::scene::Scene;
+
+fn worm_of(file: &str, load: Option<f64>) -> WormReport {
+    let text = std::fs::read_to_string(file).expect("scene");
+    let text = match load {
+        Some(load) => text.replace("load: 15.0", &format!("load: {load:.1}")),
+        None => text,
+    };
+    run(scene(&text)).worms.remove(0)
+}
+
+#[test]
+fn a_straight_polyline_incline_moves_the_worm_as_the_slope_does() {
+    // Kinematic (Γ* = 19.9 > Γ0 = 13.19) and skidding (gravity alone, 4.9).
+    // Measured: speeds 3e-6 and 1.6e-4 apart, each against its theory 1.2e-5
+    // and 4.4e-4 (the slope: 1.1e-5 and 2.8e-4). The issue asks 0.2 % apart.
+    for load in [15.0, 0.0] {
+        let slope = worm_of("scenes/slope_n7_a4.ron", Some(load));
+        let polyline = worm_of("scenes/incline_polyline_n7_a4.ron", Some(load));
+        let apart = (polyline.sim.mean_speed / slope.sim.mean_speed - 1.0).abs();
+        assert!(
+            apart < 2e-3,
+            "load {load}: {} vs {}",
+            polyline.sim.mean_speed,
+            slope.sim.mean_speed
+        );
+        assert_eq!(polyline.theory.model, slope.theory.model);
+        assert!((polyline.theory.mean_speed / slope.theory.mean_speed - 1.0).abs() < 1e-9);
+        let limit = if load > 0.0 { 5e-5 } else { 1.5e-3 };
+        assert!(polyline.relative_error < limit, "load {load}: {polyline:?}");
+        assert!(
+            polyline.sim.max_backslip < 1e-4,
+            "load {load}: {polyline:?}"
+        );
+    }
+}
+
+#[test]
+fn a_worm_bends_over_a_gentle_hill_as_hillys_theory_says() {
+    // Radius of curvature ≥ 10.5 l0, inclinations 3°–63°. Measured: speed
+    // 1.6e-3 relative (a = 6) and 8.0e-4 (a = 4), Σλ against N λ* 1.0 % and
+    // 1.5 % RMS, backslip < 1e-5; the issue asks 1 % and 3 %.
+    for resting in [6, 4] {
+        let text = std::fs::read_to_string("scenes/hill_2_36_gentle.ron")
+            .expect("scene")
+            .replace("resting: 6", &format!("resting: {resting}"));
+        let w = &run(scene(&text)).worms[0];
+        let nominal = 0.35 * (7 - resting) as f64 / 8.0;
+        assert!(
+            (w.theory.mean_speed - nominal).abs() < 1e-9,
+            "a = {resting}: {w:?}"
+        );
+        assert!(w.relative_error < 5e-3, "a = {resting}: {w:?}");
+        let rms = w.sim.spike_force_rms_error.expect("kinematic regime");
+        assert!(rms < 0.03, "a = {resting}: Σλ RMS {rms}");
+        assert_eq!(w.theory.model, "spiky-kinematic");
+        // No forward skidding: only the few steps at each gait-step boundary
+        // where the resting set hands over (measured 0.05 % of the steps at
+        // a = 6, 0.27 % at a = 4; ~3 steps per boundary).
+        assert!(
+            w.sim.max_backslip < 1e-4 && w.sim.skid_fraction < 1e-2,
+            "a = {resting}: {w:?}"
+        );
+        // Gravity's work along the terrain is the load's (measured 1.7e-3 imbalance).
+        assert!(
+            w.sim.power.imbalance < 5e-3,
+            "a = {resting}: {:?}",
+            w.sim.power
+        );
+    }
+}
+
+#[test]
+fn a_worm_that_runs_off_the_terrain_stops_and_says_where() {
+    let text = std::fs::read_to_string("scenes/hill_2_36_gentle.ron")
+        .expect("scene")
+        .replace("to: 120.0", "to: 21.5")
+        .replace("resting: 6", "resting: 2");
+    let mut session = vermis::session::Session::new(scene(&text));
+    let error = session
+        .run_to_end()
+        .expect_err("the head must run off the end");
+    let message = error.to_string();
+    assert!(
+        message.contains("point 0 ran off the end of the terrain"),
+        "{message}"
+    );
+    let _ = Scene::load(Path::new("scenes/hill_2_36_gentle.ron")).expect("shipped scene loads");
+}
