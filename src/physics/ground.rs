@@ -140,6 +140,9 @@ pub struct GroundJoint {
     pub law: GroundLaw,
     /// Slip state at the start of the step.
     pub slip: Slip,
+    /// The ground's forward tangent the law acts along (x unless set, see
+    /// [`Self::set_tangent`]).
+    pub tangent: Vector,
     offset: f64,
 }
 
@@ -161,7 +164,30 @@ impl GroundJoint {
             body,
             law: GroundLaw::Frictionless,
             slip: Slip::Resting,
+            tangent: Vector::X,
             offset: 0.0,
+        }
+    }
+
+    /// The direction the law acts along for the coming step: the terrain's
+    /// forward tangent under the body (a curved terrain sets it every
+    /// step). The joint's x axis is turned onto it in both frames (the
+    /// body may rotate), so the friction constraint, its offset force and
+    /// the slip state are all along the tangent.
+    pub fn set_tangent(
+        &mut self,
+        tangent: Vector,
+        bodies: &RigidBodySet,
+        joints: &mut ImpulseJointSet,
+    ) {
+        self.tangent = tangent;
+        let angle = tangent.y.atan2(tangent.x);
+        let body_angle = bodies.get(self.body).map_or(0.0, |b| b.rotation().angle());
+        if let Some(joint) = joints.get_mut(self.joint, false) {
+            let data = &mut joint.data;
+            let (anchor1, anchor2) = (data.local_anchor1(), data.local_anchor2());
+            data.set_local_frame1(Pose::new(anchor1, angle));
+            data.set_local_frame2(Pose::new(anchor2, angle - body_angle));
         }
     }
 
@@ -201,7 +227,7 @@ impl GroundJoint {
         data.set_motor_velocity(JointAxis::LinX, 0.0, MOTOR_GAIN);
         data.set_motor_max_force(JointAxis::LinX, 0.5 * (forward + step.backward));
         if let Some(body) = bodies.get_mut(self.body) {
-            body.add_force(Vector::new(self.offset, 0.0), false);
+            body.add_force(self.offset * self.tangent, false);
         }
     }
 
@@ -217,7 +243,9 @@ impl GroundJoint {
         let Some(joint) = joints.get(self.joint) else {
             return;
         };
-        let v = bodies.get(self.body).map_or(0.0, |b| b.linvel().x);
+        let v = bodies
+            .get(self.body)
+            .map_or(0.0, |b| b.linvel().dot(self.tangent));
         if matches!(self.law, GroundLaw::Viscous(_)) {
             self.slip = slip_of(v);
             return;

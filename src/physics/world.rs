@@ -268,6 +268,9 @@ impl PhysicsWorld {
             for (i, ground) in worm.bodies.friction.iter_mut().enumerate() {
                 if let Some(ground) = ground {
                     let law = self.hooks.ground.law_of(worm.contact[i], feet[i].x);
+                    if self.frame.is_curved() {
+                        ground.set_tangent(tangents[i], &self.bodies, &mut self.joints);
+                    }
                     ground.prepare(law, &mut self.bodies, &mut self.joints);
                 }
             }

@@ -97,9 +97,9 @@ fn validate_shape(shape: &Shape) -> Result<(), Issue> {
     })
 }
 
-/// What the bending worm on a curved terrain does not do yet: ground other
-/// than ideal spikes (finite spikes and friction need their joints along
-/// the tangent), patches, dynamic drives (their theory has constant loads).
+/// What the bending worm on a curved terrain does not do yet: patches
+/// (the theory looks laws up by arc length, the world by x) and dynamic
+/// drives (their theory has constant loads).
 fn validate_curved(scene: &Scene) -> Result<(), Issue> {
     if scene.terrain.shape.straight_inclination().is_some() {
         return Ok(());
@@ -108,13 +108,10 @@ fn validate_curved(scene: &Scene) -> Result<(), Issue> {
         Err(Issue::new(
             field,
             format!(
-                "{what} on a Polyline or Function terrain is not simulated yet (issue 11); there the ground is `Spikes` and the drive `Kinematic`"
+                "{what} on a Polyline or Function terrain is not simulated yet (issue 11); there the drive is `Kinematic` and one ground law holds everywhere"
             ),
         ))
     };
-    if scene.terrain.ground != GroundLaw::Spikes {
-        return not_yet("terrain.ground".into(), "ground other than ideal spikes");
-    }
     if !scene.terrain.patches.is_empty() {
         return not_yet("terrain.patches".into(), "a patch");
     }

@@ -127,7 +127,8 @@ impl FineStepper for KinematicGroundTheory {
             .fill(self.program.as_ref(), &self.worm.spiked, t0 + h);
         let after_shape = self.velocities(); // with the old v*: ζ̇_i(t0 + h) + v*_old
         let shape: Vec<f64> = after_shape.iter().map(|v| v - self.speed).collect();
-        let load: f64 = self.worm.loads.iter().sum();
+        let loads = self.worm.loads_at(&positions);
+        let load: f64 = loads.iter().sum();
         let inertia = nf * m / h + nf * k0;
         let constant = -nf * m * self.speed / h + load;
         let speed = solve(inertia, constant, &laws, &shape);
@@ -157,7 +158,7 @@ impl FineStepper for KinematicGroundTheory {
             let mid = 0.5 * (before[i] + after[i]);
             impulses[i] += forces[i] * h;
             step.drag += k0 * after[i] * mid * h;
-            step.load += self.worm.loads[i] * mid * h;
+            step.load += loads[i] * mid * h;
             step.ground -= forces[i] * mid * h;
         }
         let kinetic = |v: &[f64]| 0.5 * m * v.iter().map(|v| v * v).sum::<f64>();

@@ -53,6 +53,16 @@ impl WormModel {
         self.loads.iter().sum::<f64>() / self.points() as f64
     }
 
+    /// Γ_i of every point at `positions` (arc lengths on a curved terrain).
+    pub fn loads_at(&self, positions: &[f64]) -> Vec<f64> {
+        let terrain = |s: f64| self.terrain.as_ref().map_or(0.0, |load| (load.0)(s));
+        self.loads
+            .iter()
+            .zip(positions)
+            .map(|(l, s)| l + terrain(*s))
+            .collect()
+    }
+
     /// Γ* with the head at `head` and the points at `head − S_i`: the
     /// constant loads plus the terrain's Γ(s_i) of every point, no centre
     /// approximation (spec 02 (2.88)).

@@ -96,3 +96,21 @@ fn a_worm_that_runs_off_the_terrain_stops_and_says_where() {
     );
     let _ = Scene::load(Path::new("scenes/hill_2_36_gentle.ron")).expect("shipped scene loads");
 }
+
+#[test]
+fn finite_spikes_on_a_hill_act_along_its_tangent() {
+    // The friction joint's axis follows the tangent under each point. λ̂ = 30
+    // holds a = 6 (N σ/a ≤ 6.5 here); measured: speed 3.6e-7 relative, Σλ
+    // 0.02 % RMS, at 256 PGS iterations (the load the rigid model leaves
+    // indeterminate among the resting points needs them, README).
+    let text = std::fs::read_to_string("scenes/hill_2_36_gentle.ron")
+        .expect("scene")
+        .replace("ground: Spikes", "ground: FiniteSpikes(strength: 30.0)")
+        .replace("gravity: 6.0", "gravity: 6.0, solver_iterations: 256")
+        .replace("duration: 80.0", "duration: 32.0");
+    let w = &run(scene(&text)).worms[0];
+    assert_eq!(w.theory.model, "finite-spikes-kinematic");
+    assert!(w.relative_error < 1e-5, "{w:?}");
+    let rms = w.sim.spike_force_rms_error.expect("kinematic regime");
+    assert!(rms < 5e-3 && w.sim.overload_fraction == 0.0, "{w:?}");
+}

@@ -67,7 +67,7 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
 }
 
 /// (file, line, column, field, words the reason must contain).
-const MALFORMED: [(&str, usize, usize, &str, &str); 67] = [
+const MALFORMED: [(&str, usize, usize, &str, &str); 68] = [
     (
         "negative_friction",
         4,
@@ -440,6 +440,13 @@ const MALFORMED: [(&str, usize, usize, &str, &str); 67] = [
         9,
         "worms[0].start",
         "head at s = 40, tail at s = 37.0000, but the profile runs from s = -5.0183 to 30.1100",
+    ),
+    (
+        "curve_with_patch",
+        6,
+        9,
+        "terrain.patches",
+        "a patch on a Polyline or Function terrain is not simulated yet",
     ),
     (
         "worm_tail_off_terrain",
