@@ -5,6 +5,11 @@
 
 use std::sync::Arc;
 
+mod controls;
+
+pub use controls::WormControl;
+
+use crate::gait::Gait;
 use crate::physics::measure::WormMeasurement;
 use crate::physics::{PhysicsError, PhysicsWorld};
 use crate::report::recorder::TerrainColumns;
@@ -44,13 +49,23 @@ pub struct Session {
     pub latest: Vec<WormMeasurement>,
     /// Where the run stands.
     pub status: Status,
+    /// Each worm's controllers, if it has any.
+    pub controls: Vec<Option<WormControl>>,
     total_steps: u64,
 }
 
 impl Session {
     /// Builds the world and the theory of a validated scene at t = 0.
     pub fn new(scene: Scene) -> Self {
-        let world = PhysicsWorld::from_scene(&scene);
+        let mut world = PhysicsWorld::from_scene(&scene);
+        let mut controls = Vec::new();
+        for w in 0..scene.worms.len() {
+            let control = WormControl::of(&scene, w).map(|(control, gait)| {
+                world.worms[w].gait = Arc::new(gait);
+                control
+            });
+            controls.push(control);
+        }
         let mut theories = Vec::new();
         let mut tracks = Vec::new();
         let mut scans = Vec::new();
@@ -83,6 +98,7 @@ impl Session {
             scans,
             latest,
             status: Status::Running,
+            controls,
             total_steps,
         }
     }
@@ -97,10 +113,29 @@ impl Session {
         self.total_steps
     }
 
-    /// Phase 1: motor targets, loads and drag for the coming step.
+    /// Phase 1: the controllers' decisions at cycle starts, then motor
+    /// targets, loads and drag for the coming step.
     pub fn drive(&mut self) {
         if self.is_running() {
+            self.control();
             self.world.apply_drives();
+        }
+    }
+
+    /// Each controller decides a cycle that starts within the coming step,
+    /// the simulation's from the measured centre, the theory's from its own.
+    fn control(&mut self) {
+        let (t, dt) = (self.world.time(), self.world.dt());
+        for (w, control) in self.controls.iter_mut().enumerate() {
+            let Some(control) = control else { continue };
+            let centre = self.latest[w].centre_of_mass();
+            if let Some(gait) = control.sim.before_step(t, dt, centre) {
+                self.world.worms[w].gait = Arc::new(Gait::Shifting(gait.clone()));
+            }
+            let centre = self.theories[w].centre_of_mass();
+            if let Some(gait) = control.theory.before_step(t, dt, centre) {
+                self.theories[w].set_program(Arc::new(Gait::Shifting(gait.clone())));
+            }
         }
     }
 
@@ -178,7 +213,12 @@ impl Session {
                         && self.scene.terrain.spiky()
                         && self.scans[w].sigma_min >= 0.0,
                 };
-                WormReport::new(context, &self.tracks[w], &self.scans[w])
+                let mut report = WormReport::new(context, &self.tracks[w], &self.scans[w]);
+                if let Some(control) = &self.controls[w] {
+                    report.sim.control = Some(control.sim.log().into());
+                    report.theory.control = Some(control.theory.log().into());
+                }
+                report
             })
             .collect();
         Report {

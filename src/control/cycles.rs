@@ -42,17 +42,20 @@ impl CycleLog {
         distance / (self.cycles.len() as f64 * period)
     }
 
-    /// The gears as the book prints them, e.g. `6666555566645566666`
-    /// (a ≥ 10 in brackets).
+    /// The gears as the book prints them, e.g. `6666555566645566666`.
     pub fn gears(&self) -> String {
-        self.cycles
-            .iter()
-            .map(|c| match c.resting {
-                a @ 0..=9 => a.to_string(),
-                a => format!("({a})"),
-            })
-            .collect()
+        gear_string(self.cycles.iter().map(|c| c.resting))
     }
+}
+
+/// Gears as the book prints them, one digit per cycle (a ≥ 10 in brackets).
+pub fn gear_string(gears: impl Iterator<Item = usize>) -> String {
+    gears
+        .map(|a| match a {
+            0..=9 => a.to_string(),
+            _ => format!("({a})"),
+        })
+        .collect()
 }
 
 /// Chains `cycles` forecasts of `hilly` from the centre at `s0` and t = 0,

@@ -15,11 +15,13 @@
 pub mod constructed;
 pub mod drive;
 pub mod harmonic;
+pub mod shifting;
 pub mod soliton;
 
 pub use constructed::{ConstructedGait, Wave};
 pub use drive::{Drive, MimicInput, SineForces};
 pub use harmonic::{HarmonicGait, Sine};
+pub use shifting::ShiftingGait;
 pub use soliton::{Profile, Soliton};
 
 use crate::theory::{LinkProgram, LinkState};
@@ -33,6 +35,9 @@ pub enum Gait {
     Harmonic(HarmonicGait),
     /// A travelling strain wave (spec 02 §1.5–§1.7).
     Soliton(Soliton),
+    /// A constructed gait whose gear and stroke a controller changes at
+    /// cycle ends.
+    Shifting(ShiftingGait),
 }
 
 impl Gait {
@@ -41,6 +46,7 @@ impl Gait {
             Gait::Constructed(g) => g,
             Gait::Harmonic(g) => g,
             Gait::Soliton(g) => g,
+            Gait::Shifting(g) => g,
         }
     }
 
@@ -50,6 +56,7 @@ impl Gait {
             Gait::Constructed(g) => g.length_range(j),
             Gait::Harmonic(g) => g.links[j].range(),
             Gait::Soliton(g) => g.length_range(),
+            Gait::Shifting(g) => g.length_range(j),
         }
     }
 
@@ -65,6 +72,7 @@ impl Gait {
                 .map(|l| l.amplitude.abs())
                 .fold(0.0, f64::max),
             Gait::Soliton(s) => s.amplitude.abs() * s.phase_speed() * s.run_time(),
+            Gait::Shifting(g) => g.base().amplitude * g.base().rest_length,
         }
     }
 }

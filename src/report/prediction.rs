@@ -114,7 +114,7 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
                         ),
                     })
                 }
-                Gait::Harmonic(_) | Gait::Soliton(_) => None,
+                Gait::Harmonic(_) | Gait::Soliton(_) | Gait::Shifting(_) => None,
             };
             let (mean_speed, window, dynamic) = theory_motion(scene, w, &gait);
             WormPrediction {

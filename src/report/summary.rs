@@ -71,6 +71,60 @@ pub struct SimSummary {
     pub overload_fraction: f64,
     /// The power balance over whole periods after the first.
     pub power: PowerSummary,
+    /// Under a controller: the cycles it chose on the simulation's state.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub control: Option<ControlSummary>,
+}
+
+/// The cycles a controller chose (`report.json`'s `control`, DESIGN.md).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct ControlSummary {
+    /// Every cycle: start time, centre's arc length, a, ε, B.
+    pub cycles: Vec<CycleSummary>,
+    /// Why no gear was feasible, if the worm had to stop.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stopped: Option<String>,
+}
+
+/// One cycle of [`ControlSummary`].
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct CycleSummary {
+    /// Start time.
+    pub t: f64,
+    /// Centre-of-mass arc length at the start.
+    pub s: f64,
+    /// a.
+    pub resting: usize,
+    /// ε.
+    pub amplitude: f64,
+    /// B.
+    pub brake: f64,
+}
+
+impl From<&crate::control::CycleLog> for ControlSummary {
+    fn from(log: &crate::control::CycleLog) -> Self {
+        Self {
+            cycles: log
+                .cycles
+                .iter()
+                .map(|c| CycleSummary {
+                    t: c.t,
+                    s: c.s,
+                    resting: c.resting,
+                    amplitude: c.amplitude,
+                    brake: c.brake,
+                })
+                .collect(),
+            stopped: log.stopped.clone(),
+        }
+    }
+}
+
+impl ControlSummary {
+    /// The gears as the book prints them (`6666555566645566666`).
+    pub fn gears(&self) -> String {
+        crate::control::cycles::gear_string(self.cycles.iter().map(|c| c.resting))
+    }
 }
 
 /// Period means of the power balance (spec 01 §3.4, (2.26)–(2.30), V16):
@@ -136,6 +190,9 @@ pub struct TheorySummary {
     pub spikes_hold: Option<bool>,
     /// The theory's ⟨P_a⟩ over the same window (from its power balance).
     pub actuator_power: f64,
+    /// Under a controller: the cycles its theory instance chose.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub control: Option<ControlSummary>,
 }
 
 /// What the report needs to know about a worm besides its track.
@@ -187,6 +244,7 @@ impl WormReport {
                 max_spike_force: track.max_spike_force,
                 overload_fraction: track.overload_steps as f64 / track.steps().max(1) as f64,
                 power: sim_power.into(),
+                control: None,
             },
             theory: TheorySummary {
                 model,
@@ -202,6 +260,7 @@ impl WormReport {
                 spike_strength,
                 spikes_hold: spike_strength.map(|s| s >= scan.spike_strength_bound),
                 actuator_power: theory_power.means()[0],
+                control: None,
             },
             relative_error: ((sim_speed - theory_speed) / theory_speed).abs(),
         }
@@ -248,6 +307,19 @@ impl Report {
                     .map_or("-".to_string(), |e| format!("{:.2}%", 100.0 * e)),
                 w.theory.model.trim_start_matches("spiky-"),
             );
+        }
+        for w in &self.worms {
+            if let (Some(sim), Some(theory)) = (&w.sim.control, &w.theory.control) {
+                out += &format!(
+                    "{}: gears (a per cycle) sim {} / theory {}{}\n",
+                    w.name,
+                    sim.gears(),
+                    theory.gears(),
+                    sim.stopped
+                        .as_ref()
+                        .map_or(String::new(), |r| format!("; stopped: {r}"))
+                );
+            }
         }
         for w in &self.worms {
             let spiky =

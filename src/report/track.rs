@@ -61,6 +61,7 @@ impl TrackSetup {
         let stroke = gait.stroke();
         let gait_step = match gait {
             Gait::Constructed(g) => Some(period / g.data().points as f64),
+            Gait::Shifting(g) => Some(period / g.base().points as f64),
             Gait::Harmonic(_) | Gait::Soliton(_) => None,
         };
         // Links held at l0 (prescribed forces): a tenth of l0 per period.

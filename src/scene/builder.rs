@@ -113,6 +113,7 @@ impl WormBuilder {
                 load: Load::Uniform(0.0),
                 gait: None,
                 drive: Drive::Kinematic,
+                control: None,
             },
         }
     }

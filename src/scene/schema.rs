@@ -248,6 +248,42 @@ pub struct WormSpec {
     /// How the links are actuated.
     #[serde(default)]
     pub drive: Drive,
+    /// A controller that changes the constructed gait's gear (and stroke)
+    /// at cycle ends (spec 02 §2.4–§2.5).
+    #[serde(default, deserialize_with = "plain_some")]
+    pub control: Option<ControlSpec>,
+}
+
+/// A controller of a constructed gait.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(rename = "Control")]
+pub enum ControlSpec {
+    /// HILLY: gear shift (2.93), brake and throttle (2.94) from a forecast
+    /// of the terrain ahead; λ̂ is the ground's spike strength.
+    Hilly {
+        /// HILLY 1: choose a per cycle.
+        #[serde(default)]
+        gear_shift: bool,
+        /// HILLY 2: brake where the ground falls away.
+        #[serde(default)]
+        brake: bool,
+        /// HILLY 2: throttle ε down where the spikes would be overloaded.
+        #[serde(default)]
+        throttle: bool,
+    },
+    /// Gears changed at given times, each from the first cycle starting at
+    /// or after it.
+    GearSchedule(Vec<GearChange>),
+}
+
+/// One entry of a `GearSchedule`.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, rename = "Gear")]
+pub struct GearChange {
+    /// From this time on.
+    pub at: f64,
+    /// The new a.
+    pub resting: usize,
 }
 
 /// The spike set K.

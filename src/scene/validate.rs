@@ -123,6 +123,79 @@ fn validate_curved(scene: &Scene) -> Result<(), Issue> {
     Ok(())
 }
 
+/// A controller needs a constructed gait under kinematic drive; HILLY
+/// also spikes of finite strength on every point (λ̂ enters (2.93); K = N,
+/// spec 02 §2.1); a schedule increasing times and gears 1..N − 1.
+fn validate_control(
+    at: &str,
+    worm: &WormSpec,
+    control: &ControlSpec,
+    terrain: &Terrain,
+) -> Result<(), Issue> {
+    if !matches!(worm.gait, Some(GaitSpec::Constructed { .. })) {
+        return Err(Issue::new(
+            at,
+            "a controller changes a constructed gait's gear at cycle ends: the worm needs `gait: Constructed(..)`",
+        ));
+    }
+    if worm.drive != Drive::Kinematic {
+        return Err(Issue::new(
+            at,
+            "a controller drives the gait's lengths: the worm needs `drive: Kinematic`",
+        ));
+    }
+    match control {
+        ControlSpec::Hilly { .. } => {
+            let finite = terrain.ground.strength().is_some() && terrain.patches.is_empty();
+            if !finite {
+                return Err(Issue::new(
+                    at,
+                    "Hilly needs spikes of finite strength everywhere, `ground: FiniteSpikes(strength: λ̂)` and no patches: λ̂ enters its inequality (2.93)",
+                ));
+            }
+            if let ControlSpec::Hilly { brake: true, .. } = control {
+                return Err(Issue::new(
+                    at,
+                    "Hilly's brake is not simulated yet (issue 11: the forward friction on the sliding spikes that realises B); use gear_shift and throttle",
+                ));
+            }
+            if worm.spikes != Spikes::All {
+                return Err(Issue::new(
+                    at,
+                    "Hilly's worm has a spike on every point (spec 02 §2.1, K = N): leave `spikes` at All",
+                ));
+            }
+        }
+        ControlSpec::GearSchedule(changes) => {
+            for (k, change) in changes.iter().enumerate() {
+                let here = format!("{at}[{k}]");
+                non_negative(&format!("{here}.at"), change.at)?;
+                if k > 0 && change.at <= changes[k - 1].at {
+                    return Err(Issue::new(
+                        format!("{here}.at"),
+                        format!(
+                            "times must increase: {} follows {}",
+                            change.at,
+                            changes[k - 1].at
+                        ),
+                    ));
+                }
+                if !(1..worm.points).contains(&change.resting) {
+                    return Err(Issue::new(
+                        format!("{here}.resting"),
+                        format!(
+                            "must be between 1 and points − 1 = {}, got {}",
+                            worm.points - 1,
+                            change.resting
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 /// A worm on a finite profile must lie on it, head to tail, at the start.
 fn validate_placement(at: &str, worm: &WormSpec, terrain: &Terrain) -> Result<(), Issue> {
     let profile = terrain.profile();
@@ -208,6 +281,9 @@ fn validate_worm(at: &str, worm: &WormSpec, scene: &Scene) -> Result<(), Issue> 
         validate_gait(&field("gait"), worm, gait, dt)?;
     }
     validate_placement(at, worm, &scene.terrain)?;
+    if let Some(control) = &worm.control {
+        validate_control(&field("control"), worm, control, &scene.terrain)?;
+    }
     let settle = worm.gait_settle_time();
     let period = worm.gait().period();
     limits::periods("duration", duration, period)?;

@@ -116,6 +116,12 @@ impl CentralEquation {
         self
     }
 
+    /// Replaces the link program from now on (a controller changed the
+    /// gait; the lengths it prescribes must be continuous at the change).
+    pub fn set_program(&mut self, program: Arc<dyn LinkProgram>) {
+        self.program = program;
+    }
+
     /// The worm the theory describes.
     pub fn worm(&self) -> &WormModel {
         &self.worm

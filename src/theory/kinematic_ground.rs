@@ -69,6 +69,12 @@ impl KinematicGroundTheory {
         &self.worm
     }
 
+    /// Replaces the link program from now on (see
+    /// [`super::CentralEquation::set_program`]).
+    pub fn set_program(&mut self, program: Arc<dyn LinkProgram>) {
+        self.program = program;
+    }
+
     /// x_i = x* + S̄ − S_i.
     pub fn positions(&self) -> Vec<f64> {
         let s = &self.kinematics.s;

@@ -29,6 +29,16 @@ impl WormTheory {
         }
     }
 
+    /// Replaces a kinematic drive's link program from now on (a controller
+    /// changed the gait); dynamic drives follow forces, not programs.
+    pub fn set_program(&mut self, program: std::sync::Arc<dyn crate::theory::LinkProgram>) {
+        match self {
+            WormTheory::Kinematic(c) => c.set_program(program),
+            WormTheory::Ground(g) => g.set_program(program),
+            WormTheory::Dynamic(_) => {}
+        }
+    }
+
     /// Advances the theory by `dt`.
     pub fn advance(&mut self, dt: f64) {
         match self {

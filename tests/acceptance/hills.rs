@@ -114,3 +114,59 @@ fn finite_spikes_on_a_hill_act_along_its_tangent() {
     let rms = w.sim.spike_force_rms_error.expect("kinematic regime");
     assert!(rms < 5e-3 && w.sim.overload_fraction == 0.0, "{w:?}");
 }
+
+#[test]
+fn hillys_gear_shift_chooses_the_same_gears_in_the_simulation_and_the_theory() {
+    // Each runs its own controller on its own centre of mass. Measured: gears
+    // 1111111111134555 in both, speed 3.4e-6 relative, Σλ 0.84 % RMS.
+    let report = run(Scene::load(Path::new("scenes/hilly_gear_shift_gentle.ron")).expect("scene"));
+    let w = &report.worms[0];
+    let (sim, theory) = (
+        w.sim.control.as_ref().unwrap(),
+        w.theory.control.as_ref().unwrap(),
+    );
+    assert_eq!(sim.gears(), theory.gears());
+    assert_eq!(sim.cycles.len(), 16);
+    let gears = sim.gears();
+    assert!(
+        gears.starts_with("111") && gears.ends_with('5'),
+        "{gears}: the hill flattens ahead"
+    );
+    for (a, b) in sim.cycles.iter().zip(&theory.cycles) {
+        assert!((a.s - b.s).abs() < 1e-3 && a.t == b.t, "{a:?} vs {b:?}");
+    }
+    assert!(w.relative_error < 1e-4, "{w:?}");
+    assert!(w.sim.spike_force_rms_error.expect("kinematic") < 0.03);
+    // The mean speed is ε l0 Σ (N − a)/(L T) over the cycles it averages (all but the first).
+    let strokes: f64 = sim.cycles[1..]
+        .iter()
+        .map(|c| 0.35 * (7 - c.resting) as f64)
+        .sum();
+    let expected = strokes / (15.0 * 8.0);
+    assert!(
+        (w.theory.mean_speed / expected - 1.0).abs() < 1e-6,
+        "{} vs {expected}",
+        w.theory.mean_speed
+    );
+    assert!(
+        report
+            .table()
+            .contains("gears (a per cycle) sim 1111111111134555")
+    );
+}
+
+#[test]
+fn a_gear_schedule_changes_gears_at_the_first_cycle_end_after_its_times() {
+    let text = std::fs::read_to_string("scenes/hill_2_36_gentle.ron")
+        .expect("scene")
+        .replace(
+            "period: 8.0),",
+            "period: 8.0),\n        control: GearSchedule([(at: 12.0, resting: 4), (at: 40.0, resting: 5)]),",
+        )
+        .replace("duration: 80.0", "duration: 64.0");
+    let w = &run(scene(&text)).worms[0];
+    let sim = w.sim.control.as_ref().unwrap();
+    assert_eq!(sim.gears(), "66444555");
+    assert_eq!(w.theory.control.as_ref().unwrap().gears(), "66444555");
+    assert!(w.relative_error < 5e-3, "{w:?}");
+}

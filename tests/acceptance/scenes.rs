@@ -67,7 +67,7 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
 }
 
 /// (file, line, column, field, words the reason must contain).
-const MALFORMED: [(&str, usize, usize, &str, &str); 68] = [
+const MALFORMED: [(&str, usize, usize, &str, &str); 73] = [
     (
         "negative_friction",
         4,
@@ -440,6 +440,41 @@ const MALFORMED: [(&str, usize, usize, &str, &str); 68] = [
         9,
         "worms[0].start",
         "head at s = 40, tail at s = 37.0000, but the profile runs from s = -5.0183 to 30.1100",
+    ),
+    (
+        "control_without_finite_spikes",
+        12,
+        9,
+        "worms[0].control",
+        "Hilly needs spikes of finite strength",
+    ),
+    (
+        "control_without_constructed_gait",
+        12,
+        9,
+        "worms[0].control",
+        "needs `gait: Constructed(..)`",
+    ),
+    (
+        "gear_schedule_not_increasing",
+        12,
+        56,
+        "worms[0].control[1].at",
+        "times must increase: 3 follows 5",
+    ),
+    (
+        "gear_schedule_bad_gear",
+        12,
+        42,
+        "worms[0].control[0].resting",
+        "between 1 and points − 1 = 3, got 4",
+    ),
+    (
+        "hilly_brake_not_yet",
+        12,
+        9,
+        "worms[0].control",
+        "brake is not simulated yet",
     ),
     (
         "curve_with_patch",

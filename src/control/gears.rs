@@ -1,0 +1,87 @@
+//! One controller instance on one worm's gait: at the start of every cycle
+//! it decides the cycle's gear (and stroke) from the centre's arc length at
+//! that moment, and keeps the log. The simulation and the theory each run
+//! one on their own state (DESIGN.md layer `control`).
+
+use std::sync::Arc;
+
+use super::cycles::{Cycle, CycleLog};
+use super::hilly::Hilly;
+use super::schedule::GearSchedule;
+use crate::gait::ShiftingGait;
+
+/// Γ(s): the load on a point at arc length s (constant loads plus the
+/// terrain's m g sin β(s)).
+pub type LoadAt = Arc<dyn Fn(f64) -> f64 + Send + Sync>;
+
+/// What decides the gears.
+#[derive(Clone)]
+pub enum Rule {
+    /// HILLY's forecast on the terrain's loads.
+    Hilly(Hilly, LoadAt),
+    /// Gears at given times.
+    Schedule(GearSchedule),
+}
+
+/// A controller with the gait it drives and the cycles it chose.
+#[derive(Clone)]
+pub struct GearController {
+    rule: Rule,
+    gait: ShiftingGait,
+    log: CycleLog,
+}
+
+impl GearController {
+    /// A controller of `gait` by `rule`; no cycle decided yet.
+    pub fn new(rule: Rule, gait: ShiftingGait) -> Self {
+        Self {
+            rule,
+            gait,
+            log: CycleLog::default(),
+        }
+    }
+
+    /// Before the step from `t` to `t + dt`: if the next cycle starts within
+    /// it, decides that cycle from the centre at `centre` (its arc length now;
+    /// the gait's rates vanish at a cycle's end, so it is the centre at the
+    /// cycle start to O(dt³)) and returns the changed gait.
+    pub fn before_step(&mut self, t: f64, dt: f64, centre: f64) -> Option<&ShiftingGait> {
+        let k = self.log.cycles.len();
+        let period = self.gait.base().period;
+        let start = k as f64 * period;
+        if self.log.stopped.is_some() || t + dt <= start + 1e-9 * dt {
+            return None;
+        }
+        let base = *self.gait.base();
+        let choice = match &mut self.rule {
+            Rule::Hilly(hilly, load) => hilly.choose(centre, load.as_ref()),
+            Rule::Schedule(schedule) => Ok(super::hilly::Choice {
+                resting: schedule.resting_at(start, base.resting),
+                amplitude: base.amplitude,
+                brake: 0.0,
+            }),
+        };
+        let (resting, amplitude, brake) = match choice {
+            Ok(c) => (c.resting, c.amplitude, c.brake),
+            Err(reason) => {
+                self.log.stopped = Some(reason);
+                let last = self.log.cycles.last().map_or(base.resting, |c| c.resting);
+                (last, 0.0, 0.0)
+            }
+        };
+        self.log.cycles.push(Cycle {
+            t: start,
+            s: centre,
+            resting,
+            amplitude,
+            brake,
+        });
+        self.gait = self.gait.with_cycle(k, resting, amplitude);
+        Some(&self.gait)
+    }
+
+    /// The cycles so far (a stopped worm's resting cycle included).
+    pub fn log(&self) -> &CycleLog {
+        &self.log
+    }
+}

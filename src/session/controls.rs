@@ -1,0 +1,94 @@
+//! The controllers of a run: for every controlled worm one instance on the
+//! simulation's state and one on the theory's, each changing its own gait.
+
+use std::sync::Arc;
+
+use crate::control::{GearController, GearSchedule, Hilly, HillyWorm, Rule, Tools};
+use crate::gait::{Gait, ShiftingGait, Wave};
+use crate::scene::{ControlSpec, GaitSpec, Scene, WaveSpec};
+use crate::theory::thresholds::{Bump, ConstructedGaitData};
+
+/// The simulation's and the theory's controller of one worm.
+#[derive(Clone)]
+pub struct WormControl {
+    /// On the simulation's centre of mass.
+    pub sim: GearController,
+    /// On the theory's.
+    pub theory: GearController,
+}
+
+impl WormControl {
+    /// The controllers of worm `w`, and the gait they start from; `None` if
+    /// the worm has no controller (a validated scene's controlled worm has a
+    /// constructed gait).
+    pub fn of(scene: &Scene, w: usize) -> Option<(Self, Gait)> {
+        let spec = &scene.worms[w];
+        let (
+            control,
+            Some(GaitSpec::Constructed {
+                resting,
+                wave,
+                amplitude,
+                period,
+                smoothness,
+            }),
+        ) = (spec.control.as_ref()?, &spec.gait)
+        else {
+            return None;
+        };
+        let data = ConstructedGaitData {
+            points: spec.points,
+            resting: *resting,
+            amplitude: *amplitude,
+            rest_length: spec.rest_length,
+            period: *period,
+            bump: match smoothness {
+                crate::scene::Smoothness::D1 => Bump::D1,
+                crate::scene::Smoothness::D2 => Bump::D2,
+            },
+        };
+        let wave = match wave {
+            WaveSpec::HeadToTail => Wave::HeadToTail,
+            WaveSpec::TailToHead => Wave::TailToHead,
+        };
+        let gait = ShiftingGait::new(data, wave);
+        let rule = match control {
+            ControlSpec::Hilly {
+                gear_shift,
+                brake,
+                throttle,
+            } => {
+                let model = spec.model(&scene.physics, &scene.terrain);
+                let constant = model.mean_load();
+                let terrain = model.terrain.clone();
+                let load =
+                    Arc::new(move |s: f64| constant + terrain.as_ref().map_or(0.0, |t| (t.0)(s)));
+                let worm = HillyWorm {
+                    points: spec.points,
+                    mass: spec.mass,
+                    rest_length: spec.rest_length,
+                    amplitude: *amplitude,
+                    period: *period,
+                    strength: scene.terrain.ground.strength().unwrap_or(f64::INFINITY),
+                };
+                let tools = Tools {
+                    gear_shift: *gear_shift,
+                    brake: *brake,
+                    throttle: *throttle,
+                };
+                Rule::Hilly(Hilly::new(worm, tools, *resting), load)
+            }
+            ControlSpec::GearSchedule(changes) => Rule::Schedule(GearSchedule::new(
+                changes.iter().map(|c| (c.at, c.resting)).collect(),
+            )),
+        };
+        let controller = GearController::new(rule, gait.clone());
+        Some((
+            Self {
+                sim: controller.clone(),
+                theory: controller,
+            },
+            Gait::Shifting(gait),
+        ))
+    }
+}
