@@ -11,9 +11,12 @@ use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll};
 use bevy::prelude::*;
 use bevy_egui::input::egui_wants_any_pointer_input;
 
+use std::sync::Arc;
+
 use super::AppState;
 use crate::gait::Gait;
 use crate::plugin::{Point, PointMode, PointPosition, TheoryPoint, Worm, WormMotion};
+use crate::terrain::Profile;
 
 /// Colours: resting points, sliding points, links (contracted → extended), ghost.
 const RESTING: Color = Color::srgb(0.30, 0.85, 0.45);
@@ -29,6 +32,8 @@ const ICE: Color = Color::srgb(0.55, 0.85, 1.00);
 const FRICTION: Color = Color::srgb(0.90, 0.75, 0.35);
 const VISCOUS: Color = Color::srgb(0.35, 0.75, 0.70);
 
+/// Ground samples drawn on either side of the view's centre, a tenth of l0 apart.
+const GROUND_SAMPLES: i32 = 300;
 /// Height of the theory's ghost worm above the simulated one, in rest lengths.
 const GHOST_LIFT: f32 = 0.45;
 /// Vertical distance between the lanes of several worms, in rest lengths.
@@ -128,8 +133,7 @@ fn follow(
     };
     let per_pixel = world_per_pixel(ortho, window.width());
     let l0 = view_unit(&worm.gait, worm.rest_length);
-    let beta = view_inclination(&state);
-    let target = to_view(motion.centre_of_mass as f32, 0.3 * l0, beta)
+    let target = ViewGround::of(&state).at(motion.centre_of_mass as f32, 0.3 * l0)
         + Vec2::new(0.5 * SIDE_PANEL, -0.5 * BOTTOM_PANEL) * per_pixel;
     camera.translation.x += 0.2 * (target.x - camera.translation.x);
     camera.translation.y += 0.2 * (target.y - camera.translation.y);
@@ -145,16 +149,48 @@ fn view_unit(gait: &Gait, rest_length: f64) -> f32 {
     }
 }
 
-/// The angle the drawing is tilted by: a straight slope's (curved
-/// terrains are not simulated yet, see `Session::new`).
-fn view_inclination(state: &AppState) -> f32 {
-    let shape = &state.scene.terrain.shape;
-    shape.straight_inclination().unwrap_or(0.0) as f32
+/// The terrain as the drawing sees it: positions along the ground (x on a
+/// straight terrain, arc length s on a curve) and heights above it, mapped
+/// into the view.
+#[derive(Clone)]
+enum ViewGround {
+    /// A straight terrain, tilted by its inclination.
+    Line(f32),
+    /// A curved terrain: s and the height along its normal.
+    Curve(Arc<Profile>),
 }
 
-/// Simulation frame (x along the ground, y up from it) to the view, tilted by the slope.
-fn to_view(x: f32, y: f32, beta: f32) -> Vec2 {
-    Vec2::from_angle(beta).rotate(Vec2::new(x, y))
+impl ViewGround {
+    fn of(state: &AppState) -> Self {
+        let terrain = &state.scene.terrain;
+        match terrain.shape.straight_inclination() {
+            Some(beta) => ViewGround::Line(beta as f32),
+            None => ViewGround::Curve(terrain.profile()),
+        }
+    }
+
+    /// The view point `y` above the ground at `x` along it.
+    fn at(&self, x: f32, y: f32) -> Vec2 {
+        match self {
+            ViewGround::Line(beta) => Vec2::from_angle(*beta).rotate(Vec2::new(x, y)),
+            ViewGround::Curve(profile) => {
+                let place = profile.at(x as f64);
+                let [nx, ny] = place.normal();
+                Vec2::new(
+                    (place.x + y as f64 * nx) as f32,
+                    (place.y + y as f64 * ny) as f32,
+                )
+            }
+        }
+    }
+
+    /// The position along the ground under a view point.
+    fn along(&self, point: Vec2) -> f32 {
+        match self {
+            ViewGround::Line(beta) => Vec2::from_angle(-*beta).rotate(point).x,
+            ViewGround::Curve(profile) => profile.foot([point.x as f64, point.y as f64]) as f32,
+        }
+    }
 }
 
 /// One point as the plugin wrote it back.
@@ -167,10 +203,8 @@ fn draw(
     camera: Single<&Transform, With<WorldCamera>>,
     mut gizmos: Gizmos,
 ) {
-    let beta = view_inclination(&state);
-    let centre = Vec2::from_angle(-beta)
-        .rotate(camera.translation.truncate())
-        .x;
+    let ground = ViewGround::of(&state);
+    let centre = ground.along(camera.translation.truncate());
     for (worm, motion, children) in &worms {
         let mut worm_points: Vec<_> = points.iter_many(children).collect();
         worm_points.sort_by_key(|(p, ..)| p.index);
@@ -180,7 +214,7 @@ fn draw(
         draw_ground(
             &mut gizmos,
             &state.scene.terrain.patches,
-            (lane, beta),
+            (lane, &ground),
             (centre, l0),
         );
         let height = worm_points.first().map_or(0.0, |(_, p, ..)| p.0.y as f32) + lane;
@@ -189,7 +223,7 @@ fn draw(
         let body = Body {
             height,
             lane,
-            beta,
+            ground: ground.clone(),
             l0,
             cell,
         };
@@ -204,7 +238,7 @@ fn draw(
             }
         }
         gizmos.cross_2d(
-            Isometry2d::from_translation(to_view(motion.centre_of_mass as f32, height, beta)),
+            Isometry2d::from_translation(ground.at(motion.centre_of_mass as f32, height)),
             0.15 * l0,
             Color::WHITE,
         );
@@ -213,64 +247,63 @@ fn draw(
             &mut gizmos,
             &ghost,
             height + GHOST_LIFT * l0,
-            (beta, l0, radius),
+            (&ground, l0, radius),
         );
     }
 }
 
-/// The ground line, its patches, and a hatching that moves with the ground,
-/// so motion is visible when the camera follows.
+/// The ground line (the terrain's curve), its patches, and a hatching that
+/// moves with the ground, so motion is visible when the camera follows.
 fn draw_ground(
     gizmos: &mut Gizmos,
     patches: &[crate::scene::PatchSpec],
-    (lane, beta): (f32, f32),
+    (lane, view): (f32, &ViewGround),
     (centre, l0): (f32, f32),
 ) {
-    let ground = |x: f32| to_view(x, lane, beta);
-    gizmos.line_2d(
-        ground(centre - 100.0 * l0),
-        ground(centre + 100.0 * l0),
-        GROUND,
-    );
-    draw_patches(gizmos, patches, (lane, beta), l0);
+    let ground = |x: f32| view.at(x, lane);
+    // Sampled every tenth of l0, so that a curve is drawn as it bends.
+    let samples = (-GROUND_SAMPLES..=GROUND_SAMPLES).map(|k| ground(centre + 0.1 * l0 * k as f32));
+    gizmos.linestrip_2d(samples, GROUND);
+    draw_patches(gizmos, patches, (lane, view), l0);
     let first = ((centre - 20.0 * l0) / (0.5 * l0)).floor() as i32;
     for k in first..first + 80 {
         let x = k as f32 * 0.5 * l0;
-        gizmos.line_2d(
-            ground(x),
-            to_view(x - 0.12 * l0, lane - 0.12 * l0, beta),
-            GROUND,
-        );
+        gizmos.line_2d(ground(x), view.at(x - 0.12 * l0, lane - 0.12 * l0), GROUND);
     }
 }
 
 /// The theory's ghost worm, lifted above the simulated one.
-fn draw_ghost(gizmos: &mut Gizmos, ghost: &[f64], lift: f32, (beta, l0, radius): (f32, f32, f32)) {
-    gizmos.linestrip_2d(ghost.iter().map(|&x| to_view(x as f32, lift, beta)), GHOST);
+fn draw_ghost(
+    gizmos: &mut Gizmos,
+    ghost: &[f64],
+    lift: f32,
+    (view, l0, radius): (&ViewGround, f32, f32),
+) {
+    gizmos.linestrip_2d(ghost.iter().map(|&x| view.at(x as f32, lift)), GHOST);
     for &x in ghost {
-        gizmos.circle_2d(to_view(x as f32, lift, beta), 0.6 * radius, GHOST);
+        gizmos.circle_2d(view.at(x as f32, lift), 0.6 * radius, GHOST);
     }
     let ghost_com = ghost.iter().sum::<f64>() as f32 / ghost.len() as f32;
     gizmos.cross_2d(
-        Isometry2d::from_translation(to_view(ghost_com, lift, beta)),
+        Isometry2d::from_translation(view.at(ghost_com, lift)),
         0.1 * l0,
         GHOST,
     );
 }
 
-/// Where one worm is drawn: its support height and lane, the slope, the
+/// Where one worm is drawn: its support height and lane, the terrain, the
 /// drawing's length unit and the worm's rest length.
 struct Body {
     height: f32,
     lane: f32,
-    beta: f32,
+    ground: ViewGround,
     l0: f32,
     cell: f32,
 }
 
 impl Body {
     fn at(&self, x: f32, y: f32) -> Vec2 {
-        to_view(x, y, self.beta)
+        self.ground.at(x, y)
     }
 
     /// Points as circles (green resting, orange sliding) and links as actuators.
@@ -362,7 +395,7 @@ fn strain_color(relative: f32) -> Color {
 fn draw_patches(
     gizmos: &mut Gizmos,
     patches: &[crate::scene::PatchSpec],
-    (lane, beta): (f32, f32),
+    (lane, view): (f32, &ViewGround),
     l0: f32,
 ) {
     use crate::scene::GroundLaw;
@@ -376,7 +409,7 @@ fn draw_patches(
         let (from, to) = (patch.from as f32, patch.to as f32);
         for k in 1..=4 {
             let y = lane - 0.03 * k as f32 * l0;
-            gizmos.line_2d(to_view(from, y, beta), to_view(to, y, beta), color);
+            gizmos.line_2d(view.at(from, y), view.at(to, y), color);
         }
     }
 }

@@ -12,8 +12,7 @@ pub struct WormMeasurement {
     pub positions: Vec<f64>,
     /// ẋ_i.
     pub velocities: Vec<f64>,
-    /// How far each point's support ball is off the ground (0 while it
-    /// rests on it).
+    /// Heights of the point centres above the ground, along its normal.
     pub heights: Vec<f64>,
     /// The terrain under each point: arc length (= `positions`), x, y and
     /// inclination.

@@ -48,15 +48,15 @@ impl Frame {
         }
     }
 
-    /// How far the ball's surface is from the terrain along its normal
-    /// (≈ 0 while it rests on it).
-    pub fn gap(&self, centre: Vector, radius: f64) -> f64 {
+    /// How high a point's centre is above the terrain, along its normal
+    /// (its support radius while it rests on it).
+    pub fn height(&self, centre: Vector) -> f64 {
         match self {
-            Frame::Line => centre.y - radius,
+            Frame::Line => centre.y,
             Frame::Curve(_) => {
                 let place = self.foot(centre);
                 let [nx, ny] = place.normal();
-                (centre.x - place.x) * nx + (centre.y - place.y) * ny - radius
+                (centre.x - place.x) * nx + (centre.y - place.y) * ny
             }
         }
     }

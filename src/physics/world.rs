@@ -346,9 +346,9 @@ impl PhysicsWorld {
             let velocity = self.bodies.get(h).map_or(Vector::NAN, |b| b.linvel());
             *v = velocity.x * p.beta.cos() + velocity.y * p.beta.sin();
         }
-        for (gap, &h) in m.heights.iter_mut().zip(&worm.bodies.points) {
+        for (height, &h) in m.heights.iter_mut().zip(&worm.bodies.points) {
             let centre = self.bodies.get(h).map_or(Vector::NAN, |b| b.translation());
-            *gap = self.frame.gap(centre, worm.radius);
+            *height = self.frame.height(centre);
         }
         m.sliding_back = vec![false; m.positions.len()];
         for (i, ground) in worm.bodies.friction.iter().enumerate() {
@@ -405,9 +405,11 @@ impl PhysicsWorld {
             Frame::Line => limit,
             Frame::Curve(_) => LOST_CONTACT * worm.rest_length,
         };
+        let off = |h: &f64| h - worm.radius;
         let lost = m
             .heights
             .iter()
+            .map(off)
             .enumerate()
             .find(|(_, h)| h.abs() > contact_limit);
         if let Some((i, h)) = lost {
