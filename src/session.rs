@@ -5,9 +5,7 @@
 
 use std::sync::Arc;
 
-mod controls;
-
-pub use controls::WormControl;
+pub use crate::scene::control::WormControl;
 
 use crate::gait::Gait;
 use crate::physics::measure::WormMeasurement;

@@ -5,7 +5,9 @@
 use std::fmt;
 use std::sync::Arc;
 
+use crate::control::{CycleLog, GearController};
 use crate::gait::Gait;
+use crate::scene::control::WormControl;
 use crate::scene::{Scene, limits};
 use crate::theory::continuum::{Continuum, Medium, RunPrediction, SpikeSet};
 use crate::theory::thresholds::{Bump, MaximalSpeed, PeriodScan, maximal_speed, scan_period};
@@ -40,6 +42,8 @@ pub struct WormPrediction {
     pub dynamic: Option<DynamicPrediction>,
     /// Strain-wave gaits: the continuum theory (spec 02 §1).
     pub continuum: Option<ContinuumPrediction>,
+    /// Under a controller: the cycles it chose on the theory's state.
+    pub control: Option<CycleLog>,
 }
 
 /// The continuum theory of a strain-wave worm (spec 02 §1.2–§1.7), per unit
@@ -116,7 +120,13 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
                 }
                 Gait::Harmonic(_) | Gait::Soliton(_) | Gait::Shifting(_) => None,
             };
-            let (mean_speed, window, dynamic) = theory_motion(scene, w, &gait);
+            let (mean_speed, window, dynamic, control) = match WormControl::of(scene, w) {
+                Some((control, gait)) => controlled_motion(scene, w, control.theory, gait),
+                None => {
+                    let (speed, window, dynamic) = theory_motion(scene, w, &gait);
+                    (speed, window, dynamic, None)
+                }
+            };
             WormPrediction {
                 name: spec.name.clone(),
                 points: spec.points,
@@ -130,6 +140,7 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
                 stoky: stoky_asymptotics(scene, spec, &gait),
                 dynamic,
                 continuum: continuum_prediction(spec, &gait, mean_load),
+                control,
             }
         })
         .collect()
@@ -168,6 +179,38 @@ fn theory_motion(
             (speed, window, Some(prediction))
         }
     }
+}
+
+/// Runs a controlled worm's theory with its controller, step by step at
+/// the scene's dt as a run decides its cycles: the mean speed over whole
+/// periods after the first, the window, and the cycles.
+fn controlled_motion(
+    scene: &Scene,
+    w: usize,
+    mut control: GearController,
+    gait: Gait,
+) -> (f64, (f64, f64), Option<DynamicPrediction>, Option<CycleLog>) {
+    let period = gait.period();
+    let settle = scene.worms[w].gait_settle_time();
+    let periods = limits::whole_periods(scene.duration - settle, period).max(1.0);
+    let window = (settle, settle + periods * period);
+    let mut theory = scene.worm_theory(w, &Arc::new(gait));
+    let dt = scene.physics.dt;
+    let steps = |t: f64| (t / dt).round() as u64;
+    let (settle_step, end_step) = (steps(window.0), steps(window.1));
+    let mut start = theory.centre_of_mass();
+    for step in 0..end_step {
+        let t = step as f64 * dt;
+        if let Some(gait) = control.before_step(t, dt, theory.centre_of_mass()) {
+            theory.set_program(Arc::new(Gait::Shifting(gait.clone())));
+        }
+        theory.advance(dt);
+        if step + 1 == settle_step {
+            start = theory.centre_of_mass();
+        }
+    }
+    let speed = (theory.centre_of_mass() - start) / (window.1 - window.0);
+    (speed, window, None, Some(control.log().clone()))
 }
 
 /// (3.21) for a two-point worm with one harmonic link on uniform viscous ground.
@@ -293,6 +336,12 @@ impl fmt::Display for WormPrediction {
         )?;
         if self.has_gait {
             self.gait_thresholds(f)?;
+        }
+        if let Some(log) = &self.control {
+            writeln!(f, "  gears (a per cycle)           {}", log.gears())?;
+            if let Some(reason) = &log.stopped {
+                writeln!(f, "  stopped: {reason}")?;
+            }
         }
         writeln!(
             f,

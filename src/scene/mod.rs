@@ -9,6 +9,7 @@
 //! semantic error points at the same line a syntax error would.
 
 pub mod builder;
+pub mod control;
 pub mod error;
 pub mod limits;
 pub mod locate;

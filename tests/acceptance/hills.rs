@@ -153,6 +153,16 @@ fn hillys_gear_shift_chooses_the_same_gears_in_the_simulation_and_the_theory() {
             .table()
             .contains("gears (a per cycle) sim 1111111111134555")
     );
+    // `vermis theory` runs the same controller on the same theory.
+    let scene = Scene::load(Path::new("scenes/hilly_gear_shift_gentle.ron")).expect("scene");
+    let prediction = &vermis::report::prediction::predict(&scene)[0];
+    assert_eq!(prediction.control.as_ref().unwrap().gears(), theory.gears());
+    assert!((prediction.mean_speed - w.theory.mean_speed).abs() < 1e-9 * w.theory.mean_speed);
+    assert!(
+        prediction
+            .to_string()
+            .contains("gears (a per cycle)           1111111111134555")
+    );
 }
 
 #[test]

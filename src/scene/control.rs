@@ -1,11 +1,12 @@
-//! The controllers of a run: for every controlled worm one instance on the
-//! simulation's state and one on the theory's, each changing its own gait.
+//! The controllers a scene asks for: for every controlled worm one
+//! instance on the simulation's state and one on the theory's, each
+//! changing its own gait (built here, as the scene builds everything else).
 
 use std::sync::Arc;
 
+use super::{ControlSpec, GaitSpec, Scene, WaveSpec};
 use crate::control::{GearController, GearSchedule, Hilly, HillyWorm, Rule, Tools};
 use crate::gait::{Gait, ShiftingGait, Wave};
-use crate::scene::{ControlSpec, GaitSpec, Scene, WaveSpec};
 use crate::theory::thresholds::{Bump, ConstructedGaitData};
 
 /// The simulation's and the theory's controller of one worm.
@@ -43,8 +44,8 @@ impl WormControl {
             rest_length: spec.rest_length,
             period: *period,
             bump: match smoothness {
-                crate::scene::Smoothness::D1 => Bump::D1,
-                crate::scene::Smoothness::D2 => Bump::D2,
+                super::Smoothness::D1 => Bump::D1,
+                super::Smoothness::D2 => Bump::D2,
             },
         };
         let wave = match wave {
