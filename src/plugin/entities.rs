@@ -103,7 +103,10 @@ pub struct Point {
     pub index: usize,
 }
 
-/// The point's position (x along the ground, y normal to it).
+/// The point's position: x along the ground (the arc length s on a curved
+/// terrain), y its centre's height along the ground's normal. Its
+/// `Transform` is in the line's frame on a straight terrain and in the
+/// plane on a curved one.
 #[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
 pub struct PointPosition(pub DVec2);
 
@@ -244,6 +247,16 @@ fn point_state(session: &Session, theory: &TheoryPoints, point: &Point) -> Point
     let m = &session.latest[point.worm];
     let i = point.index;
     let position = DVec2::new(m.positions[i], m.heights[i]);
+    // The Transform is where the point is drawn: in the line's frame on a
+    // straight terrain, in the plane on a curved one (its foot plus its
+    // height along the normal).
+    let placed = match m.feet.get(i) {
+        Some(foot) if session.world.frame.is_curved() => {
+            let [nx, ny] = foot.normal();
+            DVec2::new(foot.x + position.y * nx, foot.y + position.y * ny)
+        }
+        _ => position,
+    };
     let setup = session.tracks[point.worm].setup();
     let mode = match (setup.spiked[i], setup.rests(i, m.velocities[i])) {
         (false, _) => PointMode::Free,
@@ -251,7 +264,7 @@ fn point_state(session: &Session, theory: &TheoryPoints, point: &Point) -> Point
         (true, false) => PointMode::Sliding,
     };
     (
-        Transform::from_xyz(position.x as f32, position.y as f32, 0.0),
+        Transform::from_xyz(placed.x as f32, placed.y as f32, 0.0),
         PointPosition(position),
         PointVelocity(DVec2::new(m.velocities[i], 0.0)),
         mode,

@@ -327,3 +327,33 @@ fn the_plugin_steps_in_the_schedule_it_is_given() {
     }
     assert_eq!(single_session(&mut app).world.steps(), 7);
 }
+
+#[test]
+fn on_a_curved_terrain_a_points_transform_is_its_place_in_the_plane() {
+    let hill = Scene::load(std::path::Path::new("scenes/hill_2_36_gentle.ron")).expect("scene");
+    let mut app = headless_app(hill, 50);
+    for _ in 0..3 {
+        app.update();
+    }
+    let world = app.world_mut();
+    let mut sims = world.query::<&Simulation>();
+    let session = sims.single(world).expect("one simulation").session();
+    let bodies: Vec<_> = (0..7)
+        .map(|i| session.world.bodies[session.world.point_body(0, i)].translation())
+        .collect();
+    let arcs = session.latest[0].positions.clone();
+    let mut points = world.query::<(&Point, &PointPosition, &Transform)>();
+    for (point, position, transform) in points.iter(world) {
+        let body = bodies[point.index];
+        let placed = transform.translation.truncate().as_dvec2();
+        assert!(
+            (placed - DVec2::new(body.x, body.y)).length() < 1e-5,
+            "point {}",
+            point.index
+        );
+        assert_eq!(
+            position.0.x, arcs[point.index],
+            "PointPosition keeps the arc length"
+        );
+    }
+}
