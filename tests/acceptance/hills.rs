@@ -28,7 +28,8 @@ fn a_straight_polyline_incline_moves_the_worm_as_the_slope_does() {
         let polyline = worm_of("scenes/incline_polyline_n7_a4.ron", Some(load));
         let apart = (polyline.sim.mean_speed / slope.sim.mean_speed - 1.0).abs();
         assert!(
-            apart < 2e-3,
+            // Measured 3e-6 and 1.6e-4; the issue allows 2e-3.
+            apart < if load > 0.0 { 3e-5 } else { 5e-4 },
             "load {load}: {} vs {}",
             polyline.sim.mean_speed,
             slope.sim.mean_speed
@@ -110,9 +111,9 @@ fn finite_spikes_on_a_hill_act_along_its_tangent() {
         .replace("duration: 80.0", "duration: 32.0");
     let w = &run(scene(&text)).worms[0];
     assert_eq!(w.theory.model, "finite-spikes-kinematic");
-    assert!(w.relative_error < 1e-5, "{w:?}");
+    assert!(w.relative_error < 2e-6, "{w:?}");
     let rms = w.sim.spike_force_rms_error.expect("kinematic regime");
-    assert!(rms < 5e-3 && w.sim.overload_fraction == 0.0, "{w:?}");
+    assert!(rms < 1e-3 && w.sim.overload_fraction == 0.0, "{w:?}");
 }
 
 #[test]
@@ -135,7 +136,7 @@ fn hillys_gear_shift_chooses_the_same_gears_in_the_simulation_and_the_theory() {
     for (a, b) in sim.cycles.iter().zip(&theory.cycles) {
         assert!((a.s - b.s).abs() < 1e-3 && a.t == b.t, "{a:?} vs {b:?}");
     }
-    assert!(w.relative_error < 1e-4, "{w:?}");
+    assert!(w.relative_error < 2e-5, "{w:?}");
     assert!(w.sim.spike_force_rms_error.expect("kinematic") < 0.03);
     // The mean speed is ε l0 Σ (N − a)/(L T) over the cycles it averages (all but the first).
     let strokes: f64 = sim.cycles[1..]
