@@ -10,13 +10,14 @@ pub use crate::scene::control::WormControl;
 use crate::gait::Gait;
 use crate::physics::measure::WormMeasurement;
 use crate::physics::{PhysicsError, PhysicsWorld};
+use crate::report::feedback::FeedbackSummary;
 use crate::report::recorder::TerrainColumns;
 use crate::report::summary::WormContext;
 use crate::report::track::TrackSetup;
 use crate::report::{Recorder, Report, WormReport, WormTrack};
 use crate::scene::Scene;
-use crate::theory::WormTheory;
 use crate::theory::thresholds::{PeriodScan, scan_period};
+use crate::theory::{LinkProgram, WormTheory};
 
 /// Where a session stands.
 #[derive(Clone, Debug, PartialEq)]
@@ -64,6 +65,13 @@ impl Session {
             });
             controls.push(control);
         }
+        let latest: Vec<_> = (0..scene.worms.len())
+            .map(|w| {
+                let mut m = world.measure(w);
+                world.observe(w, &mut m);
+                m
+            })
+            .collect();
         let mut theories = Vec::new();
         let mut tracks = Vec::new();
         let mut scans = Vec::new();
@@ -73,7 +81,7 @@ impl Session {
             scans.push(scan_period(gait.as_ref(), &model));
             let theory = scene.worm_theory(w, &gait);
             let setup = TrackSetup::new(&gait, &model, spec.rest_length, spec.gait_settle_time());
-            tracks.push(WormTrack::new(setup, &world.measure(w), &theory));
+            tracks.push(WormTrack::new(setup, &latest[w], &theory));
             theories.push(theory);
         }
         let names = scene.worms.iter().map(|w| w.name.clone()).collect();
@@ -83,7 +91,6 @@ impl Session {
             Some(beta) => TerrainColumns::Slope(beta),
             None => TerrainColumns::Curve,
         };
-        let latest: Vec<_> = (0..theories.len()).map(|w| world.measure(w)).collect();
         let start: Vec<_> = latest.iter().zip(&theories).collect();
         recorder.push(0.0, &start);
         let total_steps = (scene.duration / scene.physics.dt).round() as u64;
@@ -153,7 +160,8 @@ impl Session {
         let dt = self.world.dt();
         let mut measurements = Vec::with_capacity(self.theories.len());
         for w in 0..self.theories.len() {
-            let m = self.world.measure(w);
+            let mut m = self.world.measure(w);
+            self.world.observe(w, &mut m);
             if let Err(error) = self.world.check_health(w, &m) {
                 self.status = Status::Failed(error);
                 return;
@@ -191,6 +199,25 @@ impl Session {
         }
     }
 
+    /// Worm `w`'s λ-tracking loops judged (sim, theory), under an adaptive
+    /// input; u against u_mimic for an inch-worm.
+    fn feedback_summaries(&self, w: usize) -> Option<(FeedbackSummary, FeedbackSummary)> {
+        let spec = &self.scene.worms[w];
+        let (law, (sim, theory)) = (spec.adaptive_law()?, self.tracks[w].feedback.as_ref()?);
+        let gait = &self.world.worms[w].gait;
+        let model = spec.model(&self.scene.physics, &self.scene.terrain);
+        let mimic = spec.mimic(gait, &model);
+        let mimic_at = mimic
+            .as_ref()
+            .map(|mimic| move |t: f64| (mimic.at(0, t), mimic.gait.link(0, t).rate));
+        let mimic_at = mimic_at.as_ref().map(|f| f as &dyn Fn(f64) -> (f64, f64));
+        let period = gait.period();
+        Some((
+            sim.summary(period, law.tolerance, mimic_at),
+            theory.summary(period, law.tolerance, mimic_at),
+        ))
+    }
+
     /// The report of the run so far.
     pub fn report(&self, wall_seconds: f64) -> Report {
         let simulated = self.world.time();
@@ -215,6 +242,10 @@ impl Session {
                 if let Some(control) = &self.controls[w] {
                     report.sim.control = Some(control.sim.log().into());
                     report.theory.control = Some(control.theory.log().into());
+                }
+                if let Some((sim, theory)) = self.feedback_summaries(w) {
+                    report.sim.adaptive = Some(sim);
+                    report.theory.adaptive = Some(theory);
                 }
                 report
             })

@@ -1,19 +1,22 @@
 //! Controllers that close a loop (DESIGN.md layer `control`): they read a
-//! worm's state at the end of each gait cycle and choose the next cycle's
-//! gait. The simulation and the theory each run their own instance on
+//! worm's state and choose what its drive does next, the next cycle's gait
+//! (gear shift) or the links' input forces (λ-tracking). The simulation and the theory each run their own instance on
 //! their own state, so the comparison stays honest.
 //!
 //! - [`hilly`]: HILLY's gear shift, brake and throttle (spec 02 §2.4–§2.5).
-//! - [`schedule`]: gear changes at given times (`GearSchedule`).
+//! - [`adaptive`]: λ-tracking with an adaptive gain, Adaptors 1–5 (spec 03 §3).
+//! - [`schedule`]: gear changes and worm data at given times.
 //! - [`cycles`]: the cycles a controller chose, and the book's forecast chain.
 //! - [`gears`]: one controller instance on one worm's gait in a run.
 
+pub mod adaptive;
 pub mod cycles;
 pub mod gears;
 pub mod hilly;
 pub mod schedule;
 
+pub use adaptive::{AdaptiveGain, AdaptiveLaw, Adaptor, FeedbackSample, Tracking, error_norm};
 pub use cycles::{Cycle, CycleLog, forecast};
 pub use gears::{GearController, LoadAt, Rule};
 pub use hilly::{Choice, Hilly, HillyWorm, Tools};
-pub use schedule::GearSchedule;
+pub use schedule::{GearSchedule, Interpolate, Scheduled};

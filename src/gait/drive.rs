@@ -12,6 +12,7 @@ use std::sync::Arc;
 
 use super::Gait;
 use super::harmonic::Sine;
+use crate::control::Scheduled;
 use crate::theory::LinkProgram;
 use crate::theory::dynamic::{Actuators, ForceProgram};
 
@@ -44,7 +45,7 @@ impl ForceProgram for SineForces {
 /// The gait-mimicking input of the inch-worm (spec 01 §6.2, spec 02 (3.12)):
 ///
 /// ```text
-/// u_1(t) = c l0 − [ m l̈ + (k0 + k00) l̇ + c l + Γ sign(l̇) ]
+/// u_1(t) = − [ m l̈ + (k0 + k00) l̇ + c (l − l0) + Γ sign(l̇) ]
 /// ```
 ///
 /// for the wanted gait l(t). It solves (2.67), so while the modes alternate
@@ -58,16 +59,18 @@ pub struct MimicInput {
     pub drag: f64,
     /// Γ of each of the two points (equal in the book's model).
     pub load: f64,
-    /// Spring constant c.
-    pub stiffness: f64,
-    /// Damper k00.
-    pub damping: f64,
+    /// Spring constant c(t).
+    pub stiffness: Scheduled,
+    /// Damper k00(t).
+    pub damping: Scheduled,
     /// Rest length l0 of the spring.
     pub rest_length: f64,
 }
 
-impl ForceProgram for MimicInput {
-    fn force(&self, j: usize, t: f64) -> f64 {
+impl MimicInput {
+    /// u_mimic of link `j` at `t` with the actuator's c and k00 at `t`
+    /// (spec 03 §1.2; with c = k00 = 0, Exercise 4.3's −m l̈ − Γ sign(l̇)).
+    pub fn at(&self, j: usize, t: f64) -> f64 {
         let l = self.gait.link(j, t);
         let sign = if l.rate > 0.0 {
             1.0
@@ -76,10 +79,16 @@ impl ForceProgram for MimicInput {
         } else {
             0.0
         };
-        self.stiffness * self.rest_length
-            - (self.mass * l.accel
-                + (self.drag + self.damping) * l.rate
-                + self.stiffness * l.length
-                + self.load * sign)
+        let (c, k00) = (self.stiffness.at(t), self.damping.at(t));
+        -(self.mass * l.accel
+            + (self.drag + k00) * l.rate
+            + c * (l.length - self.rest_length)
+            + self.load * sign)
+    }
+}
+
+impl ForceProgram for MimicInput {
+    fn force(&self, j: usize, t: f64) -> f64 {
+        self.at(j, t)
     }
 }

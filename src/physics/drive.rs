@@ -25,8 +25,9 @@
 use rapier2d::prelude::*;
 
 use super::worm::{MOTOR_GAIN, WormBodies};
+use crate::control::Tracking;
 use crate::theory::LinkProgram;
-use crate::theory::dynamic::Actuators;
+use crate::theory::dynamic::{ActuatorInput, Actuators};
 
 /// Sets the link motors of one worm so that l_j, measured now as
 /// `lengths`, reaches L_j(`t_next`) after a step of `dt`.
@@ -50,9 +51,90 @@ pub fn drive_links(
     }
 }
 
+/// What a λ-tracking actuator needs for its coming step.
+pub struct Feedback<'a> {
+    /// The loop, with the gain of the last measurement.
+    pub tracking: &'a Tracking,
+    /// The gait the links track.
+    pub reference: &'a dyn LinkProgram,
+    /// The step's end.
+    pub t_next: f64,
+}
+
+/// Sets each link's force-based motor for the coming step: the spring c and
+/// damper k00 at the step's middle (they may fail in time, spec 03 §4.2)
+/// and, under λ-tracking, the feedback u = k (e + κ ė) folded into the same
+/// implicit spring-damper. Rapier's motor applies
+/// K (P − l) + D V' − D l̇ at the end of the step, with its target velocity
+/// V = D V' / (dt K + D) (see `motor_linear_generic`); so
+///
+/// ```text
+/// c (l − l0) + k00 l̇ + k (l − L) + κ k (l̇ − L̇)  =  K (l − P) + D (l̇ − V')
+/// K = c + k,  D = k00 + κ k,  P = (c l0 + k L)/K,  D V' = κ k L̇
+/// ```
+///
+/// with L, L̇ at the step's end. An explicit u from the last measurement
+/// would put the feedback's damping κ k (hundreds) outside the step, where
+/// it lags a step and overshoots.
+pub fn drive_actuators(
+    worm: &WormBodies,
+    actuators: &Actuators,
+    feedback: Option<Feedback>,
+    middle: f64,
+    dt: f64,
+    joints: &mut ImpulseJointSet,
+) {
+    if !actuators.is_visco_elastic() && feedback.is_none() {
+        return;
+    }
+    let c = actuators.stiffness.at(middle);
+    let damping = actuators.damping.at(middle);
+    let l0 = actuators.rest_length;
+    let mut program = Vec::new();
+    let (k, kappa) = match &feedback {
+        Some(f) => {
+            f.reference.links(f.t_next, &mut program);
+            (f.tracking.gain().gain(), f.tracking.gain().law().kappa)
+        }
+        None => (0.0, 0.0),
+    };
+    for (j, &handle) in worm.links.iter().enumerate() {
+        let wanted = program.get(j).copied().unwrap_or_default();
+        let stiffness = c + k;
+        let damping = damping + kappa * k;
+        let target = if stiffness != 0.0 {
+            (c * l0 + k * wanted.length) / stiffness
+        } else {
+            l0
+        };
+        let implicit = dt * stiffness + damping;
+        let velocity = if implicit != 0.0 {
+            kappa * k * wanted.rate / implicit
+        } else {
+            0.0
+        };
+        // A motor without stiffness and damping would be a rigid velocity
+        // lock (rapier's compliance is their inverse): switch it off instead.
+        let max_force = if stiffness == 0.0 && damping == 0.0 {
+            0.0
+        } else {
+            f64::INFINITY
+        };
+        if let Some(joint) = joints.get_mut(handle, false) {
+            joint
+                .data
+                .set_motor(JointAxis::LinX, target, velocity, stiffness, damping)
+                .set_motor_max_force(JointAxis::LinX, max_force);
+        }
+    }
+}
+
 /// The input forces u_j of a dynamic drive at `t` (0-based links).
 pub fn input_forces(actuators: &Actuators, links: usize, t: f64) -> Vec<f64> {
-    (0..links).map(|j| actuators.input.force(j, t)).collect()
+    match &actuators.input {
+        ActuatorInput::Open(program) => (0..links).map(|j| program.force(j, t)).collect(),
+        ActuatorInput::Adaptive { .. } => vec![0.0; links],
+    }
 }
 
 /// The impressed forces of one step on a worm: Γ_i (backward) and the

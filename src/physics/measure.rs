@@ -26,6 +26,8 @@ pub struct WormMeasurement {
     /// Points sliding backward on a ground law that should hold them (a
     /// spike of finite strength giving way).
     pub sliding_back: Vec<bool>,
+    /// The λ-tracking loop's gain, errors and inputs, under an adaptive input.
+    pub feedback: Option<crate::control::FeedbackSample>,
 }
 
 impl WormMeasurement {
@@ -80,5 +82,6 @@ pub fn measure(
         link_errors: Vec::new(),
         sliding_back: Vec::new(),
         feet: Vec::new(),
+        feedback: None,
     }
 }

@@ -5,11 +5,12 @@ use std::sync::Arc;
 
 use rapier2d::prelude::*;
 
-use super::drive::{ImpressedForces, drive_links, input_forces};
+use super::drive::{Feedback, ImpressedForces, drive_actuators, drive_links, input_forces};
 use super::ground::GroundHooks;
 use super::measure::{WormMeasurement, measure};
 use super::terrain::Frame;
 use super::worm::{LinkMotor, WormBodies, WormLayout, build, build_ground, support_radius};
+use crate::control::Tracking;
 use crate::gait::{Drive, Gait};
 use crate::scene::Scene;
 use crate::terrain::Place;
@@ -69,6 +70,8 @@ pub struct SimWorm {
     pub contact: Vec<bool>,
     /// The input forces u_j applied in the last step.
     inputs: Vec<f64>,
+    /// The simulation's λ-tracking loop, under an adaptive input.
+    tracking: Option<Tracking>,
     /// Rest length l0 of a link.
     pub rest_length: f64,
     /// Γ_i from the scene (the slope's share comes from tilted gravity).
@@ -141,12 +144,18 @@ impl PhysicsWorld {
                 let drive = spec.drive(&gait, &model);
                 let links = match &drive {
                     Drive::Kinematic => LinkMotor::Velocity,
-                    Drive::Actuated(a) if a.stiffness == 0.0 && a.damping == 0.0 => LinkMotor::Free,
+                    Drive::Actuated(a) if !a.is_visco_elastic() && !a.input.is_adaptive() => {
+                        LinkMotor::Free
+                    }
                     Drive::Actuated(a) => LinkMotor::Spring {
-                        stiffness: a.stiffness,
-                        damping: a.damping,
+                        stiffness: a.stiffness.at(0.0),
+                        damping: a.damping.at(0.0),
                         rest_length: a.rest_length,
                     },
+                };
+                let tracking = match &drive {
+                    Drive::Actuated(a) => a.input.tracking(),
+                    Drive::Kinematic => None,
                 };
                 let layout = WormLayout {
                     mass: spec.mass,
@@ -172,6 +181,7 @@ impl PhysicsWorld {
                     follows_gait: spec.gait.is_some(),
                     drive,
                     inputs: Vec::new(),
+                    tracking,
                     contact,
                     rest_length: spec.rest_length,
                     loads: spec.loads(),
@@ -253,6 +263,19 @@ impl PhysicsWorld {
                 Drive::Actuated(actuators) => {
                     let middle = t_next - 0.5 * self.dt;
                     worm.inputs = input_forces(actuators, worm.bodies.links.len(), middle);
+                    let feedback = worm.tracking.as_ref().map(|tracking| Feedback {
+                        tracking,
+                        reference: worm.gait.as_ref(),
+                        t_next,
+                    });
+                    drive_actuators(
+                        &worm.bodies,
+                        actuators,
+                        feedback,
+                        middle,
+                        self.dt,
+                        &mut self.joints,
+                    );
                 }
             }
             let tangents: Vec<Vector> = feet
@@ -373,6 +396,17 @@ impl PhysicsWorld {
         m
     }
 
+    /// Feeds worm `w`'s measurement to its λ-tracking loop (if it has one):
+    /// the gain is integrated up to now and the next step's feedback set;
+    /// the loop's state goes into the measurement.
+    pub fn observe(&mut self, w: usize, m: &mut WormMeasurement) {
+        let t = self.time();
+        if let Some(tracking) = &mut self.worms[w].tracking {
+            tracking.observe(t, &m.positions, &m.velocities);
+            m.feedback = Some(tracking.sample());
+        }
+    }
+
     /// Fails if any worm has left the ground, broken a link or gone non-finite.
     ///
     /// Rapier contains non-finite state itself: it disables such a body, rolls
@@ -448,8 +482,8 @@ impl PhysicsWorld {
         // zero length the actuator has collapsed. Prescribed forces between
         // free points (drive I) are exempt: spec 01 V13 lets the points pass
         // each other ("collisions between points must be disabled").
-        let actuator =
-            matches!(&worm.drive, Drive::Actuated(a) if a.stiffness > 0.0 || a.damping > 0.0);
+        let actuator = matches!(&worm.drive,
+            Drive::Actuated(a) if a.is_visco_elastic() || a.input.is_adaptive());
         let lengths = m.lengths();
         if actuator && let Some((j, l)) = lengths.iter().enumerate().find(|(_, l)| **l <= 0.0) {
             return fail(format!("link {} collapsed to length {l:.4} ≤ 0", j + 1));

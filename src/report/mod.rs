@@ -4,10 +4,12 @@
 //!
 //! - [`track`]: the per-worm accumulators updated every step (mean speed over
 //!   whole periods, back-slip, tracking error, resting set, spike forces).
+//! - [`feedback`]: a λ-tracking loop's history and its judgement.
 //! - [`recorder`]: samples every `output.sample_every` for the CSV.
 //! - [`summary`]: the report types (serde) built from the tracks.
 //! - [`write`]: the files.
 
+pub mod feedback;
 pub mod plot;
 pub mod prediction;
 pub mod recorder;

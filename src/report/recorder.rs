@@ -16,6 +16,8 @@ pub struct WormSample {
     pub sigma: Option<f64>,
     /// The theory's skid speed w (kinematic drive only).
     pub w: Option<f64>,
+    /// The reference's λ-tracking loop (adaptive input only).
+    pub theory_feedback: Option<crate::control::FeedbackSample>,
 }
 
 /// What the terrain adds to `trajectory.csv` (DESIGN.md): nothing on
@@ -72,6 +74,7 @@ impl Recorder {
                 theory_spike_sum: theory.ground_sum(),
                 sigma: theory.central().map(|(sigma, _)| sigma),
                 w: theory.central().map(|(_, w)| w),
+                theory_feedback: theory.feedback(),
             })
             .collect();
         self.samples.push((t, row));

@@ -2,6 +2,7 @@
 
 use serde::Serialize;
 
+use super::feedback::FeedbackSummary;
 use super::track::{PowerTally, WormTrack};
 use crate::theory::thresholds::PeriodScan;
 
@@ -74,6 +75,9 @@ pub struct SimSummary {
     /// Under a controller: the cycles it chose on the simulation's state.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub control: Option<ControlSummary>,
+    /// Under an adaptive input: the simulation's λ-tracking loop.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub adaptive: Option<FeedbackSummary>,
 }
 
 /// The cycles a controller chose (`report.json`'s `control`, DESIGN.md).
@@ -193,6 +197,9 @@ pub struct TheorySummary {
     /// Under a controller: the cycles its theory instance chose.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub control: Option<ControlSummary>,
+    /// Under an adaptive input: the reference's λ-tracking loop.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub adaptive: Option<FeedbackSummary>,
 }
 
 /// What the report needs to know about a worm besides its track.
@@ -245,6 +252,7 @@ impl WormReport {
                 overload_fraction: track.overload_steps as f64 / track.steps().max(1) as f64,
                 power: sim_power.into(),
                 control: None,
+                adaptive: None,
             },
             theory: TheorySummary {
                 model,
@@ -261,6 +269,7 @@ impl WormReport {
                 spikes_hold: spike_strength.map(|s| s >= scan.spike_strength_bound),
                 actuator_power: theory_power.means()[0],
                 control: None,
+                adaptive: None,
             },
             relative_error: ((sim_speed - theory_speed) / theory_speed).abs(),
         }
@@ -318,6 +327,19 @@ impl Report {
                     sim.stopped
                         .as_ref()
                         .map_or(String::new(), |r| format!("; stopped: {r}"))
+                );
+            }
+        }
+        for w in &self.worms {
+            if let (Some(sim), Some(theory)) = (&w.sim.adaptive, &w.theory.adaptive) {
+                out += &format!(
+                    "{}: λ-tracking over t ∈ [{}, {}]: {}\n{}  reference:  {}\n",
+                    w.name,
+                    sim.window[0],
+                    sim.window[1],
+                    sim.line(),
+                    " ".repeat(w.name.len()),
+                    theory.line()
                 );
             }
         }

@@ -18,8 +18,10 @@ pub fn write_report(report: &Report, path: &Path) -> std::io::Result<()> {
 /// The CSV header: `t`, every worm's positions `<worm>.x<i>`, then per worm
 /// velocities `v<i>`, spike forces `lambda<i>`, link forces `mu<j>` (j = 1..n),
 /// theory positions `theory_x<i>`, `sigma` and the theory's skid speed `w`,
-/// and on a terrain other than Flat arc lengths `s<i>` and heights `y<i>`
-/// (see [`TerrainColumns`]).
+/// on a terrain other than Flat arc lengths `s<i>` and heights `y<i>`
+/// (see [`TerrainColumns`]), and under an adaptive input the gain `k`, the
+/// errors `e<j>` and inputs `u<j>`, and the reference's `theory_k`,
+/// `theory_e<j>`, `theory_u<j>`.
 pub fn csv_header(recorder: &Recorder) -> String {
     let mut cols = vec!["t".to_string()];
     let first = recorder
@@ -41,6 +43,13 @@ pub fn csv_header(recorder: &Recorder) -> String {
         if recorder.terrain != TerrainColumns::Flat {
             cols.extend((0..n).map(|i| format!("{name}.s{i}")));
             cols.extend((0..n).map(|i| format!("{name}.y{i}")));
+        }
+        if s.sim.feedback.is_some() {
+            for side in ["", "theory_"] {
+                cols.push(format!("{name}.{side}k"));
+                cols.extend((1..n).map(|j| format!("{name}.{side}e{j}")));
+                cols.extend((1..n).map(|j| format!("{name}.{side}u{j}")));
+            }
         }
     }
     cols.join(",")
@@ -109,6 +118,18 @@ fn csv_line(t: f64, row: &[WormSample], terrain: TerrainColumns) -> String {
             TerrainColumns::Curve => {
                 s.sim.feet.iter().for_each(|p| put(Some(p.s)));
                 s.sim.feet.iter().for_each(|p| put(Some(p.y)));
+            }
+        }
+        if s.sim.feedback.is_some() {
+            let links = s.sim.positions.len() - 1;
+            for feedback in [&s.sim.feedback, &s.theory_feedback] {
+                match feedback {
+                    Some(f) => {
+                        put(Some(f.gain));
+                        f.errors.iter().chain(&f.inputs).for_each(|v| put(Some(*v)));
+                    }
+                    None => (0..1 + 2 * links).for_each(|_| put(None)),
+                }
             }
         }
     }

@@ -95,6 +95,25 @@ pub fn from_ron(
         line: position.line,
         column: position.col,
         field,
-        reason: error.code.to_string(),
+        reason: arguments_to_a_unit_variant(text, offset).unwrap_or_else(|| error.code.to_string()),
     }
+}
+
+/// ron's reason for `Kinematic(input: ..)` is "Expected comma": say instead
+/// that the variant takes no fields (and, for the kinematic drive, where an
+/// input force belongs).
+fn arguments_to_a_unit_variant(text: &str, offset: usize) -> Option<String> {
+    let before = text.get(..offset)?;
+    if !text.get(offset..)?.starts_with('(') {
+        return None;
+    }
+    let name_start = before
+        .rfind(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .map_or(0, |i| i + 1);
+    let name = &before[name_start..];
+    let variant = name.chars().next().is_some_and(char::is_uppercase);
+    variant.then(|| match name {
+        "Kinematic" => "a Kinematic drive takes no fields: its motors prescribe the gait's lengths; an input force (Mimic, Links, Adaptive) belongs in ViscoElastic(stiffness: .., damping: .., input: ..)".to_string(),
+        _ => format!("`{name}` takes no fields"),
+    })
 }

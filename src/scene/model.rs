@@ -4,18 +4,71 @@ use std::f64::consts::FRAC_PI_2;
 use std::sync::Arc;
 
 use super::schema::*;
+use crate::control::{AdaptiveLaw, Adaptor, Interpolate, Scheduled};
 use crate::gait::{
     ConstructedGait, Drive as LinkDrive, Gait, HarmonicGait, MimicInput, Profile, Sine, SineForces,
     Soliton, Wave,
 };
 use crate::terrain::{self, ProfileError};
 use crate::theory::dynamic::DynamicTheory;
-use crate::theory::dynamic::{Actuators, DynamicModel, ForceProgram};
+use crate::theory::dynamic::{ActuatorInput, Actuators, DynamicModel};
 use crate::theory::ground::{Coulomb, GroundLaw as PointLaw, GroundMap, Patch, Viscous};
 use crate::theory::kinematic_ground::KinematicGroundTheory;
 use crate::theory::kinematics::TerrainLoad;
 use crate::theory::thresholds::{Bump, ConstructedGaitData};
 use crate::theory::{CentralEquation, LinkProgram, WormModel, WormTheory};
+
+impl Value {
+    /// The datum as a function of time.
+    pub fn scheduled(&self) -> Scheduled {
+        match self {
+            Value::Constant(value) => Scheduled::Constant(*value),
+            Value::Schedule(schedule) => Scheduled::Points {
+                points: schedule.points.clone(),
+                interpolate: match schedule.interpolate {
+                    InterpolateSpec::Step => Interpolate::Step,
+                    InterpolateSpec::Linear => Interpolate::Linear,
+                },
+            },
+        }
+    }
+}
+
+impl Input {
+    /// The controller's law, for an `Adaptive` input (`inner` defaults to
+    /// the tolerance).
+    pub fn adaptive_law(&self) -> Option<AdaptiveLaw> {
+        let Input::Adaptive {
+            adaptor,
+            gamma,
+            delta,
+            hold,
+            tolerance,
+            inner,
+            kappa,
+            gain,
+        } = *self
+        else {
+            return None;
+        };
+        Some(AdaptiveLaw {
+            adaptor: match adaptor {
+                AdaptorSpec::A1 => Adaptor::A1,
+                AdaptorSpec::A2 => Adaptor::A2,
+                AdaptorSpec::A3 => Adaptor::A3,
+                AdaptorSpec::A4 => Adaptor::A4,
+                AdaptorSpec::A5 => Adaptor::A5,
+            },
+            gamma,
+            delta,
+            hold,
+            tolerance,
+            inner: inner.unwrap_or(tolerance),
+            kappa,
+            initial_gain: gain,
+        })
+    }
+}
 
 impl From<SineSpec> for Sine {
     fn from(s: SineSpec) -> Self {
@@ -263,34 +316,73 @@ impl WormSpec {
         if period > 0.0 { period } else { 1.0 }
     }
 
-    /// The link drive, with the gait it mimics where it has one and the
-    /// worm's Γ* (slope included) for the mimicking input.
+    /// The gait-mimicking input u_mimic(t) of an inch-worm on visco-elastic
+    /// actuators (spec 03 §1.2): what a `Mimic` input applies, and what an
+    /// adaptive input's u should approach. None for other worms.
+    pub fn mimic(&self, gait: &Arc<Gait>, model: &WormModel) -> Option<MimicInput> {
+        match &self.drive {
+            Drive::ViscoElastic {
+                stiffness, damping, ..
+            } if self.points == 2 => Some(self.mimic_input(gait, model, stiffness, damping)),
+            _ => None,
+        }
+    }
+
+    fn mimic_input(
+        &self,
+        gait: &Arc<Gait>,
+        model: &WormModel,
+        stiffness: &Value,
+        damping: &Value,
+    ) -> MimicInput {
+        MimicInput {
+            gait: Arc::clone(gait),
+            mass: self.mass,
+            drag: self.drag,
+            load: model.mean_load(),
+            stiffness: stiffness.scheduled(),
+            damping: damping.scheduled(),
+            rest_length: self.rest_length,
+        }
+    }
+
+    /// The adaptive controller's law, under an `Adaptive` input.
+    pub fn adaptive_law(&self) -> Option<AdaptiveLaw> {
+        match &self.drive {
+            Drive::ViscoElastic { input, .. } => input.adaptive_law(),
+            _ => None,
+        }
+    }
+
+    /// The link drive, with the gait it mimics or tracks where it has one
+    /// and the worm's Γ* (slope included) for the mimicking input.
     pub fn drive(&self, gait: &Arc<Gait>, model: &WormModel) -> LinkDrive {
-        let (stiffness, damping, input): (f64, f64, Arc<dyn ForceProgram>) = match &self.drive {
+        let (stiffness, damping, input) = match &self.drive {
             Drive::Kinematic => return LinkDrive::Kinematic,
-            Drive::Force { links } => (0.0, 0.0, Arc::new(sine_forces(links))),
-            Drive::ViscoElastic {
-                stiffness,
-                damping,
-                input: Input::Links(links),
-            } => (*stiffness, *damping, Arc::new(sine_forces(links))),
-            Drive::ViscoElastic {
-                stiffness,
-                damping,
-                input: Input::Mimic,
-            } => (
-                *stiffness,
-                *damping,
-                Arc::new(MimicInput {
-                    gait: Arc::clone(gait),
-                    mass: self.mass,
-                    drag: self.drag,
-                    load: model.mean_load(),
-                    stiffness: *stiffness,
-                    damping: *damping,
-                    rest_length: self.rest_length,
-                }),
+            Drive::Force { links } => (
+                Scheduled::Constant(0.0),
+                Scheduled::Constant(0.0),
+                ActuatorInput::Open(Arc::new(sine_forces(links))),
             ),
+            Drive::ViscoElastic {
+                stiffness,
+                damping,
+                input,
+            } => {
+                let mimic = self.mimic_input(gait, model, stiffness, damping);
+                let (stiffness, damping) = (stiffness.scheduled(), damping.scheduled());
+                let input = match (input.adaptive_law(), input) {
+                    (Some(law), _) => ActuatorInput::Adaptive {
+                        law,
+                        reference: gait.clone(),
+                    },
+                    (None, Input::Links(links)) => {
+                        ActuatorInput::Open(Arc::new(sine_forces(links)))
+                    }
+                    (None, _) => ActuatorInput::Open(Arc::new(mimic)),
+                };
+                (stiffness, damping, input)
+            }
         };
         LinkDrive::Actuated(Actuators {
             stiffness,

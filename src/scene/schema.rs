@@ -466,10 +466,10 @@ pub enum Drive {
     /// link (spec 01 §6, (2.58)): μ_j = c (l_j − l0) + k00 l̇_j + u_j(t).
     #[serde(rename = "ViscoElastic")]
     ViscoElastic {
-        /// Spring constant c.
-        stiffness: f64,
-        /// Damper k00.
-        damping: f64,
+        /// Spring constant c: a number or a `Schedule`.
+        stiffness: Value,
+        /// Damper k00: a number or a `Schedule`.
+        damping: Value,
         /// The input force u_j(t).
         input: Input,
     },
@@ -482,6 +482,116 @@ pub enum Input {
     Mimic,
     /// u_j(t) per link.
     Links(Vec<SineSpec>),
+    /// λ-tracking of the worm's gait, u = k (e + κ ė) (spec 03 §3).
+    Adaptive {
+        /// Adaptor 1–5.
+        adaptor: AdaptorSpec,
+        /// γ > 0.
+        gamma: f64,
+        /// δ ≥ 0 (Adaptors 4 and 5).
+        #[serde(default = "default_zero")]
+        delta: f64,
+        /// t_d ≥ 0 (Adaptors 4 and 5).
+        #[serde(default = "default_zero")]
+        hold: f64,
+        /// λ > 0.
+        tolerance: f64,
+        /// The ε < λ trick (Remark 4.2); default λ.
+        #[serde(default, deserialize_with = "plain_some")]
+        inner: Option<f64>,
+        /// κ, the weight of ė.
+        #[serde(default = "default_one")]
+        kappa: f64,
+        /// k(0).
+        #[serde(default = "default_zero")]
+        gain: f64,
+    },
+}
+
+fn default_one() -> f64 {
+    1.0
+}
+
+/// The adaptors of spec 03 §3.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename = "Adaptor")]
+pub enum AdaptorSpec {
+    /// k̇ = γ d₊².
+    A1,
+    /// k̇ = γ d₊^½.
+    A2,
+    /// A1 for d ≥ 1, A2 below.
+    A3,
+    /// A3 with exponential decay after a hold.
+    A4,
+    /// A3 with decay weighted by 1 − ‖e‖/ε after a hold.
+    A5,
+}
+
+/// A worm datum that may change in time: a number, or
+/// `Schedule(points: [(t, value), ...], interpolate: Step | Linear)`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Value {
+    /// The same at all times.
+    Constant(f64),
+    /// Given at increasing times.
+    Schedule(ScheduleSpec),
+}
+
+/// `Schedule(points: [(t, value), ...], interpolate: Step | Linear)`.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, rename = "Schedule")]
+pub struct ScheduleSpec {
+    /// (t, value), t strictly increasing.
+    pub points: Vec<(f64, f64)>,
+    /// Between the points; default Step.
+    #[serde(default)]
+    pub interpolate: InterpolateSpec,
+}
+
+/// How a schedule runs between its points.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename = "Interpolate")]
+pub enum InterpolateSpec {
+    /// Each value holds until the next point.
+    #[default]
+    Step,
+    /// Straight lines.
+    Linear,
+}
+
+impl From<f64> for Value {
+    fn from(value: f64) -> Self {
+        Value::Constant(value)
+    }
+}
+
+impl<'de> Deserialize<'de> for Value {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct ValueVisitor;
+        impl<'de> serde::de::Visitor<'de> for ValueVisitor {
+            type Value = Value;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(
+                    "a number or Schedule(points: [(t, value), ...], interpolate: Step | Linear)",
+                )
+            }
+            fn visit_f64<E>(self, v: f64) -> Result<Value, E> {
+                Ok(Value::Constant(v))
+            }
+            fn visit_i64<E>(self, v: i64) -> Result<Value, E> {
+                Ok(Value::Constant(v as f64))
+            }
+            fn visit_u64<E>(self, v: u64) -> Result<Value, E> {
+                Ok(Value::Constant(v as f64))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<Value, A::Error> {
+                ScheduleSpec::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(Value::Schedule)
+            }
+        }
+        deserializer.deserialize_any(ValueVisitor)
+    }
 }
 
 /// What the recorder keeps.

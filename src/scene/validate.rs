@@ -4,6 +4,7 @@
 use super::error::Issue;
 use super::limits::{self, MAX_MAGNITUDE, MAX_POWER, MIN_POSITIVE};
 use super::schema::*;
+use crate::control::AdaptiveLaw;
 use crate::theory::LinkProgram;
 
 /// The first value in `scene` that breaks a rule, with its field path.
@@ -336,8 +337,8 @@ fn validate_drive(at: &str, worm: &WormSpec, dt: f64) -> Result<(), Issue> {
             damping,
             input,
         } => {
-            non_negative(&field("stiffness"), *stiffness)?;
-            non_negative(&field("damping"), *damping)?;
+            validate_value(&field("stiffness"), stiffness)?;
+            validate_value(&field("damping"), damping)?;
             match input {
                 Input::Mimic => {
                     if worm.points != 2 {
@@ -360,8 +361,72 @@ fn validate_drive(at: &str, worm: &WormSpec, dt: f64) -> Result<(), Issue> {
                     no_gait("prescribed input forces")?;
                     validate_force_links(&field("input"), worm, links, dt)?;
                 }
+                Input::Adaptive { .. } => {
+                    if worm.gait.is_none() {
+                        return Err(Issue::new(
+                            gait_field,
+                            "an Adaptive input needs a gait: the reference its links must track",
+                        ));
+                    }
+                    if let Some(law) = input.adaptive_law() {
+                        validate_adaptive(&field("input"), &law)?;
+                    }
+                }
             }
         }
+    }
+    Ok(())
+}
+
+/// A worm datum that may change in time: finite and not negative, a
+/// schedule's times strictly increasing.
+fn validate_value(at: &str, value: &Value) -> Result<(), Issue> {
+    let schedule = match value {
+        Value::Constant(value) => return non_negative(at, *value),
+        Value::Schedule(schedule) => schedule,
+    };
+    if schedule.points.is_empty() {
+        return Err(Issue::new(
+            format!("{at}.points"),
+            "a Schedule needs at least one (t, value) point",
+        ));
+    }
+    for (k, &(t, value)) in schedule.points.iter().enumerate() {
+        finite(&format!("{at}.points[{k}].t"), t)?;
+        non_negative(&format!("{at}.points[{k}].value"), value)?;
+        if k > 0 && t <= schedule.points[k - 1].0 {
+            return Err(Issue::new(
+                format!("{at}.points[{k}].t"),
+                format!(
+                    "a Schedule's times must increase: {} follows {}",
+                    shown(t),
+                    shown(schedule.points[k - 1].0)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The adaptive controller's data (spec 03 §3).
+fn validate_adaptive(at: &str, law: &AdaptiveLaw) -> Result<(), Issue> {
+    let field = |name: &str| format!("{at}.{name}");
+    positive(&field("gamma"), law.gamma)?;
+    non_negative(&field("delta"), law.delta)?;
+    non_negative(&field("hold"), law.hold)?;
+    positive(&field("tolerance"), law.tolerance)?;
+    finite(&field("kappa"), law.kappa)?;
+    finite(&field("gain"), law.initial_gain)?;
+    positive(&field("inner"), law.inner)?;
+    if law.inner > law.tolerance {
+        return Err(Issue::new(
+            field("inner"),
+            format!(
+                "the inner strip ε = {} must not be wider than the tolerance λ = {} (Remark 4.2: ε < λ keeps the error inside λ)",
+                shown(law.inner),
+                shown(law.tolerance)
+            ),
+        ));
     }
     Ok(())
 }

@@ -15,8 +15,10 @@
 
 use std::sync::Arc;
 
+use super::LinkProgram;
 use super::ground::{GroundMap, Slip, slip_of};
 use super::substeps::{FineClock, FineStepper};
+use crate::control::{AdaptiveLaw, FeedbackSample, Scheduled, Tracking};
 
 /// Sub-steps per drive period: the scheme is first order in its step.
 const SUBSTEPS_PER_PERIOD: f64 = 1e5;
@@ -27,24 +29,62 @@ pub trait ForceProgram: Send + Sync {
     fn force(&self, j: usize, t: f64) -> f64;
 }
 
-/// The visco-elastic actuators of spec 01 (2.58), equal on all links.
+/// The visco-elastic actuators of spec 01 (2.58), equal on all links, their
+/// spring and damper possibly failing in time (spec 03 §4.2).
 /// c = k00 = 0 is dynamic drive I, prescribed forces (2.57).
 #[derive(Clone)]
 pub struct Actuators {
-    /// Spring stiffness c.
-    pub stiffness: f64,
-    /// Damper k00.
-    pub damping: f64,
+    /// Spring stiffness c(t).
+    pub stiffness: Scheduled,
+    /// Damper k00(t).
+    pub damping: Scheduled,
     /// Spring rest length l0.
     pub rest_length: f64,
-    /// The controlled force u_j(t).
-    pub input: Arc<dyn ForceProgram>,
+    /// The force source u_j.
+    pub input: ActuatorInput,
+}
+
+/// Where an actuator's input force u_j comes from.
+#[derive(Clone)]
+pub enum ActuatorInput {
+    /// Prescribed in time.
+    Open(Arc<dyn ForceProgram>),
+    /// λ-tracking of `reference` (spec 03 §3): each side of the comparison
+    /// runs its own [`Tracking`] loop with `law`.
+    Adaptive {
+        /// The controller's data.
+        law: AdaptiveLaw,
+        /// The gait the links must follow.
+        reference: Arc<dyn LinkProgram>,
+    },
+}
+
+impl ActuatorInput {
+    /// Whether a controller sets u (λ-tracking).
+    pub fn is_adaptive(&self) -> bool {
+        matches!(self, ActuatorInput::Adaptive { .. })
+    }
+
+    /// A fresh tracking loop, for an adaptive input.
+    pub fn tracking(&self) -> Option<Tracking> {
+        match self {
+            ActuatorInput::Open(_) => None,
+            ActuatorInput::Adaptive { law, reference } => {
+                Some(Tracking::new(*law, Arc::clone(reference)))
+            }
+        }
+    }
 }
 
 impl Actuators {
-    /// μ_j of link `j` (0-based) at length l and rate l̇.
-    pub fn link_force(&self, j: usize, t: f64, length: f64, rate: f64) -> f64 {
-        self.stiffness * (length - self.rest_length) + self.damping * rate + self.input.force(j, t)
+    /// The spring's and damper's share of μ_j at `t`, length l and rate l̇.
+    pub fn passive_force(&self, t: f64, length: f64, rate: f64) -> f64 {
+        self.stiffness.at(t) * (length - self.rest_length) + self.damping.at(t) * rate
+    }
+
+    /// Whether the links have a spring or a damper at any time (drive II).
+    pub fn is_visco_elastic(&self) -> bool {
+        self.stiffness.max() > 0.0 || self.damping.max() > 0.0
     }
 }
 
@@ -98,13 +138,17 @@ pub struct DynamicTheory {
     slip: Vec<Slip>,
     forces: Vec<f64>,
     link_forces: Vec<f64>,
+    inputs: Vec<f64>,
+    /// Boxed: most dynamic worms have none, and it would double the theory's size.
+    tracking: Option<Box<Tracking>>,
 }
 
 impl DynamicTheory {
     /// Starts at t = 0 at rest at `positions`, with sub-steps of at most T/10⁵.
     pub fn new(model: DynamicModel, positions: Vec<f64>, period: f64) -> Self {
         let n = positions.len();
-        Self {
+        let tracking = model.actuators.input.tracking().map(Box::new);
+        let mut theory = Self {
             model,
             v: vec![0.0; n],
             x: positions,
@@ -112,7 +156,37 @@ impl DynamicTheory {
             clock: FineClock::new(period / SUBSTEPS_PER_PERIOD, n),
             forces: vec![0.0; n],
             link_forces: vec![0.0; n - 1],
+            inputs: vec![0.0; n - 1],
+            tracking,
+        };
+        theory.observe(0.0);
+        theory
+    }
+
+    /// The tracking loop reads the links at `t`, the state's time.
+    fn observe(&mut self, t: f64) {
+        if let Some(tracking) = &mut self.tracking {
+            tracking.observe(t, &self.x, &self.v);
         }
+    }
+
+    /// u_j for the sub-step from `t`: prescribed at its midpoint, or the
+    /// tracking loop's feedback on the state at its start.
+    fn set_inputs(&mut self, t: f64, h: f64) {
+        match (&self.model.actuators.input, &self.tracking) {
+            (_, Some(tracking)) => self.inputs.copy_from_slice(tracking.inputs()),
+            (ActuatorInput::Open(program), None) => {
+                for (j, u) in self.inputs.iter_mut().enumerate() {
+                    *u = program.force(j, t + 0.5 * h);
+                }
+            }
+            (ActuatorInput::Adaptive { .. }, None) => self.inputs.fill(0.0),
+        }
+    }
+
+    /// k, e_j and u_j now, under an adaptive input.
+    pub fn feedback(&self) -> Option<FeedbackSample> {
+        self.tracking.as_deref().map(Tracking::sample)
     }
 
     /// x_i, head first.
@@ -152,13 +226,14 @@ impl FineStepper for DynamicTheory {
     /// One step of spec 02 §7: forces at the start state (input u at the
     /// midpoint), then each point's ground force from its law's bounds.
     fn substep(&mut self, t: f64, h: f64, impulses: &mut [f64]) {
+        self.set_inputs(t, h);
         let m = &self.model;
         for (i, f) in self.forces.iter_mut().enumerate() {
             *f = -m.drag * self.v[i] - m.loads[i];
         }
         for j in 0..self.x.len() - 1 {
             let (l, rate) = (self.x[j] - self.x[j + 1], self.v[j] - self.v[j + 1]);
-            let mu = m.actuators.link_force(j, t + 0.5 * h, l, rate);
+            let mu = m.actuators.passive_force(t + 0.5 * h, l, rate) + self.inputs[j];
             self.link_forces[j] = mu;
             self.forces[j] -= mu;
             self.forces[j + 1] += mu;
@@ -181,5 +256,6 @@ impl FineStepper for DynamicTheory {
             let rate = 0.5 * (before[j] - before[j + 1] + self.v[j] - self.v[j + 1]);
             self.clock.work.actuator -= mu * rate * h;
         }
+        self.observe(t + h);
     }
 }

@@ -135,6 +135,14 @@ impl WormTheory {
         }
     }
 
+    /// k, e_j and u_j of the reference's λ-tracking loop, under an adaptive input.
+    pub fn feedback(&self) -> Option<crate::control::FeedbackSample> {
+        match self {
+            WormTheory::Dynamic(d) => d.feedback(),
+            WormTheory::Kinematic(_) | WormTheory::Ground(_) => None,
+        }
+    }
+
     /// The resting set.
     pub fn resting(&self) -> Vec<bool> {
         match self {

@@ -8,10 +8,11 @@ use std::sync::Arc;
 
 use crate::physics::{run, scene};
 use crate::support::assert_rel;
+use vermis::control::Scheduled;
 use vermis::gait::{Sine, SineForces};
 use vermis::report::Report;
 use vermis::session::Session;
-use vermis::theory::dynamic::{Actuators, DynamicModel, DynamicTheory};
+use vermis::theory::dynamic::{ActuatorInput, Actuators, DynamicModel, DynamicTheory};
 use vermis::theory::ground::{GroundLaw, GroundMap};
 use vermis::theory::substeps::FineStepper;
 
@@ -74,10 +75,10 @@ fn the_reference_integrator_reproduces_the_v13_closed_forms() {
         ground: GroundMap::uniform(GroundLaw::Ratchet),
         contact: vec![true; 3],
         actuators: Actuators {
-            stiffness: 0.0,
-            damping: 0.0,
+            stiffness: Scheduled::Constant(0.0),
+            damping: Scheduled::Constant(0.0),
             rest_length: 1.0,
-            input: Arc::new(SineForces(vec![sine(20.0), sine(-60.0)])),
+            input: ActuatorInput::Open(Arc::new(SineForces(vec![sine(20.0), sine(-60.0)]))),
         },
     };
     let mut theory = DynamicTheory::new(model, vec![0.0, -1.0, -2.0], 0.5);

@@ -1,5 +1,6 @@
 //! Vermis acceptance tests: one test binary (Bevy links once), one module per layer.
 
+mod adaptive;
 #[cfg(all(feature = "gui", feature = "cli"))]
 mod app;
 #[cfg(feature = "cli")]

@@ -67,7 +67,70 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
 }
 
 /// (file, line, column, field, words the reason must contain).
-const MALFORMED: [(&str, usize, usize, &str, &str); 73] = [
+const MALFORMED: [(&str, usize, usize, &str, &str); 82] = [
+    (
+        "adaptive_tolerance_zero",
+        11,
+        127,
+        "worms[0].drive.input.tolerance",
+        "must be positive",
+    ),
+    (
+        "adaptive_inner_wider",
+        11,
+        144,
+        "worms[0].drive.input.inner",
+        "must not be wider than the tolerance",
+    ),
+    (
+        "adaptive_gamma_negative",
+        11,
+        90,
+        "worms[0].drive.input.gamma",
+        "must be positive",
+    ),
+    (
+        "adaptive_without_gait",
+        4,
+        13,
+        "worms[0].gait",
+        "an Adaptive input needs a gait",
+    ),
+    (
+        "adaptive_on_kinematic",
+        11,
+        25,
+        "worms[0].drive",
+        "a Kinematic drive takes no fields",
+    ),
+    (
+        "adaptive_unknown_adaptor",
+        11,
+        86,
+        "worms[0].drive.input.adaptor",
+        "Unexpected variant named `A6`",
+    ),
+    (
+        "schedule_not_increasing",
+        11,
+        84,
+        "worms[0].drive.stiffness.points[2].t",
+        "a Schedule's times must increase: 5 follows 10",
+    ),
+    (
+        "schedule_negative_value",
+        11,
+        86,
+        "worms[0].drive.damping.points[1].value",
+        "must not be negative",
+    ),
+    (
+        "schedule_empty",
+        11,
+        49,
+        "worms[0].drive.stiffness.points",
+        "at least one (t, value) point",
+    ),
     (
         "negative_friction",
         4,
