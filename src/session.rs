@@ -60,7 +60,7 @@ impl Session {
         let mut controls = Vec::new();
         for w in 0..scene.worms.len() {
             let control = WormControl::of(&scene, w).map(|(control, gait)| {
-                world.worms[w].gait = Arc::new(gait);
+                world.worms[w].set_gait(Arc::new(gait));
                 control
             });
             controls.push(control);
@@ -80,7 +80,9 @@ impl Session {
             let gait = Arc::clone(&world.worms[w].gait);
             scans.push(scan_period(gait.as_ref(), &model));
             let theory = scene.worm_theory(w, &gait);
-            let setup = TrackSetup::new(&gait, &model, spec.rest_length, spec.gait_settle_time());
+            let mut setup =
+                TrackSetup::new(&gait, &model, spec.rest_length, spec.gait_settle_time());
+            setup.load_change = spec.load_change();
             tracks.push(WormTrack::new(setup, &latest[w], &theory));
             theories.push(theory);
         }
@@ -135,7 +137,7 @@ impl Session {
             let Some(control) = control else { continue };
             let centre = self.latest[w].centre_of_mass();
             if let Some(gait) = control.sim.before_step(t, dt, centre) {
-                self.world.worms[w].gait = Arc::new(Gait::Shifting(gait.clone()));
+                self.world.worms[w].set_gait(Arc::new(Gait::Shifting(gait.clone())));
             }
             let centre = self.theories[w].centre_of_mass();
             if let Some(gait) = control.theory.before_step(t, dt, centre) {

@@ -12,7 +12,7 @@ use super::controls::{Export, Restart, SHORTCUTS, StepOnce};
 use super::scene_asset::WatchedScene;
 use crate::plugin::Simulation;
 use crate::scene::validate::validate;
-use crate::scene::{GaitSpec, GroundLaw, Load, Scene, WaveSpec};
+use crate::scene::{GaitSpec, GroundLaw, Load, Scene, WaveSpec, WormSpec};
 
 /// The editable fields of the first worm.
 #[derive(Clone, Debug, PartialEq)]
@@ -31,14 +31,17 @@ pub struct EditForm {
     pub constructed: Option<(usize, bool, f64, f64)>,
 }
 
+/// The worm's Γ at t = 0, averaged over its points: what the form shows.
+fn mean_load(worm: &WormSpec) -> f64 {
+    let loads = worm.loads();
+    loads.iter().sum::<f64>() / loads.len().max(1) as f64
+}
+
 impl EditForm {
     /// The form for a scene's first worm.
     pub fn from_scene(scene: &Scene) -> Self {
         let worm = &scene.worms[0];
-        let load = match &worm.load {
-            Load::Uniform(l) => *l,
-            Load::Loads(ls) => ls.iter().sum::<f64>() / ls.len().max(1) as f64,
-        };
+        let load = mean_load(worm);
         let constructed = match &worm.gait {
             Some(GaitSpec::Constructed {
                 resting,
@@ -66,7 +69,10 @@ impl EditForm {
         let worm = &mut scene.worms[0];
         worm.mass = self.mass;
         worm.drag = self.drag;
-        worm.load = Load::Uniform(self.load);
+        // A list or a schedule of loads stays as it is unless Γ was edited.
+        if self.load != mean_load(worm) {
+            worm.load = Load::Uniform(self.load);
+        }
         if let (
             Some((a, reversed, amplitude, period)),
             Some(GaitSpec::Constructed {

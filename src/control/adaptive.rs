@@ -239,6 +239,12 @@ impl Tracking {
             .inputs(&self.errors, &self.error_rates, &mut self.inputs);
     }
 
+    /// Tracks `reference` from now on (a gear schedule changed the gait at
+    /// a cycle end, where the two agree).
+    pub fn set_reference(&mut self, reference: Arc<dyn LinkProgram>) {
+        self.reference = reference;
+    }
+
     /// u_j of the last observation, link 1 first.
     pub fn inputs(&self) -> &[f64] {
         &self.inputs

@@ -53,30 +53,30 @@ impl GearController {
             return None;
         }
         let base = *self.gait.base();
+        let block = |a: usize| (0..a).collect::<Vec<usize>>();
         let choice = match &mut self.rule {
-            Rule::Hilly(hilly, load) => hilly.choose(centre, load.as_ref()),
-            Rule::Schedule(schedule) => Ok(super::hilly::Choice {
-                resting: schedule.resting_at(start, base.resting),
-                amplitude: base.amplitude,
-                brake: 0.0,
-            }),
+            Rule::Hilly(hilly, load) => hilly
+                .choose(centre, load.as_ref())
+                .map(|c| (block(c.resting), c.amplitude, c.brake)),
+            Rule::Schedule(schedule) => Ok((
+                schedule.mode_at(start, self.gait.first_mode()).to_vec(),
+                base.amplitude,
+                0.0,
+            )),
         };
-        let (resting, amplitude, brake) = match choice {
-            Ok(c) => (c.resting, c.amplitude, c.brake),
-            Err(reason) => {
-                self.log.stopped = Some(reason);
-                let last = self.log.cycles.last().map_or(base.resting, |c| c.resting);
-                (last, 0.0, 0.0)
-            }
-        };
+        let (mode, amplitude, brake) = choice.unwrap_or_else(|reason| {
+            self.log.stopped = Some(reason);
+            let last = self.log.cycles.last().map_or(base.resting, |c| c.resting);
+            (block(last), 0.0, 0.0)
+        });
         self.log.cycles.push(Cycle {
             t: start,
             s: centre,
-            resting,
+            resting: mode.len(),
             amplitude,
             brake,
         });
-        self.gait = self.gait.with_cycle(k, resting, amplitude);
+        self.gait = self.gait.with_cycle(k, mode, amplitude);
         Some(&self.gait)
     }
 

@@ -19,4 +19,4 @@ pub use adaptive::{AdaptiveGain, AdaptiveLaw, Adaptor, FeedbackSample, Tracking,
 pub use cycles::{Cycle, CycleLog, forecast};
 pub use gears::{GearController, LoadAt, Rule};
 pub use hilly::{Choice, Hilly, HillyWorm, Tools};
-pub use schedule::{GearSchedule, Interpolate, Scheduled};
+pub use schedule::{GearSchedule, Interpolate, Scheduled, SpikeFailure, SpikeFailures};

@@ -6,27 +6,30 @@
 //!   back at l0 at a cycle's end).
 //! - [`Scheduled`] (`Schedule(..)` in the scene): a datum of the worm, such
 //!   as an actuator's stiffness, given as a function of time.
+//! - [`SpikeFailures`] (`spike_failures` in the scene): spikes that are off
+//!   on time intervals.
 
-/// A sorted list of (time, a).
+/// A sorted list of (time, first mode A_1): the gear a is the mode's size
+/// (spec 03 §4.4's gaits 1–3 are A_1 = {0}, {0, 2}, {0, 1, 2}).
 #[derive(Clone, Debug, PartialEq)]
 pub struct GearSchedule {
-    changes: Vec<(f64, usize)>,
+    changes: Vec<(f64, Vec<usize>)>,
 }
 
 impl GearSchedule {
     /// The schedule of `changes`, times increasing (the scene validates it).
-    pub fn new(changes: Vec<(f64, usize)>) -> Self {
+    pub fn new(changes: Vec<(f64, Vec<usize>)>) -> Self {
         Self { changes }
     }
 
-    /// The a of a cycle starting at `t`: the last change at or before it,
-    /// else `initial`.
-    pub fn resting_at(&self, t: f64, initial: usize) -> usize {
+    /// The first mode of a cycle starting at `t`: the last change's at or
+    /// before it, else `initial`.
+    pub fn mode_at<'a>(&'a self, t: f64, initial: &'a [usize]) -> &'a [usize] {
         self.changes
             .iter()
             .take_while(|(at, _)| *at <= t)
             .last()
-            .map_or(initial, |&(_, a)| a)
+            .map_or(initial, |(_, mode)| mode)
     }
 }
 
@@ -89,5 +92,31 @@ impl Scheduled {
                 points.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max)
             }
         }
+    }
+}
+
+/// Spikes that are off for a while (spec 03 §4.3's accidents): point i
+/// touches no ground law while t ∈ [from, to) of one of its entries, as a
+/// point without a spike (λ_i ≡ 0).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SpikeFailures(pub Vec<SpikeFailure>);
+
+/// One entry of [`SpikeFailures`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpikeFailure {
+    /// The point (head 0).
+    pub point: usize,
+    /// From this time on.
+    pub from: f64,
+    /// Until this time (may be ∞).
+    pub to: f64,
+}
+
+impl SpikeFailures {
+    /// Whether point `i`'s spike is off at `t`.
+    pub fn is_broken(&self, i: usize, t: f64) -> bool {
+        self.0
+            .iter()
+            .any(|f| f.point == i && (f.from..f.to).contains(&t))
     }
 }

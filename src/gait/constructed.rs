@@ -1,7 +1,9 @@
 //! The gait construction algorithm (spec 01 §4.4, Assumption 2.20, Example 2.21).
 //!
-//! A T-periodic cycle of N steps of length T/N; in step k the mode A_k is a
-//! block of `a` cyclically consecutive points. The algorithm turns each mode
+//! A T-periodic cycle of N steps of length T/N; in step k the mode A_k is
+//! the first mode A_1 shifted by k − 1 along the wave. A_1 is the block
+//! {0, …, a − 1} unless given (spec 03 §6.2, the book's Program 2: any a
+//! points, gaps allowed, such as gait 2's {0, 2} of §4.4). The algorithm turns each mode
 //! into symbolic rates r_j(k) ∈ {−1, 0, 1} (steps 1–3 of the algorithm) and
 //! smooths them into bumps that integrate to exactly ε l0 per step (step 4,
 //! (2.44)/(2.45)).
@@ -23,6 +25,10 @@ pub enum Wave {
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConstructedGait {
     data: ConstructedGaitData,
+    /// A_1, the resting points of the first step, sorted.
+    first_mode: Vec<usize>,
+    /// Where the resting set travels.
+    wave: Wave,
     /// `rates[k][j]` = r_{j+1}(k+1), the symbolic rate of link j+1 in step k+1.
     rates: Vec<Vec<i8>>,
     /// `before[k][j]` = Σ_{k' < k+1} r_{j+1}(k'): the link's offset (in ε l0) when step k+1 starts.
@@ -30,11 +36,23 @@ pub struct ConstructedGait {
 }
 
 impl ConstructedGait {
-    /// Builds the gait. The caller guarantees 2 ≤ N and 1 ≤ a ≤ N − 1 (the scene validates it).
+    /// Builds the gait whose first mode is the block {0, …, a − 1}. The
+    /// caller guarantees 2 ≤ N and 1 ≤ a ≤ N − 1 (the scene validates it).
     pub fn new(data: ConstructedGaitData, wave: Wave) -> Self {
+        Self::with_first_mode(data, wave, (0..data.resting).collect())
+    }
+
+    /// Builds the gait whose first mode is `first_mode`: a distinct points
+    /// below N (the scene validates it), in any order.
+    pub fn with_first_mode(
+        data: ConstructedGaitData,
+        wave: Wave,
+        mut first_mode: Vec<usize>,
+    ) -> Self {
+        first_mode.sort_unstable();
         let n = data.points;
         let rates: Vec<Vec<i8>> = (0..n)
-            .map(|k| symbolic_rates(&mode(n, data.resting, k, wave)))
+            .map(|k| symbolic_rates(&mode(n, &first_mode, k, wave)))
             .collect();
         let mut before = vec![vec![0i8; n - 1]; n];
         for k in 1..n {
@@ -44,9 +62,21 @@ impl ConstructedGait {
         }
         Self {
             data,
+            first_mode,
+            wave,
             rates,
             before,
         }
+    }
+
+    /// A_1, sorted.
+    pub fn first_mode(&self) -> &[usize] {
+        &self.first_mode
+    }
+
+    /// Where the resting set travels.
+    pub fn wave(&self) -> Wave {
+        self.wave
     }
 
     /// The parameters of the gait.
@@ -55,8 +85,8 @@ impl ConstructedGait {
     }
 
     /// The mode A_k (0-based step `k`) as a membership mask over the N points.
-    pub fn mode(&self, k: usize, wave: Wave) -> Vec<bool> {
-        mode(self.data.points, self.data.resting, k, wave)
+    pub fn mode(&self, k: usize) -> Vec<bool> {
+        mode(self.data.points, &self.first_mode, k, self.wave)
     }
 
     /// The symbolic rate table r_j(k): `rates()[k][j]` for step k+1, link j+1.
@@ -77,15 +107,16 @@ impl ConstructedGait {
     }
 }
 
-/// A_k for 0-based step k: a consecutive block of `a` labels starting at the wave's offset.
-fn mode(n: usize, a: usize, k: usize, wave: Wave) -> Vec<bool> {
-    let first = match wave {
+/// A_k for 0-based step k: A_1 shifted by k along the wave, z ↦ z + 1 mod N
+/// head → tail, z ↦ z − 1 mod N tail → head (Program 2's cyc_hr, cyc_rh).
+fn mode(n: usize, first_mode: &[usize], k: usize, wave: Wave) -> Vec<bool> {
+    let shift = match wave {
         Wave::HeadToTail => k % n,
         Wave::TailToHead => (n - k % n) % n,
     };
     let mut resting = vec![false; n];
-    for i in 0..a {
-        resting[(first + i) % n] = true;
+    for z in first_mode {
+        resting[(z + shift) % n] = true;
     }
     resting
 }

@@ -12,28 +12,37 @@ use crate::theory::{LinkProgram, LinkState};
 #[derive(Clone, Debug, PartialEq)]
 pub struct ShiftingGait {
     base: ConstructedGaitData,
+    /// The first cycle's A_1.
+    first_mode: Vec<usize>,
     wave: Wave,
     /// Cycle k runs over [k T, (k + 1) T).
     cycles: Vec<ConstructedGait>,
 }
 
 impl ShiftingGait {
-    /// The gait of `base` (its a and ε for the first cycle until one is decided).
-    pub fn new(base: ConstructedGaitData, wave: Wave) -> Self {
+    /// The gait that runs `first` (its a, A_1 and ε) until a cycle is decided.
+    pub fn new(first: ConstructedGait) -> Self {
         Self {
-            cycles: vec![ConstructedGait::new(base, wave)],
-            base,
-            wave,
+            base: *first.data(),
+            first_mode: first.first_mode().to_vec(),
+            wave: first.wave(),
+            cycles: vec![first],
         }
     }
 
-    /// The gait with its cycle `k` set to gear `resting` at stroke
-    /// `amplitude` (0: the worm rests), replacing any decision for it and
-    /// filling skipped cycles with the last gait.
-    pub fn with_cycle(&self, k: usize, resting: usize, amplitude: f64) -> Self {
+    /// The first cycle's A_1.
+    pub fn first_mode(&self) -> &[usize] {
+        &self.first_mode
+    }
+
+    /// The gait with its cycle `k` set to the gear of first mode
+    /// `first_mode` (a = its size) at stroke `amplitude` (0: the worm
+    /// rests), replacing any decision for it and filling skipped cycles
+    /// with the last gait.
+    pub fn with_cycle(&self, k: usize, first_mode: Vec<usize>, amplitude: f64) -> Self {
         let mut next = self.clone();
         let data = ConstructedGaitData {
-            resting,
+            resting: first_mode.len(),
             amplitude,
             ..self.base
         };
@@ -42,7 +51,9 @@ impl ShiftingGait {
             let last = next.cycles[next.cycles.len() - 1].clone();
             next.cycles.push(last);
         }
-        next.cycles.push(ConstructedGait::new(data, self.wave));
+        next.cycles.push(ConstructedGait::with_first_mode(
+            data, self.wave, first_mode,
+        ));
         next
     }
 

@@ -142,6 +142,8 @@ pub fn input_forces(actuators: &Actuators, links: usize, t: f64) -> Vec<f64> {
 pub struct ImpressedForces<'a> {
     /// Γ_i of every point, head first.
     pub loads: &'a [f64],
+    /// Added to every Γ_i at this step (a load Schedule's change).
+    pub load_change: f64,
     /// u_j of every link (empty under kinematic drive).
     pub inputs: &'a [f64],
     /// The terrain's forward tangent under every point: the direction the
@@ -156,7 +158,7 @@ impl ImpressedForces<'_> {
             // Point i is the front of link i (0-based) and the rear of link i − 1.
             let front_of = self.inputs.get(i).copied().unwrap_or(0.0);
             let rear_of = i.checked_sub(1).and_then(|j| self.inputs.get(j)).copied();
-            let force = -self.loads[i] - front_of + rear_of.unwrap_or(0.0);
+            let force = -self.loads[i] - self.load_change - front_of + rear_of.unwrap_or(0.0);
             if let Some(body) = bodies.get_mut(handle) {
                 body.reset_forces(false);
                 body.add_force(force * self.tangents[i], false);

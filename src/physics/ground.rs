@@ -78,6 +78,8 @@ pub struct GroundHooks {
     /// How the world maps onto the terrain: the ratchet acts along its
     /// tangent under the spike.
     pub frame: Frame,
+    /// The middle of the coming step: patches may hold only for a while.
+    pub time: f64,
 }
 
 impl GroundHooks {
@@ -88,7 +90,11 @@ impl GroundHooks {
 
     /// The hooks of `ground` on the terrain `frame`.
     pub fn on(ground: Arc<GroundMap>, frame: Frame) -> Self {
-        Self { ground, frame }
+        Self {
+            ground,
+            frame,
+            time: 0.0,
+        }
     }
 }
 
@@ -106,7 +112,7 @@ impl PhysicsHooks for GroundHooks {
             .map_or(Vector::ZERO, |b| b.translation());
         let foot = self.frame.foot(centre);
         let tangent = Vector::new(foot.beta.cos(), foot.beta.sin());
-        let ratchet_here = self.ground.law_at(foot.x).needs_ratchet();
+        let ratchet_here = self.ground.law_at(foot.x, self.time).needs_ratchet();
         let Some(manifold) = ctx.rigid_mut() else {
             return;
         };

@@ -10,7 +10,7 @@ use super::ground::GroundHooks;
 use super::measure::{WormMeasurement, measure};
 use super::terrain::Frame;
 use super::worm::{LinkMotor, WormBodies, WormLayout, build, build_ground, support_radius};
-use crate::control::Tracking;
+use crate::control::{Scheduled, SpikeFailures, Tracking};
 use crate::gait::{Drive, Gait};
 use crate::scene::Scene;
 use crate::terrain::Place;
@@ -68,6 +68,8 @@ pub struct SimWorm {
     pub drive: Drive,
     /// Which points touch the ground law (K).
     pub contact: Vec<bool>,
+    /// Spikes that are off for a while.
+    pub failures: SpikeFailures,
     /// The input forces u_j applied in the last step.
     inputs: Vec<f64>,
     /// The simulation's λ-tracking loop, under an adaptive input.
@@ -76,6 +78,8 @@ pub struct SimWorm {
     pub rest_length: f64,
     /// Γ_i from the scene (the slope's share comes from tilted gravity).
     pub loads: Vec<f64>,
+    /// Added to every Γ_i in time (a load Schedule).
+    pub load_change: Scheduled,
     /// Radius of a point's support ball: its centre is this high above
     /// the ground where it rests.
     pub radius: f64,
@@ -182,9 +186,11 @@ impl PhysicsWorld {
                     drive,
                     inputs: Vec::new(),
                     tracking,
+                    failures: spec.failures(),
                     contact,
                     rest_length: spec.rest_length,
                     loads: spec.loads(),
+                    load_change: spec.load_change(),
                     radius: support_radius(spec.rest_length),
                 }
             })
@@ -249,48 +255,29 @@ impl PhysicsWorld {
     /// loads and drag (DESIGN.md data flow, step 1–2).
     pub fn apply_drives(&mut self) {
         let t_next = (self.steps + 1) as f64 * self.dt;
+        let middle = t_next - 0.5 * self.dt;
+        self.hooks.time = middle;
         for worm in &mut self.worms {
             let feet = worm.feet(&self.frame, &self.bodies);
-            match &worm.drive {
-                Drive::Kinematic => drive_links(
-                    &worm.bodies,
-                    worm.gait.as_ref(),
-                    t_next,
-                    self.dt,
-                    &arc_lengths_between(&feet),
-                    &mut self.joints,
-                ),
-                Drive::Actuated(actuators) => {
-                    let middle = t_next - 0.5 * self.dt;
-                    worm.inputs = input_forces(actuators, worm.bodies.links.len(), middle);
-                    let feedback = worm.tracking.as_ref().map(|tracking| Feedback {
-                        tracking,
-                        reference: worm.gait.as_ref(),
-                        t_next,
-                    });
-                    drive_actuators(
-                        &worm.bodies,
-                        actuators,
-                        feedback,
-                        middle,
-                        self.dt,
-                        &mut self.joints,
-                    );
-                }
-            }
+            worm.actuate(t_next, self.dt, &feet, &mut self.joints);
             let tangents: Vec<Vector> = feet
                 .iter()
                 .map(|p| Vector::new(p.beta.cos(), p.beta.sin()))
                 .collect();
             ImpressedForces {
                 loads: &worm.loads,
+                load_change: worm.load_change.at(middle),
                 inputs: &worm.inputs,
                 tangents: &tangents,
             }
             .apply(&worm.bodies, &mut self.bodies);
+            if !worm.failures.0.is_empty() {
+                worm.switch_spikes(middle, &mut self.colliders);
+            }
             for (i, ground) in worm.bodies.friction.iter_mut().enumerate() {
                 if let Some(ground) = ground {
-                    let law = self.hooks.ground.law_of(worm.contact[i], feet[i].x);
+                    let touches = worm.contact[i] && !worm.failures.is_broken(i, middle);
+                    let law = self.hooks.ground.law_of(touches, feet[i].x, middle);
                     if self.frame.is_curved() {
                         ground.set_tangent(tangents[i], &self.bodies, &mut self.joints);
                     }
@@ -493,6 +480,54 @@ impl PhysicsWorld {
 }
 
 impl SimWorm {
+    /// The gait from now on (a controller changed it at a cycle end): the
+    /// kinematic drive's program, or the reference its tracking loop follows.
+    pub fn set_gait(&mut self, gait: Arc<Gait>) {
+        if let Some(tracking) = &mut self.tracking {
+            tracking.set_reference(gait.clone());
+        }
+        self.gait = gait;
+    }
+
+    /// Sets the links' motors for the step to `t_next`: the kinematic
+    /// drive's targets from the measured `feet`, or the actuators' springs,
+    /// dampers and feedback and their input forces.
+    fn actuate(&mut self, t_next: f64, dt: f64, feet: &[Place], joints: &mut ImpulseJointSet) {
+        match &self.drive {
+            Drive::Kinematic => drive_links(
+                &self.bodies,
+                self.gait.as_ref(),
+                t_next,
+                dt,
+                &arc_lengths_between(feet),
+                joints,
+            ),
+            Drive::Actuated(actuators) => {
+                let middle = t_next - 0.5 * dt;
+                self.inputs = input_forces(actuators, self.bodies.links.len(), middle);
+                let feedback = self.tracking.as_ref().map(|tracking| Feedback {
+                    tracking,
+                    reference: self.gait.as_ref(),
+                    t_next,
+                });
+                drive_actuators(&self.bodies, actuators, feedback, middle, dt, joints);
+            }
+        }
+    }
+
+    /// Turns each spike collider off while its spike is broken at `t`, on
+    /// otherwise (a broken spike is no spike).
+    fn switch_spikes(&self, t: f64, colliders: &mut ColliderSet) {
+        for (i, spike) in self.bodies.spikes.iter().enumerate() {
+            let on = !self.failures.is_broken(i, t);
+            if let Some(collider) = spike.and_then(|h| colliders.get_mut(h))
+                && collider.is_enabled() != on
+            {
+                collider.set_enabled(on);
+            }
+        }
+    }
+
     /// The terrain place under each point now.
     fn feet(&self, frame: &Frame, bodies: &RigidBodySet) -> Vec<Place> {
         self.bodies

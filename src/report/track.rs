@@ -41,6 +41,8 @@ pub struct TrackSetup {
     pub loads: Vec<f64>,
     /// A curved terrain's Γ(s) on top of `loads`.
     pub terrain: Option<crate::theory::kinematics::TerrainLoad>,
+    /// Γ(t) − Γ(0) of a load Schedule, on top of `loads`.
+    pub load_change: crate::control::Scheduled,
 }
 
 impl TrackSetup {
@@ -77,6 +79,7 @@ impl TrackSetup {
             drag: model.drag,
             loads: model.loads.clone(),
             terrain: model.terrain.clone(),
+            load_change: crate::control::Scheduled::Constant(0.0),
             rest_length,
             period,
             settle,
@@ -101,7 +104,7 @@ struct LastStep {
 pub use crate::theory::dynamic::Work;
 
 impl Work {
-    /// The work of a step of `dt` from velocities `before` to `after`, with
+    /// The work of a step of `dt` ending at `t` from velocities `before` to `after`, with
     /// link forces `mu` and ground forces `g` over the step. Every force is
     /// multiplied by the step's mean velocity (v_k + v_{k+1})/2: with
     /// impulses constant over a step that is exactly their share of the
@@ -112,7 +115,7 @@ impl Work {
     /// not compute) the actuator's work is what the balance leaves for it.
     pub fn of_step(
         setup: &TrackSetup,
-        dt: f64,
+        (t, dt): (f64, f64),
         positions: &[f64],
         before: &[f64],
         after: &[f64],
@@ -126,7 +129,8 @@ impl Work {
             .collect();
         // The drag is the implicit damper −k0 v_{k+1} (physics::worm).
         let drag = setup.drag * after.iter().zip(&mid).map(|(v, m)| v * m).sum::<f64>() * dt;
-        let terrain = |s: f64| setup.terrain.as_ref().map_or(0.0, |load| (load.0)(s));
+        let change = setup.load_change.at(t - 0.5 * dt);
+        let terrain = |s: f64| change + setup.terrain.as_ref().map_or(0.0, |load| (load.0)(s));
         let load = setup
             .loads
             .iter()
@@ -329,7 +333,7 @@ impl WormTrack {
         let theory_com = theory_x.iter().sum::<f64>() / theory_x.len() as f64;
         let com = (m.centre_of_mass(), theory_com);
         if t > self.setup.settle + 1e-9 * self.setup.period {
-            self.add_power(dt, m, theory, &theory_v);
+            self.add_power((t, dt), m, theory, &theory_v);
         }
         while t >= self.next_mark - 1e-9 * self.setup.period {
             self.power_at_mark.clone_from(&self.power);
@@ -407,11 +411,17 @@ impl WormTrack {
     }
 
     /// One step of the power balance, sim and theory.
-    fn add_power(&mut self, dt: f64, m: &WormMeasurement, theory: &WormTheory, after: &[f64]) {
+    fn add_power(
+        &mut self,
+        (t, dt): (f64, f64),
+        m: &WormMeasurement,
+        theory: &WormTheory,
+        after: &[f64],
+    ) {
         let (sim_before, theory_before) = &self.previous.velocities;
         let sim = Work::of_step(
             &self.setup,
-            dt,
+            (t, dt),
             &m.positions,
             sim_before,
             &m.velocities,
@@ -423,7 +433,15 @@ impl WormTrack {
             .add(&self.setup, dt, sim, sim_before, &m.velocities);
         let work = theory.last_work().unwrap_or_else(|| {
             let positions = theory.positions();
-            Work::of_step(&self.setup, dt, &positions, theory_before, after, None, &[])
+            Work::of_step(
+                &self.setup,
+                (t, dt),
+                &positions,
+                theory_before,
+                after,
+                None,
+                &[],
+            )
         });
         self.power
             .1

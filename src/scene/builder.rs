@@ -64,10 +64,12 @@ impl SceneBuilder {
 
     /// Adds a `terrain.patches` entry: `ground` on [from, to).
     pub fn patch(mut self, from: f64, to: f64, ground: GroundLaw) -> Self {
-        self.scene
-            .terrain
-            .patches
-            .push(PatchSpec { from, to, ground });
+        self.scene.terrain.patches.push(PatchSpec {
+            from,
+            to,
+            ground,
+            during: None,
+        });
         self
     }
 
@@ -109,6 +111,7 @@ impl WormBuilder {
                 rest_length: 1.0,
                 start: 0.0,
                 spikes: Spikes::All,
+                spike_failures: Vec::new(),
                 drag: 0.0,
                 load: Load::Uniform(0.0),
                 gait: None,
@@ -179,6 +182,7 @@ impl GaitSpec {
     pub fn constructed(resting: usize, amplitude: f64, period: f64) -> Self {
         GaitSpec::Constructed {
             resting,
+            first_mode: None,
             wave: WaveSpec::HeadToTail,
             amplitude,
             period,

@@ -4,10 +4,10 @@
 
 use std::sync::Arc;
 
-use super::{ControlSpec, GaitSpec, Scene, WaveSpec};
+use super::{ControlSpec, Scene};
 use crate::control::{GearController, GearSchedule, Hilly, HillyWorm, Rule, Tools};
-use crate::gait::{Gait, ShiftingGait, Wave};
-use crate::theory::thresholds::{Bump, ConstructedGaitData};
+use crate::gait::{Gait, ShiftingGait};
+use crate::theory::thresholds::ConstructedGaitData;
 
 /// The simulation's and the theory's controller of one worm.
 #[derive(Clone)]
@@ -24,35 +24,16 @@ impl WormControl {
     /// constructed gait).
     pub fn of(scene: &Scene, w: usize) -> Option<(Self, Gait)> {
         let spec = &scene.worms[w];
-        let (
-            control,
-            Some(GaitSpec::Constructed {
-                resting,
-                wave,
-                amplitude,
-                period,
-                smoothness,
-            }),
-        ) = (spec.control.as_ref()?, &spec.gait)
-        else {
+        let (Some(control), Gait::Constructed(first)) = (&spec.control, spec.gait()) else {
             return None;
         };
-        let data = ConstructedGaitData {
-            points: spec.points,
-            resting: *resting,
-            amplitude: *amplitude,
-            rest_length: spec.rest_length,
-            period: *period,
-            bump: match smoothness {
-                super::Smoothness::D1 => Bump::D1,
-                super::Smoothness::D2 => Bump::D2,
-            },
-        };
-        let wave = match wave {
-            WaveSpec::HeadToTail => Wave::HeadToTail,
-            WaveSpec::TailToHead => Wave::TailToHead,
-        };
-        let gait = ShiftingGait::new(data, wave);
+        let ConstructedGaitData {
+            resting,
+            amplitude,
+            period,
+            ..
+        } = *first.data();
+        let gait = ShiftingGait::new(first);
         let rule = match control {
             ControlSpec::Hilly {
                 gear_shift,
@@ -68,8 +49,8 @@ impl WormControl {
                     points: spec.points,
                     mass: spec.mass,
                     rest_length: spec.rest_length,
-                    amplitude: *amplitude,
-                    period: *period,
+                    amplitude,
+                    period,
                     strength: scene.terrain.ground.strength().unwrap_or(f64::INFINITY),
                 };
                 let tools = Tools {
@@ -77,10 +58,10 @@ impl WormControl {
                     brake: *brake,
                     throttle: *throttle,
                 };
-                Rule::Hilly(Hilly::new(worm, tools, *resting), load)
+                Rule::Hilly(Hilly::new(worm, tools, resting), load)
             }
             ControlSpec::GearSchedule(changes) => Rule::Schedule(GearSchedule::new(
-                changes.iter().map(|c| (c.at, c.resting)).collect(),
+                changes.iter().map(|c| (c.at, c.first_mode())).collect(),
             )),
         };
         let controller = GearController::new(rule, gait.clone());

@@ -36,8 +36,9 @@ impl Scene {
     /// Parses and validates scene `text`; `file` names it in errors.
     pub fn parse(text: &str, file: &Path) -> Result<Scene, SceneError> {
         let index = locate::FieldIndex::new(text);
-        let scene: Scene =
+        let mut scene: Scene =
             ron::from_str(text).map_err(|e| error::from_ron(e, text, &index, file))?;
+        scene.fill_defaults();
         validate::validate(&scene).map_err(|issue| error::from_issue(issue, text, &index, file))?;
         Ok(scene)
     }

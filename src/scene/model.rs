@@ -4,7 +4,7 @@ use std::f64::consts::FRAC_PI_2;
 use std::sync::Arc;
 
 use super::schema::*;
-use crate::control::{AdaptiveLaw, Adaptor, Interpolate, Scheduled};
+use crate::control::{AdaptiveLaw, Adaptor, Interpolate, Scheduled, SpikeFailure, SpikeFailures};
 use crate::gait::{
     ConstructedGait, Drive as LinkDrive, Gait, HarmonicGait, MimicInput, Profile, Sine, SineForces,
     Soliton, Wave,
@@ -31,6 +31,13 @@ impl Value {
                 },
             },
         }
+    }
+}
+
+impl ScheduleSpec {
+    /// The value at t = 0 (the first point's before it).
+    fn at_start(&self) -> f64 {
+        Value::Schedule(self.clone()).scheduled().at(0.0)
     }
 }
 
@@ -132,6 +139,7 @@ impl Terrain {
                     from: p.from,
                     to: p.to,
                     law: p.ground.into(),
+                    during: p.during.map(|w| (w.from, w.to)),
                 })
                 .collect(),
         }
@@ -258,6 +266,7 @@ impl WormSpec {
             }),
             GaitSpec::Constructed {
                 resting,
+                first_mode,
                 wave,
                 amplitude,
                 period,
@@ -274,7 +283,14 @@ impl WormSpec {
                         Smoothness::D2 => Bump::D2,
                     },
                 };
-                Gait::Constructed(ConstructedGait::new(data, wave_of(*wave)))
+                let first_mode = first_mode
+                    .clone()
+                    .unwrap_or_else(|| (0..*resting).collect());
+                Gait::Constructed(ConstructedGait::with_first_mode(
+                    data,
+                    wave_of(*wave),
+                    first_mode,
+                ))
             }
             GaitSpec::Links(links) => Gait::Harmonic(HarmonicGait {
                 links: links.iter().map(|l| Sine::from(*l)).collect(),
@@ -402,7 +418,9 @@ impl WormSpec {
                 drag: self.drag,
                 ground: scene.terrain.ground_map(),
                 contact: self.spike_mask(),
+                failures: self.failures(),
                 loads: model.loads,
+                load_change: self.load_change(),
                 actuators,
             }),
         }
@@ -420,6 +438,20 @@ impl WormSpec {
         positions
     }
 
+    /// The spikes that are off for a while.
+    pub fn failures(&self) -> SpikeFailures {
+        SpikeFailures(
+            self.spike_failures
+                .iter()
+                .map(|f| SpikeFailure {
+                    point: f.point,
+                    from: f.from,
+                    to: f.to,
+                })
+                .collect(),
+        )
+    }
+
     /// Membership of each point in the spike set K.
     pub fn spike_mask(&self) -> Vec<bool> {
         match &self.spikes {
@@ -428,11 +460,34 @@ impl WormSpec {
         }
     }
 
-    /// Γ_i of each point from the scene's loads alone (no slope).
+    /// Γ_i of each point from the scene's loads alone (no slope); a load
+    /// Schedule's value at t = 0.
     pub fn loads(&self) -> Vec<f64> {
         match &self.load {
             Load::Uniform(load) => vec![*load; self.points],
             Load::Loads(loads) => loads.clone(),
+            Load::Schedule(schedule) => vec![schedule.at_start(); self.points],
+        }
+    }
+
+    /// How a load Schedule's Γ(t) differs from its t = 0 value (added to
+    /// every point by the dynamic drives' theory and the simulation); 0 for
+    /// constant loads.
+    pub fn load_change(&self) -> Scheduled {
+        match &self.load {
+            Load::Schedule(schedule) => {
+                let start = schedule.at_start();
+                let changed = ScheduleSpec {
+                    points: schedule
+                        .points
+                        .iter()
+                        .map(|&(t, v)| (t, v - start))
+                        .collect(),
+                    interpolate: schedule.interpolate,
+                };
+                Value::Schedule(changed).scheduled()
+            }
+            _ => Scheduled::Constant(0.0),
         }
     }
 
@@ -477,6 +532,33 @@ fn sine_forces(links: &[SineSpec]) -> SineForces {
 }
 
 impl Scene {
+    /// Fills what the file may leave out and follows from what it says: a
+    /// gear's a from its `first_mode`, in the gait and in a gear schedule.
+    pub fn fill_defaults(&mut self) {
+        let fill = |resting: &mut usize, first: &Option<Vec<usize>>| {
+            if let Some(first) = first
+                && *resting == 0
+            {
+                *resting = first.len();
+            }
+        };
+        for worm in &mut self.worms {
+            if let Some(GaitSpec::Constructed {
+                resting,
+                first_mode,
+                ..
+            }) = &mut worm.gait
+            {
+                fill(resting, first_mode);
+            }
+            if let Some(ControlSpec::GearSchedule(changes)) = &mut worm.control {
+                for change in changes {
+                    fill(&mut change.resting, &change.first_mode);
+                }
+            }
+        }
+    }
+
     /// The theory of worm `w`: the central equation under kinematic drive,
     /// the reference integrator under a dynamic drive.
     pub fn worm_theory(&self, w: usize, gait: &Arc<Gait>) -> WormTheory {

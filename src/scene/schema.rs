@@ -214,6 +214,20 @@ pub struct PatchSpec {
     pub to: f64,
     /// Its law.
     pub ground: GroundLaw,
+    /// The time window in which the patch holds, `(from: t0, to: t1)`, t1
+    /// exclusive and possibly inf; always if left out.
+    #[serde(default, deserialize_with = "plain_some")]
+    pub during: Option<Window>,
+}
+
+/// A time window [from, to).
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Window {
+    /// Start.
+    pub from: f64,
+    /// End (exclusive; may be inf).
+    pub to: f64,
 }
 
 /// One worm: a straight chain of `points` equal masses.
@@ -234,6 +248,10 @@ pub struct WormSpec {
     /// Which points touch the ground law (the set K).
     #[serde(default)]
     pub spikes: Spikes,
+    /// Spikes that are off for a while: point i touches no ground law for
+    /// t ∈ [from, to) (spec 03 §4.3).
+    #[serde(default)]
+    pub spike_failures: Vec<SpikeFailureSpec>,
     /// Stokes drag k0 on every point (force per speed).
     #[serde(default = "default_zero")]
     pub drag: f64,
@@ -277,13 +295,38 @@ pub enum ControlSpec {
 }
 
 /// One entry of a `GearSchedule`.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, rename = "Gear")]
 pub struct GearChange {
     /// From this time on.
     pub at: f64,
-    /// The new a.
+    /// The new a; may be left out when `first_mode` is given.
+    #[serde(default)]
     pub resting: usize,
+    /// The new gear's A_1 (gaps allowed); default the block {0, …, a − 1}.
+    #[serde(default, deserialize_with = "plain_some")]
+    pub first_mode: Option<Vec<usize>>,
+}
+
+impl GearChange {
+    /// The new gear's A_1.
+    pub fn first_mode(&self) -> Vec<usize> {
+        self.first_mode
+            .clone()
+            .unwrap_or_else(|| (0..self.resting).collect())
+    }
+}
+
+/// One entry of `spike_failures`.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, rename = "SpikeFailure")]
+pub struct SpikeFailureSpec {
+    /// The point (head 0); it must have a spike.
+    pub point: usize,
+    /// Off from this time.
+    pub from: f64,
+    /// Until this time (exclusive; `inf` for good).
+    pub to: f64,
 }
 
 /// The spike set K.
@@ -296,13 +339,16 @@ pub enum Spikes {
     Points(Vec<usize>),
 }
 
-/// Γ_i: one number for every point, or `Loads([Γ_0, …, Γ_n])`.
+/// Γ_i: one number for every point, `Loads([Γ_0, …, Γ_n])`, or the same
+/// Γ(t) on every point as `Schedule(points: [(t, Γ), …], interpolate: ..)`.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Load {
     /// The same Γ on every point.
     Uniform(f64),
     /// Γ_i per point, head first.
     Loads(Vec<f64>),
+    /// The same Γ(t) on every point (spec 03 §4.4's hill: 4.14, 6.31, 8.04).
+    Schedule(ScheduleSpec),
 }
 
 impl Default for Load {
@@ -317,7 +363,7 @@ impl<'de> Deserialize<'de> for Load {
         impl<'de> serde::de::Visitor<'de> for LoadVisitor {
             type Value = Load;
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a number (the same load on every point) or Loads([Γ_0, ..., Γ_n])")
+                f.write_str("a number (the same load on every point), Loads([Γ_0, ..., Γ_n]) or Schedule(points: [(t, Γ), ...], interpolate: Step | Linear)")
             }
             fn visit_f64<E>(self, v: f64) -> Result<Load, E> {
                 Ok(Load::Uniform(v))
@@ -338,6 +384,10 @@ impl<'de> Deserialize<'de> for Load {
                 }
                 Ok(Load::Loads(loads))
             }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<Load, A::Error> {
+                ScheduleSpec::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(Load::Schedule)
+            }
         }
         deserializer.deserialize_any(LoadVisitor)
     }
@@ -349,8 +399,14 @@ impl<'de> Deserialize<'de> for Load {
 pub enum GaitSpec {
     /// The gait construction of spec 01 §4.4.
     Constructed {
-        /// a: number of resting points per step, 1 ≤ a ≤ N − 1.
+        /// a: number of resting points per step, 1 ≤ a ≤ N − 1; may be left
+        /// out when `first_mode` is given (it is then its size).
+        #[serde(default)]
         resting: usize,
+        /// A_1, the resting points of the first step, any a of them, gaps
+        /// allowed (spec 03 §6.2); default the block {0, …, a − 1}.
+        #[serde(default, deserialize_with = "plain_some")]
+        first_mode: Option<Vec<usize>>,
         /// Direction of the resting wave.
         #[serde(default)]
         wave: WaveSpec,

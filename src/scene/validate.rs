@@ -36,16 +36,9 @@ pub fn validate(scene: &Scene) -> Result<(), Issue> {
     validate_ground("terrain.ground", scene.terrain.ground)?;
     for (k, patch) in scene.terrain.patches.iter().enumerate() {
         let at = format!("terrain.patches[{k}]");
-        finite(&format!("{at}.from"), patch.from)?;
-        finite(&format!("{at}.to"), patch.to)?;
-        if patch.to <= patch.from {
-            return Err(Issue::new(
-                format!("{at}.to"),
-                format!(
-                    "must be greater than from = {}, got {}",
-                    patch.from, patch.to
-                ),
-            ));
+        interval(&at, patch.from, patch.to)?;
+        if let Some(window) = patch.during {
+            interval(&format!("{at}.during"), window.from, window.to)?;
         }
         validate_ground(&format!("{at}.ground"), patch.ground)?;
     }
@@ -124,29 +117,37 @@ fn validate_curved(scene: &Scene) -> Result<(), Issue> {
     Ok(())
 }
 
-/// A controller needs a constructed gait under kinematic drive; HILLY
-/// also spikes of finite strength on every point (λ̂ enters (2.93); K = N,
-/// spec 02 §2.1); a schedule increasing times and gears 1..N − 1.
+/// A controller needs a constructed gait; HILLY also the kinematic drive,
+/// block modes and spikes of finite strength on every point (λ̂ enters
+/// (2.93); K = N, spec 02 §2.1); a schedule increasing times and gears
+/// 1..N − 1 (any drive that follows the gait: the kinematic one, or a
+/// visco-elastic actuator that tracks it).
 fn validate_control(
     at: &str,
     worm: &WormSpec,
     control: &ControlSpec,
     terrain: &Terrain,
 ) -> Result<(), Issue> {
-    if !matches!(worm.gait, Some(GaitSpec::Constructed { .. })) {
+    let Some(GaitSpec::Constructed { first_mode, .. }) = &worm.gait else {
         return Err(Issue::new(
             at,
             "a controller changes a constructed gait's gear at cycle ends: the worm needs `gait: Constructed(..)`",
         ));
-    }
-    if worm.drive != Drive::Kinematic {
-        return Err(Issue::new(
-            at,
-            "a controller drives the gait's lengths: the worm needs `drive: Kinematic`",
-        ));
-    }
+    };
     match control {
         ControlSpec::Hilly { .. } => {
+            if first_mode.is_some() {
+                return Err(Issue::new(
+                    at,
+                    "Hilly's gears are block modes {0, …, a − 1}: leave out the gait's first_mode",
+                ));
+            }
+            if worm.drive != Drive::Kinematic {
+                return Err(Issue::new(
+                    at,
+                    "Hilly drives the gait's lengths: the worm needs `drive: Kinematic`",
+                ));
+            }
             let finite = terrain.ground.strength().is_some() && terrain.patches.is_empty();
             if !finite {
                 return Err(Issue::new(
@@ -190,6 +191,10 @@ fn validate_control(
                             change.resting
                         ),
                     ));
+                }
+                if let Some(first) = &change.first_mode {
+                    let field = format!("{here}.first_mode");
+                    validate_first_mode(&field, first, change.resting, worm.points)?;
                 }
             }
         }
@@ -251,6 +256,15 @@ fn validate_worm(at: &str, worm: &WormSpec, scene: &Scene) -> Result<(), Issue> 
                 finite(&format!("{at}.load[{i}]"), *load)?;
             }
         }
+        Load::Schedule(schedule) => {
+            validate_schedule(&field("load"), schedule, finite)?;
+            if worm.drive == Drive::Kinematic {
+                return Err(Issue::new(
+                    field("load"),
+                    "a load Schedule needs a dynamic drive (ViscoElastic or Force): the kinematic drive's theories take constant loads",
+                ));
+            }
+        }
     }
     if let Spikes::Points(points) = &worm.spikes {
         if points.is_empty() {
@@ -278,6 +292,7 @@ fn validate_worm(at: &str, worm: &WormSpec, scene: &Scene) -> Result<(), Issue> 
         }
     }
     validate_drive(&field("drive"), worm, dt)?;
+    validate_failures(&field("spike_failures"), worm)?;
     if let Some(gait) = &worm.gait {
         validate_gait(&field("gait"), worm, gait, dt)?;
     }
@@ -299,6 +314,35 @@ fn validate_worm(at: &str, worm: &WormSpec, scene: &Scene) -> Result<(), Issue> 
                 worm.name
             ),
         ));
+    }
+    Ok(())
+}
+
+/// Spike failures: on points that have a spike, intervals that end after
+/// they start, under a dynamic drive (the kinematic drive's theories take
+/// the spike set as fixed).
+fn validate_failures(at: &str, worm: &WormSpec) -> Result<(), Issue> {
+    let spiked = worm.spike_mask();
+    for (k, failure) in worm.spike_failures.iter().enumerate() {
+        let here = |name: &str| format!("{at}[{k}].{name}");
+        if failure.point >= worm.points || !spiked[failure.point] {
+            let why = if failure.point >= worm.points {
+                format!("points are 0..{}", worm.points - 1)
+            } else {
+                "only points with a spike (see `spikes`) can lose it".to_string()
+            };
+            return Err(Issue::new(
+                here("point"),
+                format!("point {} has no spike to break: {why}", failure.point),
+            ));
+        }
+        interval(&format!("{at}[{k}]"), failure.from, failure.to)?;
+        if worm.drive == Drive::Kinematic {
+            return Err(Issue::new(
+                format!("{at}[{k}]"),
+                "spike failures need a dynamic drive (ViscoElastic or Force): under a Kinematic drive the theory's spike set is fixed",
+            ));
+        }
     }
     Ok(())
 }
@@ -381,10 +425,19 @@ fn validate_drive(at: &str, worm: &WormSpec, dt: f64) -> Result<(), Issue> {
 /// A worm datum that may change in time: finite and not negative, a
 /// schedule's times strictly increasing.
 fn validate_value(at: &str, value: &Value) -> Result<(), Issue> {
-    let schedule = match value {
-        Value::Constant(value) => return non_negative(at, *value),
-        Value::Schedule(schedule) => schedule,
-    };
+    match value {
+        Value::Constant(value) => non_negative(at, *value),
+        Value::Schedule(schedule) => validate_schedule(at, schedule, non_negative),
+    }
+}
+
+/// A schedule: at least one point, times finite and strictly increasing,
+/// each value passing `value_rule`.
+fn validate_schedule(
+    at: &str,
+    schedule: &ScheduleSpec,
+    value_rule: fn(&str, f64) -> Result<(), Issue>,
+) -> Result<(), Issue> {
     if schedule.points.is_empty() {
         return Err(Issue::new(
             format!("{at}.points"),
@@ -393,7 +446,7 @@ fn validate_value(at: &str, value: &Value) -> Result<(), Issue> {
     }
     for (k, &(t, value)) in schedule.points.iter().enumerate() {
         finite(&format!("{at}.points[{k}].t"), t)?;
-        non_negative(&format!("{at}.points[{k}].value"), value)?;
+        value_rule(&format!("{at}.points[{k}].value"), value)?;
         if k > 0 && t <= schedule.points[k - 1].0 {
             return Err(Issue::new(
                 format!("{at}.points[{k}].t"),
@@ -475,11 +528,50 @@ fn validate_sine(at: &str, link: &SineSpec, dt: f64) -> Result<(), Issue> {
     Ok(())
 }
 
+/// A_1: a distinct points of the worm, a = `resting`.
+fn validate_first_mode(
+    at: &str,
+    first: &[usize],
+    resting: usize,
+    points: usize,
+) -> Result<(), Issue> {
+    if let Some((k, z)) = first.iter().enumerate().find(|(_, z)| **z >= points) {
+        return Err(Issue::new(
+            format!("{at}[{k}]"),
+            format!(
+                "point {z} does not exist: the worm has points 0 to {}",
+                points - 1
+            ),
+        ));
+    }
+    if let Some((k, z)) = first
+        .iter()
+        .enumerate()
+        .find(|(k, z)| first[..*k].contains(z))
+    {
+        return Err(Issue::new(
+            format!("{at}[{k}]"),
+            format!("point {z} is listed twice"),
+        ));
+    }
+    if first.len() != resting {
+        return Err(Issue::new(
+            at,
+            format!(
+                "has {} entries but resting is {resting}: A_1 holds a points (leave resting out to take its size)",
+                first.len()
+            ),
+        ));
+    }
+    Ok(())
+}
+
 fn validate_gait(at: &str, worm: &WormSpec, gait: &GaitSpec, dt: f64) -> Result<(), Issue> {
     let field = |name: &str| format!("{at}.{name}");
     match gait {
         GaitSpec::Constructed {
             resting,
+            first_mode,
             amplitude,
             period,
             ..
@@ -488,10 +580,18 @@ fn validate_gait(at: &str, worm: &WormSpec, gait: &GaitSpec, dt: f64) -> Result<
                 return Err(Issue::new(
                     field("resting"),
                     format!(
-                        "must be between 1 and points − 1 = {} (a = N would mean no motion), got {resting}",
-                        worm.points - 1
+                        "must be between 1 and points − 1 = {} (a = N would mean no motion), got {resting}{}",
+                        worm.points - 1,
+                        if first_mode.is_none() {
+                            "; it may be left out only when first_mode is given"
+                        } else {
+                            ""
+                        }
                     ),
                 ));
+            }
+            if let Some(first) = first_mode {
+                validate_first_mode(&field("first_mode"), first, *resting, worm.points)?;
             }
             if !(amplitude.is_finite() && *amplitude > 0.0 && *amplitude < 1.0) {
                 return Err(Issue::new(
@@ -642,6 +742,28 @@ fn validate_ground(at: &str, law: GroundLaw) -> Result<(), Issue> {
             non_negative(&field("forward"), forward)
         }
     }
+}
+
+/// An interval [from, to) at `at` (`from`, `to` its fields): either end
+/// may be infinite on its own side, and it must not be empty.
+fn interval(at: &str, from: f64, to: f64) -> Result<(), Issue> {
+    if from != f64::NEG_INFINITY {
+        finite(&format!("{at}.from"), from)?;
+    }
+    if to != f64::INFINITY {
+        finite(&format!("{at}.to"), to)?;
+    }
+    if to <= from {
+        return Err(Issue::new(
+            format!("{at}.to"),
+            format!(
+                "must be greater than from = {}, got {}",
+                shown(from),
+                shown(to)
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// A finite number of at most [`MAX_MAGNITUDE`].

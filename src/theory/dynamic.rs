@@ -18,7 +18,7 @@ use std::sync::Arc;
 use super::LinkProgram;
 use super::ground::{GroundMap, Slip, slip_of};
 use super::substeps::{FineClock, FineStepper};
-use crate::control::{AdaptiveLaw, FeedbackSample, Scheduled, Tracking};
+use crate::control::{AdaptiveLaw, FeedbackSample, Scheduled, SpikeFailures, Tracking};
 
 /// Sub-steps per drive period: the scheme is first order in its step.
 const SUBSTEPS_PER_PERIOD: f64 = 1e5;
@@ -101,8 +101,20 @@ pub struct DynamicModel {
     pub ground: GroundMap,
     /// Which points touch it (the set K).
     pub contact: Vec<bool>,
+    /// Spikes that are off for a while (spec 03 §4.3).
+    pub failures: SpikeFailures,
+    /// Added to every Γ_i in time (a load Schedule, spec 03 §4.4's hill).
+    pub load_change: Scheduled,
     /// The actuators and their input.
     pub actuators: Actuators,
+}
+
+impl DynamicModel {
+    /// Whether point `i` touches the ground law at `t`: in K, its spike not
+    /// broken.
+    fn touches(&self, i: usize, t: f64) -> bool {
+        self.contact[i] && !self.failures.is_broken(i, t)
+    }
 }
 
 /// Work done over an interval, by kind (the terms of the power balance
@@ -139,6 +151,8 @@ pub struct DynamicTheory {
     forces: Vec<f64>,
     link_forces: Vec<f64>,
     inputs: Vec<f64>,
+    /// The state's time (the clock's only moves by whole advances).
+    now: f64,
     /// Boxed: most dynamic worms have none, and it would double the theory's size.
     tracking: Option<Box<Tracking>>,
 }
@@ -157,6 +171,7 @@ impl DynamicTheory {
             forces: vec![0.0; n],
             link_forces: vec![0.0; n - 1],
             inputs: vec![0.0; n - 1],
+            now: 0.0,
             tracking,
         };
         theory.observe(0.0);
@@ -181,6 +196,13 @@ impl DynamicTheory {
                 }
             }
             (ActuatorInput::Adaptive { .. }, None) => self.inputs.fill(0.0),
+        }
+    }
+
+    /// The gait an adaptive input tracks from now on (a gear change).
+    pub fn set_reference(&mut self, reference: Arc<dyn LinkProgram>) {
+        if let Some(tracking) = &mut self.tracking {
+            tracking.set_reference(reference);
         }
     }
 
@@ -217,7 +239,8 @@ impl FineStepper for DynamicTheory {
     fn resting(&self) -> Vec<bool> {
         (0..self.x.len())
             .map(|i| {
-                let law = self.model.ground.law_of(self.model.contact[i], self.x[i]);
+                let contact = self.model.touches(i, self.now);
+                let law = self.model.ground.law_of(contact, self.x[i], self.now);
                 self.slip[i] == Slip::Resting && law.touches()
             })
             .collect()
@@ -228,8 +251,9 @@ impl FineStepper for DynamicTheory {
     fn substep(&mut self, t: f64, h: f64, impulses: &mut [f64]) {
         self.set_inputs(t, h);
         let m = &self.model;
+        let change = m.load_change.at(t + 0.5 * h);
         for (i, f) in self.forces.iter_mut().enumerate() {
-            *f = -m.drag * self.v[i] - m.loads[i];
+            *f = -m.drag * self.v[i] - m.loads[i] - change;
         }
         for j in 0..self.x.len() - 1 {
             let (l, rate) = (self.x[j] - self.x[j + 1], self.v[j] - self.v[j + 1]);
@@ -241,7 +265,8 @@ impl FineStepper for DynamicTheory {
         let before = self.v.clone();
         for i in 0..self.x.len() {
             let free = self.v[i] + h * self.forces[i] / m.mass;
-            let law = m.ground.law_of(m.contact[i], self.x[i]);
+            let middle = t + 0.5 * h;
+            let law = m.ground.law_of(m.touches(i, middle), self.x[i], middle);
             let (v, g) = law.step_law(self.slip[i]).solve_single(m.mass, free, h);
             self.v[i] = v;
             self.slip[i] = slip_of(v);
@@ -249,13 +274,14 @@ impl FineStepper for DynamicTheory {
             impulses[i] += g * h;
             let mid = 0.5 * (before[i] + self.v[i]);
             self.clock.work.drag += m.drag * before[i] * mid * h;
-            self.clock.work.load += m.loads[i] * mid * h;
+            self.clock.work.load += (m.loads[i] + change) * mid * h;
             self.clock.work.ground -= g * mid * h;
         }
         for (j, mu) in self.link_forces.iter().enumerate() {
             let rate = 0.5 * (before[j] - before[j + 1] + self.v[j] - self.v[j + 1]);
             self.clock.work.actuator -= mu * rate * h;
         }
-        self.observe(t + h);
+        self.now = t + h;
+        self.observe(self.now);
     }
 }

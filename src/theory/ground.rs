@@ -238,10 +238,20 @@ pub struct Patch {
     pub to: f64,
     /// The law on [from, to).
     pub law: GroundLaw,
+    /// The times [t0, t1) in which the patch holds; always if None.
+    pub during: Option<(f64, f64)>,
 }
 
-/// The ground law along x: a default and patches over it (the first patch
-/// containing x wins).
+impl Patch {
+    /// Whether the patch holds at x and t.
+    fn covers(&self, x: f64, t: f64) -> bool {
+        let now = self.during.is_none_or(|(t0, t1)| t0 <= t && t < t1);
+        now && self.from <= x && x < self.to
+    }
+}
+
+/// The ground law along x (and in time): a default and patches over it
+/// (the first patch holding at x and t wins).
 #[derive(Clone, Debug, PartialEq)]
 pub struct GroundMap {
     /// The law where no patch is.
@@ -259,11 +269,11 @@ impl GroundMap {
         }
     }
 
-    /// The law at position x.
-    pub fn law_at(&self, x: f64) -> GroundLaw {
+    /// The law at position x and time t.
+    pub fn law_at(&self, x: f64, t: f64) -> GroundLaw {
         self.patches
             .iter()
-            .find(|p| p.from <= x && x < p.to)
+            .find(|p| p.covers(x, t))
             .map_or(self.default, |p| p.law)
     }
 
@@ -272,10 +282,11 @@ impl GroundMap {
         std::iter::once(self.default).chain(self.patches.iter().map(|p| p.law))
     }
 
-    /// The law a point feels: the map's at x for points in K, none otherwise.
-    pub fn law_of(&self, in_contact: bool, x: f64) -> GroundLaw {
+    /// The law a point feels: the map's at x and t for points in K, none
+    /// otherwise.
+    pub fn law_of(&self, in_contact: bool, x: f64, t: f64) -> GroundLaw {
         if in_contact {
-            self.law_at(x)
+            self.law_at(x, t)
         } else {
             GroundLaw::Frictionless
         }

@@ -39,6 +39,8 @@ pub struct KinematicGroundTheory {
     speed: f64,
     slip: Vec<Slip>,
     kinematics: KinematicState,
+    /// The state's time (the clock's only moves by whole advances).
+    now: f64,
 }
 
 impl KinematicGroundTheory {
@@ -61,6 +63,7 @@ impl KinematicGroundTheory {
             worm,
             ground,
             program,
+            now: 0.0,
         }
     }
 
@@ -110,7 +113,10 @@ impl FineStepper for KinematicGroundTheory {
             .enumerate()
             .map(|(i, &x)| {
                 self.slip[i] == Slip::Resting
-                    && self.ground.law_of(self.worm.spiked[i], x).touches()
+                    && self
+                        .ground
+                        .law_of(self.worm.spiked[i], x, self.now)
+                        .touches()
             })
             .collect()
     }
@@ -125,7 +131,7 @@ impl FineStepper for KinematicGroundTheory {
         let laws: Vec<StepLaw> = (0..n)
             .map(|i| {
                 self.ground
-                    .law_of(self.worm.spiked[i], positions[i])
+                    .law_of(self.worm.spiked[i], positions[i], t0 + 0.5 * h)
                     .step_law(self.slip[i])
             })
             .collect();
@@ -170,6 +176,7 @@ impl FineStepper for KinematicGroundTheory {
         let kinetic = |v: &[f64]| 0.5 * m * v.iter().map(|v| v * v).sum::<f64>();
         step.actuator = step.drag + step.load + step.ground + kinetic(&after) - kinetic(&before);
         self.clock.work.add(step);
+        self.now = t0 + h;
     }
 }
 

@@ -29,13 +29,14 @@ impl WormTheory {
         }
     }
 
-    /// Replaces a kinematic drive's link program from now on (a controller
-    /// changed the gait); dynamic drives follow forces, not programs.
+    /// Replaces the link program from now on (a controller changed the
+    /// gait): the kinematic drive's lengths, or the gait an adaptive input
+    /// tracks (other dynamic drives follow forces, not programs).
     pub fn set_program(&mut self, program: std::sync::Arc<dyn crate::theory::LinkProgram>) {
         match self {
             WormTheory::Kinematic(c) => c.set_program(program),
             WormTheory::Ground(g) => g.set_program(program),
-            WormTheory::Dynamic(_) => {}
+            WormTheory::Dynamic(d) => d.set_reference(program),
         }
     }
 

@@ -32,8 +32,19 @@ struct Run {
     sim: FeedbackHistory,
     /// The reference's loop, every step.
     reference: FeedbackHistory,
-    /// (t, sim x0, reference x0) every sample.
-    heads: Vec<(f64, f64, f64)>,
+    /// Every sample (every 0.01).
+    samples: Vec<Sample>,
+}
+
+/// The points of both sides at one sample.
+struct Sample {
+    t: f64,
+    /// The simulation's x_i.
+    sim: Vec<f64>,
+    /// The simulation's ẋ_i.
+    sim_velocities: Vec<f64>,
+    /// The reference's x_i.
+    reference: Vec<f64>,
 }
 
 /// Every scene in `scenes/adaptive/`, run once (in parallel) for all the
@@ -58,18 +69,23 @@ impl Run {
             .run_to_end()
             .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
         let (sim, reference) = session.tracks[0].feedback.clone().expect("a tracking loop");
-        let heads = session
+        let samples = session
             .recorder
             .samples
             .iter()
-            .map(|(t, row)| (*t, row[0].sim.positions[0], row[0].theory_positions[0]))
+            .map(|(t, row)| Sample {
+                t: *t,
+                sim: row[0].sim.positions.clone(),
+                sim_velocities: row[0].sim.velocities.clone(),
+                reference: row[0].theory_positions.clone(),
+            })
             .collect();
         Self {
             name: file.file_stem().expect("name").to_string_lossy().into(),
             report: session.report(1.0).worms.remove(0),
             sim,
             reference,
-            heads,
+            samples,
         }
     }
 
@@ -80,10 +96,34 @@ impl Run {
             .unwrap_or_else(|| panic!("no scene {name}"))
     }
 
-    /// The reference's x0 at the sample nearest `t`.
+    /// The sample at `t` (the first at or after it).
+    fn at(&self, t: f64) -> &Sample {
+        let k = self.samples.partition_point(|s| s.t < t - 1e-9);
+        &self.samples[k.min(self.samples.len() - 1)]
+    }
+
+    /// The reference's x0 at `t`.
     fn head_at(&self, t: f64) -> f64 {
-        let k = self.heads.partition_point(|h| h.0 < t - 1e-9);
-        self.heads[k.min(self.heads.len() - 1)].2
+        self.at(t).reference[0]
+    }
+
+    /// Point i's mean speed over [from, to]: (sim, reference).
+    fn speed(&self, i: usize, from: f64, to: f64) -> (f64, f64) {
+        let (a, b) = (self.at(from), self.at(to));
+        let span = b.t - a.t;
+        (
+            (b.sim[i] - a.sim[i]) / span,
+            (b.reference[i] - a.reference[i]) / span,
+        )
+    }
+
+    /// The simulation's lowest ẋ_i over [from, to).
+    fn min_velocity(&self, i: usize, from: f64, to: f64) -> f64 {
+        self.samples
+            .iter()
+            .filter(|s| s.t >= from && s.t < to)
+            .map(|s| s.sim_velocities[i])
+            .fold(f64::INFINITY, f64::min)
     }
 }
 
@@ -376,16 +416,19 @@ fn the_reference_reproduces_v8_the_failing_actuator() {
 fn every_adaptive_scene_simulates_its_reference() {
     // The part 4: speeds within 2 %, gain ranges within 3 %, error
     // maxima within ±0.005; measured (the closing note) up to 8e-4, 1.9 %
-    // (the failing actuator; 0.3 % elsewhere) and 1e-4, so the limits are
-    // 2e-3, the 3 % and 1e-3.
-    assert!(runs().len() >= 11, "scenes/adaptive lost files");
+    // (the failing actuator; 0.75 % elsewhere) and 3e-4, so the limits are
+    // 2e-3, the 3 % and 1e-3. Speeds are compared against the
+    // larger of the reference's and the gait's kinematic speed: SLIDY's is
+    // near zero (−0.0052), where a relative error means nothing.
+    assert!(runs().len() >= 22, "scenes/adaptive lost files");
     for run in runs() {
         let (name, w) = (&run.name, &run.report);
-        assert_rel(
-            w.sim.mean_speed,
-            w.theory.mean_speed,
-            2e-3,
-            &format!("{name}: speed"),
+        let scale = w.theory.mean_speed.abs().max(w.theory.kinematic_mean_speed);
+        let speed_error = (w.sim.mean_speed - w.theory.mean_speed).abs() / scale;
+        let (sim_speed, theory_speed) = (w.sim.mean_speed, w.theory.mean_speed);
+        assert!(
+            speed_error <= 2e-3,
+            "{name}: speed {sim_speed} vs {theory_speed}"
         );
         let (sim, reference) = (
             w.sim.adaptive.as_ref().expect("sim loop"),
@@ -461,5 +504,257 @@ fn the_simulation_shows_v15_on_the_inch_worm() {
     for name in ["inchworm_a5_inner", "inchworm_a5_inner_gain250"] {
         let (max, at) = max_error(&Run::named(name).sim, 10.0, 50.0);
         assert!(max < lambda, "{name}: ‖e‖ = {max} at t = {at}");
+    }
+}
+
+#[test]
+fn the_reference_reproduces_v9_the_three_point_worm() {
+    // Spec 03 §10 V9: gait (4.15), ideal spikes, A5 from k(0) = 10.
+    let run = Run::named("worm3_spikes");
+    let reference = &run.reference;
+    let (_, peak) = gain_range(reference, 0.0, 10.0);
+    assert_rel(peak, 247.70, 1e-2, "peak k");
+    for (t, k) in [(3.0, 247.7), (6.0, 183.6), (15.0, 122.6), (50.0, 135.39)] {
+        assert_rel(gain_at(reference, t), k, 1e-2, &format!("k({t})"));
+    }
+    let (lo, hi) = gain_range(reference, 36.0, 50.0);
+    assert_rel(lo, 114.0, 1e-2, "steady min k");
+    assert_rel(hi, 135.4, 1e-2, "steady max k");
+    let (max, at) = max_error(reference, 0.0, 50.0);
+    assert_abs(max, 0.1674, 2e-3, "max ‖e‖");
+    assert_abs(at, 0.64, 0.01, "its time");
+    assert_abs(
+        max_error(reference, 36.0, 50.0).0,
+        0.0590,
+        2e-3,
+        "steady max ‖e‖",
+    );
+    for i in 0..3 {
+        assert_rel(
+            run.speed(i, 36.0, 48.0).1,
+            0.2973,
+            1e-2,
+            &format!("speed of x{i}"),
+        );
+    }
+    for (i, x) in [14.767, 13.758, 13.212].into_iter().enumerate() {
+        assert_rel(run.at(50.0).reference[i], x, 1e-2, &format!("x{i}(50)"));
+    }
+    for (t, x) in [
+        (3.0, 0.854),
+        (6.0, 1.796),
+        (9.0, 2.708),
+        (30.0, 8.952),
+        (48.0, 14.304),
+    ] {
+        assert_rel(run.head_at(t), x, 1e-2, &format!("x0({t})"));
+    }
+}
+
+/// One V11 row: k at `times`, the head's speed over [5, 10], [15, 20],
+/// [25, 30] and x0(30), from the reference, to the spec's 1 %.
+fn check_v11_row(
+    name: &str,
+    times: &[f64],
+    gains: &[f64],
+    speeds: [f64; 3],
+    x30: f64,
+) -> &'static Run {
+    let run = Run::named(name);
+    for (t, k) in times.iter().zip(gains) {
+        assert_rel(
+            gain_at(&run.reference, *t),
+            *k,
+            1e-2,
+            &format!("{name}: k({t})"),
+        );
+    }
+    let windows = [(5.0, 10.0), (15.0, 20.0), (25.0, 30.0)];
+    for ((from, to), v) in windows.into_iter().zip(speeds) {
+        let what = format!("{name}: head speed over [{from}, {to}]");
+        assert_rel(run.speed(0, from, to).1, v, 1e-2, &what);
+    }
+    assert_rel(run.head_at(30.0), x30, 1e-2, &format!("{name}: x0(30)"));
+    run
+}
+
+#[test]
+fn the_reference_reproduces_v11_the_four_point_worm() {
+    // Spec 03 §10 V11 (T = 5, ε = 0.25 assumed, A5 with t_d = 2).
+    let times = [1.0, 2.0, 5.0, 10.0, 20.0, 30.0];
+    let gaits = [
+        (
+            "worm4_gait1",
+            [86.6, 233.8, 287.7, 190.3, 163.1, 163.2],
+            [0.1166, 0.1073, 0.1074],
+            3.221,
+        ),
+        (
+            "worm4_gait2",
+            [96.6, 199.8, 174.8, 104.7, 114.6, 117.8],
+            [0.0864, 0.0849, 0.0851],
+            2.552,
+        ),
+        (
+            "worm4_gait3",
+            [75.6, 178.0, 222.7, 134.0, 139.3, 129.6],
+            [0.0459, 0.0425, 0.0431],
+            1.315,
+        ),
+    ];
+    for (name, gains, speeds, x30) in gaits {
+        check_v11_row(name, &times, &gains, speeds, x30);
+    }
+    let shifts = [
+        (
+            "worm4_gear_shift1",
+            [190.3, 115.3, 122.9],
+            [0.1166, 0.0865, 0.0445],
+            2.420,
+        ),
+        (
+            "worm4_gear_shift2",
+            [190.3, 147.9, 191.7],
+            [0.1166, 0.0861, 0.0460],
+            2.415,
+        ),
+    ];
+    for (name, gains, speeds, x30) in shifts {
+        let run = check_v11_row(name, &times[3..], &gains, speeds, x30);
+        let gears = run
+            .report
+            .theory
+            .control
+            .as_ref()
+            .expect("a schedule")
+            .gears();
+        assert_eq!(gears, "112233", "{name}: gears");
+    }
+}
+
+#[test]
+fn the_exact_coulomb_law_reproduces_v12_where_the_smoothing_does_not_decide() {
+    // Spec 03 §10 V12 (tanh smoothing, A ε_v = 10) against the exact law.
+    // 4.8, 4.9 and 4.13 agree within the spec's 1 %; 4.7 (F0+ = 0) does not:
+    // the smoothed stiction lets the worm slip back until t ≈ 15, the exact
+    // one only at the start, so the head is 0.47 further at t = 15 (the
+    // README gives both).
+    let head = |name: &str, t: f64| Run::named(name).head_at(t);
+    for (name, x) in [
+        ("worm3_sticky_4_8", [4.042, 8.507, 14.329]),
+        ("worm3_slidy_4_9", [-0.107, -0.180, -0.405]),
+    ] {
+        for (t, x) in [15.0, 30.0, 50.0].into_iter().zip(x) {
+            assert_rel(head(name, t), x, 1e-2, &format!("{name}: x0({t})"));
+        }
+    }
+    let run = Run::named("worm3_couly_4_13");
+    assert_rel(
+        run.speed(0, 15.0, 30.0).1,
+        -0.158,
+        1e-2,
+        "4.13: speed on the weak ground",
+    );
+    assert_rel(
+        run.speed(0, 30.0, 42.0).1,
+        0.2951,
+        1e-2,
+        "4.13: speed after it",
+    );
+    assert_rel(run.head_at(30.0), 1.653, 1e-2, "4.13: x0(30)");
+    assert_rel(run.head_at(50.0), 7.419, 1e-2, "4.13: x0(50)");
+    let (lo, hi) = gain_range(&run.reference, 36.0, 50.0);
+    assert_rel(lo, 121.2, 1e-2, "4.13: min k on [36, 50]");
+    assert_rel(hi, 147.3, 1e-2, "4.13: max k on [36, 50]");
+    // 4.7: the same steady state, a smaller early slip than the spec's.
+    let run = Run::named("worm3_sticky_4_7");
+    assert_rel(
+        run.speed(0, 36.0, 48.0).1,
+        0.2978,
+        1e-2,
+        "4.7: steady speed",
+    );
+    let (lo, hi) = gain_range(&run.reference, 36.0, 50.0);
+    assert_rel(lo, 114.0, 1e-2, "4.7: min k on [36, 50]");
+    assert_rel(hi, 135.4, 1e-2, "4.7: max k on [36, 50]");
+    assert_abs(
+        head("worm3_sticky_4_7", 15.0) - 3.604,
+        0.48,
+        0.02,
+        "4.7: x0(15) beyond the spec's",
+    );
+}
+
+#[test]
+fn the_simulation_shows_v15_on_broken_spikes_ground_and_gears() {
+    // A broken middle spike slows the worm and gives negative v1; it
+    // recovers after the repair (speed 0.297 before and after).
+    let run = Run::named("worm3_accident1");
+    let intact = Run::named("worm3_spikes").speed(0, 15.0, 24.0).0;
+    let broken = run.speed(0, 15.0, 24.0).0;
+    assert!(
+        broken < 0.6 * intact,
+        "speed with a broken spike {broken} vs {intact}"
+    );
+    let v1 = run.min_velocity(1, 15.0, 25.0);
+    assert!(v1 < -0.5, "v1 while broken: {v1}");
+    assert_rel(
+        run.speed(0, 27.0, 48.0).0,
+        0.2972,
+        1e-2,
+        "speed after the repair",
+    );
+    // Two broken spikes stop the head, and every point over [36, 48].
+    let run = Run::named("worm3_accident2");
+    assert!(
+        run.speed(0, 27.0, 48.0).0.abs() < 1e-3,
+        "the head after t = 25"
+    );
+    for i in 0..3 {
+        let v = run.speed(i, 36.0, 48.0).0;
+        assert!(v.abs() < 1e-3, "point {i} over [36, 48]: {v}");
+    }
+    // SLIDY does not locomote; COULY (14, 3, 0, 1) runs backward; COULY
+    // (16, 3, 5, 1) behaves like SPIKY (within 2 % of its speed).
+    let speed = |name: &str| Run::named(name).report.sim.mean_speed;
+    let spiky = speed("worm3_spikes");
+    assert!(speed("worm3_slidy_4_9").abs() < 0.02 * spiky, "SLIDY");
+    assert!(speed("worm3_couly_4_10") < -0.1, "COULY (14, 3, 0, 1)");
+    assert_rel(
+        speed("worm3_couly_4_12"),
+        spiky,
+        2e-2,
+        "COULY (16, 3, 5, 1) vs SPIKY",
+    );
+    // The 4-point worm's speed falls as a grows.
+    let speeds: Vec<f64> = ["worm4_gait1", "worm4_gait2", "worm4_gait3"]
+        .iter()
+        .map(|name| speed(name))
+        .collect();
+    assert!(
+        speeds.windows(2).all(|p| p[0] > p[1]),
+        "speeds by a: {speeds:?}"
+    );
+    // On the hill gear shift the speeds stay (3.5 %) and k grows.
+    let (flat, hill) = (
+        Run::named("worm4_gear_shift1"),
+        Run::named("worm4_gear_shift2"),
+    );
+    for (from, to) in [(15.0, 20.0), (25.0, 30.0)] {
+        let what = format!("hill speed over [{from}, {to}]");
+        assert_rel(
+            hill.speed(0, from, to).0,
+            flat.speed(0, from, to).0,
+            3.5e-2,
+            &what,
+        );
+        let (flat_k, hill_k) = (
+            gain_range(&flat.sim, from, to),
+            gain_range(&hill.sim, from, to),
+        );
+        assert!(
+            hill_k.1 > flat_k.1 * 1.2,
+            "k over [{from}, {to}]: {hill_k:?} vs {flat_k:?}"
+        );
     }
 }

@@ -74,6 +74,8 @@ fn the_reference_integrator_reproduces_the_v13_closed_forms() {
         loads: vec![0.0; 3],
         ground: GroundMap::uniform(GroundLaw::Ratchet),
         contact: vec![true; 3],
+        failures: Default::default(),
+        load_change: Scheduled::Constant(0.0),
         actuators: Actuators {
             stiffness: Scheduled::Constant(0.0),
             damping: Scheduled::Constant(0.0),

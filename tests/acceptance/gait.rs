@@ -56,7 +56,7 @@ fn schedule_rests_the_wave_block_in_the_middle_of_every_step() {
         for k in 0..7 {
             let t = (k as f64 + 0.5) / 7.0;
             let state = KinematicState::at(&gait, &[true; 7], t);
-            assert_eq!(state.resting, gait.mode(k, wave), "{wave:?} step {}", k + 1);
+            assert_eq!(state.resting, gait.mode(k), "{wave:?} step {}", k + 1);
         }
     }
 }
@@ -130,5 +130,46 @@ fn rates_and_accelerations_are_the_derivatives_of_the_lengths() {
                 assert_abs(mid.accel, (b.rate - a.rate) / (2.0 * h), 1e-4, "accel");
             }
         }
+    }
+}
+
+#[test]
+fn a_first_mode_with_gaps_reproduces_program_2() {
+    // Spec 03 §6.2: n = 5, a = 3, A_1 = [0, 1, 3], rear → head, T = 1, the
+    // symbolic unit speed (stroke 1/N per step): the modes [0,1,3] → [5,0,2]
+    // → [4,5,1] → …, and X(3.5) = (1.6667, 0.6667, −0.1667, −1.1667,
+    // −2.1667, −3.3333) from X_i(0) = −i. The D2 bumps move each point by
+    // exactly its symbolic step over a gait step, so at 3.5 T (a step end)
+    // the positions are the step functions'.
+    let text = "(name: \"program 2\", duration: 3.5, worms: [(name: \"w\", points: 6, mass: 1.0,
+        rest_length: 1.0, load: 1000.0, gait: Constructed(first_mode: [0, 1, 3],
+        wave: TailToHead, amplitude: 0.16666666666666666, period: 1.0))])";
+    let scene = vermis::scene::Scene::parse(text, std::path::Path::new("program2.ron"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let gait = std::sync::Arc::new(scene.worms[0].gait());
+    let vermis::gait::Gait::Constructed(constructed) = gait.as_ref() else {
+        panic!("a constructed gait");
+    };
+    let modes: Vec<Vec<usize>> = (0..3)
+        .map(|k| {
+            let mode = constructed.mode(k);
+            (0..6).filter(|&i| mode[i]).collect()
+        })
+        .collect();
+    assert_eq!(modes, [vec![0, 1, 3], vec![0, 2, 5], vec![1, 4, 5]]);
+    let mut theory = scene.worm_theory(0, &gait);
+    for _ in 0..3500 {
+        theory.advance(1e-3);
+    }
+    let expected = [
+        5.0 / 3.0,
+        2.0 / 3.0,
+        -1.0 / 6.0,
+        -7.0 / 6.0,
+        -13.0 / 6.0,
+        -10.0 / 3.0,
+    ];
+    for (i, (x, want)) in theory.positions().iter().zip(expected).enumerate() {
+        assert_abs(*x, want, 1e-6, &format!("X{i}(3.5)"));
     }
 }

@@ -67,7 +67,63 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
 }
 
 /// (file, line, column, field, words the reason must contain).
-const MALFORMED: [(&str, usize, usize, &str, &str); 82] = [
+const MALFORMED: [(&str, usize, usize, &str, &str); 90] = [
+    (
+        "failure_of_missing_point",
+        12,
+        27,
+        "worms[0].spike_failures[0].point",
+        "point 3 has no spike to break",
+    ),
+    (
+        "failure_without_spike",
+        13,
+        27,
+        "worms[0].spike_failures[0].point",
+        "only points with a spike",
+    ),
+    (
+        "failure_ends_before_start",
+        12,
+        49,
+        "worms[0].spike_failures[0].to",
+        "must be greater than from = 25, got 15",
+    ),
+    (
+        "failure_on_kinematic",
+        12,
+        26,
+        "worms[0].spike_failures[0]",
+        "spike failures need a dynamic drive",
+    ),
+    (
+        "patch_window_reversed",
+        4,
+        68,
+        "terrain.patches[0].during.to",
+        "must be greater than from = 30, got 15",
+    ),
+    (
+        "first_mode_twice",
+        10,
+        43,
+        "worms[0].gait.first_mode[1]",
+        "point 1 is listed twice",
+    ),
+    (
+        "first_mode_size",
+        10,
+        39,
+        "worms[0].gait.first_mode",
+        "has 1 entries but resting is 2",
+    ),
+    (
+        "load_schedule_on_kinematic",
+        9,
+        9,
+        "worms[0].load",
+        "a load Schedule needs a dynamic drive",
+    ),
     (
         "adaptive_tolerance_zero",
         11,
