@@ -15,6 +15,8 @@
 //!   gait-step length for all, T = N/7).
 //! - `soliton_cells`: the earthworm of Example 2.32 with 8–1000 cells: the
 //!   whole session step against its drive + rapier step alone.
+//! - `adaptive`: the inch-worm's step under λ-tracking against the same
+//!   worm under its open-loop mimicking input (session, and world alone).
 
 use std::hint::black_box;
 use std::path::Path;
@@ -305,8 +307,53 @@ fn herd(c: &mut Criterion) {
     group.finish();
 }
 
+/// The inch-worm of spec 03 §4.1 on its visco-elastic actuator, driven by
+/// `input` (its gait's mimicking input or an adaptive controller).
+fn inchworm(input: &str) -> Scene {
+    let duration = 0.5 * vermis::scene::limits::MAX_STEPS * 1e-3;
+    let text = format!(
+        "(name: \"inchworm\", duration: {duration}, output: (sample_every: {}),
+          worms: [(name: \"w\", points: 2, mass: 1.0, rest_length: 1.0, load: 1.2336,
+            gait: Inchworm(amplitude: 0.25, omega: 3.141592653589793),
+            drive: ViscoElastic(stiffness: 9.869604401089358, damping: 6.283185307179586, input: {input}))])",
+        duration / 1e3
+    );
+    Scene::parse(&text, Path::new("bench.ron")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// What the λ-tracking controller adds to a step (issue 12's ≤ 10 %): the
+/// inch-worm under its adaptive input against the same worm under the
+/// open-loop mimicking input, as the whole session step (the reference
+/// runs its own loop every sub-step) and as the rapier world's part alone
+/// (drive, step, measurement and the loop's observation).
+fn adaptive(c: &mut Criterion) {
+    let mimic = "Mimic";
+    let tracking = "Adaptive(adaptor: A5, gamma: 500.0, delta: 0.2, hold: 1.0, tolerance: 0.02, inner: 0.015, gain: 250.0)";
+    let mut group = c.benchmark_group("adaptive_inchworm_session");
+    for (name, input) in [("mimic", mimic), ("adaptive", tracking)] {
+        let mut session = warmed_up(inchworm(input));
+        group.bench_function(name, |b| b.iter(|| session.advance()));
+    }
+    group.finish();
+    let mut group = c.benchmark_group("adaptive_inchworm_world");
+    for (name, input) in [("mimic", mimic), ("adaptive", tracking)] {
+        let mut world = warmed_up(inchworm(input)).world;
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                world.apply_drives();
+                world.step();
+                let mut m = world.measure(0);
+                world.observe(0, &mut m);
+                black_box(m)
+            })
+        });
+    }
+    group.finish();
+}
+
 criterion_group!(
     benches,
+    adaptive,
     herd,
     overhead,
     ratchet,

@@ -75,9 +75,9 @@ impl AdaptiveLaw {
         }
         let antiderivative = |d: f64| match self.adaptor {
             Adaptor::A1 => d.powi(3) / 3.0,
-            Adaptor::A2 => 2.0 / 3.0 * d.powf(1.5),
+            Adaptor::A2 => 2.0 / 3.0 * d * d.sqrt(),
             _ if d0.max(d1) > 1.0 => d.powi(3) / 3.0,
-            _ => 2.0 / 3.0 * d.powf(1.5),
+            _ => 2.0 / 3.0 * d * d.sqrt(),
         };
         (antiderivative(d1) - antiderivative(d0)) / (d1 - d0)
     }
@@ -163,6 +163,12 @@ impl AdaptiveGain {
             cuts[1] = at(1.0);
         }
         cuts[2] = self.entered + self.law.hold;
+        if cuts.iter().all(|&cut| cut <= t0 || cut >= t1) {
+            // No branch changes inside: one piece (the reference's usual
+            // sub-step, which this keeps cheap).
+            self.piece(t0, t1, n0, n1);
+            return;
+        }
         cuts.sort_by(f64::total_cmp);
         let norm_at = |t: f64| n0 + (n1 - n0) * (t - t0) / (t1 - t0);
         let mut from = t0;
