@@ -12,16 +12,19 @@
 //!   shows its error and the last good scene keeps running.
 //! - [`view`]: camera (follow, zoom, pan) and the drawing of terrain, worm,
 //!   ghost worm and centre of mass.
-//! - [`panel`]: the side panel: scene picker, editor, play controls, status.
-//! - [`plots`]: the live plots.
+//! - [`panel`]: the side panel: scene picker, editor (with [`controller_form`]
+//!   for an adaptive input), play controls, status.
+//! - [`plots`]: the live plots; [`tracking_plots`] those of a λ-tracking worm.
 //! - [`controls`]: keyboard, restarts, export, and the `--screenshot` mode.
 //!
 //! [`Session`]: crate::session::Session
 
+pub mod controller_form;
 pub mod controls;
 pub mod panel;
 pub mod plots;
 pub mod scene_asset;
+pub mod tracking_plots;
 pub mod view;
 
 use std::path::PathBuf;

@@ -8,11 +8,13 @@ use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
 
 use super::AppState;
+use super::controller_form;
 use super::controls::{Export, Restart, SHORTCUTS, StepOnce};
 use super::scene_asset::WatchedScene;
+use crate::control::AdaptiveLaw;
 use crate::plugin::Simulation;
 use crate::scene::validate::validate;
-use crate::scene::{GaitSpec, GroundLaw, Load, Scene, WaveSpec, WormSpec};
+use crate::scene::{Drive, GaitSpec, GroundLaw, Input, Load, Scene, WaveSpec, WormSpec};
 
 /// The editable fields of the first worm.
 #[derive(Clone, Debug, PartialEq)]
@@ -29,6 +31,8 @@ pub struct EditForm {
     pub ground: GroundLaw,
     /// Constructed gaits only: a, wave, ε, T.
     pub constructed: Option<(usize, bool, f64, f64)>,
+    /// An adaptive input's controller data.
+    pub adaptive: Option<AdaptiveLaw>,
 }
 
 /// The worm's Γ at t = 0, averaged over its points: what the form shows.
@@ -59,6 +63,7 @@ impl EditForm {
             load,
             ground: scene.terrain.ground,
             constructed,
+            adaptive: worm.adaptive_law(),
         }
     }
 
@@ -93,6 +98,11 @@ impl EditForm {
             };
             *eps = amplitude;
             *t = period;
+        }
+        if let (Some(law), Drive::ViscoElastic { input, .. }) =
+            (self.adaptive, &mut scene.worms[0].drive)
+        {
+            *input = Input::from(law);
         }
         validate(&scene).map_err(|issue| format!("{}: {}", issue.field, issue.reason))?;
         Ok(scene)
@@ -320,7 +330,7 @@ fn editor(ui: &mut egui::Ui, state: &mut AppState, restart: &mut MessageWriter<R
             ui.add(egui::DragValue::new(a).range(1..=63));
             ui.end_row();
             ui.label("wave");
-            ui.checkbox(reversed, "tail → head");
+            ui.checkbox(reversed, "tail to head");
             ui.end_row();
             ui.label("amplitude ε");
             ui.add(
@@ -353,6 +363,9 @@ fn editor(ui: &mut egui::Ui, state: &mut AppState, restart: &mut MessageWriter<R
         ui.label("ground");
         ground_picker(ui, &mut form.ground);
         ui.end_row();
+        if let Some(law) = &mut form.adaptive {
+            controller_form::rows(law, ui);
+        }
     });
     if ui.button("apply and restart").clicked() {
         match state.edit.apply_to(&state.scene) {

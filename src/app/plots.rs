@@ -8,6 +8,7 @@
 use bevy_egui::egui;
 use egui_plot::{FilledArea, HLine, Legend, Line, LineStyle, Plot, PlotPoints};
 
+use super::tracking_plots::{self, TrackingContext};
 use crate::plugin::Simulation;
 use crate::report::recorder::WormSample;
 
@@ -34,7 +35,15 @@ pub fn bottom_panel(viewport: &mut egui::Ui, sim: &Simulation) {
                 session.world.worms.first().map(|w| w.gait.as_ref()),
                 Some(crate::gait::Gait::Soliton(_))
             );
+            let tracking = tracking_context(sim);
             ui.columns(4, |columns| {
+                if let Some(context) = &tracking {
+                    positions(&mut columns[0], &shown);
+                    tracking_plots::error_plot(&mut columns[1], &shown, context);
+                    tracking_plots::gain_plot(&mut columns[2], &shown, context);
+                    tracking_plots::input_plot(&mut columns[3], &shown, context);
+                    return;
+                }
                 if strain_wave {
                     let spiked = &session.tracks[0].setup().spiked;
                     space_time(&mut columns[0], &shown, spiked);
@@ -46,6 +55,18 @@ pub fn bottom_panel(viewport: &mut egui::Ui, sim: &Simulation) {
                 spike_forces(&mut columns[3], &shown);
             });
         });
+}
+
+/// The first worm's λ-tracking data, if it has an adaptive input.
+fn tracking_context(sim: &Simulation) -> Option<TrackingContext> {
+    let session = sim.session();
+    let spec = session.scene.worms.first()?;
+    let model = spec.model(&session.scene.physics, &session.scene.terrain);
+    Some(TrackingContext {
+        law: spec.adaptive_law()?,
+        mimic: spec.mimic(&session.world.worms[0].gait, &model),
+        events: spec.events(&session.scene.terrain),
+    })
 }
 
 fn series(

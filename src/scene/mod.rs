@@ -11,6 +11,7 @@
 pub mod builder;
 pub mod control;
 pub mod error;
+pub mod events;
 pub mod limits;
 pub mod locate;
 pub mod model;

@@ -41,6 +41,35 @@ impl ScheduleSpec {
     }
 }
 
+/// The adaptors' names in the scene and in the controller.
+const ADAPTORS: [(AdaptorSpec, Adaptor); 5] = [
+    (AdaptorSpec::A1, Adaptor::A1),
+    (AdaptorSpec::A2, Adaptor::A2),
+    (AdaptorSpec::A3, Adaptor::A3),
+    (AdaptorSpec::A4, Adaptor::A4),
+    (AdaptorSpec::A5, Adaptor::A5),
+];
+
+impl From<AdaptiveLaw> for Input {
+    /// The `Adaptive(..)` input that has `law` (an edited one, in the app).
+    fn from(law: AdaptiveLaw) -> Self {
+        let adaptor = ADAPTORS
+            .iter()
+            .find(|(_, a)| *a == law.adaptor)
+            .map_or(AdaptorSpec::A5, |(s, _)| *s);
+        Input::Adaptive {
+            adaptor,
+            gamma: law.gamma,
+            delta: law.delta,
+            hold: law.hold,
+            tolerance: law.tolerance,
+            inner: Some(law.inner),
+            kappa: law.kappa,
+            gain: law.initial_gain,
+        }
+    }
+}
+
 impl Input {
     /// The controller's law, for an `Adaptive` input (`inner` defaults to
     /// the tolerance).
@@ -59,13 +88,10 @@ impl Input {
             return None;
         };
         Some(AdaptiveLaw {
-            adaptor: match adaptor {
-                AdaptorSpec::A1 => Adaptor::A1,
-                AdaptorSpec::A2 => Adaptor::A2,
-                AdaptorSpec::A3 => Adaptor::A3,
-                AdaptorSpec::A4 => Adaptor::A4,
-                AdaptorSpec::A5 => Adaptor::A5,
-            },
+            adaptor: ADAPTORS
+                .iter()
+                .find(|(spec, _)| *spec == adaptor)
+                .map_or(Adaptor::A5, |(_, a)| *a),
             gamma,
             delta,
             hold,

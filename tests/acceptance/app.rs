@@ -46,22 +46,27 @@ impl Picture {
     }
 }
 
-#[test]
-fn the_app_shows_worm_panel_and_plots_under_xvfb() {
+/// The app's window on `scene` after `after` simulated seconds.
+fn screenshot(scene: &str, after: &str) -> Picture {
     let out = tempfile::tempdir().expect("temp dir");
     let shot = out.path().join("app.png");
     let runtime = tempfile::tempdir().expect("runtime dir");
     let result = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1280x720x24", env!("CARGO_BIN_EXE_vermis"), "app", "scenes/gait_n7_a4.ron"])
-        // t = 2.5 is mid-step (17.5 steps of T/7): resting and sliding points both show.
-        .args(["--screenshot", shot.to_str().expect("utf-8"), "--after", "2.5"])
+        .args(["-a", "-s", "-screen 0 1280x720x24", env!("CARGO_BIN_EXE_vermis"), "app", scene])
+        .args(["--screenshot", shot.to_str().expect("utf-8"), "--after", after])
         .env("XDG_RUNTIME_DIR", runtime.path())
         .env("WGPU_BACKEND", "vulkan")
         .output()
         .expect("xvfb-run must be installed (apt-get install xvfb xauth mesa-vulkan-drivers libvulkan1, as .ci/run does)");
     let log = String::from_utf8_lossy(&result.stderr);
     assert!(result.status.success(), "the app failed:\n{log}");
-    let picture = Picture::load(&shot);
+    Picture::load(&shot)
+}
+
+#[test]
+fn the_app_shows_worm_panel_and_plots_under_xvfb() {
+    // t = 2.5 is mid-step (17.5 steps of T/7): resting and sliding points both show.
+    let picture = screenshot("scenes/gait_n7_a4.ron", "2.5");
     assert_eq!(
         (picture.width, picture.rgb.len() / 3 / picture.width),
         (1280, 720)
@@ -90,4 +95,47 @@ fn the_app_shows_worm_panel_and_plots_under_xvfb() {
     // And the sky above the worm is empty: the counts above are not noise.
     let sky = picture.count((0, 950), (0, 120), |[r, g, b]| r.max(g).max(b) > 100);
     assert!(sky < 100, "the empty world view has {sky} bright pixels");
+}
+
+#[test]
+fn the_panel_edits_the_adaptive_controller_and_refuses_what_a_file_would() {
+    use vermis::app::panel::EditForm;
+    let scene = vermis::scene::Scene::load(Path::new("scenes/adaptive/inchworm_a5.ron"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let mut form = EditForm::from_scene(&scene);
+    let adaptive = form.adaptive.as_mut().expect("the controller's fields");
+    assert_eq!(
+        (adaptive.gamma, adaptive.tolerance, adaptive.inner),
+        (500.0, 0.02, 0.02)
+    );
+    adaptive.gamma = 100.0;
+    adaptive.inner = 0.015;
+    let edited = form.apply_to(&scene).expect("a valid edit");
+    let law = edited.worms[0].adaptive_law().expect("still adaptive");
+    assert_eq!((law.gamma, law.inner, law.delta), (100.0, 0.015, 0.2));
+    form.adaptive.as_mut().expect("fields").inner = 0.03;
+    let refused = form.apply_to(&scene).expect_err("ε > λ");
+    assert!(refused.contains("drive.input.inner"), "{refused}");
+}
+
+#[test]
+fn the_app_plots_a_tracking_worm_with_its_tube_and_its_failures() {
+    // The failing actuator at t = 34: the error plot (second column) shows
+    // the λ line (light green) and the inner ε line, and the gain and
+    // input plots mark the damper's end at t = 30 (orange-red).
+    let picture = screenshot("scenes/adaptive/inchworm_failing_actuator.ron", "34");
+    let column = |k: usize| (320 * k, 320 * (k + 1));
+    let plots = (490, 720);
+    let tube = picture.count(column(1), plots, |[r, g, b]| {
+        g > 200 && (110..180).contains(&r) && (110..180).contains(&b)
+    });
+    // Measured: 167 tube pixels, 79–122 mark pixels per column; the
+    // thresholds are half.
+    assert!(tube > 80, "λ and ε lines: {tube} light-green pixels");
+    for k in 1..4 {
+        let marks = picture.count(column(k), plots, |[r, g, b]| {
+            r > 230 && (90..150).contains(&g) && (60..120).contains(&b)
+        });
+        assert!(marks > 40, "column {k}: the t = 30 mark has {marks} pixels");
+    }
 }
