@@ -84,6 +84,33 @@ impl Scheduled {
         }
     }
 
+    /// Its mean over [from, to] (`from` < `to`): what a fixed step of that
+    /// span must apply for the right impulse when the value jumps or bends
+    /// inside it (exact: the schedule is piecewise constant or linear).
+    pub fn mean_over(&self, from: f64, to: f64) -> f64 {
+        let (points, interpolate) = match self {
+            Scheduled::Constant(value) => return *value,
+            Scheduled::Points {
+                points,
+                interpolate,
+            } => (points, *interpolate),
+        };
+        let inside = points.iter().map(|p| p.0).filter(|&t| from < t && t < to);
+        let cuts: Vec<f64> = std::iter::once(from).chain(inside).chain([to]).collect();
+        let integral: f64 = cuts
+            .windows(2)
+            .map(|piece| {
+                let (u, v) = (piece[0], piece[1]);
+                let value = match interpolate {
+                    Interpolate::Step => self.at(u),
+                    Interpolate::Linear => 0.5 * (self.at(u) + self.at(v)),
+                };
+                value * (v - u)
+            })
+            .sum();
+        integral / (to - from)
+    }
+
     /// The largest value it takes.
     pub fn max(&self) -> f64 {
         match self {

@@ -62,7 +62,8 @@ pub struct Feedback<'a> {
 }
 
 /// Sets each link's force-based motor for the coming step: the spring c and
-/// damper k00 at the step's middle (they may fail in time, spec 03 §4.2)
+/// damper k00 averaged over the step (they may fail in time, spec 03 §4.2,
+/// and a change inside a step then weighs by its share of it)
 /// and, under λ-tracking, the feedback u = k (e + κ ė) folded into the same
 /// implicit spring-damper. Rapier's motor applies
 /// K (P − l) + D V' − D l̇ at the end of the step, with its target velocity
@@ -87,8 +88,9 @@ pub fn drive_actuators(
     if !actuators.is_visco_elastic() && feedback.is_none() {
         return;
     }
-    let c = actuators.stiffness.at(middle);
-    let damping = actuators.damping.at(middle);
+    let (from, to) = (middle - 0.5 * dt, middle + 0.5 * dt);
+    let c = actuators.stiffness.mean_over(from, to);
+    let damping = actuators.damping.mean_over(from, to);
     let l0 = actuators.rest_length;
     let mut program = Vec::new();
     let (k, kappa) = match &feedback {

@@ -266,7 +266,7 @@ impl PhysicsWorld {
                 .collect();
             ImpressedForces {
                 loads: &worm.loads,
-                load_change: worm.load_change.at(middle),
+                load_change: worm.load_change.mean_over(t_next - self.dt, t_next),
                 inputs: &worm.inputs,
                 tangents: &tangents,
             }

@@ -447,6 +447,7 @@ impl WormSpec {
                 failures: self.failures(),
                 loads: model.loads,
                 load_change: self.load_change(),
+                changes: self.events(&scene.terrain).iter().map(|e| e.t).collect(),
                 actuators,
             }),
         }

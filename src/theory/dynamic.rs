@@ -105,6 +105,10 @@ pub struct DynamicModel {
     pub failures: SpikeFailures,
     /// Added to every Γ_i in time (a load Schedule, spec 03 §4.4's hill).
     pub load_change: Scheduled,
+    /// The instants at which a datum changes (a spike breaks, a schedule
+    /// jumps or bends, a patch comes or goes), sorted: a sub-step that
+    /// contains one is split there, so the change takes effect exactly then.
+    pub changes: Vec<f64>,
     /// The actuators and their input.
     pub actuators: Actuators,
 }
@@ -114,6 +118,15 @@ impl DynamicModel {
     /// broken.
     fn touches(&self, i: usize, t: f64) -> bool {
         self.contact[i] && !self.failures.is_broken(i, t)
+    }
+
+    /// The first change strictly inside (t, t + h), if any.
+    fn change_within(&self, t: f64, h: f64) -> Option<f64> {
+        let next = self.changes.partition_point(|&c| c <= t);
+        self.changes
+            .get(next)
+            .copied()
+            .filter(|&c| c < t + h * (1.0 - 1e-9))
     }
 }
 
@@ -246,9 +259,22 @@ impl FineStepper for DynamicTheory {
             .collect()
     }
 
-    /// One step of spec 02 §7: forces at the start state (input u at the
-    /// midpoint), then each point's ground force from its law's bounds.
+    /// One sub-step, cut where a datum changes inside it.
     fn substep(&mut self, t: f64, h: f64, impulses: &mut [f64]) {
+        let (mut from, end) = (t, t + h);
+        while let Some(change) = self.model.change_within(from, end - from) {
+            self.piece(from, change - from, impulses);
+            from = change;
+        }
+        self.piece(from, end - from, impulses);
+    }
+}
+
+impl DynamicTheory {
+    /// One step of spec 02 §7 over [t, t + h], in which no datum changes:
+    /// forces at the start state (input u at the midpoint), then each
+    /// point's ground force from its law's bounds.
+    fn piece(&mut self, t: f64, h: f64, impulses: &mut [f64]) {
         self.set_inputs(t, h);
         let m = &self.model;
         let change = m.load_change.at(t + 0.5 * h);

@@ -10,7 +10,7 @@ use std::path::Path;
 use std::sync::OnceLock;
 
 use rayon::prelude::*;
-use vermis::control::{AdaptiveGain, AdaptiveLaw, Adaptor};
+use vermis::control::{AdaptiveGain, AdaptiveLaw, Adaptor, Scheduled};
 use vermis::report::WormReport;
 use vermis::report::feedback::FeedbackHistory;
 use vermis::scene::Scene;
@@ -220,6 +220,23 @@ fn u_mimic_takes_the_v1_values() {
         (1.0 + 1e-9, 1.2338),
     ] {
         assert_abs(mimic.at(0, t), expected, 1e-4, &format!("u_mimic({t})"));
+    }
+    // Without the spring (and the damper): −m l̈ − Γ sign(l̇) (Exercise
+    // 4.3) spans ±3.7010; without the spring alone ±6.7509.
+    for (damping, extreme) in [(0.0, 3.7010), (2.0 * std::f64::consts::PI, 6.7509)] {
+        let failed = vermis::gait::MimicInput {
+            stiffness: Scheduled::Constant(0.0),
+            damping: Scheduled::Constant(damping),
+            ..spec.mimic(&gait, &model).expect("an inch-worm")
+        };
+        let values: Vec<f64> = (1..2000).map(|k| failed.at(0, k as f64 * 1e-3)).collect();
+        let (lo, hi) = values
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), u| {
+                (lo.min(*u), hi.max(*u))
+            });
+        assert_abs(lo, -extreme, 1e-3, &format!("min u_mimic, k00 = {damping}"));
+        assert_abs(hi, extreme, 1e-3, &format!("max u_mimic, k00 = {damping}"));
     }
 }
 

@@ -76,6 +76,7 @@ fn the_reference_integrator_reproduces_the_v13_closed_forms() {
         contact: vec![true; 3],
         failures: Default::default(),
         load_change: Scheduled::Constant(0.0),
+        changes: Vec::new(),
         actuators: Actuators {
             stiffness: Scheduled::Constant(0.0),
             damping: Scheduled::Constant(0.0),
@@ -385,5 +386,49 @@ fn breakable_spikes_need_the_converged_load_share_of_96_pgs_iterations() {
         w.sim.mean_speed < -20.0,
         "16 iterations: {}",
         w.sim.mean_speed
+    );
+}
+
+#[test]
+fn reference_and_simulation_change_their_data_at_the_exact_instant() {
+    // Two free points on frictionless ground, pushed apart and together by
+    // a link force; a load of 1 on each switched on at τ, off the sub-step
+    // grid (sub-steps of T/10⁵ = 1e-5). The internal force cancels, so the
+    // centre's speed at t = 1 is −(1 − τ)/m: exact only if the change is
+    // taken at τ itself: a change at the middle of the sub-step [0.5,
+    // 0.50001] would add the load over all of it, 3.7e-6 too much; the
+    // rounding of 10⁵ sub-steps is 2e-12.
+    let tau = 0.500_003_7;
+    let text = format!(
+        "(name: \"switch\", duration: 2.0, terrain: (ground: Frictionless),
+          worms: [(name: \"w\", points: 2, mass: 1.0, rest_length: 1.0,
+            load: Schedule(points: [(0.0, 0.0), ({tau}, 1.0)], interpolate: Step),
+            drive: Force(links: [Sine(mean: 0.0, amplitude: 1.0, period: 1.0)]))])"
+    );
+    let scene = scene(&text);
+    let gait = Arc::new(scene.worms[0].gait());
+    let mut theory = scene.worm_theory(0, &gait);
+    for _ in 0..1000 {
+        theory.advance(1e-3);
+    }
+    let v = theory.velocities();
+    let centre = 0.5 * (v[0] + v[1]);
+    assert!(
+        (centre + (1.0 - tau)).abs() < 1e-10,
+        "centre speed {centre} vs {}",
+        -(1.0 - tau)
+    );
+    // Rapier's fixed step cannot be cut: the step that holds τ applies the
+    // load averaged over it, which gives the same impulse.
+    let mut session = Session::new(scene);
+    for _ in 0..1000 {
+        session.advance();
+    }
+    let v = &session.latest[0].velocities;
+    let centre = 0.5 * (v[0] + v[1]);
+    assert!(
+        (centre + (1.0 - tau)).abs() < 1e-10,
+        "simulated centre speed {centre} vs {}",
+        -(1.0 - tau)
     );
 }
