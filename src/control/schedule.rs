@@ -61,14 +61,22 @@ pub enum Scheduled {
 }
 
 impl Scheduled {
-    /// The value at `t`.
-    pub fn at(&self, t: f64) -> f64 {
-        let (points, interpolate) = match self {
-            Scheduled::Constant(value) => return *value,
+    /// The points and their interpolation, or the constant value.
+    fn points(&self) -> Result<(&[(f64, f64)], Interpolate), f64> {
+        match self {
+            Scheduled::Constant(value) => Err(*value),
             Scheduled::Points {
                 points,
                 interpolate,
-            } => (points, *interpolate),
+            } => Ok((points, *interpolate)),
+        }
+    }
+
+    /// The value at `t`.
+    pub fn at(&self, t: f64) -> f64 {
+        let (points, interpolate) = match self.points() {
+            Ok(points) => points,
+            Err(constant) => return constant,
         };
         let after = points.partition_point(|(at, _)| *at <= t);
         match (after.checked_sub(1), points.get(after)) {
@@ -88,12 +96,9 @@ impl Scheduled {
     /// span must apply for the right impulse when the value jumps or bends
     /// inside it (exact: the schedule is piecewise constant or linear).
     pub fn mean_over(&self, from: f64, to: f64) -> f64 {
-        let (points, interpolate) = match self {
-            Scheduled::Constant(value) => return *value,
-            Scheduled::Points {
-                points,
-                interpolate,
-            } => (points, *interpolate),
+        let (points, interpolate) = match self.points() {
+            Ok(points) => points,
+            Err(constant) => return constant,
         };
         let inside = points.iter().map(|p| p.0).filter(|&t| from < t && t < to);
         let cuts: Vec<f64> = std::iter::once(from).chain(inside).chain([to]).collect();
