@@ -60,9 +60,12 @@ pub enum Scheduled {
     },
 }
 
+/// A schedule's (t, value) points and how it runs between them.
+type Pieces<'a> = (&'a [(f64, f64)], Interpolate);
+
 impl Scheduled {
     /// The points and their interpolation, or the constant value.
-    fn points(&self) -> Result<(&[(f64, f64)], Interpolate), f64> {
+    fn points(&self) -> Result<Pieces<'_>, f64> {
         match self {
             Scheduled::Constant(value) => Err(*value),
             Scheduled::Points {
