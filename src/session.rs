@@ -10,7 +10,7 @@ pub use crate::scene::control::WormControl;
 use crate::gait::Gait;
 use crate::physics::measure::WormMeasurement;
 use crate::physics::{PhysicsError, PhysicsWorld};
-use crate::report::feedback::FeedbackSummary;
+use crate::report::feedback::{FeedbackStats, TrackedLoops, steady_window};
 use crate::report::recorder::TerrainColumns;
 use crate::report::summary::WormContext;
 use crate::report::track::TrackSetup;
@@ -83,7 +83,19 @@ impl Session {
             let mut setup =
                 TrackSetup::new(&gait, &model, spec.rest_length, spec.gait_settle_time());
             setup.load_change = spec.load_change();
-            tracks.push(WormTrack::new(setup, &latest[w], &theory));
+            let mut track = WormTrack::new(setup, &latest[w], &theory);
+            track.loops = spec.adaptive_law().map(|law| {
+                let window = steady_window(scene.duration, gait.period());
+                TrackedLoops {
+                    sim: FeedbackStats::new(window, law.tolerance),
+                    reference: FeedbackStats::new(window, law.tolerance),
+                    mimic: spec.mimic(&gait, &model),
+                }
+            });
+            if let Some(loops) = &mut track.loops {
+                loops.record(0.0, &latest[w], &theory);
+            }
+            tracks.push(track);
             theories.push(theory);
         }
         let names = scene.worms.iter().map(|w| w.name.clone()).collect();
@@ -201,25 +213,6 @@ impl Session {
         }
     }
 
-    /// Worm `w`'s λ-tracking loops judged (sim, theory), under an adaptive
-    /// input; u against u_mimic for an inch-worm.
-    fn feedback_summaries(&self, w: usize) -> Option<(FeedbackSummary, FeedbackSummary)> {
-        let spec = &self.scene.worms[w];
-        let (law, (sim, theory)) = (spec.adaptive_law()?, self.tracks[w].feedback.as_ref()?);
-        let gait = &self.world.worms[w].gait;
-        let model = spec.model(&self.scene.physics, &self.scene.terrain);
-        let mimic = spec.mimic(gait, &model);
-        let mimic_at = mimic
-            .as_ref()
-            .map(|mimic| move |t: f64| (mimic.at(0, t), mimic.gait.link(0, t).rate));
-        let mimic_at = mimic_at.as_ref().map(|f| f as &dyn Fn(f64) -> (f64, f64));
-        let period = gait.period();
-        Some((
-            sim.summary(period, law.tolerance, mimic_at),
-            theory.summary(period, law.tolerance, mimic_at),
-        ))
-    }
-
     /// The report of the run so far.
     pub fn report(&self, wall_seconds: f64) -> Report {
         let simulated = self.world.time();
@@ -245,7 +238,9 @@ impl Session {
                     report.sim.control = Some(control.sim.log().into());
                     report.theory.control = Some(control.theory.log().into());
                 }
-                if let Some((sim, theory)) = self.feedback_summaries(w) {
+                if let Some((sim, theory)) =
+                    self.tracks[w].loops.as_ref().map(TrackedLoops::summaries)
+                {
                     report.sim.adaptive = Some(sim);
                     report.theory.adaptive = Some(theory);
                 }

@@ -70,7 +70,10 @@ impl AdaptiveLaw {
     /// ∫ growth(d) over a piece on which d runs linearly from `d0` to `d1`
     /// (both ≥ 0 and on one side of 1), divided by the piece's length.
     fn mean_growth(&self, d0: f64, d1: f64) -> f64 {
-        if (d1 - d0).abs() < 1e-12 * (1.0 + d0.abs()) {
+        // Where d changes by less than 1e-6 of itself the midpoint rule is
+        // exact to rounding (its error is (Δd/d)²/96 of the value, ≤ 1e-14):
+        // the reference's usual sub-step, kept cheap.
+        if (d1 - d0).abs() <= 1e-6 * d0.min(d1) {
             return self.growth(0.5 * (d0 + d1));
         }
         let antiderivative = |d: f64| match self.adaptor {
@@ -185,17 +188,28 @@ impl AdaptiveGain {
     fn piece(&mut self, from: f64, to: f64, n_from: f64, n_to: f64) {
         let law = &self.law;
         let length = to - from;
-        let middle = 0.5 * (n_from + n_to) - law.inner;
-        if middle >= 0.0 {
+        let d_middle = 0.5 * (n_from + n_to) - law.inner;
+        if d_middle >= 0.0 {
             let (d0, d1) = ((n_from - law.inner).max(0.0), (n_to - law.inner).max(0.0));
             self.gain += law.gamma * law.mean_growth(d0, d1) * length;
         } else if law.decays() && 0.5 * (from + to) - self.entered > law.hold {
             let rate = match law.adaptor {
-                Adaptor::A5 => law.delta * (1.0 - (middle + law.inner) / law.inner),
+                Adaptor::A5 => -law.delta * d_middle / law.inner,
                 _ => law.delta,
             };
-            self.gain *= (-rate * length).exp();
+            self.gain *= decay_factor(rate * length);
         }
+    }
+}
+
+/// e^(−x) for x ≥ 0: by its series where x < 1e-4 (the reference's
+/// sub-steps give x ~ 1e-6; the fourth term is below 1e-17 there), so the
+/// common case costs no exponential.
+fn decay_factor(x: f64) -> f64 {
+    if x < 1e-4 {
+        1.0 - x * (1.0 - x * (0.5 - x / 6.0))
+    } else {
+        (-x).exp()
     }
 }
 

@@ -50,6 +50,7 @@ impl ForceProgram for SineForces {
 ///
 /// for the wanted gait l(t). It solves (2.67), so while the modes alternate
 /// {0}, {1} (σ ≥ 0) the actuator realises the kinematic gait exactly.
+#[derive(Clone, Debug)]
 pub struct MimicInput {
     /// The gait the input mimics.
     pub gait: Arc<Gait>,

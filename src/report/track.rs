@@ -1,6 +1,6 @@
 //! Per-step comparison of one simulated worm with its theory.
 
-use super::feedback::FeedbackHistory;
+use super::feedback::TrackedLoops;
 use crate::gait::Gait;
 use crate::physics::WormMeasurement;
 use crate::theory::{LinkProgram, WormTheory};
@@ -221,21 +221,6 @@ impl PowerTally {
     }
 }
 
-/// Adds both loops' state at `t` to `histories`, if there are loops.
-fn record_feedback(
-    histories: &mut Option<(FeedbackHistory, FeedbackHistory)>,
-    t: f64,
-    m: &WormMeasurement,
-    theory: &WormTheory,
-) {
-    if let (Some((sim, reference)), Some(sample), Some(theirs)) =
-        (histories, &m.feedback, theory.feedback())
-    {
-        sim.push(t, sample);
-        reference.push(t, &theirs);
-    }
-}
-
 /// Running statistics of one worm: simulation and theory side by side.
 #[derive(Clone, Debug)]
 pub struct WormTrack {
@@ -273,18 +258,17 @@ pub struct WormTrack {
     power: (PowerTally, PowerTally),
     /// (sim, theory) power over whole periods after `settle`.
     pub power_at_mark: (PowerTally, PowerTally),
-    /// (sim, theory) λ-tracking loops, every step, under an adaptive input.
-    pub feedback: Option<(FeedbackHistory, FeedbackHistory)>,
+    /// (sim, theory) λ-tracking loops, under an adaptive input (set by the
+    /// session).
+    pub loops: Option<TrackedLoops>,
 }
 
 impl WormTrack {
     /// Starts a track from the state at t = 0.
     pub fn new(setup: TrackSetup, start: &WormMeasurement, theory: &WormTheory) -> Self {
         let first = (start.centre_of_mass(), theory.centre_of_mass());
-        let mut feedback = start.feedback.as_ref().map(|_| Default::default());
-        record_feedback(&mut feedback, 0.0, start, theory);
         Self {
-            feedback,
+            loops: None,
             next_mark: setup.settle,
             next_period_end: setup.period,
             period_backslip: vec![0.0; setup.spiked.len()],
@@ -326,7 +310,9 @@ impl WormTrack {
             ..
         } = self.previous;
         let dt = t - t0;
-        record_feedback(&mut self.feedback, t, m, theory);
+        if let Some(loops) = &mut self.loops {
+            loops.record(t, m, theory);
+        }
         // Evaluated once: for the central equation they are computed, not stored.
         let theory_x = theory.positions();
         let theory_v = theory.velocities();

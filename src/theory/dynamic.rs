@@ -18,7 +18,7 @@ use std::sync::Arc;
 use super::LinkProgram;
 use super::ground::{GroundMap, Slip, slip_of};
 use super::substeps::{FineClock, FineStepper};
-use crate::control::{AdaptiveLaw, FeedbackSample, Scheduled, SpikeFailures, Tracking};
+use crate::control::{AdaptiveLaw, Scheduled, SpikeFailures, Tracking};
 
 /// Sub-steps per drive period: the scheme is first order in its step.
 const SUBSTEPS_PER_PERIOD: f64 = 1e5;
@@ -219,9 +219,9 @@ impl DynamicTheory {
         }
     }
 
-    /// k, e_j and u_j now, under an adaptive input.
-    pub fn feedback(&self) -> Option<FeedbackSample> {
-        self.tracking.as_deref().map(Tracking::sample)
+    /// The λ-tracking loop, under an adaptive input.
+    pub fn tracking(&self) -> Option<&Tracking> {
+        self.tracking.as_deref()
     }
 
     /// x_i, head first.

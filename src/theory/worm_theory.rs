@@ -136,12 +136,17 @@ impl WormTheory {
         }
     }
 
-    /// k, e_j and u_j of the reference's λ-tracking loop, under an adaptive input.
-    pub fn feedback(&self) -> Option<crate::control::FeedbackSample> {
+    /// The reference's λ-tracking loop, under an adaptive input.
+    pub fn tracking(&self) -> Option<&crate::control::Tracking> {
         match self {
-            WormTheory::Dynamic(d) => d.feedback(),
+            WormTheory::Dynamic(d) => d.tracking(),
             WormTheory::Kinematic(_) | WormTheory::Ground(_) => None,
         }
+    }
+
+    /// k, e_j and u_j of the reference's λ-tracking loop, under an adaptive input.
+    pub fn feedback(&self) -> Option<crate::control::FeedbackSample> {
+        self.tracking().map(crate::control::Tracking::sample)
     }
 
     /// The resting set.

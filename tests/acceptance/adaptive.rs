@@ -10,9 +10,8 @@ use std::path::Path;
 use std::sync::OnceLock;
 
 use rayon::prelude::*;
-use vermis::control::{AdaptiveGain, AdaptiveLaw, Adaptor, Scheduled};
+use vermis::control::{AdaptiveGain, AdaptiveLaw, Adaptor, FeedbackSample, Scheduled, error_norm};
 use vermis::report::WormReport;
-use vermis::report::feedback::FeedbackHistory;
 use vermis::scene::Scene;
 use vermis::session::Session;
 
@@ -28,12 +27,29 @@ fn adaptive_scene(name: &str) -> Scene {
 struct Run {
     name: String,
     report: WormReport,
-    /// The simulation's loop, every step.
-    sim: FeedbackHistory,
-    /// The reference's loop, every step.
-    reference: FeedbackHistory,
+    /// The simulation's loop at every sample (every 0.01).
+    sim: LoopSamples,
+    /// The reference's loop at every sample.
+    reference: LoopSamples,
     /// Every sample (every 0.01).
     samples: Vec<Sample>,
+}
+
+/// One side's loop at every sample: t, k, ‖e‖.
+#[derive(Default)]
+struct LoopSamples {
+    t: Vec<f64>,
+    gain: Vec<f64>,
+    error: Vec<f64>,
+}
+
+impl LoopSamples {
+    fn push(&mut self, t: f64, sample: Option<&FeedbackSample>) {
+        let sample = sample.expect("a tracking loop");
+        self.t.push(t);
+        self.gain.push(sample.gain);
+        self.error.push(error_norm(&sample.errors));
+    }
 }
 
 /// The points of both sides at one sample.
@@ -68,7 +84,11 @@ impl Run {
         session
             .run_to_end()
             .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
-        let (sim, reference) = session.tracks[0].feedback.clone().expect("a tracking loop");
+        let (mut sim, mut reference) = (LoopSamples::default(), LoopSamples::default());
+        for (t, row) in &session.recorder.samples {
+            sim.push(*t, row[0].sim.feedback.as_ref());
+            reference.push(*t, row[0].theory_feedback.as_ref());
+        }
         let samples = session
             .recorder
             .samples
@@ -128,13 +148,13 @@ impl Run {
 }
 
 /// k at the step nearest `t`.
-fn gain_at(history: &FeedbackHistory, t: f64) -> f64 {
+fn gain_at(history: &LoopSamples, t: f64) -> f64 {
     let k = history.t.partition_point(|&s| s < t - 1e-9);
     history.gain[k.min(history.t.len() - 1)]
 }
 
 /// (max ‖e‖, its time) over [from, to].
-fn max_error(history: &FeedbackHistory, from: f64, to: f64) -> (f64, f64) {
+fn max_error(history: &LoopSamples, from: f64, to: f64) -> (f64, f64) {
     (0..history.t.len())
         .filter(|&k| history.t[k] >= from && history.t[k] <= to)
         .map(|k| (history.error[k], history.t[k]))
@@ -142,7 +162,7 @@ fn max_error(history: &FeedbackHistory, from: f64, to: f64) -> (f64, f64) {
 }
 
 /// [min, max] of k over [from, to].
-fn gain_range(history: &FeedbackHistory, from: f64, to: f64) -> (f64, f64) {
+fn gain_range(history: &LoopSamples, from: f64, to: f64) -> (f64, f64) {
     (0..history.t.len())
         .filter(|&k| history.t[k] >= from && history.t[k] <= to)
         .map(|k| history.gain[k])
@@ -258,7 +278,9 @@ fn the_reference_reproduces_v5_adaptors_1_and_2_over_ten_units() {
             &format!("{name}: k(10)"),
         );
         assert_rel(run.head_at(10.0), x10, 1e-2, &format!("{name}: x0(10)"));
-        let (max, at) = max_error(reference, 0.0, 10.0);
+        // The run's peak (folded in every step) lies in [0, 10].
+        let summary = run.report.theory.adaptive.as_ref().expect("summary");
+        let (max, at) = (summary.peak_error, summary.peak_error_at);
         assert_abs(max, peak, 2e-3, &format!("{name}: max ‖e‖"));
         assert_abs(at, peak_at, 0.01, &format!("{name}: its time"));
         let (max, _) = max_error(reference, 8.0, 10.0);
@@ -518,9 +540,13 @@ fn the_simulation_shows_v15_on_the_inch_worm() {
         "shares outside λ: {shares:?}"
     );
     // The ε trick: no time outside λ after t = 10, with either k(0).
+    // (Samples every 0.01 from t = 10 on; every step over [40, 50].)
     for name in ["inchworm_a5_inner", "inchworm_a5_inner_gain250"] {
-        let (max, at) = max_error(&Run::named(name).sim, 10.0, 50.0);
+        let run = Run::named(name);
+        let (max, at) = max_error(&run.sim, 10.0, 50.0);
         assert!(max < lambda, "{name}: ‖e‖ = {max} at t = {at}");
+        let summary = run.report.sim.adaptive.as_ref().expect("summary");
+        assert_eq!(summary.outside_share, 0.0, "{name}: outside λ on [40, 50]");
     }
 }
 
