@@ -459,7 +459,7 @@ fn every_adaptive_scene_simulates_its_reference() {
     // 2e-3, the 3 % and 1e-3. Speeds are compared against the
     // larger of the reference's and the gait's kinematic speed: SLIDY's is
     // near zero (−0.0052), where a relative error means nothing.
-    assert!(runs().len() >= 22, "scenes/adaptive lost files");
+    assert!(runs().len() >= 26, "scenes/adaptive lost files");
     for run in runs() {
         let (name, w) = (&run.name, &run.report);
         let scale = w.theory.mean_speed.abs().max(w.theory.kinematic_mean_speed);
