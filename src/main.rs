@@ -12,7 +12,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use vermis::plugin::headless::run_headless;
 use vermis::report::plot::plot_worm;
-use vermis::report::prediction::predict;
+use vermis::report::prediction::{TheoryReport, predict};
 use vermis::report::write::{slug, write_report, write_trajectory};
 use vermis::scene::Scene;
 use vermis::scene::overrides::set_number;
@@ -98,6 +98,10 @@ enum Command {
         /// Time over which to integrate the central equation (default: the scene's duration).
         #[arg(long)]
         duration: Option<f64>,
+        /// Print the prediction as JSON, shaped like report.json with only
+        /// the theory's parts (`worms[].theory`).
+        #[arg(long)]
+        json: bool,
     },
 }
 
@@ -144,13 +148,19 @@ fn main() -> ExitCode {
             shard,
         } => sweep(&scene, &params, duration, out, shard.as_deref()),
         Command::SweepMerge { out, shards } => sweep_merge(&out, &shards),
-        Command::Theory { scene, duration } => load(&scene, duration).map(|scene| {
-            emit(
-                &predict(&scene)
-                    .iter()
-                    .map(|w| w.to_string())
-                    .collect::<String>(),
-            )
+        Command::Theory {
+            scene,
+            duration,
+            json,
+        } => load(&scene, duration).map(|scene| {
+            let predictions = predict(&scene);
+            let text = if json {
+                let report = TheoryReport::new(&scene, &predictions);
+                serde_json::to_string_pretty(&report).unwrap_or_default() + "\n"
+            } else {
+                predictions.iter().map(|w| w.to_string()).collect()
+            };
+            emit(&text)
         }),
     };
     match result {

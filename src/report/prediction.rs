@@ -448,3 +448,81 @@ impl WormPrediction {
         )
     }
 }
+
+/// `vermis theory SCENE --json` (DESIGN.md): report.json's shape with only
+/// the theory's parts, `worms[].theory` carrying the fields a prediction
+/// alone determines.
+#[derive(Clone, Debug, serde::Serialize, PartialEq)]
+pub struct TheoryReport {
+    /// The scene's name.
+    pub scene: String,
+    /// The time the theory was integrated over.
+    pub duration: f64,
+    /// One entry per worm, in scene order.
+    pub worms: Vec<TheoryWorm>,
+}
+
+/// One worm of a [`TheoryReport`].
+#[derive(Clone, Debug, serde::Serialize, PartialEq)]
+pub struct TheoryWorm {
+    /// The worm's name.
+    pub name: String,
+    /// N.
+    pub points: usize,
+    /// What the theory says.
+    pub theory: PredictedTheory,
+}
+
+/// report.json's `theory` fields that need no simulation.
+#[derive(Clone, Debug, serde::Serialize, PartialEq)]
+pub struct PredictedTheory {
+    /// As `theory.model` in report.json.
+    pub model: String,
+    /// Mean speed of the centre of mass over whole periods after the first.
+    pub mean_speed: f64,
+    /// Every point's mean speed, where the theory resolves the points.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub point_speeds: Option<Vec<f64>>,
+    /// The kinematical theory's mean speed.
+    pub kinematic_mean_speed: f64,
+    /// Γ* including the slope.
+    pub mean_load: f64,
+    /// min σ over a period (2.34).
+    pub sigma_min: f64,
+    /// Γ* at which σ_min = 0 (2.49).
+    pub no_skid_load: f64,
+    /// The spike strength every mode needs (2.39)/(2.50).
+    pub spike_strength_bound: f64,
+    /// Under a controller: the cycles it chose on the theory's state.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub control: Option<crate::report::summary::ControlSummary>,
+}
+
+impl TheoryReport {
+    /// The report of `predictions` for `scene`.
+    pub fn new(scene: &Scene, predictions: &[WormPrediction]) -> Self {
+        let worms = predictions
+            .iter()
+            .map(|p| TheoryWorm {
+                name: p.name.clone(),
+                points: p.points,
+                theory: PredictedTheory {
+                    model: p.model.clone(),
+                    mean_speed: p.mean_speed,
+                    point_speeds: p.dynamic.as_ref().map(|d| d.point_speeds.clone()),
+                    kinematic_mean_speed: p.scan.kinematic_mean_speed,
+                    mean_load: p.mean_load,
+                    sigma_min: p.scan.sigma_min,
+                    no_skid_load: p.scan.no_skid_load,
+                    spike_strength_bound: p.scan.spike_strength_bound,
+                    control: p.control.as_ref().map(Into::into),
+                },
+            })
+            .collect();
+        Self {
+            scene: scene.name.clone(),
+            duration: scene.duration,
+            worms,
+        }
+    }
+}

@@ -257,3 +257,45 @@ fn a_herd_gets_sixteen_plots_and_every_worm_in_the_csv() {
     let csv = std::fs::read_to_string(dir.join("trajectory.csv")).expect("csv");
     assert!(csv.lines().next().is_some_and(|h| h.contains("w16.x0")));
 }
+
+#[test]
+fn theory_json_is_report_json_with_only_the_theory() {
+    // DESIGN.md: `vermis theory SCENE --json` is shaped like report.json with
+    // only `worms[].theory`; its fields equal the run's (the closed forms
+    // exactly, the integrated mean speed to the theories' 1e-8 difference in
+    // sub-step alignment).
+    let out = tempfile::tempdir().expect("temp dir");
+    let dir = out.path().to_str().expect("utf-8 path");
+    let scene = "scenes/gait_n7_a4.ron";
+    let run = vermis(&["run", scene, "--duration", "3", "--out", dir]);
+    assert!(run.status.success(), "{}", text(&run.stderr));
+    let theory = vermis(&["theory", scene, "--duration", "3", "--json"]);
+    assert!(theory.status.success(), "{}", text(&theory.stderr));
+    let predicted: serde_json::Value =
+        serde_json::from_slice(&theory.stdout).expect("theory --json prints JSON");
+    let report: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.path().join("report.json")).expect("report.json"),
+    )
+    .expect("report.json is JSON");
+    assert_eq!(predicted["scene"], report["scene"]);
+    let (ours, run) = (&predicted["worms"][0], &report["worms"][0]);
+    assert_eq!(ours["name"], run["name"]);
+    assert!(ours.get("sim").is_none(), "no simulation in a prediction");
+    for key in [
+        "model",
+        "kinematic_mean_speed",
+        "mean_load",
+        "sigma_min",
+        "no_skid_load",
+        "spike_strength_bound",
+    ] {
+        assert_eq!(ours["theory"][key], run["theory"][key], "theory.{key}");
+    }
+    let speed = |v: &serde_json::Value| v["theory"]["mean_speed"].as_f64().unwrap_or(f64::NAN);
+    assert!(
+        (speed(ours) - speed(run)).abs() < 1e-6,
+        "{} vs {}",
+        speed(ours),
+        speed(run)
+    );
+}
