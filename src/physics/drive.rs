@@ -92,16 +92,14 @@ pub fn drive_actuators(
     let c = actuators.stiffness.mean_over(from, to);
     let damping = actuators.damping.mean_over(from, to);
     let l0 = actuators.rest_length;
-    let mut program = Vec::new();
-    let (k, kappa) = match &feedback {
-        Some(f) => {
-            f.reference.links(f.t_next, &mut program);
-            (f.tracking.gain().gain(), f.tracking.gain().law().kappa)
-        }
-        None => (0.0, 0.0),
-    };
+    let (k, kappa) = feedback.as_ref().map_or((0.0, 0.0), |f| {
+        (f.tracking.gain().gain(), f.tracking.gain().law().kappa)
+    });
     for (j, &handle) in worm.links.iter().enumerate() {
-        let wanted = program.get(j).copied().unwrap_or_default();
+        // Link by link: no per-step buffer on the physics' hot path.
+        let wanted = feedback
+            .as_ref()
+            .map_or_else(Default::default, |f| f.reference.link(j, f.t_next));
         let stiffness = c + k;
         let damping = damping + kappa * k;
         let target = if stiffness != 0.0 {
