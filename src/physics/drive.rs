@@ -26,27 +26,95 @@ use rapier2d::prelude::*;
 
 use super::worm::{MOTOR_GAIN, WormBodies};
 use crate::control::Tracking;
-use crate::theory::LinkProgram;
 use crate::theory::dynamic::{ActuatorInput, Actuators};
+use crate::theory::{LinkProgram, LinkState};
 
-/// Sets the link motors of one worm so that l_j, measured now as
-/// `lengths`, reaches L_j(`t_next`) after a step of `dt`.
-pub fn drive_links(
-    worm: &WormBodies,
-    program: &dyn LinkProgram,
-    t_next: f64,
-    dt: f64,
-    lengths: &[f64],
-    joints: &mut ImpulseJointSet,
-) {
-    let mut targets = Vec::with_capacity(worm.links.len());
-    program.links(t_next, &mut targets);
-    for ((&handle, target), length) in worm.links.iter().zip(&targets).zip(lengths) {
-        let target = target.length;
-        if let Some(joint) = joints.get_mut(handle, false) {
-            joint
-                .data
-                .set_motor_velocity(JointAxis::LinX, (target - length) / dt, MOTOR_GAIN);
+/// The kinematic drive of one worm's links, with its buffers (reused step
+/// after step). It plans a step in two parts: [`Self::plan`] reads the
+/// program and the measured lengths, the chain solve ([`super::chain`])
+/// finds the points' velocities from the program's rates, and
+/// [`Self::steer`] sets the motors to move the points so.
+#[derive(Clone, Debug, Default)]
+pub struct LinkDrive {
+    /// L_j(t) and L_j(t + dt) of the coming step.
+    now: Vec<LinkState>,
+    targets: Vec<LinkState>,
+    /// The program's own rate over the coming step, (L_j(t + dt) −
+    /// L_j(t))/dt, link 1 first: exactly 0 for a link that rests, so that
+    /// a resting block rests as one and round-off never reads as a spike
+    /// sliding back.
+    pub rates: Vec<f64>,
+    /// The feedback on the measured lengths, (L_j(t) − l_j)/dt: what the
+    /// motors add to the program's rate so that errors do not accumulate.
+    feedback: Vec<f64>,
+    /// The points' velocities relative to the head's at the step's end,
+    /// by the program's rates L̇_j then.
+    end_offsets: Vec<f64>,
+    /// Which points rest at the step's end.
+    at_rest: Vec<bool>,
+}
+
+impl LinkDrive {
+    /// Reads L_j at both ends of the step to `t_next` (of length `dt`)
+    /// and the feedback on `lengths`, measured now.
+    pub fn plan(&mut self, program: &dyn LinkProgram, (t_next, dt): (f64, f64), lengths: &[f64]) {
+        program.links(t_next - dt, &mut self.now);
+        program.links(t_next, &mut self.targets);
+        self.rates.clear();
+        self.feedback.clear();
+        for ((now, target), length) in self.now.iter().zip(&self.targets).zip(lengths) {
+            self.rates.push((target.length - now.length) / dt);
+            self.feedback.push((now.length - length) / dt);
+        }
+    }
+
+    /// Which points rest at the step's end: those the chain solve rests
+    /// (`resting`), and those that move with them then by the program's
+    /// rates L̇_j (velocities within `tolerance`). A step in which a
+    /// stroke ends moves the stroking point a little over it, and it rests
+    /// after it: read as sliding, a spike's hold would drop to its sliding
+    /// friction.
+    pub fn rest_at_end(&mut self, resting: &[bool], tolerance: f64) -> &[bool] {
+        self.at_rest.clear();
+        self.at_rest.extend_from_slice(resting);
+        let Some(anchor) = resting.iter().position(|&r| r) else {
+            return &self.at_rest;
+        };
+        self.end_offsets.clear();
+        self.end_offsets.push(0.0);
+        for target in &self.targets {
+            let last = self.end_offsets[self.end_offsets.len() - 1];
+            self.end_offsets.push(last - target.rate);
+        }
+        let base = self.end_offsets[anchor];
+        for (rest, offset) in self.at_rest.iter_mut().zip(&self.end_offsets) {
+            *rest |= (offset - base).abs() <= tolerance;
+        }
+        &self.at_rest
+    }
+
+    /// Sets each link's motor (a rigid velocity motor on the distance of
+    /// its points' centres, their chord `chords[j]`, rear to front) so that
+    /// the points move with `velocities` along `tangents`, plus the
+    /// feedback. On a straight terrain that is the link's rate; on a curve
+    /// a chord's rate differs from its arc's (moving over a changing
+    /// curvature a resting link's chord stretches), and a motor asked for
+    /// the arc's rate would push the points by that difference.
+    pub fn steer(
+        &self,
+        worm: &WormBodies,
+        velocities: &[f64],
+        (tangents, chords): (&[Vector], &[Vector]),
+        joints: &mut ImpulseJointSet,
+    ) {
+        for (j, &handle) in worm.links.iter().enumerate() {
+            let moved = tangents[j] * velocities[j] - tangents[j + 1] * velocities[j + 1];
+            let rate = chords[j].dot(moved) + self.feedback[j];
+            if let Some(joint) = joints.get_mut(handle, false) {
+                joint
+                    .data
+                    .set_motor_velocity(JointAxis::LinX, rate, MOTOR_GAIN);
+            }
         }
     }
 }

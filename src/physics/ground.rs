@@ -54,7 +54,7 @@ use rapier2d::prelude::*;
 
 use super::terrain::Frame;
 use super::worm::MOTOR_GAIN;
-use crate::theory::ground::{GroundLaw, GroundMap, Slip, slip_of};
+use crate::theory::ground::{GroundLaw, GroundMap, Slip, StepLaw, slip_of};
 
 /// Collider `user_data` tag of a spike collider.
 pub const SPIKE_TAG: u128 = 0x0053_5049_4b45; // "SPIKE"
@@ -150,6 +150,9 @@ pub struct GroundJoint {
     /// [`Self::set_tangent`]).
     pub tangent: Vector,
     offset: f64,
+    /// The slip a chain solve found ([`Self::hold`]): the step ends in it
+    /// whatever rapier's residual leaves.
+    planned: Option<Slip>,
 }
 
 impl GroundJoint {
@@ -172,6 +175,7 @@ impl GroundJoint {
             slip: Slip::Resting,
             tangent: Vector::X,
             offset: 0.0,
+            planned: None,
         }
     }
 
@@ -206,6 +210,7 @@ impl GroundJoint {
     ) {
         self.law = law;
         self.offset = 0.0;
+        self.planned = None;
         let Some(joint) = joints.get_mut(self.joint, false) else {
             return;
         };
@@ -237,6 +242,43 @@ impl GroundJoint {
         }
     }
 
+    /// Sets the constraint for a step whose ground force and motion the
+    /// chain solve ([`super::chain`]) has found: `force` is impressed on
+    /// the body, and the step ends in the slip `motion`. A resting point's
+    /// constraint keeps only the slack left within the law's bounds `law`,
+    /// so that it carries the round-off and what the user's own bodies
+    /// add, never more than the law allows; a sliding point's force is its
+    /// law's sliding value. The chain decides the slip, not the
+    /// constraint's saturation: on a curve a point crossing a vertex of
+    /// the terrain's collider jolts its neighbours through the rigid links
+    /// by more than a spike near its strength has to spare, and read as a
+    /// spike that gave way such a jolt would break it for good (M5); the
+    /// next step's solve takes the jolted velocity as it is.
+    pub fn hold(
+        &mut self,
+        law: &StepLaw,
+        force: f64,
+        motion: Slip,
+        bodies: &mut RigidBodySet,
+        joints: &mut ImpulseJointSet,
+    ) {
+        self.offset = force;
+        let slack = match motion {
+            Slip::Resting => (force + law.backward).min(law.forward - force).max(0.0),
+            Slip::Forward | Slip::Backward => 0.0,
+        };
+        self.planned = Some(motion);
+        if let Some(joint) = joints.get_mut(self.joint, false) {
+            let data = &mut joint.data;
+            data.set_motor_model(JointAxis::LinX, MotorModel::AccelerationBased);
+            data.set_motor_velocity(JointAxis::LinX, 0.0, MOTOR_GAIN);
+            data.set_motor_max_force(JointAxis::LinX, slack);
+        }
+        if let Some(body) = bodies.get_mut(self.body) {
+            body.add_force(force * self.tangent, false);
+        }
+    }
+
     /// Reads the slip state the step ended in: at rest while the friction
     /// constraint held (did not saturate), else by the velocity.
     pub fn finish(
@@ -245,6 +287,10 @@ impl GroundJoint {
         joints: &ImpulseJointSet,
         params: &IntegrationParameters,
     ) {
+        if let Some(slip) = self.planned {
+            self.slip = slip;
+            return;
+        }
         let dt = impulse_interval(params);
         let Some(joint) = joints.get(self.joint) else {
             return;

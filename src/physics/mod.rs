@@ -15,6 +15,7 @@
 //! profile in the plane under real gravity, and every point is measured at
 //! its foot on the terrain (arc length, tangential velocity).
 
+pub mod chain;
 pub mod drive;
 pub mod ground;
 pub mod measure;

@@ -74,6 +74,14 @@ impl Frame {
         }
     }
 
+    /// The terrain's curvature at arc length `s` (0 on a line).
+    pub fn curvature(&self, s: f64) -> f64 {
+        match self {
+            Frame::Line => 0.0,
+            Frame::Curve(profile) => profile.curvature(s),
+        }
+    }
+
     /// The gravity vector: tilted by a straight terrain's β, else down.
     pub fn gravity(&self, g: f64, straight_beta: f64) -> Vector {
         match self {

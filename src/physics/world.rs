@@ -5,7 +5,8 @@ use std::sync::Arc;
 
 use rapier2d::prelude::*;
 
-use super::drive::{Feedback, ImpressedForces, drive_actuators, drive_links, input_forces};
+use super::chain::{ChainPoint, ChainSolver, rest_tolerance};
+use super::drive::{Feedback, ImpressedForces, LinkDrive, drive_actuators, input_forces};
 use super::ground::GroundHooks;
 use super::measure::{WormMeasurement, measure};
 use super::terrain::Frame;
@@ -15,7 +16,7 @@ use crate::gait::{Drive, Gait};
 use crate::scene::Scene;
 use crate::terrain::Place;
 use crate::theory::LinkProgram;
-use crate::theory::ground::Slip;
+use crate::theory::ground::{GroundLaw, Slip, slip_of};
 
 /// Contact stiffness against the fixed ground: natural frequency (Hz) and
 /// damping ratio. Rapier's default (60 Hz, ζ = 10) lets a loaded spike creep
@@ -83,6 +84,26 @@ pub struct SimWorm {
     /// Radius of a point's support ball: its centre is this high above
     /// the ground where it rests.
     pub radius: f64,
+    /// Mass m of every point (a body's own mass is only known to rapier
+    /// after its first step).
+    pub mass: f64,
+    /// Stokes drag k0 of every point.
+    pub drag: f64,
+    /// The kinematic drive's motors and the rates they were asked for.
+    link_drive: LinkDrive,
+    /// The exact chain solve of a kinematic worm ([`super::chain`]): its
+    /// links are rigid, so its ground shares the load as the rigid model
+    /// allows only if solved as a chain. `None` under dynamic drives.
+    chain: Option<ChainSolver>,
+    /// Every point's ground law in the coming step.
+    laws: Vec<GroundLaw>,
+    /// The terrain's forward tangent under every point in the coming step.
+    tangents: Vec<Vector>,
+    /// The unit chord of every link, from its rear point to its front one.
+    chords: Vec<Vector>,
+    /// How fast every point's centre moves for a unit speed of its foot
+    /// in the coming step (see [`super::chain`]).
+    scales: Vec<f64>,
 }
 
 /// A rapier world with worms on the ground and the Vermis hooks.
@@ -161,10 +182,12 @@ impl PhysicsWorld {
                     Drive::Actuated(a) => a.input.tracking(),
                     Drive::Kinematic => None,
                 };
+                let kinematic = drive.is_kinematic();
                 let layout = WormLayout {
                     mass: spec.mass,
                     rest_length: spec.rest_length,
-                    drag: spec.drag,
+                    // A kinematic worm's drag is part of its chain solve.
+                    drag: if kinematic { 0.0 } else { spec.drag },
                     positions: &positions,
                     contact: &contact,
                     ground: &ground_map,
@@ -192,6 +215,14 @@ impl PhysicsWorld {
                     loads: spec.loads(),
                     load_change: spec.load_change(),
                     radius: support_radius(spec.rest_length),
+                    mass: spec.mass,
+                    drag: spec.drag,
+                    link_drive: LinkDrive::default(),
+                    chain: kinematic.then(ChainSolver::default),
+                    laws: Vec::new(),
+                    tangents: Vec::new(),
+                    chords: Vec::new(),
+                    scales: Vec::new(),
                 }
             })
             .collect::<Vec<_>>();
@@ -200,7 +231,7 @@ impl PhysicsWorld {
         let params = IntegrationParameters {
             dt: scene.physics.dt,
             num_solver_iterations: 1,
-            num_internal_pgs_iterations: scene.terrain.pgs_iterations(&scene.physics),
+            num_internal_pgs_iterations: scene.physics.pgs_iterations(),
             static_contact_softness: SpringCoefficients::new(
                 GROUND_CONTACT_HZ,
                 GROUND_CONTACT_DAMPING,
@@ -260,28 +291,38 @@ impl PhysicsWorld {
         for worm in &mut self.worms {
             let feet = worm.feet(&self.frame, &self.bodies);
             worm.actuate(t_next, self.dt, &feet, &mut self.joints);
-            let tangents: Vec<Vector> = feet
-                .iter()
-                .map(|p| Vector::new(p.beta.cos(), p.beta.sin()))
-                .collect();
+            worm.tangents.clear();
+            worm.tangents
+                .extend(feet.iter().map(|p| Vector::new(p.beta.cos(), p.beta.sin())));
+            worm.scales.clear();
+            worm.scales.extend(
+                feet.iter()
+                    .map(|p| 1.0 - self.frame.curvature(p.s) * worm.radius),
+            );
             ImpressedForces {
                 loads: &worm.loads,
                 load_change: worm.load_change.mean_over(t_next - self.dt, t_next),
                 inputs: &worm.inputs,
-                tangents: &tangents,
+                tangents: &worm.tangents,
             }
             .apply(&worm.bodies, &mut self.bodies);
             if !worm.failures.0.is_empty() {
                 worm.switch_spikes(middle, &mut self.colliders);
             }
+            worm.laws.clear();
             for (i, ground) in worm.bodies.friction.iter_mut().enumerate() {
+                let touches = worm.contact[i] && !worm.failures.is_broken(i, middle);
+                let law = self.hooks.ground.law_of(touches, feet[i].x, middle);
+                worm.laws.push(law);
                 if let Some(ground) = ground {
-                    let touches = worm.contact[i] && !worm.failures.is_broken(i, middle);
-                    let law = self.hooks.ground.law_of(touches, feet[i].x, middle);
                     if self.frame.is_curved() {
-                        ground.set_tangent(tangents[i], &self.bodies, &mut self.joints);
+                        ground.set_tangent(worm.tangents[i], &self.bodies, &mut self.joints);
                     }
-                    ground.prepare(law, &mut self.bodies, &mut self.joints);
+                    match worm.chain {
+                        // The chain solve sets the constraint just before the step.
+                        Some(_) => ground.law = law,
+                        None => ground.prepare(law, &mut self.bodies, &mut self.joints),
+                    }
                 }
             }
         }
@@ -309,6 +350,9 @@ impl PhysicsWorld {
 
     /// One rapier step with other hooks (benchmarks compare with `&()`).
     pub fn step_with(&mut self, hooks: &dyn PhysicsHooks) {
+        for worm in &mut self.worms {
+            worm.share_load(self.gravity, self.dt, &mut self.bodies, &mut self.joints);
+        }
         self.pipeline.step(
             self.gravity,
             &self.params,
@@ -369,6 +413,24 @@ impl PhysicsWorld {
         }
         for (mu, u) in m.link_forces.iter_mut().zip(&worm.inputs) {
             *mu += u;
+        }
+        if let Some(chain) = &worm.chain {
+            // The chain solve's forces were impressed; the constraints
+            // measured above carry only what was left.
+            let solution = &chain.solution;
+            for ((force, g), ground) in m
+                .spike_forces
+                .iter_mut()
+                .zip(&solution.ground)
+                .zip(&worm.bodies.friction)
+            {
+                if ground.is_none() {
+                    *force += g;
+                }
+            }
+            for (mu, c) in m.link_forces.iter_mut().zip(&solution.links) {
+                *mu += c;
+            }
         }
         if worm.follows_gait {
             let mut program = Vec::new();
@@ -494,14 +556,11 @@ impl SimWorm {
     /// dampers and feedback and their input forces.
     fn actuate(&mut self, t_next: f64, dt: f64, feet: &[Place], joints: &mut ImpulseJointSet) {
         match &self.drive {
-            Drive::Kinematic => drive_links(
-                &self.bodies,
-                self.gait.as_ref(),
-                t_next,
-                dt,
-                &arc_lengths_between(feet),
-                joints,
-            ),
+            // The motors are set with the chain solve, just before the step.
+            Drive::Kinematic => {
+                self.link_drive
+                    .plan(self.gait.as_ref(), (t_next, dt), &arc_lengths_between(feet))
+            }
             Drive::Actuated(actuators) => {
                 let middle = t_next - 0.5 * dt;
                 self.inputs = input_forces(actuators, self.bodies.links.len(), middle);
@@ -511,6 +570,99 @@ impl SimWorm {
                     t_next,
                 });
                 drive_actuators(&self.bodies, actuators, feedback, middle, dt, joints);
+            }
+        }
+    }
+
+    /// The chain solve of a kinematic worm for the coming step, its forces
+    /// impressed on the bodies: the ground forces (the friction joints keep
+    /// the slack within their bounds), the drag and the link forces along
+    /// the chords between the points. The forces already impressed on the
+    /// bodies (loads, a user's forces) and gravity enter the solve along
+    /// the terrain.
+    fn share_load(
+        &mut self,
+        gravity: Vector,
+        dt: f64,
+        bodies: &mut RigidBodySet,
+        joints: &mut ImpulseJointSet,
+    ) {
+        let Some(chain) = &mut self.chain else {
+            return;
+        };
+        self.chords.clear();
+        for pair in self.bodies.points.windows(2) {
+            let (front, rear) = (bodies.get(pair[0]), bodies.get(pair[1]));
+            let chord = match (front, rear) {
+                (Some(f), Some(r)) => (f.translation() - r.translation()).normalize_or_zero(),
+                _ => return,
+            };
+            self.chords.push(chord);
+        }
+        chain.points.clear();
+        let mut offset = 0.0;
+        for (i, &handle) in self.bodies.points.iter().enumerate() {
+            let Some(body) = bodies.get(handle) else {
+                return;
+            };
+            let tangent = self.tangents[i];
+            let cosine = |j: Option<usize>| {
+                j.and_then(|j| self.chords.get(j))
+                    .map_or(1.0, |e| e.dot(tangent))
+            };
+            let (link_ahead, link_behind) = (cosine(i.checked_sub(1)), cosine(Some(i)));
+            if i > 0 {
+                offset -= self.link_drive.rates[i - 1];
+            }
+            let slip = self.bodies.friction[i]
+                .as_ref()
+                .map_or(Slip::Resting, |g| g.slip);
+            chain.points.push(ChainPoint {
+                mass: self.mass,
+                velocity: body.linvel().dot(tangent),
+                force: (body.user_force() + gravity * self.mass).dot(tangent),
+                scale: self.scales[i],
+                offset,
+                link_ahead,
+                link_behind,
+                drag: self.drag,
+                law: self.laws[i].step_law(slip),
+            });
+        }
+        chain.solve(dt, self.rest_length);
+        let (points, solution) = (&chain.points, &chain.solution);
+        let frame = (self.tangents.as_slice(), self.chords.as_slice());
+        self.link_drive
+            .steer(&self.bodies, &solution.velocities, frame, joints);
+        let tolerance = rest_tolerance(dt, self.rest_length);
+        let at_rest = self.link_drive.rest_at_end(&solution.resting, tolerance);
+        for (i, &handle) in self.bodies.points.iter().enumerate() {
+            let tangent = self.tangents[i];
+            let (g, v) = (solution.ground[i], solution.velocities[i]);
+            let mut force = -self.drag * v;
+            match &mut self.bodies.friction[i] {
+                Some(ground) => {
+                    let motion = if at_rest[i] {
+                        Slip::Resting
+                    } else {
+                        slip_of(v)
+                    };
+                    ground.hold(&points[i].law, g, motion, bodies, joints);
+                }
+                None => force += g,
+            }
+            if let Some(body) = bodies.get_mut(handle) {
+                body.add_force(force * tangent, false);
+            }
+        }
+        let links = self.bodies.points.windows(2).zip(&self.chords);
+        for ((pair, chord), &tension) in links.zip(&solution.links) {
+            let along = *chord * tension;
+            if let Some(rear) = bodies.get_mut(pair[1]) {
+                rear.add_force(along, false);
+            }
+            if let Some(front) = bodies.get_mut(pair[0]) {
+                front.add_force(-along, false);
             }
         }
     }

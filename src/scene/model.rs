@@ -150,9 +150,6 @@ impl From<GroundLaw> for PointLaw {
     }
 }
 
-/// PGS iterations on ground that breaks free (see [`Terrain::pgs_iterations`]).
-pub const BREAKABLE_PGS_ITERATIONS: usize = 96;
-
 impl Terrain {
     /// The ground law along x.
     pub fn ground_map(&self) -> GroundMap {
@@ -168,25 +165,6 @@ impl Terrain {
                     during: p.during.map(|w| (w.from, w.to)),
                 })
                 .collect(),
-        }
-    }
-
-    /// The PGS iterations of the world: the scene's, else the dt rule of
-    /// [`PhysicsSettings::pgs_iterations`], raised to
-    /// [`BREAKABLE_PGS_ITERATIONS`] on ground that breaks free. There two or
-    /// more resting points share a load that the rigid model leaves
-    /// indeterminate; at 16 iterations PGS has not spread it yet, saturates one
-    /// hold, and the broken point drops its share on the next: λ̂ = 25 under
-    /// Example 2.19's gait 1 ran away backwards at −26.7 against the theory's
-    /// −0.200. 96 iterations agree to 3e-7; that scene's run takes 1.4× as long
-    /// (the physics step alone 4.6×, BENCHMARKS.md).
-    pub fn pgs_iterations(&self, physics: &PhysicsSettings) -> usize {
-        let base = physics.pgs_iterations();
-        match physics.solver_iterations {
-            None if self.ground_map().laws().any(|l| l.breaks_free()) => {
-                base.max(BREAKABLE_PGS_ITERATIONS)
-            }
-            _ => base,
         }
     }
 

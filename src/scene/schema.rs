@@ -61,8 +61,10 @@ pub struct PhysicsSettings {
 impl PhysicsSettings {
     /// The PGS iterations to use: `solver_iterations` if given, else 16 up to
     /// dt = 2e-3 and 32 above. The motors' velocity change per step grows with
-    /// dt and the sweeps needed to settle it with it. Ground that breaks
-    /// free raises it further ([`Terrain::pgs_iterations`]). Measured worst
+    /// dt and the sweeps needed to settle it with it. The same default holds
+    /// on every ground: a kinematic worm's ground forces come from the
+    /// exact chain solve ([`crate::physics::chain`]), which leaves PGS only
+    /// round-off, so spikes that can give way need no more. Measured worst
     /// cases over the acceptance gaits on the f32 build (speed error,
     /// rest-set agreement, Σλ RMS, skidding error; µs per N = 7 step):
     /// - dt = 1e-3: 8 → 5.6e-5, 95.2 %, 2.0 %, 1.9e-3, 10.2 µs;

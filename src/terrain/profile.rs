@@ -29,6 +29,12 @@ pub const MAX_FORMULA_INTERVALS: usize = 1 << 18;
 /// below 63° (Example 2.36's y = x + 0.95 sin x).
 pub const MAX_INCLINATION_DEGREES: f64 = 85.0;
 
+/// Most steps of the foot's iteration ([`Profile::foot`]): on the
+/// steepest, tightest profile allowed it still converges within them.
+const FOOT_STEPS: usize = 12;
+/// The foot's iteration stops at a step below this, relative to the arc length.
+const FOOT_ROUND_OFF: f64 = 1e-15;
+
 /// Step of the difference quotient for h', relative to the node spacing:
 /// truncation (δ² h'''/6) and rounding (ε h/δ) both stay below 1e-9 on
 /// profiles of order one (h'' takes the node spacing itself).
@@ -297,14 +303,22 @@ impl Profile {
 
     /// The arc length of the foot of the normal through `centre`: where a
     /// ball centred there touches the terrain, whatever its radius and
-    /// however deep it presses in. Three steps s ← s + (c − p(s))·t(s)
-    /// from the point above c_x (exact on a straight piece after one).
+    /// however deep it presses in. Steps s ← s + (c − p(s))·t(s) from the
+    /// point above c_x (exact on a straight piece after one), until they
+    /// reach round-off: each shrinks the error by the ball's height times
+    /// the curvature (~5e-3 l0 on the shipped hills), and the links' drive
+    /// reads its lengths from these feet every step, so an error left
+    /// here (three steps left ~1e-9) becomes a jitter of the links.
     pub fn foot(&self, centre: [f64; 2]) -> f64 {
         let mut s = self.arc_length_at(centre[0]);
-        for _ in 0..3 {
+        for _ in 0..FOOT_STEPS {
             let p = self.at(s);
             let [tx, ty] = p.tangent();
-            s += (centre[0] - p.x) * tx + (centre[1] - p.y) * ty;
+            let step = (centre[0] - p.x) * tx + (centre[1] - p.y) * ty;
+            s += step;
+            if step.abs() <= FOOT_ROUND_OFF * (1.0 + s.abs()) {
+                break;
+            }
         }
         s
     }

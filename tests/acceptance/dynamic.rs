@@ -312,8 +312,8 @@ fn spikes_slightly_above_the_strength_bound_hold_and_clearly_below_give_way() {
     assert_rel(
         strong.worms[0].sim.mean_speed,
         ideal.worms[0].sim.mean_speed,
-        // Finite spikes solve with 96 PGS iterations, the ratchet with 16.
-        5.2e-5,
+        // Both are the chain solve's: the same motion.
+        1e-9,
         "λ̂ vs ratchet",
     );
 }
@@ -361,32 +361,23 @@ fn the_power_balance_closes_over_whole_periods_v16() {
 }
 
 #[test]
-fn breakable_spikes_need_the_converged_load_share_of_96_pgs_iterations() {
-    // λ̂ = 25 < 26.6 = N Γ*: no spike holds the worm alone, two together do.
+fn breakable_spikes_share_a_load_at_any_number_of_solver_iterations() {
+    // λ̂ = 25 < 26.6 = N Γ*: no spike holds the worm alone, two together
+    // do. The chain solve shares the load as the rigid model allows, so
+    // the default settings and a single PGS iteration agree with the
+    // theory alike (measured 1.1e-13; rapier's PGS alone needed 96
+    // iterations and ran away backwards at −26.7 with 16).
     let text = std::fs::read_to_string("scenes/finite_spikes_n3_a1.ron")
         .expect("scene file")
         .replace("strength: 50.3", "strength: 25.0")
         .replace("duration: 10.0", "duration: 6.0");
-    let w = &run(scene(&text)).worms[0];
-    assert_rel(w.theory.mean_speed, -0.2, 1e-6, "theory");
-    assert_rel(
-        w.sim.mean_speed,
-        w.theory.mean_speed,
-        1e-6,
-        "96 iterations (default)",
-    );
-    // At 16 iterations one hold saturates before the load is shared, and the
-    // broken point hands its share on: the worm runs away backwards.
-    let sixteen = text.replace(
-        "duration: 6.0,",
-        "duration: 6.0, physics: (solver_iterations: 16),",
-    );
-    let w = &run(scene(&sixteen)).worms[0];
-    assert!(
-        w.sim.mean_speed < -20.0,
-        "16 iterations: {}",
-        w.sim.mean_speed
-    );
+    for physics in ["", "physics: (solver_iterations: 1),"] {
+        let edited = text.replace("duration: 6.0,", &format!("duration: 6.0, {physics}"));
+        assert!(edited.contains("strength: 25.0") && edited.contains(physics));
+        let w = &run(scene(&edited)).worms[0];
+        assert_rel(w.theory.mean_speed, -0.2, 1e-6, "theory");
+        assert_rel(w.sim.mean_speed, w.theory.mean_speed, 1e-9, physics);
+    }
 }
 
 #[test]

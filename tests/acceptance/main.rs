@@ -6,6 +6,7 @@ mod app;
 #[cfg(feature = "cli")]
 mod cli;
 mod dynamic;
+mod exact_ground;
 mod friction;
 mod gait;
 mod hills;

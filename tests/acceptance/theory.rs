@@ -66,8 +66,11 @@ fn v1_some_spike_rests_at_every_instant_theorem_1() {
             (*t, v.fold(f64::INFINITY, f64::min))
         })
         .collect();
-    // A resting ratcheted point stands still to round-off (measured ≤ 4e-18).
-    let resting = slowest.iter().filter(|(_, v)| *v < 1e-12).count();
+    // A resting ratcheted point stands still to round-off: the motors'
+    // feedback on the lengths reads positions of x ≈ 10 to their last bit
+    // (2e-15) over dt = 1e-3, and the resting point takes its share of
+    // that (measured ≤ 2.3e-12).
+    let resting = slowest.iter().filter(|(_, v)| *v < 1e-11).count();
     let worst = slowest
         .iter()
         .fold((0.0, 0.0), |w, s| if s.1 > w.1 { *s } else { w });
