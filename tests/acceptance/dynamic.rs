@@ -340,17 +340,11 @@ fn the_power_balance_closes_over_whole_periods_v16() {
         );
         // Where the spikes give way the loads drag the worm back and the
         // actuators absorb power; elsewhere they deliver the theory's: to
-        // 2.2e-4 under kinematic drive, 3.4e-3 under dynamic drives and on
-        // friction ground (the O(dt) of their speeds), limits 3× that;
-        // long chains as their speed (3.8e-3 at 200 cells).
+        // 2.2e-4 under kinematic drive, 200 cells included, 3.4e-3 under
+        // dynamic drives and on friction ground (the O(dt) of their
+        // speeds), limits 3× that.
         if w.sim.overload_fraction == 0.0 && w.theory.actuator_power.abs() > 1e-9 {
-            let limit = match kinematic {
-                true if w.points > crate::support::LONG_CHAIN => {
-                    crate::support::kinematic_tolerance(w.points)
-                }
-                true => 7e-4,
-                false => 1.1e-2,
-            };
+            let limit = if kinematic { 7e-4 } else { 1.1e-2 };
             assert!(
                 w.sim.power.actuator > 0.0,
                 "{name}: the actuators must deliver power"

@@ -101,26 +101,44 @@ fn a_worm_that_runs_off_the_terrain_stops_and_says_where() {
 #[test]
 fn finite_spikes_on_a_hill_act_along_its_tangent() {
     // The friction joint's axis follows the tangent under each point. λ̂ = 30
-    // holds a = 6 (N σ/a ≤ 6.5 here); measured: speed 3.6e-7 relative, Σλ
-    // 0.02 % RMS, at 256 PGS iterations (the load the rigid model leaves
-    // indeterminate among the resting points needs them, README).
+    // holds a = 6 (N σ/a ≤ 6.5 here); measured at the default settings:
+    // speed 8e-10 relative, Σλ 0.01 % RMS.
     let text = std::fs::read_to_string("scenes/hill_2_36_gentle.ron")
         .expect("scene")
         .replace("ground: Spikes", "ground: FiniteSpikes(strength: 30.0)")
-        .replace("gravity: 6.0", "gravity: 6.0, solver_iterations: 256")
         .replace("duration: 80.0", "duration: 32.0");
+    assert!(text.contains("strength: 30.0") && text.contains("duration: 32.0"));
     let w = &run(scene(&text)).worms[0];
     assert_eq!(w.theory.model, "finite-spikes-kinematic");
-    assert!(w.relative_error < 2e-6, "{w:?}");
+    assert!(w.relative_error < 1e-8, "{w:?}");
     let rms = w.sim.spike_force_rms_error.expect("kinematic regime");
     assert!(rms < 1e-3 && w.sim.overload_fraction == 0.0, "{w:?}");
 }
 
 #[test]
+fn hilly_runs_on_the_books_spikes_with_the_theorys_gears_and_speed() {
+    // λ̂ = 8: five resting spikes share the load close to their strength all
+    // the way. Measured: gears 5555555555555555 in both, speed 8.8e-8
+    // relative, the largest spike force 8.0000, none giving way.
+    let report = run(Scene::load(Path::new("scenes/hilly_gear_shift_gentle.ron")).expect("scene"));
+    let w = &report.worms[0];
+    let (sim, theory) = (
+        w.sim.control.as_ref().unwrap(),
+        w.theory.control.as_ref().unwrap(),
+    );
+    assert_eq!(sim.gears(), theory.gears());
+    assert_eq!(sim.gears(), "5555555555555555");
+    assert!(w.relative_error < 1e-6, "{w:?}");
+    assert_eq!(w.sim.overload_fraction, 0.0, "{w:?}");
+    assert!(w.sim.max_backslip < 1e-5, "{w:?}");
+}
+
+#[test]
 fn hillys_gear_shift_chooses_the_same_gears_in_the_simulation_and_the_theory() {
     // Each runs its own controller on its own centre of mass. Measured: gears
-    // 1111111111134555 in both, speed 3.4e-6 relative, Σλ 0.84 % RMS.
-    let report = run(Scene::load(Path::new("scenes/hilly_gear_shift_gentle.ron")).expect("scene"));
+    // 1111111111134555 in both, speed 1.2e-8 relative, Σλ 0.45 % RMS.
+    let file = "scenes/hilly_gear_shift_strong_spikes.ron";
+    let report = run(Scene::load(Path::new(file)).expect("scene"));
     let w = &report.worms[0];
     let (sim, theory) = (
         w.sim.control.as_ref().unwrap(),
@@ -136,8 +154,8 @@ fn hillys_gear_shift_chooses_the_same_gears_in_the_simulation_and_the_theory() {
     for (a, b) in sim.cycles.iter().zip(&theory.cycles) {
         assert!((a.s - b.s).abs() < 1e-3 && a.t == b.t, "{a:?} vs {b:?}");
     }
-    assert!(w.relative_error < 2e-5, "{w:?}");
-    assert!(w.sim.spike_force_rms_error.expect("kinematic") < 0.03);
+    assert!(w.relative_error < 1e-7, "{w:?}");
+    assert!(w.sim.spike_force_rms_error.expect("kinematic") < 0.01);
     // The mean speed is ε l0 Σ (N − a)/(L T) over the cycles it averages (all but the first).
     let strokes: f64 = sim.cycles[1..]
         .iter()
@@ -155,7 +173,7 @@ fn hillys_gear_shift_chooses_the_same_gears_in_the_simulation_and_the_theory() {
             .contains("gears (a per cycle) sim 1111111111134555")
     );
     // `vermis theory` runs the same controller on the same theory.
-    let scene = Scene::load(Path::new("scenes/hilly_gear_shift_gentle.ron")).expect("scene");
+    let scene = Scene::load(Path::new(file)).expect("scene");
     let prediction = &vermis::report::prediction::predict(&scene)[0];
     assert_eq!(prediction.control.as_ref().unwrap().gears(), theory.gears());
     assert!((prediction.mean_speed - w.theory.mean_speed).abs() < 1e-9 * w.theory.mean_speed);

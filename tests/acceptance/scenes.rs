@@ -33,15 +33,15 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
                 assert!(w.sim.overload_fraction > 0.0, "{}", file.display());
                 continue;
             }
-            // 0.1 % in the kinematic regime (0.5 % for long chains), 0.5 %
+            // 1e-4 in the kinematic regime, however long the worm; 0.5 %
             // when the theory predicts skidding or under a dynamic drive
-            // (first order in dt).
-            // On a curved terrain 0.5 % (measured 1.6e-3 on the gentle hill,
-            // the target is 1 %; see the `hills` tests).
+            // (first order in dt), and on a curved terrain (measured 1.8e-3
+            // for ideal spikes on the gentle hill, 1e-7 for finite ones;
+            // see the `hills` tests).
             let tolerance = if curved {
                 5e-3
             } else if w.theory.model.ends_with("-kinematic") {
-                crate::support::kinematic_tolerance(w.points)
+                crate::support::KINEMATIC_TOLERANCE
             } else {
                 5e-3
             };
@@ -55,7 +55,7 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
             let on_spikes =
                 w.theory.model.starts_with("spiky") || w.theory.model.starts_with("finite-spikes");
             let travel = w.theory.mean_speed.abs() * period;
-            let allowed = crate::support::backslip_allowance(w.points) * travel;
+            let allowed = crate::support::BACKSLIP_ALLOWANCE * travel;
             assert!(
                 !on_spikes || w.sim.max_backslip <= allowed,
                 "{}: backslip {} in a period's travel of {travel}",

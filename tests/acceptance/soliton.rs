@@ -248,11 +248,9 @@ fn earthworm(cells: usize) -> String {
 
 #[test]
 fn the_rapier_earthworm_moves_at_the_theorys_speed() {
-    // Measured (dt = 1e-3): speed error 1.6e-5 / 3.5e-4 / 4.1e-3, resting set
-    // 100 % / 99.6 % / 96.3 % for 8 / 50 / 200 cells. The issue asks for 0.5 %
-    // and 95 %; 200 cells are held to exactly that: rapier's PGS is the limit
-    // there (README, "Many cells").
-    for (cells, speed_tol, rest_min) in [(8, 5e-5, 0.995), (50, 1e-3, 0.99), (200, 5e-3, 0.95)] {
+    // Measured (dt = 1e-3): speed error 1.4e-6 / 1.3e-7 / 1.3e-6, resting set
+    // 100 % for 8 / 50 / 200 cells: the chain solve makes length no matter.
+    for (cells, speed_tol, rest_min) in [(8, 1e-5, 0.999), (50, 1e-5, 0.999), (200, 1e-5, 0.999)] {
         let report = run(scene(&earthworm(cells)));
         let w = &report.worms[0];
         let case = format!("{cells} cells");

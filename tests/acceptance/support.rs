@@ -102,25 +102,14 @@ pub fn theory_mean_speed(
     (theory.centre_of_mass() - start.expect("window start inside the run")) / (to - from)
 }
 
-/// Worms longer than this are held to the looser kinematic tolerances of
-/// [`kinematic_tolerance`]: rapier's PGS cannot warm-start rigid joint rows,
-/// so a long chain held by one resting spike is solved afresh every step and
-/// its error falls only as 1/iterations (README, "Many cells").
-pub const LONG_CHAIN: usize = 64;
-
-/// Relative speed (and actuator power) tolerance of a kinematic-drive worm of
-/// `points` points: 1e-3 (0.1 %) up to [`LONG_CHAIN`] points, 5e-3 (the
-/// 200-cell target of the strain-wave issue, 4.1e-3 measured) beyond.
-pub fn kinematic_tolerance(points: usize) -> f64 {
-    if points <= LONG_CHAIN { 1e-3 } else { 5e-3 }
-}
+/// Relative speed tolerance of a kinematic-drive worm on straight ground,
+/// whatever its length: the chain solve makes a 200-cell worm as exact as
+/// a 3-point one (measured ≤ 3.4e-6 on every shipped scene of that kind).
+pub const KINEMATIC_TOLERANCE: f64 = 1e-4;
 
 /// The back-slip a ratchet may give in one period, as a share of the
-/// period's travel: 1e-4, and 5e-4 for long chains (1.4e-4 measured at 102
-/// points with three spikes, Example 2.33).
-pub fn backslip_allowance(points: usize) -> f64 {
-    if points <= LONG_CHAIN { 1e-4 } else { 5e-4 }
-}
+/// period's travel, whatever the worm's length.
+pub const BACKSLIP_ALLOWANCE: f64 = 1e-4;
 
 /// The scene files in `scenes/`, sorted.
 pub fn shipped_scenes() -> Vec<std::path::PathBuf> {
