@@ -15,6 +15,8 @@
 //!   gait-step length for all, T = N/7).
 //! - `soliton_cells`: the earthworm of Example 2.32 with 8–1000 cells: the
 //!   whole session step against its drive + rapier step alone.
+//! - `hill_vs_flat_n7`: drive + step of the HILLY worm on the stretched
+//!   Example 2.36 hill against the same worm on flat ground.
 //! - `adaptive`: the inch-worm's step under λ-tracking against the same
 //!   worm under its open-loop mimicking input (session, and world alone).
 
@@ -351,8 +353,40 @@ fn adaptive(c: &mut Criterion) {
     group.finish();
 }
 
+/// The same worm (the book's N = 7, a = 6, T = 8 gait of HILLY, finite
+/// spikes λ̂ = 30) on the stretched Example 2.36 hill and on flat ground
+/// with the hill's mean load: drive and rapier step (the chain solve
+/// included), the world alone.
+fn hill_vs_flat(c: &mut Criterion) {
+    let mut group = c.benchmark_group("hill_vs_flat_n7");
+    let hill = std::fs::read_to_string("scenes/hill_2_36_gentle.ron")
+        .unwrap_or_else(|e| panic!("{e}"))
+        .replace("ground: Spikes", "ground: FiniteSpikes(strength: 30.0)");
+    let flat = hill
+        .replace(
+            "shape: Function(expr: \"x + 9.5*sin(x/10)\", from: -20.0, to: 120.0)",
+            "shape: Flat",
+        )
+        .replace("rest_length: 1.0,", "rest_length: 1.0, load: 3.0,");
+    assert!(flat.contains("Flat") && flat.contains("load: 3.0"));
+    for (name, text) in [("hill", hill), ("flat", flat)] {
+        let mut scene =
+            Scene::parse(&text, Path::new("bench.ron")).unwrap_or_else(|e| panic!("{e}"));
+        scene.duration = 0.5 * vermis::scene::limits::MAX_STEPS * scene.physics.dt;
+        let mut world = warmed_up(scene).world;
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                world.apply_drives();
+                world.step()
+            })
+        });
+    }
+    group.finish();
+}
+
 criterion_group!(
     benches,
+    hill_vs_flat,
     adaptive,
     herd,
     overhead,

@@ -150,22 +150,32 @@ fn batches() -> BatchingStrategy {
     BatchingStrategy::fixed(1)
 }
 
-fn drive(mut sims: Query<&mut Simulation>) {
-    sims.par_iter_mut()
-        .batching_strategy(batches())
-        .for_each(|mut sim| sim.session_mut().drive());
+fn drive(sims: Query<&mut Simulation>) {
+    each_simulation(sims, Session::drive);
 }
 
-fn step(mut sims: Query<&mut Simulation>) {
-    sims.par_iter_mut()
-        .batching_strategy(batches())
-        .for_each(|mut sim| sim.session_mut().step());
+fn step(sims: Query<&mut Simulation>) {
+    each_simulation(sims, Session::step);
 }
 
-fn measure(mut sims: Query<&mut Simulation>) {
-    sims.par_iter_mut()
-        .batching_strategy(batches())
-        .for_each(|mut sim| sim.session_mut().measure());
+fn measure(sims: Query<&mut Simulation>) {
+    each_simulation(sims, Session::measure);
+}
+
+/// Runs one phase on every simulation: in parallel on the compute pool
+/// when there are several, directly when there is one (a task scope per
+/// phase and step costs thread wake-ups worth several times a small
+/// world's step).
+fn each_simulation(mut sims: Query<&mut Simulation>, phase: fn(&mut Session)) {
+    if sims.iter().nth(1).is_none() {
+        for mut sim in &mut sims {
+            phase(sim.session_mut());
+        }
+    } else {
+        sims.par_iter_mut()
+            .batching_strategy(batches())
+            .for_each(|mut sim| phase(sim.session_mut()));
+    }
 }
 
 /// Bevy's task pools with every core in the compute pool, which steps the

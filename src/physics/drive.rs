@@ -1,15 +1,17 @@
 //! Per-step actuation: kinematic link drive, loads Γ_i and Stokes drag k0.
 //!
-//! **Kinematic drive (spec 01 §4).** Each link's prismatic joint has a
-//! velocity motor with position feedback: every step its target velocity is
-//! (L_j(t + dt) − l_j(t)) / dt, with l_j(t) the *measured* length. Rapier
-//! integrates positions with the post-solve velocity (symplectic Euler), so a
-//! rigid motor lands the link exactly on L_j(t + dt) and tracking errors do
-//! not accumulate. The motor is a velocity constraint with compliance
-//! 1/(dt · [`MOTOR_GAIN`](super::worm::MOTOR_GAIN)) and unlimited force, so
-//! the link force μ_j is a reaction, as the book's kinematic drive has it.
-//! (Soft position motors lag and cost 1–9 % of the speed; stiff position
-//! motors with substeps overshoot.)
+//! **Kinematic drive (spec 01 §4).** Each link's joint has a rigid
+//! velocity motor (compliance 1/(dt · [`MOTOR_GAIN`]),
+//! unlimited force, so the link force μ_j is a reaction, as the book's
+//! kinematic drive has it). A step is planned with the exact chain solve
+//! ([`super::chain`]): [`LinkDrive::plan`] reads the program's rates,
+//! the solve finds the points' velocities and forces, and
+//! [`LinkDrive::steer`] asks each motor for the rate that moves its points
+//! so, plus the feedback (L_j(t) − l_j)/dt on the *measured* length.
+//! Rapier integrates positions with the post-solve velocity (symplectic
+//! Euler), so a rigid motor lands the link on L_j(t + dt) and tracking
+//! errors do not accumulate. (Soft position motors lag and cost 1–9 % of
+//! the speed; stiff position motors with substeps overshoot.)
 //!
 //! **Dynamic drives (spec 01 §5, §6).** The actuator's spring and damper
 //! are the link joint's force-based position motor (built once, see
@@ -39,6 +41,9 @@ pub struct LinkDrive {
     /// L_j(t) and L_j(t + dt) of the coming step.
     now: Vec<LinkState>,
     targets: Vec<LinkState>,
+    /// The time `targets` were read for, while the program stays the same
+    /// (the next step's `now`: one program evaluation a step, not two).
+    read_at: Option<f64>,
     /// The program's own rate over the coming step, (L_j(t + dt) −
     /// L_j(t))/dt, link 1 first: exactly 0 for a link that rests, so that
     /// a resting block rests as one and round-off never reads as a spike
@@ -58,14 +63,25 @@ impl LinkDrive {
     /// Reads L_j at both ends of the step to `t_next` (of length `dt`)
     /// and the feedback on `lengths`, measured now.
     pub fn plan(&mut self, program: &dyn LinkProgram, (t_next, dt): (f64, f64), lengths: &[f64]) {
-        program.links(t_next - dt, &mut self.now);
+        let t = t_next - dt;
+        if self.read_at == Some(t) {
+            std::mem::swap(&mut self.now, &mut self.targets);
+        } else {
+            program.links(t, &mut self.now);
+        }
         program.links(t_next, &mut self.targets);
+        self.read_at = Some(t_next);
         self.rates.clear();
         self.feedback.clear();
         for ((now, target), length) in self.now.iter().zip(&self.targets).zip(lengths) {
             self.rates.push((target.length - now.length) / dt);
             self.feedback.push((now.length - length) / dt);
         }
+    }
+
+    /// Forgets what was read of the program: it changed (a new gear).
+    pub fn forget(&mut self) {
+        self.read_at = None;
     }
 
     /// Which points rest at the step's end: those the chain solve rests

@@ -1,8 +1,8 @@
-//! Plain rapier: the worm as rigid bodies, prismatic joints and contact hooks.
+//! Plain rapier: the worm as rigid bodies, motorised link joints and contact hooks.
 //!
 //! No Bevy here. [`world::PhysicsWorld`] owns a rapier pipeline built from a
 //! scene and steps it; [`worm`] builds one worm (a dynamic body per mass
-//! point, a prismatic joint per link); [`ground`] holds the ground laws as a
+//! point, a motorised joint per link); [`ground`] holds the ground laws as a
 //! [`rapier2d::pipeline::PhysicsHooks`] contact modifier; [`drive`] turns link
 //! programs into joint-motor targets and applies loads and drag; [`measure`]
 //! reads back positions, velocities, spike and link forces.

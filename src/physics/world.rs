@@ -231,7 +231,7 @@ impl PhysicsWorld {
         let params = IntegrationParameters {
             dt: scene.physics.dt,
             num_solver_iterations: 1,
-            num_internal_pgs_iterations: scene.physics.pgs_iterations(),
+            num_internal_pgs_iterations: scene.pgs_iterations(),
             static_contact_softness: SpringCoefficients::new(
                 GROUND_CONTACT_HZ,
                 GROUND_CONTACT_DAMPING,
@@ -548,6 +548,7 @@ impl SimWorm {
         if let Some(tracking) = &mut self.tracking {
             tracking.set_reference(gait.clone());
         }
+        self.link_drive.forget();
         self.gait = gait;
     }
 

@@ -1,12 +1,13 @@
 //! Builds one worm in a rapier world: a dynamic body per mass point, a
-//! prismatic joint per link, and per point the ground law's constraint: a
+//! motorised joint per link (a slider along the ground on a straight
+//! terrain), and per point the ground law's constraint: a
 //! spike collider (ratchet) or a ground friction joint (Coulomb laws, see
 //! [`super::ground`]).
 //!
 //! On a curved terrain (see [`super::terrain`]) the points are free in the
 //! plane and rest on the terrain's collider under real gravity; each link
 //! is a pin-slot joint (translation along the rear point's axis, rotation
-//! free), whose axial motor keeps the prismatic joint's job, so the worm
+//! free), whose axial motor keeps the slider's job, so the worm
 //! bends over crests and into valleys. A point's rotation follows its
 //! front link (the head's is locked: nothing else holds it), and spike and
 //! support are concentric balls, so that rotation moves neither.
@@ -87,7 +88,7 @@ pub struct WormLayout<'a> {
     pub links: LinkMotor,
 }
 
-/// What the prismatic joint of a link does along its axis.
+/// What a link's joint does along its axis.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LinkMotor {
     /// A rigid velocity motor, retargeted every step (kinematic drive).
@@ -200,10 +201,8 @@ pub fn build(
                     layout.links,
                 )
             } else {
-                link_joint(
-                    PrismaticJointBuilder::new(Vector::X).contacts_enabled(false),
-                    layout.links,
-                )
+                let free = GenericJointBuilder::new(JointAxesMask::empty()).contacts_enabled(false);
+                link_joint(Slider(free), layout.links)
             };
             joints.insert(pair[1], pair[0], joint, true)
         })
@@ -237,7 +236,7 @@ fn link_joint<B: LinkJointBuilder>(builder: B, motor: LinkMotor) -> GenericJoint
     joint.into_generic()
 }
 
-/// The two joint builders a link can be: prismatic on a straight terrain,
+/// The two joint builders a link can be: a slider on a straight terrain,
 /// pin-slot on a curved one.
 trait LinkJointBuilder: Sized {
     fn motor_model(self, model: MotorModel) -> Self;
@@ -265,8 +264,32 @@ macro_rules! link_joint_builder {
     };
 }
 
-link_joint_builder!(PrismaticJointBuilder);
 link_joint_builder!(PinSlotJointBuilder);
+
+/// A link on a straight terrain: only its axial motor. A prismatic joint
+/// would also lock the relative normal translation and rotation, which
+/// the points' own locks already fix (rotation and normal translation
+/// locked): three solver rows a link where one does the work, and PGS
+/// sweeps them all (a 200-cell step spent a tenth of its time there).
+struct Slider(GenericJointBuilder);
+
+impl LinkJointBuilder for Slider {
+    fn motor_model(self, model: MotorModel) -> Self {
+        Slider(self.0.motor_model(JointAxis::LinX, model))
+    }
+    fn motor_velocity(self, velocity: f64, factor: f64) -> Self {
+        Slider(self.0.motor_velocity(JointAxis::LinX, velocity, factor))
+    }
+    fn motor_position(self, target: f64, stiffness: f64, damping: f64) -> Self {
+        Slider(
+            self.0
+                .motor_position(JointAxis::LinX, target, stiffness, damping),
+        )
+    }
+    fn into_generic(self) -> GenericJoint {
+        self.0.build()
+    }
+}
 
 /// The Stokes drag −k0 ẋ as a joint from the ground, free in every
 /// direction, whose x motor is a force-based damper towards ẋ = 0. Rapier

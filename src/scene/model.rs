@@ -536,7 +536,27 @@ fn sine_forces(links: &[SineSpec]) -> SineForces {
     SineForces(links.iter().map(|l| Sine::from(*l)).collect())
 }
 
+/// PGS iterations of a world whose worms are all kinematic, unless the
+/// scene sets them: their chain solve leaves PGS only round-off (and a
+/// user's bodies), so more sweeps change nothing measurable (1 to 16
+/// sweeps agree to 1e-9 on the shipped scenes; each costs ~6 % of a
+/// 200-cell step).
+pub const KINEMATIC_PGS_ITERATIONS: usize = 4;
+
 impl Scene {
+    /// The PGS iterations of the world: the scene's `solver_iterations`,
+    /// else [`KINEMATIC_PGS_ITERATIONS`] where every worm's drive is
+    /// kinematic, else the dt rule of
+    /// [`super::PhysicsSettings::pgs_iterations`] (dynamic drives' links
+    /// are springs that PGS settles sweep by sweep).
+    pub fn pgs_iterations(&self) -> usize {
+        let kinematic = self.worms.iter().all(|w| w.drive == Drive::Kinematic);
+        match self.physics.solver_iterations {
+            None if kinematic => KINEMATIC_PGS_ITERATIONS,
+            _ => self.physics.pgs_iterations(),
+        }
+    }
+
     /// Fills what the file may leave out and follows from what it says: a
     /// gear's a from its `first_mode`, in the gait and in a gear schedule.
     pub fn fill_defaults(&mut self) {
