@@ -102,7 +102,7 @@ fn validate_curved(scene: &Scene) -> Result<(), Issue> {
         Err(Issue::new(
             field,
             format!(
-                "{what} on a Polyline or Function terrain is not simulated yet (issue 11); there the drive is `Kinematic` and one ground law holds everywhere"
+                "{what} on a Polyline or Function terrain is not simulated yet; there the drive is `Kinematic` and one ground law holds everywhere"
             ),
         ))
     };
@@ -158,7 +158,7 @@ fn validate_control(
             if let ControlSpec::Hilly { brake: true, .. } = control {
                 return Err(Issue::new(
                     at,
-                    "Hilly's brake is not simulated yet (issue 11: the forward friction on the sliding spikes that realises B); use gear_shift and throttle",
+                    "Hilly's brake is not simulated yet (the forward friction on the sliding spikes that realises B); use gear_shift and throttle",
                 ));
             }
             if worm.spikes != Spikes::All {
