@@ -44,7 +44,7 @@ impl Frame {
                 y: 0.0,
                 beta: 0.0,
             },
-            Frame::Curve(profile) => profile.at(profile.foot([centre.x, centre.y])),
+            Frame::Curve(profile) => profile.foot_place([centre.x, centre.y]),
         }
     }
 

@@ -310,17 +310,74 @@ impl Profile {
     /// reads its lengths from these feet every step, so an error left
     /// here (three steps left ~1e-9) becomes a jitter of the links.
     pub fn foot(&self, centre: [f64; 2]) -> f64 {
-        let mut s = self.arc_length_at(centre[0]);
+        self.foot_in_segment(centre).0
+    }
+
+    /// The terrain place at the foot of the normal through `centre`:
+    /// [`Self::at`] of [`Self::foot`], without searching the segment again.
+    pub fn foot_place(&self, centre: [f64; 2]) -> Place {
+        let (s, k) = self.foot_in_segment(centre);
+        match &self.curve {
+            Curve::Line { .. } => self.at(s),
+            Curve::Polyline(nodes) => {
+                let mut k = k;
+                let (i, u) = nodes.segment_from(&nodes.s, s, &mut k);
+                nodes.place_on(i, u, s, nodes.segment_beta(i))
+            }
+            Curve::Smooth(nodes) => {
+                let mut k = k;
+                let (i, u) = nodes.segment_from(&nodes.s, s, &mut k);
+                let slope = lerp(nodes.slope[i], nodes.slope[i + 1], u.clamp(0.0, 1.0));
+                nodes.place_on(i, u, s, slope.atan())
+            }
+        }
+    }
+
+    /// The foot's arc length and the segment it lies in.
+    fn foot_in_segment(&self, centre: [f64; 2]) -> (f64, usize) {
+        let (mut s, mut k) = match &self.curve {
+            Curve::Line { beta } => (centre[0] / beta.cos(), 0),
+            Curve::Polyline(nodes) | Curve::Smooth(nodes) => {
+                let (k, u) = nodes.segment(&nodes.x, centre[0]);
+                (lerp(nodes.s[k], nodes.s[k + 1], u), k)
+            }
+        };
         for _ in 0..FOOT_STEPS {
-            let p = self.at(s);
-            let [tx, ty] = p.tangent();
-            let step = (centre[0] - p.x) * tx + (centre[1] - p.y) * ty;
+            let ([x, y], [tx, ty]) = self.point_and_tangent(s, &mut k);
+            let step = (centre[0] - x) * tx + (centre[1] - y) * ty;
             s += step;
             if step.abs() <= FOOT_ROUND_OFF * (1.0 + s.abs()) {
                 break;
             }
         }
-        s
+        (s, k)
+    }
+
+    /// The point at arc length `s` and the unit tangent there, as
+    /// [`Self::at`] has them, without the inclination's trigonometry and
+    /// with the segment searched from `k` outwards (and left in it): the
+    /// foot's iteration stays within a segment or two, and a binary search
+    /// over a formula's nodes and atan, sin and cos for every step of it
+    /// were a hill step's largest cost.
+    fn point_and_tangent(&self, s: f64, k: &mut usize) -> ([f64; 2], [f64; 2]) {
+        match &self.curve {
+            Curve::Line { beta } => {
+                let (sin, cos) = beta.sin_cos();
+                ([s * cos, s * sin], [cos, sin])
+            }
+            Curve::Polyline(nodes) => {
+                let (i, u) = nodes.segment_from(&nodes.s, s, k);
+                let (dx, dy) = (nodes.x[i + 1] - nodes.x[i], nodes.y[i + 1] - nodes.y[i]);
+                let length = dx.hypot(dy);
+                (nodes.point_on(i, u), [dx / length, dy / length])
+            }
+            Curve::Smooth(nodes) => {
+                let (i, u) = nodes.segment_from(&nodes.s, s, k);
+                let slope = lerp(nodes.slope[i], nodes.slope[i + 1], u.clamp(0.0, 1.0));
+                let norm = 1.0_f64.hypot(slope);
+                (nodes.point_on(i, u), [1.0 / norm, slope / norm])
+            }
+        }
     }
 
     /// Curvature at `s` (1/radius, > 0 where the terrain bends upward); 0
@@ -399,17 +456,36 @@ impl Nodes {
         (k, (value - table[k]) / (table[k + 1] - table[k]))
     }
 
+    /// [`Self::segment`] searched from segment `k` outwards, which it
+    /// updates: cheap where the value moved little since.
+    fn segment_from(&self, table: &[f64], value: f64, k: &mut usize) -> (usize, f64) {
+        let last = table.len() - 2;
+        let mut i = (*k).min(last);
+        while i > 0 && value < table[i] {
+            i -= 1;
+        }
+        while i < last && value >= table[i + 1] {
+            i += 1;
+        }
+        *k = i;
+        (i, (value - table[i]) / (table[i + 1] - table[i]))
+    }
+
+    /// The point a share `u` along segment `k`.
+    fn point_on(&self, k: usize, u: f64) -> [f64; 2] {
+        [
+            lerp(self.x[k], self.x[k + 1], u),
+            lerp(self.y[k], self.y[k + 1], u),
+        ]
+    }
+
     fn segment_beta(&self, k: usize) -> f64 {
         (self.y[k + 1] - self.y[k]).atan2(self.x[k + 1] - self.x[k])
     }
 
     fn place_on(&self, k: usize, u: f64, s: f64, beta: f64) -> Place {
-        Place {
-            s,
-            x: lerp(self.x[k], self.x[k + 1], u),
-            y: lerp(self.y[k], self.y[k + 1], u),
-            beta,
-        }
+        let [x, y] = self.point_on(k, u);
+        Place { s, x, y, beta }
     }
 }
 
