@@ -176,7 +176,7 @@ impl ChainSolver {
         self.order
             .extend((0..points.len()).filter(|&i| points[i].law != StepLaw::NONE));
         self.order
-            .sort_by(|&i, &j| points[i].kink().total_cmp(&points[j].kink()));
+            .sort_unstable_by(|&i, &j| points[i].kink().total_cmp(&points[j].kink()));
         self.groups.clear();
         let mut start = 0;
         for k in 1..=self.order.len() {
@@ -319,7 +319,7 @@ impl ChainSolver {
             self.levels
                 .extend([lo, hi].into_iter().filter(|b| b.is_finite()));
         }
-        self.levels.sort_by(f64::total_cmp);
+        self.levels.sort_unstable_by(f64::total_cmp);
         let total = |level: f64| -> f64 {
             members
                 .iter()

@@ -48,6 +48,16 @@ impl Frame {
         }
     }
 
+    /// [`Self::foot`], searching the terrain from `segment` (the segment of
+    /// the point's foot the step before, or [`crate::terrain::NO_SEGMENT`]),
+    /// which it updates.
+    pub fn foot_near(&self, centre: Vector, segment: &mut usize) -> Place {
+        match self {
+            Frame::Line => self.foot(centre),
+            Frame::Curve(profile) => profile.foot_place_near([centre.x, centre.y], segment),
+        }
+    }
+
     /// How high a point's centre is above the terrain, along its normal
     /// (its support radius while it rests on it).
     pub fn height(&self, centre: Vector) -> f64 {
@@ -74,11 +84,12 @@ impl Frame {
         }
     }
 
-    /// The terrain's curvature at arc length `s` (0 on a line).
-    pub fn curvature(&self, s: f64) -> f64 {
+    /// The terrain's curvature at arc length `s` (0 on a line), searched
+    /// from `segment` (see [`Self::foot_near`]).
+    pub fn curvature_near(&self, s: f64, segment: &mut usize) -> f64 {
         match self {
             Frame::Line => 0.0,
-            Frame::Curve(profile) => profile.curvature(s),
+            Frame::Curve(profile) => profile.curvature_near(s, segment),
         }
     }
 

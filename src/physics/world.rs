@@ -14,7 +14,7 @@ use super::worm::{LinkMotor, WormBodies, WormLayout, build, build_ground, suppor
 use crate::control::{Scheduled, SpikeFailures, Tracking};
 use crate::gait::{Drive, Gait};
 use crate::scene::Scene;
-use crate::terrain::Place;
+use crate::terrain::{NO_SEGMENT, Place};
 use crate::theory::LinkProgram;
 use crate::theory::ground::{GroundLaw, Slip, slip_of};
 
@@ -101,6 +101,8 @@ pub struct SimWorm {
     tangents: Vec<Vector>,
     /// The unit chord of every link, from its rear point to its front one.
     chords: Vec<Vector>,
+    /// The terrain segment each point's foot was last found in.
+    segments: Vec<usize>,
     /// How fast every point's centre moves for a unit speed of its foot
     /// in the coming step (see [`super::chain`]).
     scales: Vec<f64>,
@@ -222,6 +224,7 @@ impl PhysicsWorld {
                     laws: Vec::new(),
                     tangents: Vec::new(),
                     chords: Vec::new(),
+                    segments: Vec::new(),
                     scales: Vec::new(),
                 }
             })
@@ -289,16 +292,16 @@ impl PhysicsWorld {
         let middle = t_next - 0.5 * self.dt;
         self.hooks.time = middle;
         for worm in &mut self.worms {
-            let feet = worm.feet(&self.frame, &self.bodies);
+            let feet = worm.feet_tracked(&self.frame, &self.bodies);
             worm.actuate(t_next, self.dt, &feet, &mut self.joints);
             worm.tangents.clear();
             worm.tangents
                 .extend(feet.iter().map(|p| Vector::new(p.beta.cos(), p.beta.sin())));
             worm.scales.clear();
-            worm.scales.extend(
-                feet.iter()
-                    .map(|p| 1.0 - self.frame.curvature(p.s) * worm.radius),
-            );
+            for (p, segment) in feet.iter().zip(&mut worm.segments) {
+                let curvature = self.frame.curvature_near(p.s, segment);
+                worm.scales.push(1.0 - curvature * worm.radius);
+            }
             ImpressedForces {
                 loads: &worm.loads,
                 load_change: worm.load_change.mean_over(t_next - self.dt, t_next),
@@ -681,14 +684,26 @@ impl SimWorm {
         }
     }
 
-    /// The terrain place under each point now.
+    /// The terrain place under each point now, searched from where each
+    /// foot was the step before.
     fn feet(&self, frame: &Frame, bodies: &RigidBodySet) -> Vec<Place> {
-        self.bodies
-            .points
-            .iter()
-            .map(|&h| {
+        let segment = |i: usize| self.segments.get(i).copied().unwrap_or(NO_SEGMENT);
+        (self.bodies.points.iter().enumerate())
+            .map(|(i, &h)| {
                 let centre = bodies.get(h).map_or(Vector::NAN, |b| b.translation());
-                frame.foot(centre)
+                frame.foot_near(centre, &mut segment(i))
+            })
+            .collect()
+    }
+
+    /// [`Self::feet`], remembering each foot's segment for the next step.
+    fn feet_tracked(&mut self, frame: &Frame, bodies: &RigidBodySet) -> Vec<Place> {
+        self.segments.resize(self.bodies.points.len(), NO_SEGMENT);
+        let points = self.bodies.points.iter().zip(&mut self.segments);
+        points
+            .map(|(&h, segment)| {
+                let centre = bodies.get(h).map_or(Vector::NAN, |b| b.translation());
+                frame.foot_near(centre, segment)
             })
             .collect()
     }

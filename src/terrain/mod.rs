@@ -11,4 +11,4 @@ pub mod expression;
 pub mod profile;
 
 pub use expression::{Formula, FormulaError};
-pub use profile::{Place, Profile, ProfileError};
+pub use profile::{NO_SEGMENT, Place, Profile, ProfileError};

@@ -29,6 +29,9 @@ pub const MAX_FORMULA_INTERVALS: usize = 1 << 18;
 /// below 63° (Example 2.36's y = x + 0.95 sin x).
 pub const MAX_INCLINATION_DEGREES: f64 = 85.0;
 
+/// A segment hint that says "not known yet": the search starts afresh.
+pub const NO_SEGMENT: usize = usize::MAX;
+
 /// Most steps of the foot's iteration ([`Profile::foot`]): on the
 /// steepest, tightest profile allowed it still converges within them.
 const FOOT_STEPS: usize = 12;
@@ -310,47 +313,60 @@ impl Profile {
     /// reads its lengths from these feet every step, so an error left
     /// here (three steps left ~1e-9) becomes a jitter of the links.
     pub fn foot(&self, centre: [f64; 2]) -> f64 {
-        self.foot_in_segment(centre).0
+        self.foot_place(centre).s
     }
 
     /// The terrain place at the foot of the normal through `centre`:
-    /// [`Self::at`] of [`Self::foot`], without searching the segment again.
+    /// [`Self::at`] of [`Self::foot`].
     pub fn foot_place(&self, centre: [f64; 2]) -> Place {
-        let (s, k) = self.foot_in_segment(centre);
-        match &self.curve {
-            Curve::Line { .. } => self.at(s),
-            Curve::Polyline(nodes) => {
-                let mut k = k;
-                let (i, u) = nodes.segment_from(&nodes.s, s, &mut k);
-                nodes.place_on(i, u, s, nodes.segment_beta(i))
-            }
-            Curve::Smooth(nodes) => {
-                let mut k = k;
-                let (i, u) = nodes.segment_from(&nodes.s, s, &mut k);
-                let slope = lerp(nodes.slope[i], nodes.slope[i + 1], u.clamp(0.0, 1.0));
-                nodes.place_on(i, u, s, slope.atan())
-            }
-        }
+        let mut segment = NO_SEGMENT;
+        self.foot_place_near(centre, &mut segment)
     }
 
-    /// The foot's arc length and the segment it lies in.
-    fn foot_in_segment(&self, centre: [f64; 2]) -> (f64, usize) {
-        let (mut s, mut k) = match &self.curve {
-            Curve::Line { beta } => (centre[0] / beta.cos(), 0),
-            Curve::Polyline(nodes) | Curve::Smooth(nodes) => {
-                let (k, u) = nodes.segment(&nodes.x, centre[0]);
-                (lerp(nodes.s[k], nodes.s[k + 1], u), k)
-            }
+    /// [`Self::foot_place`], searching the profile from `segment` (the
+    /// segment a point's foot was in the step before, or [`NO_SEGMENT`]),
+    /// which it updates: a point moves a fraction of a segment in a step,
+    /// and a binary search over a formula's nodes for every point and step
+    /// was a hill step's largest cost.
+    pub fn foot_place_near(&self, centre: [f64; 2], segment: &mut usize) -> Place {
+        let nodes = match &self.curve {
+            Curve::Line { beta } => return self.at(centre[0] / beta.cos()),
+            Curve::Polyline(nodes) | Curve::Smooth(nodes) => nodes,
         };
+        if *segment == NO_SEGMENT {
+            *segment = nodes.segment(&nodes.x, centre[0]).0;
+        }
+        let (k, u) = nodes.segment_from(&nodes.x, centre[0], segment);
+        let mut s = lerp(nodes.s[k], nodes.s[k + 1], u);
         for _ in 0..FOOT_STEPS {
-            let ([x, y], [tx, ty]) = self.point_and_tangent(s, &mut k);
+            let ([x, y], [tx, ty]) = self.point_and_tangent(s, segment);
             let step = (centre[0] - x) * tx + (centre[1] - y) * ty;
             s += step;
             if step.abs() <= FOOT_ROUND_OFF * (1.0 + s.abs()) {
                 break;
             }
         }
-        (s, k)
+        let (i, u) = nodes.segment_from(&nodes.s, s, segment);
+        let beta = match &self.curve {
+            Curve::Smooth(_) => lerp(nodes.slope[i], nodes.slope[i + 1], u.clamp(0.0, 1.0)).atan(),
+            _ => nodes.segment_beta(i),
+        };
+        nodes.place_on(i, u, s, beta)
+    }
+
+    /// [`Self::curvature`] searching from `segment` (see [`Self::foot_place_near`]).
+    pub fn curvature_near(&self, s: f64, segment: &mut usize) -> f64 {
+        match &self.curve {
+            Curve::Smooth(nodes) if *segment != NO_SEGMENT => {
+                let (k, u) = nodes.segment_from(&nodes.s, s, segment);
+                lerp(
+                    nodes.curvature[k],
+                    nodes.curvature[k + 1],
+                    u.clamp(0.0, 1.0),
+                )
+            }
+            _ => self.curvature(s),
+        }
     }
 
     /// The point at arc length `s` and the unit tangent there, as
