@@ -591,18 +591,12 @@ impl SimWorm {
         bodies: &mut RigidBodySet,
         joints: &mut ImpulseJointSet,
     ) {
+        if self.chain.is_none() || !self.measure_chords(bodies) {
+            return;
+        }
         let Some(chain) = &mut self.chain else {
             return;
         };
-        self.chords.clear();
-        for pair in self.bodies.points.windows(2) {
-            let (front, rear) = (bodies.get(pair[0]), bodies.get(pair[1]));
-            let chord = match (front, rear) {
-                (Some(f), Some(r)) => (f.translation() - r.translation()).normalize_or_zero(),
-                _ => return,
-            };
-            self.chords.push(chord);
-        }
         chain.points.clear();
         let mut offset = 0.0;
         for (i, &handle) in self.bodies.points.iter().enumerate() {
@@ -659,16 +653,22 @@ impl SimWorm {
                 body.add_force(force * tangent, false);
             }
         }
-        let links = self.bodies.points.windows(2).zip(&self.chords);
-        for ((pair, chord), &tension) in links.zip(&solution.links) {
-            let along = *chord * tension;
-            if let Some(rear) = bodies.get_mut(pair[1]) {
-                rear.add_force(along, false);
-            }
-            if let Some(front) = bodies.get_mut(pair[0]) {
-                front.add_force(-along, false);
+        impress_links(&self.bodies.points, &self.chords, &solution.links, bodies);
+    }
+
+    /// The unit chord of every link, rear point to front one, into
+    /// `chords`; false if a body is missing.
+    fn measure_chords(&mut self, bodies: &RigidBodySet) -> bool {
+        self.chords.clear();
+        for pair in self.bodies.points.windows(2) {
+            match (bodies.get(pair[0]), bodies.get(pair[1])) {
+                (Some(front), Some(rear)) => self
+                    .chords
+                    .push((front.translation() - rear.translation()).normalize_or_zero()),
+                _ => return false,
             }
         }
+        true
     }
 
     /// Turns each spike collider off while its spike is broken at `t`, on
@@ -706,6 +706,25 @@ impl SimWorm {
                 frame.foot_near(centre, segment)
             })
             .collect()
+    }
+}
+
+/// Impresses each link's `tensions` along its chord: forward on its rear
+/// point, backward on its front one (tension positive).
+fn impress_links(
+    points: &[RigidBodyHandle],
+    chords: &[Vector],
+    tensions: &[f64],
+    bodies: &mut RigidBodySet,
+) {
+    for ((pair, chord), &tension) in points.windows(2).zip(chords).zip(tensions) {
+        let along = *chord * tension;
+        if let Some(rear) = bodies.get_mut(pair[1]) {
+            rear.add_force(along, false);
+        }
+        if let Some(front) = bodies.get_mut(pair[0]) {
+            front.add_force(-along, false);
+        }
     }
 }
 
