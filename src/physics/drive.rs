@@ -26,7 +26,7 @@
 
 use rapier2d::prelude::*;
 
-use super::worm::{MOTOR_GAIN, WormBodies};
+use super::worm::{MOTOR_GAIN, WormBodies, aim_along};
 use crate::control::Tracking;
 use crate::theory::dynamic::{ActuatorInput, Actuators};
 use crate::theory::{LinkProgram, LinkState};
@@ -109,8 +109,9 @@ impl LinkDrive {
         &self.at_rest
     }
 
-    /// Sets each link's motor (a rigid velocity motor on the distance of
-    /// its points' centres, their chord `chords[j]`, rear to front) so that
+    /// Turns each link's motor (a rigid velocity motor on the distance of
+    /// its points' centres) onto their chord `chords[j]`, rear to front,
+    /// and sets it so that
     /// the points move with `velocities` along `tangents`, plus the
     /// feedback. On a straight terrain that is the link's rate; on a curve
     /// a chord's rate differs from its arc's (moving over a changing
@@ -127,6 +128,7 @@ impl LinkDrive {
             let moved = tangents[j] * velocities[j] - tangents[j + 1] * velocities[j + 1];
             let rate = chords[j].dot(moved) + self.feedback[j];
             if let Some(joint) = joints.get_mut(handle, false) {
+                aim_along(&mut joint.data, chords[j]);
                 joint
                     .data
                     .set_motor_velocity(JointAxis::LinX, rate, MOTOR_GAIN);

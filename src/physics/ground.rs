@@ -53,7 +53,7 @@ use std::sync::Arc;
 use rapier2d::prelude::*;
 
 use super::terrain::Frame;
-use super::worm::MOTOR_GAIN;
+use super::worm::{MOTOR_GAIN, aim_along};
 use crate::theory::ground::{GroundLaw, GroundMap, Slip, StepLaw, slip_of};
 
 /// Collider `user_data` tag of a spike collider.
@@ -111,7 +111,7 @@ impl PhysicsHooks for GroundHooks {
             .get(body)
             .map_or(Vector::ZERO, |b| b.translation());
         let foot = self.frame.foot(centre);
-        let tangent = Vector::new(foot.beta.cos(), foot.beta.sin());
+        let tangent = Vector::from(foot.tangent);
         let ratchet_here = self.ground.law_at(foot.x, self.time).needs_ratchet();
         let Some(manifold) = ctx.rigid_mut() else {
             return;
@@ -149,6 +149,8 @@ pub struct GroundJoint {
     /// The ground's forward tangent the law acts along (x unless set, see
     /// [`Self::set_tangent`]).
     pub tangent: Vector,
+    /// The tangent the joint's axis is turned onto.
+    aimed: Vector,
     offset: f64,
     /// The slip a chain solve found ([`Self::hold`]): the step ends in it
     /// whatever rapier's residual leaves.
@@ -174,6 +176,7 @@ impl GroundJoint {
             law: GroundLaw::Frictionless,
             slip: Slip::Resting,
             tangent: Vector::X,
+            aimed: Vector::X,
             offset: 0.0,
             planned: None,
         }
@@ -181,23 +184,20 @@ impl GroundJoint {
 
     /// The direction the law acts along for the coming step: the terrain's
     /// forward tangent under the body (a curved terrain sets it every
-    /// step). The joint's x axis is turned onto it in both frames (the
-    /// body may rotate), so the friction constraint, its offset force and
-    /// the slip state are all along the tangent.
-    pub fn set_tangent(
-        &mut self,
-        tangent: Vector,
-        bodies: &RigidBodySet,
-        joints: &mut ImpulseJointSet,
-    ) {
+    /// step). [`Self::prepare`] or [`Self::hold`] turns the joint's x axis
+    /// onto it, so the friction constraint, its offset force and the slip
+    /// state are all along the tangent.
+    pub fn set_tangent(&mut self, tangent: Vector) {
         self.tangent = tangent;
-        let angle = tangent.y.atan2(tangent.x);
-        let body_angle = bodies.get(self.body).map_or(0.0, |b| b.rotation().angle());
-        if let Some(joint) = joints.get_mut(self.joint, false) {
-            let data = &mut joint.data;
-            let (anchor1, anchor2) = (data.local_anchor1(), data.local_anchor2());
-            data.set_local_frame1(Pose::new(anchor1, angle));
-            data.set_local_frame2(Pose::new(anchor2, angle - body_angle));
+    }
+
+    /// Turns the joint's axis onto [`Self::tangent`] if it is not there
+    /// yet (a rapier joint is touched once a step: each touch costs its
+    /// bookkeeping).
+    fn aim(&mut self, data: &mut GenericJoint) {
+        if self.aimed != self.tangent {
+            aim_along(data, self.tangent);
+            self.aimed = self.tangent;
         }
     }
 
@@ -215,6 +215,7 @@ impl GroundJoint {
             return;
         };
         let data = &mut joint.data;
+        self.aim(data);
         if let GroundLaw::Viscous(v) = law {
             let k = match self.slip {
                 Slip::Forward => v.forward,
@@ -270,6 +271,7 @@ impl GroundJoint {
         self.planned = Some(motion);
         if let Some(joint) = joints.get_mut(self.joint, false) {
             let data = &mut joint.data;
+            self.aim(data);
             data.set_motor_model(JointAxis::LinX, MotorModel::AccelerationBased);
             data.set_motor_velocity(JointAxis::LinX, 0.0, MOTOR_GAIN);
             data.set_motor_max_force(JointAxis::LinX, slack);

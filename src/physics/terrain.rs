@@ -42,7 +42,7 @@ impl Frame {
                 s: centre.x,
                 x: centre.x,
                 y: 0.0,
-                beta: 0.0,
+                tangent: [1.0, 0.0],
             },
             Frame::Curve(profile) => profile.foot_place([centre.x, centre.y]),
         }

@@ -10,7 +10,9 @@ use super::drive::{Feedback, ImpressedForces, LinkDrive, drive_actuators, input_
 use super::ground::GroundHooks;
 use super::measure::{WormMeasurement, measure};
 use super::terrain::Frame;
-use super::worm::{LinkMotor, WormBodies, WormLayout, build, build_ground, support_radius};
+use super::worm::{
+    LinkMotor, WormBodies, WormLayout, aim_links, build, build_ground, support_radius,
+};
 use crate::control::{Scheduled, SpikeFailures, Tracking};
 use crate::gait::{Drive, Gait};
 use crate::scene::Scene;
@@ -296,7 +298,7 @@ impl PhysicsWorld {
             worm.actuate(t_next, self.dt, &feet, &mut self.joints);
             worm.tangents.clear();
             worm.tangents
-                .extend(feet.iter().map(|p| Vector::new(p.beta.cos(), p.beta.sin())));
+                .extend(feet.iter().map(|p| Vector::from(p.tangent)));
             worm.scales.clear();
             for (p, segment) in feet.iter().zip(&mut worm.segments) {
                 let curvature = self.frame.curvature_near(p.s, segment);
@@ -319,7 +321,7 @@ impl PhysicsWorld {
                 worm.laws.push(law);
                 if let Some(ground) = ground {
                     if self.frame.is_curved() {
-                        ground.set_tangent(worm.tangents[i], &self.bodies, &mut self.joints);
+                        ground.set_tangent(worm.tangents[i]);
                     }
                     match worm.chain {
                         // The chain solve sets the constraint just before the step.
@@ -353,7 +355,15 @@ impl PhysicsWorld {
 
     /// One rapier step with other hooks (benchmarks compare with `&()`).
     pub fn step_with(&mut self, hooks: &dyn PhysicsHooks) {
+        let curved = self.frame.is_curved();
         for worm in &mut self.worms {
+            if !worm.measure_chords(&self.bodies) {
+                continue;
+            }
+            // A chain's drive aims its links as it steers them.
+            if curved && worm.chain.is_none() {
+                aim_links(&worm.bodies, &worm.chords, &mut self.joints);
+            }
             worm.share_load(self.gravity, self.dt, &mut self.bodies, &mut self.joints);
         }
         self.pipeline.step(
@@ -401,7 +411,7 @@ impl PhysicsWorld {
             .zip(&worm.bodies.points)
         {
             let velocity = self.bodies.get(h).map_or(Vector::NAN, |b| b.linvel());
-            *v = velocity.x * p.beta.cos() + velocity.y * p.beta.sin();
+            *v = velocity.dot(Vector::from(p.tangent));
         }
         for (height, &h) in m.heights.iter_mut().zip(&worm.bodies.points) {
             let centre = self.bodies.get(h).map_or(Vector::NAN, |b| b.translation());
@@ -583,7 +593,8 @@ impl SimWorm {
     /// the slack within their bounds), the drag and the link forces along
     /// the chords between the points. The forces already impressed on the
     /// bodies (loads, a user's forces) and gravity enter the solve along
-    /// the terrain.
+    /// the terrain. The chords must have been measured for the step
+    /// ([`Self::measure_chords`]).
     fn share_load(
         &mut self,
         gravity: Vector,
@@ -591,9 +602,6 @@ impl SimWorm {
         bodies: &mut RigidBodySet,
         joints: &mut ImpulseJointSet,
     ) {
-        if self.chain.is_none() || !self.measure_chords(bodies) {
-            return;
-        }
         let Some(chain) = &mut self.chain else {
             return;
         };
@@ -730,7 +738,7 @@ fn impress_links(
 
 /// The links' lengths as the theory has them: the arc lengths between the
 /// points' feet (x_{j−1} − x_j on a straight terrain). On a curve the
-/// pin-slot motors drive the chord between the centres, and their
+/// links' motors drive the chord between the centres, and their
 /// per-step feedback ((L − l)/dt with this l) makes the arcs follow the
 /// gait: the bead-on-a-wire worm of spec 02 §2.1, whose ζ_i are arcs.
 fn arc_lengths_between(feet: &[Place]) -> Vec<f64> {

@@ -5,12 +5,13 @@
 //! [`super::ground`]).
 //!
 //! On a curved terrain (see [`super::terrain`]) the points are free in the
-//! plane and rest on the terrain's collider under real gravity; each link
-//! is a pin-slot joint (translation along the rear point's axis, rotation
-//! free), whose axial motor keeps the slider's job, so the worm
-//! bends over crests and into valleys. A point's rotation follows its
-//! front link (the head's is locked: nothing else holds it), and spike and
-//! support are concentric balls, so that rotation moves neither.
+//! plane (their rotations locked: a point is a ball) and rest on the
+//! terrain's collider under real gravity; each link is the same one-row
+//! motor as on a straight terrain, its axis turned onto the chord between
+//! its points before every step ([`aim_links`]), so the worm bends over
+//! crests and into valleys. A pin-slot joint did the same with a second
+//! row and a rotating point for its slot: a third of a hill step's
+//! solver work.
 //!
 //! On flat ground and straight slopes the ground carries the points by a
 //! lock of their translation normal to it: the normal reaction is the lock's
@@ -32,9 +33,6 @@ pub const WORM_GROUP: Group = Group::GROUP_2;
 
 /// Height of a point's centre above the ground, relative to the rest length.
 const SUPPORT_RADIUS: f64 = 0.05;
-/// A curved-terrain point's moment of inertia, in m r²: a solid disc's.
-/// Its rotation only carries the pin-slot axis; nothing torques it.
-const ROTATIONAL_INERTIA: f64 = 0.5;
 /// The support radius of a worm's points: how high their centres sit.
 pub fn support_radius(rest_length: f64) -> f64 {
     SUPPORT_RADIUS * rest_length
@@ -129,35 +127,19 @@ pub fn build(
         .laws()
         .any(|l| matches!(l, GroundLaw::Coulomb(_) | GroundLaw::Viscous(_)));
     let curved = layout.frame.is_curved();
-    for (i, (&s, &contact)) in layout.positions.iter().zip(layout.contact).enumerate() {
+    for (&s, &contact) in layout.positions.iter().zip(layout.contact) {
         let centre = layout.frame.centre_at(s, radius);
-        let body = if curved {
-            // Along the chord to the front point: the pin-slot axis.
-            let ahead = i
-                .checked_sub(1)
-                .map(|front| layout.frame.centre_at(layout.positions[front], radius));
-            let angle = ahead.map_or(layout.frame.foot(centre).beta, |a| {
-                (a.y - centre.y).atan2(a.x - centre.x)
-            });
-            let inertia = ROTATIONAL_INERTIA * layout.mass * radius * radius;
-            let builder = RigidBodyBuilder::dynamic()
-                .pose(Pose::new(centre, angle))
-                .additional_mass_properties(MassProperties::new(Vector::ZERO, layout.mass, inertia))
-                .can_sleep(false);
-            if i == 0 {
-                builder.lock_rotations()
-            } else {
-                builder
-            }
-            .build()
+        let locked = if curved {
+            LockedAxes::ROTATION_LOCKED
         } else {
-            RigidBodyBuilder::dynamic()
-                .translation(centre)
-                .locked_axes(LockedAxes::ROTATION_LOCKED | LockedAxes::TRANSLATION_LOCKED_Y)
-                .additional_mass(layout.mass)
-                .can_sleep(false)
-                .build()
+            LockedAxes::ROTATION_LOCKED | LockedAxes::TRANSLATION_LOCKED_Y
         };
+        let body = RigidBodyBuilder::dynamic()
+            .translation(centre)
+            .locked_axes(locked)
+            .additional_mass(layout.mass)
+            .can_sleep(false)
+            .build();
         let handle = bodies.insert(body);
         if curved {
             let support = ColliderBuilder::ball(radius)
@@ -194,18 +176,7 @@ pub fn build(
     }
     let links = points
         .windows(2)
-        .map(|pair| {
-            let joint = if curved {
-                link_joint(
-                    PinSlotJointBuilder::new(Vector::X).contacts_enabled(false),
-                    layout.links,
-                )
-            } else {
-                let free = GenericJointBuilder::new(JointAxesMask::empty()).contacts_enabled(false);
-                link_joint(Slider(free), layout.links)
-            };
-            joints.insert(pair[1], pair[0], joint, true)
-        })
+        .map(|pair| joints.insert(pair[1], pair[0], link_joint(layout.links), true))
         .collect();
     WormBodies {
         points,
@@ -216,78 +187,53 @@ pub fn build(
     }
 }
 
-/// A link's motor on its axis, for either joint type.
-fn link_joint<B: LinkJointBuilder>(builder: B, motor: LinkMotor) -> GenericJoint {
-    let joint = match motor {
+/// A link: only its motor along its axis (x of both frames; the chord on
+/// a curve, see [`aim_links`]). A prismatic joint would also lock the
+/// relative normal translation and rotation, which the points' own locks
+/// and the ground already fix: three solver rows a link where one does
+/// the work, and PGS sweeps them all (a 200-cell step spent a tenth of
+/// its time there).
+fn link_joint(motor: LinkMotor) -> GenericJoint {
+    let axis = JointAxis::LinX;
+    let builder = GenericJointBuilder::new(JointAxesMask::empty()).contacts_enabled(false);
+    let builder = match motor {
         LinkMotor::Velocity => builder
-            .motor_model(MotorModel::AccelerationBased)
-            .motor_velocity(0.0, MOTOR_GAIN),
+            .motor_model(axis, MotorModel::AccelerationBased)
+            .motor_velocity(axis, 0.0, MOTOR_GAIN),
         LinkMotor::Spring {
             stiffness,
             damping,
             rest_length,
-        } => builder.motor_model(MotorModel::ForceBased).motor_position(
-            rest_length,
-            stiffness,
-            damping,
-        ),
+        } => builder
+            .motor_model(axis, MotorModel::ForceBased)
+            .motor_position(axis, rest_length, stiffness, damping),
         LinkMotor::Free => builder,
     };
-    joint.into_generic()
+    builder.build()
 }
 
-/// The two joint builders a link can be: a slider on a straight terrain,
-/// pin-slot on a curved one.
-trait LinkJointBuilder: Sized {
-    fn motor_model(self, model: MotorModel) -> Self;
-    fn motor_velocity(self, velocity: f64, factor: f64) -> Self;
-    fn motor_position(self, target: f64, stiffness: f64, damping: f64) -> Self;
-    fn into_generic(self) -> GenericJoint;
-}
-
-macro_rules! link_joint_builder {
-    ($builder:ty) => {
-        impl LinkJointBuilder for $builder {
-            fn motor_model(self, model: MotorModel) -> Self {
-                <$builder>::motor_model(self, model)
-            }
-            fn motor_velocity(self, velocity: f64, factor: f64) -> Self {
-                <$builder>::motor_velocity(self, velocity, factor)
-            }
-            fn motor_position(self, target: f64, stiffness: f64, damping: f64) -> Self {
-                <$builder>::motor_position(self, target, stiffness, damping)
-            }
-            fn into_generic(self) -> GenericJoint {
-                self.build().into()
-            }
-        }
+/// Turns a joint's x axis onto the world direction `along` (a unit
+/// vector) in both of its frames: a link's onto its chord, a ground
+/// joint's onto the terrain's tangent. A worm's points never turn (their
+/// rotations are locked at the identity), so a body's frame is the world's.
+pub fn aim_along(data: &mut GenericJoint, along: Vector) {
+    let along = Rotation {
+        re: along.x,
+        im: along.y,
     };
+    let (anchor1, anchor2) = (data.local_anchor1(), data.local_anchor2());
+    data.set_local_frame1(Pose::from_parts(anchor1, along));
+    data.set_local_frame2(Pose::from_parts(anchor2, along));
 }
 
-link_joint_builder!(PinSlotJointBuilder);
-
-/// A link on a straight terrain: only its axial motor. A prismatic joint
-/// would also lock the relative normal translation and rotation, which
-/// the points' own locks already fix (rotation and normal translation
-/// locked): three solver rows a link where one does the work, and PGS
-/// sweeps them all (a 200-cell step spent a tenth of its time there).
-struct Slider(GenericJointBuilder);
-
-impl LinkJointBuilder for Slider {
-    fn motor_model(self, model: MotorModel) -> Self {
-        Slider(self.0.motor_model(JointAxis::LinX, model))
-    }
-    fn motor_velocity(self, velocity: f64, factor: f64) -> Self {
-        Slider(self.0.motor_velocity(JointAxis::LinX, velocity, factor))
-    }
-    fn motor_position(self, target: f64, stiffness: f64, damping: f64) -> Self {
-        Slider(
-            self.0
-                .motor_position(JointAxis::LinX, target, stiffness, damping),
-        )
-    }
-    fn into_generic(self) -> GenericJoint {
-        self.0.build()
+/// Turns every link's axis onto its chord `chords[j]` (rear point to
+/// front one) for the coming step: on a curve the chords turn as the worm
+/// moves, and a link's motor must act along its own.
+pub fn aim_links(worm: &WormBodies, chords: &[Vector], joints: &mut ImpulseJointSet) {
+    for (&link, &chord) in worm.links.iter().zip(chords) {
+        if let Some(joint) = joints.get_mut(link, false) {
+            aim_along(&mut joint.data, chord);
+        }
     }
 }
 

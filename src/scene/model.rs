@@ -505,7 +505,7 @@ impl WormSpec {
         let weight = self.mass * physics.gravity;
         let on_curve = terrain.shape.straight_inclination().is_none().then(|| {
             let profile = terrain.profile();
-            TerrainLoad(Arc::new(move |s| weight * profile.at(s).beta.sin()))
+            TerrainLoad(Arc::new(move |s| weight * profile.at(s).sin_beta()))
         });
         WormModel {
             mass: self.mass,

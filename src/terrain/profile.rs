@@ -151,19 +151,27 @@ pub struct Place {
     pub x: f64,
     /// y = h(x).
     pub y: f64,
-    /// Inclination β (radians, > 0 uphill in the direction of growing x).
-    pub beta: f64,
+    /// The forward unit tangent (cos β, sin β), β the inclination (> 0
+    /// uphill in the direction of growing x). A hill step needs it for
+    /// every point, and β's trigonometry was a tenth of the step.
+    pub tangent: [f64; 2],
 }
 
 impl Place {
-    /// The forward unit tangent (cos β, sin β).
-    pub fn tangent(&self) -> [f64; 2] {
-        [self.beta.cos(), self.beta.sin()]
+    /// The inclination β (radians, > 0 uphill in the direction of growing x).
+    pub fn beta(&self) -> f64 {
+        self.tangent[1].atan2(self.tangent[0])
+    }
+
+    /// sin β: the share of a weight that acts down the terrain.
+    pub fn sin_beta(&self) -> f64 {
+        self.tangent[1]
     }
 
     /// The upward unit normal (−sin β, cos β).
     pub fn normal(&self) -> [f64; 2] {
-        [-self.beta.sin(), self.beta.cos()]
+        let [cos, sin] = self.tangent;
+        [-sin, cos]
     }
 }
 
@@ -274,21 +282,18 @@ impl Profile {
     /// its end tangents continued.
     pub fn at(&self, s: f64) -> Place {
         match &self.curve {
-            Curve::Line { beta } => Place {
-                s,
-                x: s * beta.cos(),
-                y: s * beta.sin(),
-                beta: *beta,
-            },
-            Curve::Polyline(nodes) => {
-                let (k, u) = nodes.segment(&nodes.s, s);
-                let beta = nodes.segment_beta(k);
-                nodes.place_on(k, u, s, beta)
+            Curve::Line { beta } => {
+                let (sin, cos) = beta.sin_cos();
+                Place {
+                    s,
+                    x: s * cos,
+                    y: s * sin,
+                    tangent: [cos, sin],
+                }
             }
-            Curve::Smooth(nodes) => {
+            Curve::Polyline(nodes) | Curve::Smooth(nodes) => {
                 let (k, u) = nodes.segment(&nodes.s, s);
-                let slope = lerp(nodes.slope[k], nodes.slope[k + 1], u.clamp(0.0, 1.0));
-                nodes.place_on(k, u, s, slope.atan())
+                self.place_on(nodes, k, u, s)
             }
         }
     }
@@ -306,12 +311,14 @@ impl Profile {
 
     /// The arc length of the foot of the normal through `centre`: where a
     /// ball centred there touches the terrain, whatever its radius and
-    /// however deep it presses in. Steps s ← s + (c − p(s))·t(s) from the
+    /// however deep it presses in. Newton's steps on g(s) = (c − p(s))·t(s),
+    /// s ← s + g/(1 − κh) with h = (c − p)·n the ball's height, from the
     /// point above c_x (exact on a straight piece after one), until they
-    /// reach round-off: each shrinks the error by the ball's height times
-    /// the curvature (~5e-3 l0 on the shipped hills), and the links' drive
-    /// reads its lengths from these feet every step, so an error left
-    /// here (three steps left ~1e-9) becomes a jitter of the links.
+    /// reach round-off: the links' drive reads its lengths from these feet
+    /// every step, so an error left here (three plain steps, without the
+    /// curvature's term, left ~1e-9) becomes a jitter of the links. The
+    /// plain steps shrink the error only by κh (~5e-3 on the shipped
+    /// hills) and took six; Newton's take two or three.
     pub fn foot(&self, centre: [f64; 2]) -> f64 {
         self.foot_place(centre).s
     }
@@ -339,19 +346,31 @@ impl Profile {
         let (k, u) = nodes.segment_from(&nodes.x, centre[0], segment);
         let mut s = lerp(nodes.s[k], nodes.s[k + 1], u);
         for _ in 0..FOOT_STEPS {
-            let ([x, y], [tx, ty]) = self.point_and_tangent(s, segment);
-            let step = (centre[0] - x) * tx + (centre[1] - y) * ty;
+            let ([x, y], [tx, ty], curvature) = self.point_tangent_curvature(s, segment);
+            let (dx, dy) = (centre[0] - x, centre[1] - y);
+            let height = dy * tx - dx * ty;
+            let step = (dx * tx + dy * ty) / (1.0 - curvature * height);
             s += step;
             if step.abs() <= FOOT_ROUND_OFF * (1.0 + s.abs()) {
                 break;
             }
         }
         let (i, u) = nodes.segment_from(&nodes.s, s, segment);
-        let beta = match &self.curve {
-            Curve::Smooth(_) => lerp(nodes.slope[i], nodes.slope[i + 1], u.clamp(0.0, 1.0)).atan(),
-            _ => nodes.segment_beta(i),
+        self.place_on(nodes, i, u, s)
+    }
+
+    /// The place a share `u` along segment `k` of `nodes` (this profile's),
+    /// at arc length `s`.
+    fn place_on(&self, nodes: &Nodes, k: usize, u: f64, s: f64) -> Place {
+        let [x, y] = nodes.point_on(k, u);
+        let tangent = match &self.curve {
+            Curve::Smooth(_) => unit_tangent(1.0, nodes.slope_at(k, u)),
+            _ => {
+                let (dx, dy) = nodes.chord(k);
+                unit_tangent(dx, dy)
+            }
         };
-        nodes.place_on(i, u, s, beta)
+        Place { s, x, y, tangent }
     }
 
     /// [`Self::curvature`] searching from `segment` (see [`Self::foot_place_near`]).
@@ -359,39 +378,34 @@ impl Profile {
         match &self.curve {
             Curve::Smooth(nodes) if *segment != NO_SEGMENT => {
                 let (k, u) = nodes.segment_from(&nodes.s, s, segment);
-                lerp(
-                    nodes.curvature[k],
-                    nodes.curvature[k + 1],
-                    u.clamp(0.0, 1.0),
-                )
+                nodes.curvature_at(k, u)
             }
             _ => self.curvature(s),
         }
     }
 
-    /// The point at arc length `s` and the unit tangent there, as
-    /// [`Self::at`] has them, without the inclination's trigonometry and
-    /// with the segment searched from `k` outwards (and left in it): the
-    /// foot's iteration stays within a segment or two, and a binary search
-    /// over a formula's nodes and atan, sin and cos for every step of it
-    /// were a hill step's largest cost.
-    fn point_and_tangent(&self, s: f64, k: &mut usize) -> ([f64; 2], [f64; 2]) {
+    /// The point at arc length `s`, the unit tangent and the curvature
+    /// there, as [`Self::at`] and [`Self::curvature`] have them, without
+    /// the inclination's trigonometry and with the segment searched from
+    /// `k` outwards (and left in it): the foot's iteration stays within a
+    /// segment or two, and a binary search over a formula's nodes and
+    /// atan, sin and cos for every step of it were a hill step's largest
+    /// cost.
+    fn point_tangent_curvature(&self, s: f64, k: &mut usize) -> ([f64; 2], [f64; 2], f64) {
         match &self.curve {
             Curve::Line { beta } => {
                 let (sin, cos) = beta.sin_cos();
-                ([s * cos, s * sin], [cos, sin])
+                ([s * cos, s * sin], [cos, sin], 0.0)
             }
             Curve::Polyline(nodes) => {
                 let (i, u) = nodes.segment_from(&nodes.s, s, k);
-                let (dx, dy) = (nodes.x[i + 1] - nodes.x[i], nodes.y[i + 1] - nodes.y[i]);
-                let length = dx.hypot(dy);
-                (nodes.point_on(i, u), [dx / length, dy / length])
+                let (dx, dy) = nodes.chord(i);
+                (nodes.point_on(i, u), unit_tangent(dx, dy), 0.0)
             }
             Curve::Smooth(nodes) => {
                 let (i, u) = nodes.segment_from(&nodes.s, s, k);
-                let slope = lerp(nodes.slope[i], nodes.slope[i + 1], u.clamp(0.0, 1.0));
-                let norm = 1.0_f64.hypot(slope);
-                (nodes.point_on(i, u), [1.0 / norm, slope / norm])
+                let tangent = unit_tangent(1.0, nodes.slope_at(i, u));
+                (nodes.point_on(i, u), tangent, nodes.curvature_at(i, u))
             }
         }
     }
@@ -402,11 +416,7 @@ impl Profile {
         match &self.curve {
             Curve::Smooth(nodes) => {
                 let (k, u) = nodes.segment(&nodes.s, s);
-                lerp(
-                    nodes.curvature[k],
-                    nodes.curvature[k + 1],
-                    u.clamp(0.0, 1.0),
-                )
+                nodes.curvature_at(k, u)
             }
             _ => 0.0,
         }
@@ -495,13 +505,20 @@ impl Nodes {
         ]
     }
 
-    fn segment_beta(&self, k: usize) -> f64 {
-        (self.y[k + 1] - self.y[k]).atan2(self.x[k + 1] - self.x[k])
+    /// Segment `k` as a vector (dx, dy).
+    fn chord(&self, k: usize) -> (f64, f64) {
+        (self.x[k + 1] - self.x[k], self.y[k + 1] - self.y[k])
     }
 
-    fn place_on(&self, k: usize, u: f64, s: f64, beta: f64) -> Place {
-        let [x, y] = self.point_on(k, u);
-        Place { s, x, y, beta }
+    /// A formula's slope h'(x) a share `u` along segment `k`, held at
+    /// the ends' values beyond them.
+    fn slope_at(&self, k: usize, u: f64) -> f64 {
+        lerp(self.slope[k], self.slope[k + 1], u.clamp(0.0, 1.0))
+    }
+
+    /// A formula's curvature a share `u` along segment `k` (see [`Self::slope_at`]).
+    fn curvature_at(&self, k: usize, u: f64) -> f64 {
+        lerp(self.curvature[k], self.curvature[k + 1], u.clamp(0.0, 1.0))
     }
 }
 
@@ -529,6 +546,13 @@ fn too_steep(a: (f64, f64), b: (f64, f64), index: Option<usize>) -> Result<(), P
         });
     }
     Ok(())
+}
+
+/// The unit vector along (dx, dy): a square root, not `hypot` (whose
+/// overflow guard a terrain's slopes never need, at several times the cost).
+fn unit_tangent(dx: f64, dy: f64) -> [f64; 2] {
+    let length = (dx * dx + dy * dy).sqrt();
+    [dx / length, dy / length]
 }
 
 fn lerp(a: f64, b: f64, u: f64) -> f64 {

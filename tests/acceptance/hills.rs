@@ -1,5 +1,5 @@
 //! The bending worm on curved terrains (issue 11): points in the plane on
-//! the terrain's collider under real gravity, links as pin-slot joints,
+//! the terrain's collider under real gravity, links as one-row motors along their chords,
 //! against the same worm on a tilted flat ground and against HILLY's
 //! theory with Γ_i = m g sin β(s_i) per point (spec 02 §2.1).
 

@@ -22,7 +22,7 @@ const HALF_PI: f64 = std::f64::consts::FRAC_PI_2;
 /// Example 2.36's hill y = x + 0.95 sin x with G = 6 per point: Γ(s) = G sin β(s).
 fn example_2_36(cycles: usize, s0: f64, tools: Tools) -> CycleLog {
     let profile = Profile::function("x + 0.95*sin(x)", -10.0, 60.0).unwrap();
-    let load = |s: f64| 6.0 * profile.at(s).beta.sin();
+    let load = |s: f64| 6.0 * profile.at(s).sin_beta();
     let mut hilly = Hilly::new(worm(7, QUARTER_PI, 8.0), tools, 6);
     forecast(&mut hilly, s0, cycles, &load)
 }
@@ -152,7 +152,7 @@ fn hilly_1_stops_at_the_hilltop_and_hilly_2_brakes_over_it() {
         (40.0, 0.0),
     ])
     .unwrap();
-    let load = |s: f64| 6.0 * profile.at(s).beta.sin();
+    let load = |s: f64| 6.0 * profile.at(s).sin_beta();
     let n4 = worm(4, HALF_PI, 12.0);
     let mut hilly_1 = Hilly::new(n4, GEAR_SHIFT, 3);
     let stuck = forecast(&mut hilly_1, 1.0, 30, &load);

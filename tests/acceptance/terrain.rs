@@ -21,9 +21,9 @@ fn a_polyline_is_parametrised_by_arc_length_from_x_zero() {
     assert_eq!(profile.ends(), (-3.0, 11.0));
     let on_slope = profile.at(2.5);
     assert!((on_slope.x - 2.0).abs() < 1e-12 && (on_slope.y - 1.5).abs() < 1e-12);
-    assert!((on_slope.beta - (0.75f64).atan()).abs() < 1e-12);
+    assert!((on_slope.beta() - (0.75f64).atan()).abs() < 1e-12);
     // At a vertex the segment ahead holds.
-    assert_eq!(profile.at(5.0).beta, 0.0);
+    assert_eq!(profile.at(5.0).beta(), 0.0);
     assert_eq!(profile.curvature(2.5), 0.0);
     for s in [-2.0, 0.7, 5.0, 8.25] {
         let back = profile.arc_length_at(profile.at(s).x);
@@ -46,7 +46,7 @@ fn a_formula_profile_has_the_books_inclination_arc_length_and_curvature() {
         assert!((place.x - x).abs() < 1e-9, "x = {x}: at(s).x = {}", place.x);
         let slope = 1.0 + 0.95 * x.cos();
         let sin_beta = slope / (1.0 + slope * slope).sqrt();
-        assert!((place.beta.sin() - sin_beta).abs() < 1e-7, "x = {x}: sin β");
+        assert!((place.sin_beta() - sin_beta).abs() < 1e-7, "x = {x}: sin β");
         let kappa = -0.95 * x.sin() / (1.0 + slope * slope).powf(1.5);
         assert!((profile.curvature(s) - kappa).abs() < 1e-4, "x = {x}: κ");
     }
