@@ -148,12 +148,16 @@ impl Session {
         for (w, control) in self.controls.iter_mut().enumerate() {
             let Some(control) = control else { continue };
             let centre = self.latest[w].centre_of_mass();
-            if let Some(gait) = control.sim.before_step(t, dt, centre) {
-                self.world.worms[w].set_gait(Arc::new(Gait::Shifting(gait.clone())));
+            if let Some(cycle) = control.sim.before_step(t, dt, centre) {
+                let worm = &mut self.world.worms[w];
+                worm.set_gait(Arc::new(Gait::Shifting(cycle.gait.clone())));
+                worm.brake = cycle.brake_friction;
             }
             let centre = self.theories[w].centre_of_mass();
-            if let Some(gait) = control.theory.before_step(t, dt, centre) {
-                self.theories[w].set_program(Arc::new(Gait::Shifting(gait.clone())));
+            if let Some(cycle) = control.theory.before_step(t, dt, centre) {
+                let theory = &mut self.theories[w];
+                theory.set_program(Arc::new(Gait::Shifting(cycle.gait.clone())));
+                theory.set_brake(cycle.brake_friction);
             }
         }
     }

@@ -23,6 +23,16 @@ pub enum Rule {
     Schedule(GearSchedule),
 }
 
+/// A cycle a controller has just decided.
+pub struct Decision<'a> {
+    /// The gait from now on.
+    pub gait: &'a ShiftingGait,
+    /// The forward sliding friction F+ on every spike that realises the
+    /// cycle's brake B: the N − a sliding spikes then act at the centre
+    /// as ((N − a)/N) F+ = B (spec 02 §2.5, the remarks after Prop. 2.22).
+    pub brake_friction: f64,
+}
+
 /// A controller with the gait it drives and the cycles it chose.
 #[derive(Clone)]
 pub struct GearController {
@@ -44,8 +54,8 @@ impl GearController {
     /// Before the step from `t` to `t + dt`: if the next cycle starts within
     /// it, decides that cycle from the centre at `centre` (its arc length now;
     /// the gait's rates vanish at a cycle's end, so it is the centre at the
-    /// cycle start to O(dt³)) and returns the changed gait.
-    pub fn before_step(&mut self, t: f64, dt: f64, centre: f64) -> Option<&ShiftingGait> {
+    /// cycle start to O(dt³)) and returns the changed gait and brake.
+    pub fn before_step(&mut self, t: f64, dt: f64, centre: f64) -> Option<Decision<'_>> {
         let k = self.log.cycles.len();
         let period = self.gait.base().period;
         let start = k as f64 * period;
@@ -76,8 +86,12 @@ impl GearController {
             amplitude,
             brake,
         });
+        let sliding = (base.points - mode.len()) as f64;
         self.gait = self.gait.with_cycle(k, mode, amplitude);
-        Some(&self.gait)
+        Some(Decision {
+            gait: &self.gait,
+            brake_friction: brake * base.points as f64 / sliding,
+        })
     }
 
     /// The cycles so far (a stopped worm's resting cycle included).

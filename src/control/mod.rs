@@ -17,6 +17,6 @@ pub mod schedule;
 
 pub use adaptive::{AdaptiveGain, AdaptiveLaw, Adaptor, FeedbackSample, Tracking, error_norm};
 pub use cycles::{Cycle, CycleLog, forecast};
-pub use gears::{GearController, LoadAt, Rule};
+pub use gears::{Decision, GearController, LoadAt, Rule};
 pub use hilly::{Choice, Hilly, HillyWorm, Tools};
 pub use schedule::{GearSchedule, Interpolate, Scheduled, SpikeFailure, SpikeFailures};

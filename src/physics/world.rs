@@ -91,6 +91,9 @@ pub struct SimWorm {
     pub mass: f64,
     /// Stokes drag k0 of every point.
     pub drag: f64,
+    /// A brake's forward sliding friction on every spike
+    /// ([`GroundLaw::braked`]; 0 while HILLY 2 does not brake).
+    pub brake: f64,
     /// The kinematic drive's motors and the rates they were asked for.
     link_drive: LinkDrive,
     /// The exact chain solve of a kinematic worm ([`super::chain`]): its
@@ -221,6 +224,7 @@ impl PhysicsWorld {
                     radius: support_radius(spec.rest_length),
                     mass: spec.mass,
                     drag: spec.drag,
+                    brake: 0.0,
                     link_drive: LinkDrive::default(),
                     chain: kinematic.then(ChainSolver::default),
                     laws: Vec::new(),
@@ -317,7 +321,9 @@ impl PhysicsWorld {
             worm.laws.clear();
             for (i, ground) in worm.bodies.friction.iter_mut().enumerate() {
                 let touches = worm.contact[i] && !worm.failures.is_broken(i, middle);
-                let law = self.hooks.ground.law_of(touches, feet[i].x, middle);
+                let law = (self.hooks.ground)
+                    .law_of(touches, feet[i].x, middle)
+                    .braked(worm.brake);
                 worm.laws.push(law);
                 if let Some(ground) = ground {
                     if self.frame.is_curved() {

@@ -201,8 +201,9 @@ fn controlled_motion(
     let mut start = theory.centre_of_mass();
     for step in 0..end_step {
         let t = step as f64 * dt;
-        if let Some(gait) = control.before_step(t, dt, theory.centre_of_mass()) {
-            theory.set_program(Arc::new(Gait::Shifting(gait.clone())));
+        if let Some(cycle) = control.before_step(t, dt, theory.centre_of_mass()) {
+            theory.set_program(Arc::new(Gait::Shifting(cycle.gait.clone())));
+            theory.set_brake(cycle.brake_friction);
         }
         theory.advance(dt);
         if step + 1 == settle_step {

@@ -129,6 +129,30 @@ impl ControlSummary {
     pub fn gears(&self) -> String {
         crate::control::cycles::gear_string(self.cycles.iter().map(|c| c.resting))
     }
+
+    /// HILLY 2's brake and throttle over the cycles, in words (empty if
+    /// neither acted): how many cycles braked, with the largest B, and how
+    /// many ran below the run's largest stroke (HILLY never raises ε above
+    /// the gait's), with the smallest ε (a stopped worm's last cycle, at
+    /// ε = 0, does not count).
+    pub fn brakes_and_throttle(&self) -> String {
+        let nominal = self.cycles.iter().map(|c| c.amplitude).fold(0.0, f64::max);
+        let braked: Vec<f64> = self.cycles.iter().map(|c| c.brake).filter(|&b| b > 0.0).collect();
+        let throttled: Vec<f64> = (self.cycles.iter())
+            .map(|c| c.amplitude)
+            .filter(|&e| e > 0.0 && e < nominal)
+            .collect();
+        let mut parts = Vec::new();
+        if !braked.is_empty() {
+            let largest = braked.iter().copied().fold(0.0, f64::max);
+            parts.push(format!("braked in {} cycles (B up to {largest:.4})", braked.len()));
+        }
+        if !throttled.is_empty() {
+            let smallest = throttled.iter().copied().fold(f64::INFINITY, f64::min);
+            parts.push(format!("throttled in {} cycles (ε down to {smallest:.4})", throttled.len()));
+        }
+        parts.join(", ")
+    }
 }
 
 /// Period means of the power balance (spec 01 §3.4, (2.26)–(2.30), V16):
@@ -328,6 +352,10 @@ impl Report {
                         .as_ref()
                         .map_or(String::new(), |r| format!("; stopped: {r}"))
                 );
+                let tools = sim.brakes_and_throttle();
+                if !tools.is_empty() {
+                    out += &format!("{}: the simulation's HILLY 2 {tools}\n", w.name);
+                }
             }
         }
         for w in &self.worms {

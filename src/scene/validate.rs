@@ -155,12 +155,6 @@ fn validate_control(
                     "Hilly needs spikes of finite strength everywhere, `ground: FiniteSpikes(strength: λ̂)` and no patches: λ̂ enters its inequality (2.93)",
                 ));
             }
-            if let ControlSpec::Hilly { brake: true, .. } = control {
-                return Err(Issue::new(
-                    at,
-                    "Hilly's brake is not simulated yet (the forward friction on the sliding spikes that realises B); use gear_shift and throttle",
-                ));
-            }
             if worm.spikes != Spikes::All {
                 return Err(Issue::new(
                     at,

@@ -115,6 +115,21 @@ pub struct StepLaw {
 }
 
 impl GroundLaw {
+    /// This law with a brake's forward sliding friction `friction` added
+    /// to its dry friction (F+ and F0+ grow by it): HILLY 2's brake, which
+    /// acts on the sliding spikes of a cycle (spec 02 §2.5). Laws without
+    /// dry friction are left as they are.
+    pub fn braked(self, friction: f64) -> Self {
+        match self {
+            GroundLaw::Coulomb(c) if friction > 0.0 => GroundLaw::Coulomb(Coulomb {
+                static_forward: c.static_forward + friction,
+                forward: c.forward + friction,
+                ..c
+            }),
+            law => law,
+        }
+    }
+
     /// The law of a step that starts in `slip`.
     pub fn step_law(&self, slip: Slip) -> StepLaw {
         let bounds = |backward, forward| StepLaw {

@@ -20,7 +20,7 @@
 use std::sync::Arc;
 
 use super::dynamic::Work;
-use super::ground::{GroundMap, Slip, StepLaw, slip_of};
+use super::ground::{GroundLaw, GroundMap, Slip, StepLaw, slip_of};
 use super::kinematics::{KinematicState, WormModel};
 use super::program::LinkProgram;
 use super::substeps::{FineClock, FineStepper};
@@ -41,6 +41,8 @@ pub struct KinematicGroundTheory {
     kinematics: KinematicState,
     /// The state's time (the clock's only moves by whole advances).
     now: f64,
+    /// A brake's forward friction on every spike (see [`GroundLaw::braked`]).
+    brake: f64,
 }
 
 impl KinematicGroundTheory {
@@ -64,6 +66,7 @@ impl KinematicGroundTheory {
             ground,
             program,
             now: 0.0,
+            brake: 0.0,
         }
     }
 
@@ -76,6 +79,19 @@ impl KinematicGroundTheory {
     /// [`super::CentralEquation::set_program`]).
     pub fn set_program(&mut self, program: Arc<dyn LinkProgram>) {
         self.program = program;
+    }
+
+    /// Brakes with the forward sliding friction `friction` on every spike
+    /// from now on (0 releases the brake).
+    pub fn set_brake(&mut self, friction: f64) {
+        self.brake = friction;
+    }
+
+    /// The law under point `i` at `x` and time `t`, braked.
+    fn law_at(&self, i: usize, x: f64, t: f64) -> GroundLaw {
+        (self.ground)
+            .law_of(self.worm.spiked[i], x, t)
+            .braked(self.brake)
     }
 
     /// x_i = x* + S̄ − S_i.
@@ -113,10 +129,7 @@ impl FineStepper for KinematicGroundTheory {
             .enumerate()
             .map(|(i, &x)| {
                 self.slip[i] == Slip::Resting
-                    && self
-                        .ground
-                        .law_of(self.worm.spiked[i], x, self.now)
-                        .touches()
+                    && self.law_at(i, x, self.now).touches()
             })
             .collect()
     }
@@ -130,8 +143,7 @@ impl FineStepper for KinematicGroundTheory {
         let before = self.velocities();
         let laws: Vec<StepLaw> = (0..n)
             .map(|i| {
-                self.ground
-                    .law_of(self.worm.spiked[i], positions[i], t0 + 0.5 * h)
+                self.law_at(i, positions[i], t0 + 0.5 * h)
                     .step_law(self.slip[i])
             })
             .collect();

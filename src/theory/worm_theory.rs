@@ -40,6 +40,15 @@ impl WormTheory {
         }
     }
 
+    /// Brakes every spike with the forward sliding friction `friction`
+    /// from now on (HILLY 2, spec 02 §2.5). Only HILLY brakes, and it runs
+    /// on finite spikes (the ground theory): the others have no brake.
+    pub fn set_brake(&mut self, friction: f64) {
+        if let WormTheory::Ground(g) = self {
+            g.set_brake(friction);
+        }
+    }
+
     /// Advances the theory by `dt`.
     pub fn advance(&mut self, dt: f64) {
         match self {

@@ -11,6 +11,7 @@ mod friction;
 mod gait;
 mod hills;
 mod hilly;
+mod hilly_2;
 mod hostile;
 mod payload;
 mod physics;

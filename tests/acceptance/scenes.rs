@@ -67,7 +67,7 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
 }
 
 /// (file, line, column, field, words the reason must contain).
-const MALFORMED: [(&str, usize, usize, &str, &str); 90] = [
+const MALFORMED: [(&str, usize, usize, &str, &str); 89] = [
     (
         "failure_of_missing_point",
         12,
@@ -587,13 +587,6 @@ const MALFORMED: [(&str, usize, usize, &str, &str); 90] = [
         42,
         "worms[0].control[0].resting",
         "between 1 and points − 1 = 3, got 4",
-    ),
-    (
-        "hilly_brake_not_yet",
-        12,
-        9,
-        "worms[0].control",
-        "brake is not simulated yet",
     ),
     (
         "curve_with_patch",
