@@ -17,14 +17,13 @@
 //! chain's one degree of freedom exactly. Each point's foot moves along
 //! the ground at V + c_i, c_i the sum of the link rates from the head (on
 //! a curve the links are arcs of the terrain, the bead-on-a-wire worm of
-//! spec 02 §2.1), and its body's centre, a support radius r above the
-//! foot, at v_i = α_i (V + c_i) with α_i = 1 − κ_i r (1 on a straight
-//! terrain; a centre rides faster over a crest than its foot). Newton for
+//! spec 02 §2.1, whose points are held on the profile itself), and so does
+//! its body, at v_i = V + c_i. Newton for
 //! that one degree of freedom over the step (backward Euler, as rapier's
 //! solver is; the link forces do no work on it),
 //!
 //! ```text
-//! Φ(V) = Σ_i α_i [ m_i (v_i − u_i)/dt − F_i + k0 v_i + R_i(v_i) ] ∋ 0,
+//! Φ(V) = Σ_i [ m_i (v_i − u_i)/dt − F_i + k0 v_i + R_i(v_i) ] ∋ 0,
 //! ```
 //!
 //! with u_i the velocity at the step's start, F_i the impressed forces
@@ -59,9 +58,6 @@ pub struct ChainPoint {
     pub velocity: f64,
     /// Impressed force F_i over the step (loads, gravity, a user's forces).
     pub force: f64,
-    /// α_i: the speed of the body's centre for a unit speed of its foot
-    /// along the ground (1 on a straight terrain).
-    pub scale: f64,
     /// c_i: the foot's velocity at the step's end relative to the head's,
     /// from the link rates (0 for the head).
     pub offset: f64,
@@ -80,7 +76,7 @@ pub struct ChainPoint {
 impl ChainPoint {
     /// The velocity at the step's end for the head's `speed`.
     fn velocity_at(&self, speed: f64) -> f64 {
-        self.scale * (speed + self.offset)
+        speed + self.offset
     }
 
     /// The head's speed at which this point rests.
@@ -94,7 +90,7 @@ impl ChainPoint {
 pub struct ChainSolution {
     /// V: the head's velocity at the step's end.
     pub speed: f64,
-    /// v_i = α_i (V + c_i): the centres' velocities at the step's end.
+    /// v_i = V + c_i: the points' velocities at the step's end.
     pub velocities: Vec<f64>,
     /// Ground force g_i of every point, forward positive.
     pub ground: Vec<f64>,
@@ -222,19 +218,19 @@ impl ChainSolver {
             for &i in &self.order[start..end] {
                 let p = &self.points[i];
                 let (lo, hi) = resistance(&p.law, root.side(g), p.velocity_at(speed));
-                range = (range.0 + p.scale * lo, range.1 + p.scale * hi);
+                range = (range.0 + lo, range.1 + hi);
             }
         }
         range
     }
 
-    /// Σ α_i [m_i (v_i − u_i)/dt − F_i + k0 v_i] over all points at V = `speed`.
+    /// Σ [m_i (v_i − u_i)/dt − F_i + k0 v_i] over all points at V = `speed`.
     fn inertia_sum(&self, speed: f64, dt: f64) -> f64 {
         self.points
             .iter()
             .map(|p| {
                 let v = p.velocity_at(speed);
-                p.scale * (p.mass * (v - p.velocity) / dt - p.force + p.drag * v)
+                p.mass * (v - p.velocity) / dt - p.force + p.drag * v
             })
             .sum()
     }
@@ -244,9 +240,8 @@ impl ChainSolver {
     fn affine(&self, root: Root, dt: f64) -> (f64, f64) {
         let (mut slope, mut intercept) = (0.0, 0.0);
         let mut add = |p: &ChainPoint, constant: f64, damping: f64| {
-            let a = p.scale;
-            slope += a * a * damping;
-            intercept += a * constant + a * a * damping * p.offset;
+            slope += damping;
+            intercept += constant + damping * p.offset;
         };
         for p in &self.points {
             add(p, -p.mass * p.velocity / dt - p.force, p.mass / dt + p.drag);
@@ -302,13 +297,11 @@ impl ChainSolver {
     }
 
     /// The resting group `r` carries what the chain needs beyond the
-    /// sliding points' forces (Σ α_i g_i), shared equally and clipped to
+    /// sliding points' forces (Σ g_i), shared equally and clipped to
     /// each point's bounds [−a_i, b_i].
     fn share(&mut self, r: usize, speed: f64, dt: f64) {
         let (start, end) = self.groups[r];
-        let sliding: f64 = (self.points.iter().zip(&self.solution.ground))
-            .map(|(p, g)| p.scale * g)
-            .sum();
+        let sliding: f64 = self.solution.ground.iter().sum();
         let needed = self.inertia_sum(speed, dt) - sliding;
         let members = &self.order[start..end];
         let points = &self.points;
@@ -325,7 +318,7 @@ impl ChainSolver {
                 .iter()
                 .map(|&i| {
                     let (lo, hi) = bounds(i);
-                    points[i].scale * level.clamp(lo, hi)
+                    level.clamp(lo, hi)
                 })
                 .sum()
         };
@@ -341,13 +334,12 @@ impl ChainSolver {
         let (mut fixed, mut free) = (0.0, 0.0);
         for &i in members {
             let (lo, hi) = bounds(i);
-            let a = points[i].scale;
             if hi <= below {
-                fixed += a * hi;
+                fixed += hi;
             } else if lo >= above {
-                fixed += a * lo;
+                fixed += lo;
             } else {
-                free += a;
+                free += 1.0;
             }
         }
         let level = if free == 0.0 {

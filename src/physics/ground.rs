@@ -53,7 +53,7 @@ use std::sync::Arc;
 use rapier2d::prelude::*;
 
 use super::terrain::Frame;
-use super::worm::{MOTOR_GAIN, aim_along};
+use super::worm::{MOTOR_GAIN, aim_along, rotation_onto};
 use crate::theory::ground::{GroundLaw, GroundMap, Slip, StepLaw, slip_of};
 
 /// Collider `user_data` tag of a spike collider.
@@ -147,10 +147,13 @@ pub struct GroundJoint {
     /// Slip state at the start of the step.
     pub slip: Slip,
     /// The ground's forward tangent the law acts along (x unless set, see
-    /// [`Self::set_tangent`]).
+    /// [`Self::set_place`]).
     pub tangent: Vector,
     /// The tangent the joint's axis is turned onto.
     aimed: Vector,
+    /// Where a supporting joint holds the body's centre: its foot plus the
+    /// support radius along the normal (see [`Self::supporting`]).
+    support: Option<Vector>,
     offset: f64,
     /// The slip a chain solve found ([`Self::hold`]): the step ends in it
     /// whatever rapier's residual leaves.
@@ -165,7 +168,32 @@ impl GroundJoint {
         body: RigidBodyHandle,
         joints: &mut ImpulseJointSet,
     ) -> Self {
-        let joint = GenericJointBuilder::new(JointAxesMask::empty())
+        Self::with_locks(ground, body, JointAxesMask::empty(), joints)
+    }
+
+    /// [`Self::attach`], also holding the body on the terrain: its y row
+    /// (the normal, once [`Self::set_place`] turns the joint) is locked at
+    /// the support point, a frictionless wire the point slides along, as
+    /// the theory's points ride on the profile. The body's centre stays at
+    /// the exact profile's offset, found anew every step, with no contact
+    /// against the collider's polyline and its vertices.
+    pub fn supporting(
+        ground: RigidBodyHandle,
+        body: RigidBodyHandle,
+        joints: &mut ImpulseJointSet,
+    ) -> Self {
+        let mut joint = Self::with_locks(ground, body, JointAxesMask::LIN_Y, joints);
+        joint.support = Some(Vector::ZERO);
+        joint
+    }
+
+    fn with_locks(
+        ground: RigidBodyHandle,
+        body: RigidBodyHandle,
+        locked: JointAxesMask,
+        joints: &mut ImpulseJointSet,
+    ) -> Self {
+        let joint = GenericJointBuilder::new(locked)
             .motor_model(JointAxis::LinX, MotorModel::AccelerationBased)
             .motor_velocity(JointAxis::LinX, 0.0, MOTOR_GAIN)
             .motor_max_force(JointAxis::LinX, 0.0)
@@ -177,25 +205,34 @@ impl GroundJoint {
             slip: Slip::Resting,
             tangent: Vector::X,
             aimed: Vector::X,
+            support: None,
             offset: 0.0,
             planned: None,
         }
     }
 
-    /// The direction the law acts along for the coming step: the terrain's
-    /// forward tangent under the body (a curved terrain sets it every
-    /// step). [`Self::prepare`] or [`Self::hold`] turns the joint's x axis
-    /// onto it, so the friction constraint, its offset force and the slip
-    /// state are all along the tangent.
-    pub fn set_tangent(&mut self, tangent: Vector) {
+    /// The terrain under the body for the coming step (a curved terrain
+    /// sets it every step): the forward `tangent` the law acts along and,
+    /// for a supporting joint, the point `centre` its body is held at.
+    /// [`Self::prepare`] or [`Self::hold`] turns the joint's x axis onto
+    /// the tangent, so the friction constraint, its offset force and the
+    /// slip state are all along it.
+    pub fn set_place(&mut self, tangent: Vector, centre: Vector) {
         self.tangent = tangent;
+        if let Some(support) = &mut self.support {
+            *support = centre;
+        }
     }
 
-    /// Turns the joint's axis onto [`Self::tangent`] if it is not there
-    /// yet (a rapier joint is touched once a step: each touch costs its
-    /// bookkeeping).
+    /// Turns the joint onto [`Self::tangent`] (and a supporting joint's
+    /// anchor onto its support point) if it is not there yet: a rapier
+    /// joint is touched once a step, and each touch costs its bookkeeping.
     fn aim(&mut self, data: &mut GenericJoint) {
-        if self.aimed != self.tangent {
+        if let Some(support) = self.support {
+            let along = rotation_onto(self.tangent);
+            data.set_local_frame1(Pose::from_parts(support, along));
+            data.set_local_frame2(Pose::from_parts(Vector::ZERO, along));
+        } else if self.aimed != self.tangent {
             aim_along(data, self.tangent);
             self.aimed = self.tangent;
         }
@@ -264,9 +301,12 @@ impl GroundJoint {
         joints: &mut ImpulseJointSet,
     ) {
         self.offset = force;
+        // An infinite forward bound is a ratchet's: its contact takes the rest.
         let slack = match motion {
-            Slip::Resting => (force + law.backward).min(law.forward - force).max(0.0),
-            Slip::Forward | Slip::Backward => 0.0,
+            Slip::Resting if law.forward.is_finite() => {
+                (force + law.backward).min(law.forward - force).max(0.0)
+            }
+            _ => 0.0,
         };
         self.planned = Some(motion);
         if let Some(joint) = joints.get_mut(self.joint, false) {

@@ -84,15 +84,6 @@ impl Frame {
         }
     }
 
-    /// The terrain's curvature at arc length `s` (0 on a line), searched
-    /// from `segment` (see [`Self::foot_near`]).
-    pub fn curvature_near(&self, s: f64, segment: &mut usize) -> f64 {
-        match self {
-            Frame::Line => 0.0,
-            Frame::Curve(profile) => profile.curvature_near(s, segment),
-        }
-    }
-
     /// The gravity vector: tilted by a straight terrain's β, else down.
     pub fn gravity(&self, g: f64, straight_beta: f64) -> Vector {
         match self {

@@ -11,7 +11,7 @@ use super::ground::GroundHooks;
 use super::measure::{WormMeasurement, measure};
 use super::terrain::Frame;
 use super::worm::{
-    LinkMotor, WormBodies, WormLayout, aim_links, build, build_ground, support_radius,
+    LinkMotor, WormBodies, WormLayout, aim_links, build, build_ground, centre_height,
 };
 use crate::control::{Scheduled, SpikeFailures, Tracking};
 use crate::gait::{Drive, Gait};
@@ -83,9 +83,9 @@ pub struct SimWorm {
     pub loads: Vec<f64>,
     /// Added to every Γ_i in time (a load Schedule).
     pub load_change: Scheduled,
-    /// Radius of a point's support ball: its centre is this high above
-    /// the ground where it rests.
-    pub radius: f64,
+    /// How high a point's centre sits above the ground along its normal
+    /// ([`centre_height`]).
+    pub centre_height: f64,
     /// Mass m of every point (a body's own mass is only known to rapier
     /// after its first step).
     pub mass: f64,
@@ -108,9 +108,6 @@ pub struct SimWorm {
     chords: Vec<Vector>,
     /// The terrain segment each point's foot was last found in.
     segments: Vec<usize>,
-    /// How fast every point's centre moves for a unit speed of its foot
-    /// in the coming step (see [`super::chain`]).
-    scales: Vec<f64>,
 }
 
 /// A rapier world with worms on the ground and the Vermis hooks.
@@ -221,7 +218,7 @@ impl PhysicsWorld {
                     rest_length: spec.rest_length,
                     loads: spec.loads(),
                     load_change: spec.load_change(),
-                    radius: support_radius(spec.rest_length),
+                    centre_height: centre_height(&frame, spec.rest_length),
                     mass: spec.mass,
                     drag: spec.drag,
                     brake: 0.0,
@@ -231,7 +228,6 @@ impl PhysicsWorld {
                     tangents: Vec::new(),
                     chords: Vec::new(),
                     segments: Vec::new(),
-                    scales: Vec::new(),
                 }
             })
             .collect::<Vec<_>>();
@@ -303,11 +299,6 @@ impl PhysicsWorld {
             worm.tangents.clear();
             worm.tangents
                 .extend(feet.iter().map(|p| Vector::from(p.tangent)));
-            worm.scales.clear();
-            for (p, segment) in feet.iter().zip(&mut worm.segments) {
-                let curvature = self.frame.curvature_near(p.s, segment);
-                worm.scales.push(1.0 - curvature * worm.radius);
-            }
             ImpressedForces {
                 loads: &worm.loads,
                 load_change: worm.load_change.mean_over(t_next - self.dt, t_next),
@@ -327,7 +318,10 @@ impl PhysicsWorld {
                 worm.laws.push(law);
                 if let Some(ground) = ground {
                     if self.frame.is_curved() {
-                        ground.set_tangent(worm.tangents[i]);
+                        let [nx, ny] = feet[i].normal();
+                        let support = Vector::new(feet[i].x, feet[i].y)
+                            + worm.centre_height * Vector::new(nx, ny);
+                        ground.set_place(worm.tangents[i], support);
                     }
                     match worm.chain {
                         // The chain solve sets the constraint just before the step.
@@ -507,7 +501,7 @@ impl PhysicsWorld {
             Frame::Line => limit,
             Frame::Curve(_) => LOST_CONTACT * worm.rest_length,
         };
-        let off = |h: &f64| h - worm.radius;
+        let off = |h: &f64| h - worm.centre_height;
         let lost = m
             .heights
             .iter()
@@ -633,7 +627,6 @@ impl SimWorm {
                 mass: self.mass,
                 velocity: body.linvel().dot(tangent),
                 force: (body.user_force() + gravity * self.mass).dot(tangent),
-                scale: self.scales[i],
                 offset,
                 link_ahead,
                 link_behind,

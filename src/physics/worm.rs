@@ -5,13 +5,17 @@
 //! [`super::ground`]).
 //!
 //! On a curved terrain (see [`super::terrain`]) the points are free in the
-//! plane (their rotations locked: a point is a ball) and rest on the
-//! terrain's collider under real gravity; each link is the same one-row
+//! plane (their rotations locked: a point is a ball) and each is held on
+//! the terrain by its ground joint, whose locked normal row keeps the
+//! centre at the support radius above the foot found on the exact profile
+//! every step ([`GroundJoint::supporting`]); each link is the same one-row
 //! motor as on a straight terrain, its axis turned onto the chord between
 //! its points before every step ([`aim_links`]), so the worm bends over
-//! crests and into valleys. A pin-slot joint did the same with a second
-//! row and a rotating point for its slot: a third of a hill step's
-//! solver work.
+//! crests and into valleys. Balls resting on the terrain's polyline
+//! collider did the normal's job with contacts that lost energy at every
+//! vertex (a free slide down y = −0.005 x² ran 0.4 % short of its theory),
+//! and pin-slot links did the links' with a second row and a rotating
+//! point for the slot.
 //!
 //! On flat ground and straight slopes the ground carries the points by a
 //! lock of their translation normal to it: the normal reaction is the lock's
@@ -30,12 +34,26 @@ use crate::theory::ground::{GroundLaw, GroundMap};
 pub const GROUND_GROUP: Group = Group::GROUP_1;
 /// Collision group of all worm colliders: they touch the ground, never each other.
 pub const WORM_GROUP: Group = Group::GROUP_2;
+/// Collision group of the terrain's collider. A worm's spikes touch it;
+/// on a curve its points' support balls do not (a joint holds each point
+/// on the terrain, see [`GroundJoint::supporting`]), but a user's bodies in
+/// [`GROUND_GROUP`] still touch them.
+pub const TERRAIN_GROUP: Group = Group::GROUP_3;
 
 /// Height of a point's centre above the ground, relative to the rest length.
 const SUPPORT_RADIUS: f64 = 0.05;
-/// The support radius of a worm's points: how high their centres sit.
-pub fn support_radius(rest_length: f64) -> f64 {
-    SUPPORT_RADIUS * rest_length
+/// How high a point's centre sits above the terrain: the support radius
+/// on a straight terrain (the bodies' y is locked there), 0 on a curve,
+/// where its ground joint holds the centre on the profile itself as the
+/// theory's points are (a centre a radius r above it moves 1 − κr times
+/// as fast as its foot, and a slide over a crest ran 1e-3 ahead of the
+/// theory).
+pub fn centre_height(frame: &Frame, rest_length: f64) -> f64 {
+    if frame.is_curved() {
+        0.0
+    } else {
+        SUPPORT_RADIUS * rest_length
+    }
 }
 
 /// Spike ball radius, relative to the rest length.
@@ -117,6 +135,11 @@ pub fn build(
     let l0 = layout.rest_length;
     let radius = SUPPORT_RADIUS * l0;
     let groups = InteractionGroups::new(WORM_GROUP, GROUND_GROUP, InteractionTestMode::And);
+    let spike_groups = InteractionGroups::new(
+        WORM_GROUP,
+        GROUND_GROUP | TERRAIN_GROUP,
+        InteractionTestMode::And,
+    );
     let mut points = Vec::new();
     let mut spikes = Vec::new();
     let mut friction = Vec::new();
@@ -128,7 +151,7 @@ pub fn build(
         .any(|l| matches!(l, GroundLaw::Coulomb(_) | GroundLaw::Viscous(_)));
     let curved = layout.frame.is_curved();
     for (&s, &contact) in layout.positions.iter().zip(layout.contact) {
-        let centre = layout.frame.centre_at(s, radius);
+        let centre = layout.frame.centre_at(s, centre_height(layout.frame, l0));
         let locked = if curved {
             LockedAxes::ROTATION_LOCKED
         } else {
@@ -160,13 +183,16 @@ pub fn build(
             let spike = spike
                 .density(0.0)
                 .friction(0.0)
-                .collision_groups(groups)
+                .collision_groups(spike_groups)
                 .active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS)
                 .user_data(SPIKE_TAG);
             colliders.insert_with_parent(spike, handle, bodies)
         });
-        let joint =
-            (contact && joint_somewhere).then(|| GroundJoint::attach(ground, handle, joints));
+        let joint = if curved {
+            Some(GroundJoint::supporting(ground, handle, joints))
+        } else {
+            (contact && joint_somewhere).then(|| GroundJoint::attach(ground, handle, joints))
+        };
         if layout.drag > 0.0 {
             drag.push(joints.insert(ground, handle, drag_joint(layout.drag, curved), true));
         }
@@ -217,13 +243,18 @@ fn link_joint(motor: LinkMotor) -> GenericJoint {
 /// joint's onto the terrain's tangent. A worm's points never turn (their
 /// rotations are locked at the identity), so a body's frame is the world's.
 pub fn aim_along(data: &mut GenericJoint, along: Vector) {
-    let along = Rotation {
-        re: along.x,
-        im: along.y,
-    };
+    let along = rotation_onto(along);
     let (anchor1, anchor2) = (data.local_anchor1(), data.local_anchor2());
     data.set_local_frame1(Pose::from_parts(anchor1, along));
     data.set_local_frame2(Pose::from_parts(anchor2, along));
+}
+
+/// The rotation that turns the x axis onto the unit vector `along`.
+pub fn rotation_onto(along: Vector) -> Rotation {
+    Rotation {
+        re: along.x,
+        im: along.y,
+    }
 }
 
 /// Turns every link's axis onto its chord `chords[j]` (rear point to
@@ -265,9 +296,10 @@ fn drag_joint(k0: f64, curved: bool) -> GenericJoint {
     builder.build()
 }
 
-/// The ground: a fixed half-space below y = 0, frictionless for everything
-/// but what the hooks make of spike contacts. It collides with worms and
-/// with any body of the user's whose groups admit [`GROUND_GROUP`].
+/// The ground: a fixed half-space below y = 0 (a curve's polyline),
+/// frictionless for everything but what the hooks make of spike contacts.
+/// It collides with worms' spikes and with any body of the user's whose
+/// groups admit [`TERRAIN_GROUP`] (all do by default).
 pub fn build_ground(
     frame: &Frame,
     min_segment: f64,
@@ -280,7 +312,7 @@ pub fn build_ground(
         .restitution(0.0)
         .user_data(GROUND_TAG)
         .collision_groups(InteractionGroups::new(
-            GROUND_GROUP,
+            TERRAIN_GROUP,
             Group::ALL,
             InteractionTestMode::And,
         ));

@@ -373,17 +373,6 @@ impl Profile {
         Place { s, x, y, tangent }
     }
 
-    /// [`Self::curvature`] searching from `segment` (see [`Self::foot_place_near`]).
-    pub fn curvature_near(&self, s: f64, segment: &mut usize) -> f64 {
-        match &self.curve {
-            Curve::Smooth(nodes) if *segment != NO_SEGMENT => {
-                let (k, u) = nodes.segment_from(&nodes.s, s, segment);
-                nodes.curvature_at(k, u)
-            }
-            _ => self.curvature(s),
-        }
-    }
-
     /// The point at arc length `s`, the unit tangent and the curvature
     /// there, as [`Self::at`] and [`Self::curvature`] have them, without
     /// the inclination's trigonometry and with the segment searched from

@@ -20,7 +20,6 @@ fn point(force: f64, offset: f64, law: StepLaw) -> ChainPoint {
         mass: 1.0,
         velocity: 0.0,
         force,
-        scale: 1.0,
         offset,
         link_ahead: 1.0,
         link_behind: 1.0,

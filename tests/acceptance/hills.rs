@@ -47,9 +47,12 @@ fn a_straight_polyline_incline_moves_the_worm_as_the_slope_does() {
 
 #[test]
 fn a_worm_bends_over_a_gentle_hill_as_hillys_theory_says() {
-    // Radius of curvature ≥ 10.5 l0, inclinations 3°–63°. Measured: speed
-    // 1.6e-3 relative (a = 6) and 8.0e-4 (a = 4), Σλ against N λ* 1.0 % and
-    // 1.5 % RMS, backslip < 1e-5; the issue asks 1 % and 3 %.
+    // Radius of curvature ≥ 10.5 l0, inclinations 3°–63°. Measured, the
+    // points held on the profile by their ground joints: speed 3.1e-7
+    // relative (a = 6) and 2.8e-7 (a = 4), Σλ against N λ* 5e-6 and 1.4e-5
+    // RMS, backslip < 1e-10, no step skidding, power imbalance 2.6e-5 and
+    // 5.2e-5. (Resting on the terrain's polyline collider they measured
+    // 1.6e-3, 1 % RMS and 1.7e-3.)
     for resting in [6, 4] {
         let text = std::fs::read_to_string("scenes/hill_2_36_gentle.ron")
             .expect("scene")
@@ -60,24 +63,41 @@ fn a_worm_bends_over_a_gentle_hill_as_hillys_theory_says() {
             (w.theory.mean_speed - nominal).abs() < 1e-9,
             "a = {resting}: {w:?}"
         );
-        assert!(w.relative_error < 5e-3, "a = {resting}: {w:?}");
+        assert!(w.relative_error < 1e-6, "a = {resting}: {w:?}");
         let rms = w.sim.spike_force_rms_error.expect("kinematic regime");
-        assert!(rms < 0.03, "a = {resting}: Σλ RMS {rms}");
+        assert!(rms < 1e-4, "a = {resting}: Σλ RMS {rms}");
         assert_eq!(w.theory.model, "spiky-kinematic");
-        // No forward skidding: only the few steps at each gait-step boundary
-        // where the resting set hands over (measured 0.05 % of the steps at
-        // a = 6, 0.27 % at a = 4; ~3 steps per boundary).
+        // No skidding, not even where the resting set hands over.
         assert!(
-            w.sim.max_backslip < 1e-4 && w.sim.skid_fraction < 1e-2,
+            w.sim.max_backslip < 1e-8 && w.sim.skid_fraction < 1e-4,
             "a = {resting}: {w:?}"
         );
-        // Gravity's work along the terrain is the load's (measured 1.7e-3 imbalance).
+        // Gravity's work along the terrain is the load's.
         assert!(
-            w.sim.power.imbalance < 5e-3,
+            w.sim.power.imbalance < 2e-4,
             "a = {resting}: {:?}",
             w.sim.power
         );
     }
+}
+
+#[test]
+fn a_worm_sliding_down_a_curve_moves_as_its_bead_on_a_wire_theory() {
+    // Finite spikes hold nothing forward: on y = −0.005 x² the worm walks
+    // and slides ahead faster and faster. Measured 1.9e-5 relative (the
+    // same worm on a straight 5° slope: 1.4e-5, the steps' own error).
+    // Resting on the terrain's polyline collider its points lost energy at
+    // every vertex and ran 3.4e-3 behind.
+    let text = r#"(
+        name: "slide", duration: 8.0, physics: (gravity: 6.0),
+        terrain: (shape: Function(expr: "-0.005*x*x", from: -20.0, to: 80.0),
+                  ground: FiniteSpikes(strength: 12.0)),
+        worms: [(name: "w", points: 4, mass: 1.0, rest_length: 1.0, start: 10.0,
+                 gait: Constructed(resting: 2, amplitude: 0.35, period: 4.0))],
+    )"#;
+    let w = &run(scene(text)).worms[0];
+    assert!(w.sim.mean_speed > 4.0, "it slides: {w:?}");
+    assert!(w.relative_error < 1e-4, "{w:?}");
 }
 
 #[test]
