@@ -137,7 +137,12 @@ impl ControlSummary {
     /// ε = 0, does not count).
     pub fn brakes_and_throttle(&self) -> String {
         let nominal = self.cycles.iter().map(|c| c.amplitude).fold(0.0, f64::max);
-        let braked: Vec<f64> = self.cycles.iter().map(|c| c.brake).filter(|&b| b > 0.0).collect();
+        let braked: Vec<f64> = self
+            .cycles
+            .iter()
+            .map(|c| c.brake)
+            .filter(|&b| b > 0.0)
+            .collect();
         let throttled: Vec<f64> = (self.cycles.iter())
             .map(|c| c.amplitude)
             .filter(|&e| e > 0.0 && e < nominal)
@@ -145,11 +150,17 @@ impl ControlSummary {
         let mut parts = Vec::new();
         if !braked.is_empty() {
             let largest = braked.iter().copied().fold(0.0, f64::max);
-            parts.push(format!("braked in {} cycles (B up to {largest:.4})", braked.len()));
+            parts.push(format!(
+                "braked in {} cycles (B up to {largest:.4})",
+                braked.len()
+            ));
         }
         if !throttled.is_empty() {
             let smallest = throttled.iter().copied().fold(f64::INFINITY, f64::min);
-            parts.push(format!("throttled in {} cycles (ε down to {smallest:.4})", throttled.len()));
+            parts.push(format!(
+                "throttled in {} cycles (ε down to {smallest:.4})",
+                throttled.len()
+            ));
         }
         parts.join(", ")
     }

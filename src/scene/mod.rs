@@ -16,6 +16,7 @@ pub mod limits;
 pub mod locate;
 pub mod model;
 pub mod overrides;
+pub mod profile_file;
 pub mod schema;
 pub mod validate;
 
@@ -39,6 +40,9 @@ impl Scene {
         let index = locate::FieldIndex::new(text);
         let mut scene: Scene =
             ron::from_str(text).map_err(|e| error::from_ron(e, text, &index, file))?;
+        (scene.terrain.shape.read_file(file))
+            .map_err(|reason| error::Issue::new("terrain.shape.path", reason))
+            .map_err(|issue| error::from_issue(issue, text, &index, file))?;
         scene.fill_defaults();
         validate::validate(&scene).map_err(|issue| error::from_issue(issue, text, &index, file))?;
         Ok(scene)

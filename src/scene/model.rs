@@ -1,6 +1,7 @@
 //! What a validated scene means for the gait, theory and physics layers.
 
 use std::f64::consts::FRAC_PI_2;
+use std::path::Path;
 use std::sync::Arc;
 
 use super::schema::*;
@@ -203,7 +204,18 @@ impl Shape {
             Shape::Slope { degrees } => Ok(terrain::Profile::line(degrees.to_radians())),
             Shape::Polyline { points } => terrain::Profile::polyline(points),
             Shape::Function { expr, from, to } => terrain::Profile::function(expr, *from, *to),
+            Shape::File { rows, .. } => terrain::Profile::polyline(&rows.points),
         }
+    }
+
+    /// Reads a `File` shape's rows, its path relative to `scene_file`'s
+    /// folder (other shapes have nothing to read): [`crate::scene::Scene::load`]
+    /// does it, a scene built in code calls it itself.
+    pub fn read_file(&mut self, scene_file: &Path) -> Result<(), String> {
+        if let Shape::File { path, rows } = self {
+            *rows = super::profile_file::read(path, scene_file)?;
+        }
+        Ok(())
     }
 
     /// β of a straight shape (0 on Flat, the Slope's angle), `None` for a
@@ -213,7 +225,7 @@ impl Shape {
         match self {
             Shape::Flat => Some(0.0),
             Shape::Slope { degrees } => Some(degrees.to_radians()),
-            Shape::Polyline { .. } | Shape::Function { .. } => None,
+            Shape::Polyline { .. } | Shape::Function { .. } | Shape::File { .. } => None,
         }
     }
 }

@@ -134,6 +134,16 @@ pub enum Shape {
         /// Right end.
         to: f64,
     },
+    /// A `Polyline` read from a CSV file of `x,y` rows (an optional header
+    /// line, `#` comments), `path` relative to the scene file: a measured
+    /// profile. Validated like a `Polyline`; errors name the file's line.
+    File {
+        /// The CSV file.
+        path: std::path::PathBuf,
+        /// Its rows, read when the scene file is loaded ([`Shape::read_file`]).
+        #[serde(skip)]
+        rows: super::profile_file::ProfileRows,
+    },
 }
 
 /// The profile of a terrain's shape, built on first use and rebuilt if

@@ -74,6 +74,9 @@ fn validate_shape(shape: &Shape) -> Result<(), Issue> {
         ));
     }
     shape.profile().map(drop).map_err(|error| {
+        if let Shape::File { rows, .. } = shape {
+            return Issue::new("terrain.shape.path", file_reason(rows, &error));
+        }
         let field = match &error {
             E::TooFewPoints(_) => "terrain.shape.points".to_string(),
             E::NotFinite { index, .. }
@@ -89,6 +92,23 @@ fn validate_shape(shape: &Shape) -> Result<(), Issue> {
         };
         Issue::new(field, error.to_string())
     })
+}
+
+/// A refused CSV profile's reason, at the line of the vertex it names.
+fn file_reason(
+    rows: &super::profile_file::ProfileRows,
+    error: &crate::terrain::ProfileError,
+) -> String {
+    use crate::terrain::ProfileError as E;
+    match error {
+        E::NotFinite { index, .. }
+        | E::Overhang { index, .. }
+        | E::Vertical { index, .. }
+        | E::TooSteep {
+            index: Some(index), ..
+        } => format!("{}: {error}", rows.locate(*index)),
+        _ => format!("{}: {error}", rows.file.display()),
+    }
 }
 
 /// What the bending worm on a curved terrain does not do yet: patches

@@ -127,10 +127,7 @@ impl FineStepper for KinematicGroundTheory {
         self.positions()
             .iter()
             .enumerate()
-            .map(|(i, &x)| {
-                self.slip[i] == Slip::Resting
-                    && self.law_at(i, x, self.now).touches()
-            })
+            .map(|(i, &x)| self.slip[i] == Slip::Resting && self.law_at(i, x, self.now).touches())
             .collect()
     }
 

@@ -71,7 +71,10 @@ fn hilly_2_brakes_down_a_slope_where_hilly_1_finds_no_gear() {
     let mut session = Session::new(with_tools(scene, HILLY_1));
     let stopped = session.run_to_end();
     let log = session.controls[0].as_ref().unwrap().sim.log();
-    let reason = log.stopped.as_deref().unwrap_or_else(|| panic!("{stopped:?}"));
+    let reason = log
+        .stopped
+        .as_deref()
+        .unwrap_or_else(|| panic!("{stopped:?}"));
     assert!(reason.contains("the ground falls away"), "{reason}");
     assert_eq!(log.cycles.len(), 1, "HILLY 1 stops at its first cycle");
 }
@@ -91,7 +94,12 @@ fn the_brakes_friction_on_the_sliding_spikes_adds_up_to_n_times_b_at_every_step(
         if sliding.is_empty() {
             continue; // a cycle's end: every link at rest
         }
-        assert_eq!(sliding.len(), 4 - cycle.resting, "t = {}", session.world.time());
+        assert_eq!(
+            sliding.len(),
+            4 - cycle.resting,
+            "t = {}",
+            session.world.time()
+        );
         let friction: f64 = sliding.iter().map(|&i| m.spike_forces[i]).sum();
         let expected = -4.0 * cycle.brake;
         assert!(
@@ -136,7 +144,10 @@ fn the_throttle_lowers_the_stroke_in_a_run_exactly_where_the_forecast_says() {
     let reason = log.stopped.as_deref().expect("HILLY 1 must stop");
     assert!(reason.contains("even a = 3"), "{reason}");
     let last = log.cycles.last().unwrap().s;
-    assert!((last - 20.85).abs() < 1e-3, "HILLY 1 stopped at s* = {last}");
+    assert!(
+        (last - 20.85).abs() < 1e-3,
+        "HILLY 1 stopped at s* = {last}"
+    );
 }
 
 #[test]

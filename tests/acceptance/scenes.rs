@@ -67,7 +67,7 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
 }
 
 /// (file, line, column, field, words the reason must contain).
-const MALFORMED: [(&str, usize, usize, &str, &str); 89] = [
+const MALFORMED: [(&str, usize, usize, &str, &str); 93] = [
     (
         "failure_of_missing_point",
         12,
@@ -587,6 +587,34 @@ const MALFORMED: [(&str, usize, usize, &str, &str); 89] = [
         42,
         "worms[0].control[0].resting",
         "between 1 and points − 1 = 3, got 4",
+    ),
+    (
+        "csv_overhang",
+        5,
+        21,
+        "terrain.shape.path",
+        "overhang.csv line 5: point 3 at x = 5.5 lies behind the one before it",
+    ),
+    (
+        "csv_not_a_number",
+        5,
+        21,
+        "terrain.shape.path",
+        "not_a_number.csv line 4: `abc` is not a number",
+    ),
+    (
+        "csv_three_columns",
+        5,
+        21,
+        "terrain.shape.path",
+        "three_columns.csv line 2: a row is `x,y`, two numbers; got 3 fields",
+    ),
+    (
+        "csv_missing",
+        5,
+        21,
+        "terrain.shape.path",
+        "cannot read the profile",
     ),
     (
         "curve_with_patch",

@@ -1,6 +1,10 @@
 //! The terrain layer: profiles by arc length (spec 02 §2.1) against
 //! closed forms computed here, and the height formulas' notation.
 
+use std::path::Path;
+
+use vermis::scene::Scene;
+use vermis::session::Session;
 use vermis::terrain::{Formula, Profile};
 
 /// Arc length of y = x + 0.95 sin x from 0 to `x` by composite Simpson on
@@ -70,4 +74,50 @@ fn formulas_read_as_written_in_the_scene_contract() {
     for bad in ["-x^2", "exp(-x^2)", "3*-2^x", "sin x", "y", "x $ 2", ""] {
         assert!(Formula::parse(bad).is_err(), "`{bad}` must be refused");
     }
+}
+
+/// A scene on `shape` with a four-point worm on ideal spikes.
+fn bump_scene(shape: &str) -> String {
+    format!(
+        r#"(name: "bump", duration: 6.0, terrain: (shape: {shape}),
+            worms: [(name: "w", points: 4, mass: 1.0, rest_length: 1.0, start: 3.0,
+                     gait: Constructed(resting: 2, amplitude: 0.2, period: 1.0))])"#
+    )
+}
+
+#[test]
+fn a_csv_profile_runs_bit_for_bit_as_the_same_points_written_in_the_scene() {
+    let rows = [
+        ("-5.0", "0.0"),
+        ("0.0", "0.0"),
+        ("2.5", "0.125"),
+        ("5.0", "0.375"),
+        ("7.5", "0.5"),
+        ("10.0", "0.4375"),
+        ("30.0", "0.0"),
+    ];
+    let dir = std::env::temp_dir().join(format!("vermis-csv-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let csv: String = rows
+        .iter()
+        .map(|(x, y)| format!("{x}, {y}  # surveyed\n"))
+        .collect();
+    std::fs::write(dir.join("bump.csv"), format!("# a bump\nx,y\n\n{csv}")).expect("csv");
+    let scene_file = dir.join("bump.ron");
+    std::fs::write(&scene_file, bump_scene(r#"File(path: "bump.csv")"#)).expect("scene");
+    let literal: Vec<String> = rows.iter().map(|(x, y)| format!("({x}, {y})")).collect();
+    let polyline = bump_scene(&format!("Polyline(points: [{}])", literal.join(", ")));
+
+    let from_file = Scene::load(&scene_file).unwrap_or_else(|e| panic!("{e}"));
+    let written = Scene::parse(&polyline, Path::new("bump.ron")).unwrap_or_else(|e| panic!("{e}"));
+    let (mut a, mut b) = (Session::new(from_file), Session::new(written));
+    let mut steps = 0;
+    while a.is_running() {
+        a.advance();
+        b.advance();
+        assert_eq!(a.latest[0], b.latest[0], "step {steps}");
+        steps += 1;
+    }
+    assert!(!b.is_running() && steps == 6000);
+    std::fs::remove_dir_all(&dir).ok();
 }
