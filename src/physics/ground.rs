@@ -112,7 +112,7 @@ impl PhysicsHooks for GroundHooks {
             .map_or(Vector::ZERO, |b| b.translation());
         let foot = self.frame.foot(centre);
         let tangent = Vector::from(foot.tangent);
-        let ratchet_here = self.ground.law_at(foot.x, self.time).needs_ratchet();
+        let ratchet_here = self.ground.law_at(foot.s, self.time).needs_ratchet();
         let Some(manifold) = ctx.rigid_mut() else {
             return;
         };

@@ -313,7 +313,7 @@ impl PhysicsWorld {
             for (i, ground) in worm.bodies.friction.iter_mut().enumerate() {
                 let touches = worm.contact[i] && !worm.failures.is_broken(i, middle);
                 let law = (self.hooks.ground)
-                    .law_of(touches, feet[i].x, middle)
+                    .law_of(touches, feet[i].s, middle)
                     .braked(worm.brake);
                 worm.laws.push(law);
                 if let Some(ground) = ground {

@@ -152,16 +152,22 @@ impl From<GroundLaw> for PointLaw {
 }
 
 impl Terrain {
-    /// The ground law along x.
+    /// The ground law along the terrain's arc length s, for the
+    /// simulation and the theory alike. Patches are written over x: on a
+    /// curve their ends are mapped to arc length here, once; along a
+    /// straight terrain a worm's x is its s already.
     pub fn ground_map(&self) -> GroundMap {
+        let curve = self.shape.straight_inclination().is_none();
+        let profile = curve.then(|| self.profile());
+        let along = |x: f64| profile.as_ref().map_or(x, |p| p.arc_length_at(x));
         GroundMap {
             default: self.ground.into(),
             patches: self
                 .patches
                 .iter()
                 .map(|p| Patch {
-                    from: p.from,
-                    to: p.to,
+                    from: along(p.from),
+                    to: along(p.to),
                     law: p.ground.into(),
                     during: p.during.map(|w| (w.from, w.to)),
                 })
@@ -436,6 +442,7 @@ impl WormSpec {
                 contact: self.spike_mask(),
                 failures: self.failures(),
                 loads: model.loads,
+                terrain: model.terrain,
                 load_change: self.load_change(),
                 changes: self.events(&scene.terrain).iter().map(|e| e.t).collect(),
                 actuators,

@@ -57,7 +57,6 @@ pub fn validate(scene: &Scene) -> Result<(), Issue> {
             ));
         }
     }
-    validate_curved(scene)?;
     Ok(())
 }
 
@@ -109,32 +108,6 @@ fn file_reason(
         } => format!("{}: {error}", rows.locate(*index)),
         _ => format!("{}: {error}", rows.file.display()),
     }
-}
-
-/// What the bending worm on a curved terrain does not do yet: patches
-/// (the theory looks laws up by arc length, the world by x) and dynamic
-/// drives (their theory has constant loads).
-fn validate_curved(scene: &Scene) -> Result<(), Issue> {
-    if scene.terrain.shape.straight_inclination().is_some() {
-        return Ok(());
-    }
-    let not_yet = |field: String, what: &str| {
-        Err(Issue::new(
-            field,
-            format!(
-                "{what} on a Polyline or Function terrain is not simulated yet; there the drive is `Kinematic` and one ground law holds everywhere"
-            ),
-        ))
-    };
-    if !scene.terrain.patches.is_empty() {
-        return not_yet("terrain.patches".into(), "a patch");
-    }
-    for (w, worm) in scene.worms.iter().enumerate() {
-        if worm.drive != Drive::Kinematic {
-            return not_yet(format!("worms[{w}].drive"), "a dynamic drive");
-        }
-    }
-    Ok(())
 }
 
 /// A controller needs a constructed gait; HILLY also the kinematic drive,

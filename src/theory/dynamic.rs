@@ -16,6 +16,7 @@
 use std::sync::Arc;
 
 use super::LinkProgram;
+use super::kinematics::TerrainLoad;
 use super::ground::{GroundMap, Slip, slip_of};
 use super::substeps::{FineClock, FineStepper};
 use crate::control::{AdaptiveLaw, Scheduled, SpikeFailures, Tracking};
@@ -97,6 +98,9 @@ pub struct DynamicModel {
     pub drag: f64,
     /// Γ_i, slope included.
     pub loads: Vec<f64>,
+    /// A curved terrain's load Γ(s) on every point at its arc length s, on
+    /// top of `loads` (spec 02 §2.1; None on straight terrains).
+    pub terrain: Option<TerrainLoad>,
     /// The ground law along x.
     pub ground: GroundMap,
     /// Which points touch it (the set K).
@@ -118,6 +122,11 @@ impl DynamicModel {
     /// broken.
     fn touches(&self, i: usize, t: f64) -> bool {
         self.contact[i] && !self.failures.is_broken(i, t)
+    }
+
+    /// Γ_i of point `i` at arc length `x`: its load plus the terrain's.
+    fn load(&self, i: usize, x: f64) -> f64 {
+        self.loads[i] + self.terrain.as_ref().map_or(0.0, |load| (load.0)(x))
     }
 
     /// The first change strictly inside (t, t + h), if any.
@@ -279,7 +288,7 @@ impl DynamicTheory {
         let m = &self.model;
         let change = m.load_change.at(t + 0.5 * h);
         for (i, f) in self.forces.iter_mut().enumerate() {
-            *f = -m.drag * self.v[i] - m.loads[i] - change;
+            *f = -m.drag * self.v[i] - m.load(i, self.x[i]) - change;
         }
         for j in 0..self.x.len() - 1 {
             let (l, rate) = (self.x[j] - self.x[j + 1], self.v[j] - self.v[j + 1]);
@@ -290,6 +299,7 @@ impl DynamicTheory {
         }
         let before = self.v.clone();
         for i in 0..self.x.len() {
+            let load = m.load(i, self.x[i]);
             let free = self.v[i] + h * self.forces[i] / m.mass;
             let middle = t + 0.5 * h;
             let law = m.ground.law_of(m.touches(i, middle), self.x[i], middle);
@@ -300,7 +310,7 @@ impl DynamicTheory {
             impulses[i] += g * h;
             let mid = 0.5 * (before[i] + self.v[i]);
             self.clock.work.drag += m.drag * before[i] * mid * h;
-            self.clock.work.load += (m.loads[i] + change) * mid * h;
+            self.clock.work.load += (load + change) * mid * h;
             self.clock.work.ground -= g * mid * h;
         }
         for (j, mu) in self.link_forces.iter().enumerate() {

@@ -247,9 +247,9 @@ pub fn slip_of(velocity: f64) -> Slip {
 /// One stretch of ground with its own law (a friction patch: ice, sand, spikes).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Patch {
-    /// Start, x.
+    /// Start: x on a straight terrain, arc length s on a curve.
     pub from: f64,
-    /// End (exclusive), x.
+    /// End (exclusive).
     pub to: f64,
     /// The law on [from, to).
     pub law: GroundLaw,

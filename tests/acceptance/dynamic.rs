@@ -72,6 +72,7 @@ fn the_reference_integrator_reproduces_the_v13_closed_forms() {
         mass: 1.0,
         drag: 0.0,
         loads: vec![0.0; 3],
+        terrain: None,
         ground: GroundMap::uniform(GroundLaw::Ratchet),
         contact: vec![true; 3],
         failures: Default::default(),

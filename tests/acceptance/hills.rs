@@ -8,6 +8,7 @@ use std::path::Path;
 use crate::physics::{run, scene};
 use vermis::report::WormReport;
 use vermis::scene::Scene;
+use vermis::terrain::Profile;
 
 fn worm_of(file: &str, load: Option<f64>) -> WormReport {
     let text = std::fs::read_to_string(file).expect("scene");
@@ -98,6 +99,58 @@ fn a_worm_sliding_down_a_curve_moves_as_its_bead_on_a_wire_theory() {
     let w = &run(scene(text)).worms[0];
     assert!(w.sim.mean_speed > 4.0, "it slides: {w:?}");
     assert!(w.relative_error < 1e-4, "{w:?}");
+}
+
+#[test]
+fn a_visco_elastic_inch_worm_on_a_hill_moves_as_its_reference() {
+    // inchworm_mimic.ron's worm on a gentle hill under gravity 1: the
+    // reference integrator takes each point's Γ = m g sin β(s) where it
+    // is. Measured 1.4e-3 relative, the same worm's error on flat ground
+    // (1.38e-3, the steps' own); the hill slows it from 0.25 to 0.2376.
+    let text = r#"(
+        name: "inch-worm on a hill", duration: 8.0, physics: (gravity: 1.0),
+        terrain: (shape: Function(expr: "0.1*x + 0.5*sin(x/6)", from: -10.0, to: 30.0)),
+        worms: [(name: "inchworm", points: 2, mass: 1.0, rest_length: 1.0, start: 1.0,
+                 load: 1.2337005501361697,
+                 gait: Inchworm(amplitude: 0.25, omega: 3.141592653589793),
+                 drive: ViscoElastic(stiffness: 9.869604401089358,
+                                     damping: 6.283185307179586, input: Mimic))],
+    )"#;
+    let w = &run(scene(text)).worms[0];
+    assert!(w.relative_error < 5e-3, "{w:?}");
+    assert!((w.theory.mean_speed - 0.25).abs() > 0.005, "the hill acts: {w:?}");
+    assert_eq!(w.theory.model, "spiky-viscoelastic");
+}
+
+#[test]
+fn patches_on_a_curve_act_where_their_x_positions_are() {
+    // A frictionless patch over x ∈ [5, 9] of a hill without gravity, where
+    // the worm stalls against its load, against the same patch at its arc
+    // lengths on a straight polyline: the bead-on-a-wire worm cannot tell
+    // them apart. Measured: speeds 0.05379 (0.1 without the patch) equal
+    // to 1.9e-7, each within 1.9e-7 and 7e-10 of its theory.
+    let hill = "Function(expr: \"1.5*sin(x/4)\", from: -10.0, to: 40.0)";
+    let profile = Profile::function("1.5*sin(x/4)", -10.0, 40.0).unwrap();
+    let (from, to) = (profile.arc_length_at(5.0), profile.arc_length_at(9.0));
+    let text = |shape: &str, from: f64, to: f64| {
+        format!(
+            r#"(name: "patch", duration: 60.0,
+                terrain: (shape: {shape}, patches: [(from: {from}, to: {to}, ground: Frictionless)]),
+                worms: [(name: "w", points: 4, mass: 1.0, rest_length: 1.0, start: 4.0, load: 1.0,
+                         gait: Constructed(resting: 2, amplitude: 0.2, period: 4.0))])"#
+        )
+    };
+    let curved = &run(scene(&text(hill, 5.0, 9.0))).worms[0];
+    let straight = "Polyline(points: [(-20.0, 0.0), (60.0, 0.0)])";
+    let flat = &run(scene(&text(straight, from, to))).worms[0];
+    assert_eq!(curved.theory.model, "patches-kinematic-drive");
+    let plain = 0.2 * 2.0 / 4.0;
+    assert!(curved.sim.mean_speed < 0.99 * plain, "the patch slows it: {curved:?}");
+    assert!(
+        (curved.sim.mean_speed - flat.sim.mean_speed).abs() < 2e-3 * flat.sim.mean_speed,
+        "{curved:?} vs {flat:?}"
+    );
+    assert!(curved.relative_error < 1e-5 && flat.relative_error < 1e-5);
 }
 
 #[test]

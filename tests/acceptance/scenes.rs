@@ -67,7 +67,7 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
 }
 
 /// (file, line, column, field, words the reason must contain).
-const MALFORMED: [(&str, usize, usize, &str, &str); 93] = [
+const MALFORMED: [(&str, usize, usize, &str, &str); 92] = [
     (
         "failure_of_missing_point",
         12,
@@ -615,13 +615,6 @@ const MALFORMED: [(&str, usize, usize, &str, &str); 93] = [
         21,
         "terrain.shape.path",
         "cannot read the profile",
-    ),
-    (
-        "curve_with_patch",
-        6,
-        9,
-        "terrain.patches",
-        "a patch on a Polyline or Function terrain is not simulated yet",
     ),
     (
         "worm_tail_off_terrain",
