@@ -285,16 +285,20 @@ fn status(ui: &mut egui::Ui, sim: &Simulation) {
         if let Some((sigma, skid)) = session.theories[w].central() {
             ui.label(format!("σ(t) = {sigma:.4}   w = {skid:.4}"));
         }
+        terrain_under(ui, session, w);
+        if let Some(control) = &session.controls[w] {
+            // Its gait changes every cycle: the scene's gait's σ and
+            // thresholds below would describe a gait it is not running.
+            cycle(ui, control.sim.log(), worm);
+            continue;
+        }
         if !session.scene.terrain.spiky() {
             // σ and the spike thresholds are the theory of spikes only.
             continue;
         }
-        let mean_load = worm
-            .model(&session.scene.physics, &session.scene.terrain)
-            .mean_load();
         ui.label(format!(
-            "Γ* = {:.4}, no-skid threshold Γ0 = {:.4}",
-            mean_load, scan.no_skid_load
+            "no-skid threshold Γ0 = {:.4} (for the scene's constant loads)",
+            scan.no_skid_load
         ));
         ui.label(format!(
             "spike strength needed λ̂ ≥ {:.4}",
@@ -315,6 +319,63 @@ fn status(ui: &mut egui::Ui, sim: &Simulation) {
                 "σ ≥ 0: the kinematical theory holds",
             );
         }
+    }
+}
+
+/// The terrain under worm `w` now: the inclination under its centre and
+/// Γ*, the mean load on its points where they are (its constant loads
+/// plus, on a hill, m g sin β(s_i) of every point).
+fn terrain_under(ui: &mut egui::Ui, session: &crate::session::Session, w: usize) {
+    let scene = &session.scene;
+    let latest = &session.latest[w];
+    if latest.positions.is_empty() {
+        return;
+    }
+    let model = scene.worms[w].model(&scene.physics, &scene.terrain);
+    let loads = model.loads_at(&latest.positions);
+    let mean_load = loads.iter().sum::<f64>() / loads.len() as f64;
+    let centre = latest.centre_of_mass();
+    let beta = scene.terrain.profile().at(centre).beta().to_degrees();
+    ui.label(format!(
+        "at s* = {centre:.3}: inclination {beta:.2}°, Γ* = {mean_load:.4}"
+    ));
+}
+
+/// The cycle a controller runs now: its gear, stroke (throttled or not)
+/// and brake.
+fn cycle(ui: &mut egui::Ui, log: &crate::control::CycleLog, worm: &WormSpec) {
+    let Some(now) = log.cycles.last() else {
+        return;
+    };
+    let nominal = match &worm.gait {
+        Some(GaitSpec::Constructed { amplitude, .. }) => *amplitude,
+        _ => now.amplitude,
+    };
+    ui.label(format!(
+        "cycle {} from t = {:.2}: gear a = {}",
+        log.cycles.len(),
+        now.t,
+        now.resting
+    ));
+    if now.amplitude < nominal && log.stopped.is_none() {
+        ui.colored_label(
+            egui::Color32::from_rgb(255, 190, 60),
+            format!("throttled: ε = {:.4} (nominal {nominal})", now.amplitude),
+        );
+    }
+    if now.brake > 0.0 {
+        let n = worm.points as f64;
+        let friction = now.brake * n / (n - now.resting as f64);
+        ui.colored_label(
+            egui::Color32::from_rgb(120, 180, 255),
+            format!(
+                "braking: B = {:.4}, F+ = {friction:.4} on each sliding spike",
+                now.brake
+            ),
+        );
+    }
+    if let Some(reason) = &log.stopped {
+        ui.colored_label(egui::Color32::from_rgb(255, 120, 120), reason);
     }
 }
 

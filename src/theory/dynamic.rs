@@ -16,8 +16,8 @@
 use std::sync::Arc;
 
 use super::LinkProgram;
-use super::kinematics::TerrainLoad;
 use super::ground::{GroundMap, Slip, slip_of};
+use super::kinematics::TerrainLoad;
 use super::substeps::{FineClock, FineStepper};
 use crate::control::{AdaptiveLaw, Scheduled, SpikeFailures, Tracking};
 

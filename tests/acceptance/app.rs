@@ -139,3 +139,21 @@ fn the_app_plots_a_tracking_worm_with_its_tube_and_its_failures() {
         assert!(marks > 40, "column {k}: the t = 30 mark has {marks} pixels");
     }
 }
+
+/// Pixels of the panel's braking line (its colour, 120/180/255).
+fn braking_text(picture: &Picture) -> usize {
+    picture.count((950, 1280), (0, 470), |[r, g, b]| {
+        b > 200 && (80..=170).contains(&r) && (140..=215).contains(&g)
+    })
+}
+
+#[test]
+fn the_panel_shows_hillys_gear_and_brake_under_xvfb() {
+    // HILLY 2 braking down the slope in gear 2: the panel's braking line
+    // (measured ~600 pixels) is there; on the HILLY 1 hill it is not.
+    let braking = screenshot("scenes/hilly_2_descent.ron", "10");
+    let brake = braking_text(&braking);
+    assert!(brake > 300, "braking line: {brake} pixels");
+    let climbing = screenshot("scenes/hilly_gear_shift_strong_spikes.ron", "20");
+    assert_eq!(braking_text(&climbing), 0, "no brake on the way up");
+}

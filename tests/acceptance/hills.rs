@@ -118,7 +118,10 @@ fn a_visco_elastic_inch_worm_on_a_hill_moves_as_its_reference() {
     )"#;
     let w = &run(scene(text)).worms[0];
     assert!(w.relative_error < 5e-3, "{w:?}");
-    assert!((w.theory.mean_speed - 0.25).abs() > 0.005, "the hill acts: {w:?}");
+    assert!(
+        (w.theory.mean_speed - 0.25).abs() > 0.005,
+        "the hill acts: {w:?}"
+    );
     assert_eq!(w.theory.model, "spiky-viscoelastic");
 }
 
@@ -145,7 +148,10 @@ fn patches_on_a_curve_act_where_their_x_positions_are() {
     let flat = &run(scene(&text(straight, from, to))).worms[0];
     assert_eq!(curved.theory.model, "patches-kinematic-drive");
     let plain = 0.2 * 2.0 / 4.0;
-    assert!(curved.sim.mean_speed < 0.99 * plain, "the patch slows it: {curved:?}");
+    assert!(
+        curved.sim.mean_speed < 0.99 * plain,
+        "the patch slows it: {curved:?}"
+    );
     assert!(
         (curved.sim.mean_speed - flat.sim.mean_speed).abs() < 2e-3 * flat.sim.mean_speed,
         "{curved:?} vs {flat:?}"
