@@ -19,6 +19,9 @@ pub struct Cycle {
     pub amplitude: f64,
     /// B.
     pub brake: f64,
+    /// ε' where HILLY 2's throttle holds the stroke below the gait's ε
+    /// (`None` at the gait's own stroke).
+    pub throttle: Option<f64>,
 }
 
 /// The cycles of a run and, if the controller had to stop, why.
@@ -77,6 +80,7 @@ pub fn forecast(hilly: &mut Hilly, s0: f64, cycles: usize, load: &dyn Fn(f64) ->
                     resting,
                     amplitude,
                     brake,
+                    throttle: (amplitude < worm.amplitude).then_some(amplitude),
                 });
                 s += amplitude * worm.rest_length * (worm.points - resting) as f64;
             }

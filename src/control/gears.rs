@@ -85,6 +85,7 @@ impl GearController {
             resting: mode.len(),
             amplitude,
             brake,
+            throttle: (amplitude > 0.0 && amplitude < base.amplitude).then_some(amplitude),
         });
         let sliding = (base.points - mode.len()) as f64;
         self.gait = self.gait.with_cycle(k, mode, amplitude);

@@ -103,6 +103,9 @@ pub struct CycleSummary {
     pub amplitude: f64,
     /// B.
     pub brake: f64,
+    /// ε' where HILLY 2's throttle acts (absent at the gait's own ε).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub throttle: Option<f64>,
 }
 
 impl From<&crate::control::CycleLog> for ControlSummary {
@@ -117,6 +120,7 @@ impl From<&crate::control::CycleLog> for ControlSummary {
                     resting: c.resting,
                     amplitude: c.amplitude,
                     brake: c.brake,
+                    throttle: c.throttle,
                 })
                 .collect(),
             stopped: log.stopped.clone(),
@@ -132,21 +136,15 @@ impl ControlSummary {
 
     /// HILLY 2's brake and throttle over the cycles, in words (empty if
     /// neither acted): how many cycles braked, with the largest B, and how
-    /// many ran below the run's largest stroke (HILLY never raises ε above
-    /// the gait's), with the smallest ε (a stopped worm's last cycle, at
-    /// ε = 0, does not count).
+    /// many were throttled, with the smallest ε.
     pub fn brakes_and_throttle(&self) -> String {
-        let nominal = self.cycles.iter().map(|c| c.amplitude).fold(0.0, f64::max);
         let braked: Vec<f64> = self
             .cycles
             .iter()
             .map(|c| c.brake)
             .filter(|&b| b > 0.0)
             .collect();
-        let throttled: Vec<f64> = (self.cycles.iter())
-            .map(|c| c.amplitude)
-            .filter(|&e| e > 0.0 && e < nominal)
-            .collect();
+        let throttled: Vec<f64> = self.cycles.iter().filter_map(|c| c.throttle).collect();
         let mut parts = Vec::new();
         if !braked.is_empty() {
             let largest = braked.iter().copied().fold(0.0, f64::max);

@@ -129,6 +129,7 @@ fn the_mean_speed_of_a_cycle_sequence_is_the_sum_of_its_strokes() {
                 resting: a.to_digit(10).unwrap() as usize,
                 amplitude: 0.35,
                 brake: 0.0,
+                throttle: None,
             })
             .collect(),
         stopped: None,

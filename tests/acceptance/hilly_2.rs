@@ -133,6 +133,7 @@ fn the_throttle_lowers_the_stroke_in_a_run_exactly_where_the_forecast_says() {
     assert!(throttled >= 10, "{throttled} cycles throttled");
     for (run, told) in sim.cycles.iter().zip(&forecast.cycles) {
         assert_eq!(run.resting, told.resting, "{run:?} vs {told:?}");
+        assert_eq!(run.throttle.is_some(), told.throttle.is_some(), "{run:?}");
         let stroke = (run.amplitude - told.amplitude).abs() / told.amplitude;
         assert!(stroke < 1e-6, "{run:?} vs {told:?}");
         assert!((run.s - told.s).abs() < 1e-6, "{run:?} vs {told:?}");
