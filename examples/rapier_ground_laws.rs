@@ -20,7 +20,7 @@
 use std::f64::consts::TAU;
 use std::sync::Arc;
 
-use rapier2d::prelude::*;
+use vermis::rapier2d::prelude::*;
 use vermis::physics::ground::{GROUND_TAG, GroundHooks, GroundJoint, SPIKE_TAG};
 use vermis::theory::ground::{Coulomb, GroundLaw, GroundMap};
 
@@ -29,7 +29,7 @@ fn main() {
     let mut colliders = ColliderSet::new();
     let mut joints = ImpulseJointSet::new();
     let ground = bodies.insert(RigidBodyBuilder::fixed());
-    let halfspace = ColliderBuilder::halfspace(rapier2d::na::Unit::new_unchecked(Vector::Y))
+    let halfspace = ColliderBuilder::halfspace(vermis::rapier2d::na::Unit::new_unchecked(Vector::Y))
         .friction(0.0)
         .user_data(GROUND_TAG);
     colliders.insert_with_parent(halfspace, ground, &mut bodies);

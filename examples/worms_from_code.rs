@@ -18,7 +18,7 @@
 //! Run with `cargo run --release --example worms_from_code`.
 
 use bevy::prelude::*;
-use rapier2d::prelude::*;
+use vermis::rapier2d::prelude::*;
 use vermis::physics::ground::GroundJoint;
 use vermis::plugin::headless::headless_app_with_dt;
 use vermis::prelude::*;

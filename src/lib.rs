@@ -21,6 +21,12 @@ pub mod sweep;
 pub mod terrain;
 pub mod theory;
 
+/// The rapier build Vermis runs on (`rapier2d-f64`, f64 throughout): add
+/// your own bodies, colliders and joints with `vermis::rapier2d::prelude::*`
+/// and they are the world's types, whatever rapier version your own
+/// manifest would have picked.
+pub use rapier2d;
+
 /// What an app embedding Vermis needs most: `use vermis::prelude::*;`.
 pub mod prelude {
     pub use crate::physics::PhysicsError;
