@@ -24,6 +24,7 @@ pub mod controls;
 pub mod panel;
 pub mod plots;
 pub mod scene_asset;
+pub mod terrain_map;
 pub mod tracking_plots;
 pub mod view;
 

@@ -181,6 +181,7 @@ pub fn panels(
                 run_controls(ui, &mut state, &sim, &mut requests);
                 ui.separator();
                 status(ui, &sim);
+                super::terrain_map::whole_terrain(ui, &sim);
                 ui.separator();
                 editor(ui, &mut state, &mut requests.restart);
                 ui.separator();
