@@ -75,7 +75,7 @@ impl HillyWorm {
 }
 
 /// Which of HILLY's tools are on.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Tools {
     /// HILLY 1: choose a per cycle (else the gait's own a throughout).
     pub gear_shift: bool,
@@ -83,6 +83,11 @@ pub struct Tools {
     pub brake: bool,
     /// HILLY 2: throttle ε down where the spikes would be overloaded.
     pub throttle: bool,
+    /// HILLY 2: brake instead of throttling ε below this share of the
+    /// gait's ε (0, the book's rule: towards a smooth crest, where Γ goes
+    /// to 0, the throttle then shrinks ε cycle after cycle and the
+    /// forecast never reaches the far side).
+    pub throttle_floor: f64,
 }
 
 /// The gait of one cycle as HILLY chose it.
@@ -134,7 +139,7 @@ impl Hilly {
             let lowest = step_ends(&worm, s0, self.amplitude, last)
                 .map(load)
                 .fold(f64::INFINITY, f64::min);
-            self.brake = if lowest <= 0.0 {
+            self.brake = if lowest <= 0.0 || self.throttle_would_stall(lowest) {
                 0.5 * last as f64 * worm.strength / worm.points as f64 - lowest
             } else {
                 0.0
@@ -185,6 +190,15 @@ impl Hilly {
                 self.amplitude = nominal;
             }
         }
+    }
+
+    /// Whether the throttle, to keep gear N − 1 from skidding at the load
+    /// `lowest`, would take ε below its floor: F(ε') = 0.8 N Γ is below
+    /// the floor's F(floor ε0) (spec 02 §2.5's "possible refinements").
+    fn throttle_would_stall(&self, lowest: f64) -> bool {
+        let worm = self.worm;
+        let floor = worm.dynamic_force(self.tools.throttle_floor * worm.amplitude);
+        self.tools.throttle && 0.8 * worm.points as f64 * lowest < floor
     }
 
     /// Why no gear holds at the start `s0`.

@@ -39,6 +39,7 @@ impl WormControl {
                 gear_shift,
                 brake,
                 throttle,
+                throttle_floor,
             } => {
                 let model = spec.model(&scene.physics, &scene.terrain);
                 let constant = model.mean_load();
@@ -57,6 +58,7 @@ impl WormControl {
                     gear_shift: *gear_shift,
                     brake: *brake,
                     throttle: *throttle,
+                    throttle_floor: *throttle_floor,
                 };
                 Rule::Hilly(Hilly::new(worm, tools, resting), load)
             }

@@ -300,6 +300,10 @@ pub enum ControlSpec {
         /// HILLY 2: throttle ε down where the spikes would be overloaded.
         #[serde(default)]
         throttle: bool,
+        /// HILLY 2: brake instead of throttling ε below this share of the
+        /// gait's ε, in [0, 0.8) (0, the default, is the book's rule).
+        #[serde(default)]
+        throttle_floor: f64,
     },
     /// Gears changed at given times, each from the first cycle starting at
     /// or after it.

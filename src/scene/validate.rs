@@ -148,6 +148,16 @@ fn validate_control(
                     "Hilly needs spikes of finite strength everywhere, `ground: FiniteSpikes(strength: λ̂)` and no patches: λ̂ enters its inequality (2.93)",
                 ));
             }
+            if let ControlSpec::Hilly { throttle_floor, .. } = control
+                && !(0.0..0.8).contains(throttle_floor)
+            {
+                return Err(Issue::new(
+                    format!("{at}.throttle_floor"),
+                    format!(
+                        "a share of the gait's ε in [0, 0.8) (the throttle itself sets 0.8 of what holds), got {throttle_floor}"
+                    ),
+                ));
+            }
             if worm.spikes != Spikes::All {
                 return Err(Issue::new(
                     at,

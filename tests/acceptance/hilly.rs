@@ -31,6 +31,7 @@ const GEAR_SHIFT: Tools = Tools {
     gear_shift: true,
     brake: false,
     throttle: false,
+    throttle_floor: 0.0,
 };
 
 #[test]
@@ -172,6 +173,7 @@ fn hilly_1_stops_at_the_hilltop_and_hilly_2_brakes_over_it() {
         gear_shift: true,
         brake: true,
         throttle: true,
+        throttle_floor: 0.0,
     };
     let mut hilly_2 = Hilly::new(n4, all, 3);
     let over = forecast(&mut hilly_2, 1.0, 30, &load);

@@ -31,11 +31,13 @@ fn with_tools(mut scene: Scene, tools: Tools) -> Scene {
         gear_shift,
         brake,
         throttle,
+        throttle_floor,
     }) = control
     else {
         panic!("the scene's worm must be under Hilly");
     };
     (*gear_shift, *brake, *throttle) = (tools.gear_shift, tools.brake, tools.throttle);
+    *throttle_floor = tools.throttle_floor;
     scene
 }
 
@@ -43,6 +45,7 @@ const HILLY_1: Tools = Tools {
     gear_shift: true,
     brake: false,
     throttle: false,
+    throttle_floor: 0.0,
 };
 
 #[test]
@@ -171,4 +174,48 @@ fn the_brake_is_remark_2_38s_arithmetic() {
         .choose(0.0, &|_| 1.0)
         .expect("a gear holds uphill");
     assert_eq!(uphill.brake, 0.0);
+}
+
+#[test]
+fn hilly_2_throttles_over_a_crest_and_brakes_down_where_hilly_1_stops() {
+    // Measured: the same 100 cycles in both (a = 3, then 2 braked down the
+    // far side), 45 throttled before the crest and 23 braked from just
+    // before it; centres at the cycle starts to 1.1e-7, B to 5e-9, the
+    // throttled ε to 5e-9 relative, speed 0.08896 to 3.2e-9. HILLY 1
+    // stops at 69.7.
+    let scene = load("scenes/hilly_2_over_a_crest.ron");
+    let report = run(scene.clone());
+    let w = &report.worms[0];
+    let (sim, theory) = (
+        w.sim.control.as_ref().unwrap(),
+        w.theory.control.as_ref().unwrap(),
+    );
+    assert_eq!(sim.stopped, None);
+    assert_eq!(sim.gears(), theory.gears());
+    for (a, b) in sim.cycles.iter().zip(&theory.cycles) {
+        assert!((a.s - b.s).abs() < 1e-6, "{a:?} vs {b:?}");
+        assert!((a.brake - b.brake).abs() < 1e-6, "{a:?} vs {b:?}");
+        match (a.throttle, b.throttle) {
+            (Some(x), Some(y)) => assert!((x - y).abs() < 1e-6 * y, "{a:?} vs {b:?}"),
+            (x, y) => assert_eq!(x.is_some(), y.is_some(), "{a:?} vs {b:?}"),
+        }
+    }
+    assert!(w.relative_error < 1e-6, "{w:?}");
+    let profile = Profile::function("20*sin(x/50)", -20.0, 200.0).unwrap();
+    let crest = profile.arc_length_at(50.0 * std::f64::consts::FRAC_PI_2);
+    let throttled = sim.cycles.iter().filter(|c| c.throttle.is_some());
+    assert!(throttled.clone().count() >= 10 && throttled.clone().all(|c| c.s < crest));
+    let braked: Vec<_> = sim.cycles.iter().filter(|c| c.brake > 0.0).collect();
+    assert!(braked.len() >= 10, "{} braked cycles", braked.len());
+    assert!(
+        braked.last().unwrap().s > crest + 5.0,
+        "braked down the far side"
+    );
+    assert_eq!(w.sim.overload_fraction, 0.0);
+
+    let mut session = Session::new(with_tools(scene, HILLY_1));
+    let _ = session.run_to_end();
+    let log = session.controls[0].as_ref().unwrap().sim.log();
+    assert!(log.stopped.is_some(), "HILLY 1 must stop before the crest");
+    assert!((log.cycles.last().unwrap().s - 69.7).abs() < 1e-3);
 }

@@ -67,7 +67,7 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
 }
 
 /// (file, line, column, field, words the reason must contain).
-const MALFORMED: [(&str, usize, usize, &str, &str); 92] = [
+const MALFORMED: [(&str, usize, usize, &str, &str); 93] = [
     (
         "failure_of_missing_point",
         12,
@@ -587,6 +587,13 @@ const MALFORMED: [(&str, usize, usize, &str, &str); 92] = [
         42,
         "worms[0].control[0].resting",
         "between 1 and points − 1 = 3, got 4",
+    ),
+    (
+        "hilly_throttle_floor",
+        12,
+        58,
+        "worms[0].control.throttle_floor",
+        "a share of the gait's ε in [0, 0.8)",
     ),
     (
         "csv_overhang",
