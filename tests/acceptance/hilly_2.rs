@@ -5,7 +5,9 @@
 use std::path::Path;
 
 use crate::physics::run;
-use vermis::control::{Hilly, HillyWorm, Tools, forecast};
+use vermis::control::{CycleLog, Hilly, HillyWorm, Tools, forecast};
+use vermis::report::WormReport;
+use vermis::report::summary::ControlSummary;
 use vermis::scene::{ControlSpec, Scene};
 use vermis::session::Session;
 use vermis::terrain::Profile;
@@ -41,6 +43,21 @@ fn with_tools(mut scene: Scene, tools: Tools) -> Scene {
     scene
 }
 
+/// The cycles the simulation's and the theory's controllers chose.
+fn cycles(w: &WormReport) -> (&ControlSummary, &ControlSummary) {
+    (
+        w.sim.control.as_ref().expect("a controlled worm"),
+        w.theory.control.as_ref().expect("a controlled worm"),
+    )
+}
+
+/// The cycles HILLY 1 chooses on `scene` in the simulation.
+fn hilly_1(scene: Scene) -> CycleLog {
+    let mut session = Session::new(with_tools(scene, HILLY_1));
+    let _ = session.run_to_end();
+    session.controls[0].as_ref().unwrap().sim.log().clone()
+}
+
 const HILLY_1: Tools = Tools {
     gear_shift: true,
     brake: false,
@@ -55,10 +72,7 @@ fn hilly_2_brakes_down_a_slope_where_hilly_1_finds_no_gear() {
     let scene = load("scenes/hilly_2_descent.ron");
     let report = run(scene.clone());
     let w = &report.worms[0];
-    let (sim, theory) = (
-        w.sim.control.as_ref().unwrap(),
-        w.theory.control.as_ref().unwrap(),
-    );
+    let (sim, theory) = cycles(w);
     assert_eq!(sim.gears(), "2222222222");
     assert_eq!(sim.gears(), theory.gears());
     let brake = 4.5 - 6.0 * (-15f64).to_radians().sin();
@@ -71,13 +85,8 @@ fn hilly_2_brakes_down_a_slope_where_hilly_1_finds_no_gear() {
     assert!((w.sim.mean_speed - 0.35 * 2.0 / 4.0).abs() < 1e-9, "{w:?}");
     assert_eq!(w.sim.overload_fraction, 0.0);
 
-    let mut session = Session::new(with_tools(scene, HILLY_1));
-    let stopped = session.run_to_end();
-    let log = session.controls[0].as_ref().unwrap().sim.log();
-    let reason = log
-        .stopped
-        .as_deref()
-        .unwrap_or_else(|| panic!("{stopped:?}"));
+    let log = hilly_1(scene);
+    let reason = log.stopped.as_deref().expect("HILLY 1 must stop");
     assert!(reason.contains("the ground falls away"), "{reason}");
     assert_eq!(log.cycles.len(), 1, "HILLY 1 stops at its first cycle");
 }
@@ -142,9 +151,7 @@ fn the_throttle_lowers_the_stroke_in_a_run_exactly_where_the_forecast_says() {
         assert!((run.s - told.s).abs() < 1e-6, "{run:?} vs {told:?}");
     }
 
-    let mut session = Session::new(with_tools(scene, HILLY_1));
-    let _ = session.run_to_end();
-    let log = session.controls[0].as_ref().unwrap().sim.log();
+    let log = hilly_1(scene);
     let reason = log.stopped.as_deref().expect("HILLY 1 must stop");
     assert!(reason.contains("even a = 3"), "{reason}");
     let last = log.cycles.last().unwrap().s;
@@ -186,10 +193,7 @@ fn hilly_2_throttles_over_a_crest_and_brakes_down_where_hilly_1_stops() {
     let scene = load("scenes/hilly_2_over_a_crest.ron");
     let report = run(scene.clone());
     let w = &report.worms[0];
-    let (sim, theory) = (
-        w.sim.control.as_ref().unwrap(),
-        w.theory.control.as_ref().unwrap(),
-    );
+    let (sim, theory) = cycles(w);
     assert_eq!(sim.stopped, None);
     assert_eq!(sim.gears(), theory.gears());
     for (a, b) in sim.cycles.iter().zip(&theory.cycles) {
@@ -213,9 +217,7 @@ fn hilly_2_throttles_over_a_crest_and_brakes_down_where_hilly_1_stops() {
     );
     assert_eq!(w.sim.overload_fraction, 0.0);
 
-    let mut session = Session::new(with_tools(scene, HILLY_1));
-    let _ = session.run_to_end();
-    let log = session.controls[0].as_ref().unwrap().sim.log();
+    let log = hilly_1(scene);
     assert!(log.stopped.is_some(), "HILLY 1 must stop before the crest");
     assert!((log.cycles.last().unwrap().s - 69.7).abs() < 1e-3);
 }
