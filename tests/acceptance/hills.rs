@@ -52,8 +52,8 @@ fn a_worm_bends_over_a_gentle_hill_as_hillys_theory_says() {
     // points held on the profile by their ground joints: speed 3.1e-7
     // relative (a = 6) and 2.8e-7 (a = 4), Σλ against N λ* 5e-6 and 1.4e-5
     // RMS, backslip < 1e-10, no step skidding, power imbalance 2.6e-5 and
-    // 5.2e-5. (Resting on the terrain's polyline collider they measured
-    // 1.6e-3, 1 % RMS and 1.7e-3.)
+    // 5.2e-5. (Resting on the terrain's polyline collider, a = 6 measured
+    // 6.1e-6 and 0.04 % RMS.)
     for resting in [6, 4] {
         let text = std::fs::read_to_string("scenes/hill_2_36_gentle.ron")
             .expect("scene")
