@@ -6,9 +6,10 @@
 //! resultant.
 
 use bevy_egui::egui;
-use egui_plot::{FilledArea, HLine, Legend, Line, LineStyle, Plot, PlotPoints};
+use egui_plot::{FilledArea, HLine, Legend, Line, LineStyle, Plot, PlotPoints, VLine};
 
 use super::tracking_plots::{self, TrackingContext};
+use crate::control::CycleLog;
 use crate::plugin::Simulation;
 use crate::report::recorder::WormSample;
 
@@ -50,7 +51,13 @@ pub fn bottom_panel(viewport: &mut egui::Ui, sim: &Simulation) {
                 } else {
                     positions(&mut columns[0], &shown);
                 }
-                speed(&mut columns[1], &shown, mean_speed);
+                let cycles = session.controls.first().and_then(|c| c.as_ref());
+                speed(
+                    &mut columns[1],
+                    &shown,
+                    mean_speed,
+                    cycles.map(|c| c.sim.log()),
+                );
                 sigma(&mut columns[2], &shown);
                 spike_forces(&mut columns[3], &shown);
             });
@@ -147,7 +154,16 @@ fn space_time(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)], spiked: &[bo
         });
 }
 
-fn speed(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)], kinematic_mean: f64) {
+/// The centre's speed against the theory's; a controlled worm's cycle
+/// starts as vertical lines (blue where the cycle brakes, orange where it
+/// is throttled) instead of the scene gait's kinematic mean, which its
+/// changing gait does not keep.
+fn speed(
+    ui: &mut egui::Ui,
+    shown: &[&(f64, Vec<WormSample>)],
+    kinematic_mean: f64,
+    cycles: Option<&CycleLog>,
+) {
     ui.label("centre-of-mass speed v*(t)");
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
     // The theory's v* = W_0 + w, differenced from its centre-of-mass samples.
@@ -170,10 +186,24 @@ fn speed(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)], kinematic_mean: f
             plot.line(
                 Line::new("theory", PlotPoints::from(theory)).style(LineStyle::dashed_loose()),
             );
-            plot.hline(
-                HLine::new("kinematic mean (2.53)", kinematic_mean)
-                    .style(LineStyle::dashed_loose()),
-            );
+            let Some(log) = cycles else {
+                plot.hline(
+                    HLine::new("kinematic mean (2.53)", kinematic_mean)
+                        .style(LineStyle::dashed_loose()),
+                );
+                return;
+            };
+            let from = shown.first().map_or(0.0, |(t, _)| *t);
+            for cycle in log.cycles.iter().filter(|c| c.t >= from) {
+                let (name, color) = if cycle.brake > 0.0 {
+                    ("braked cycle", egui::Color32::from_rgb(120, 180, 255))
+                } else if cycle.throttle.is_some() {
+                    ("throttled cycle", egui::Color32::from_rgb(255, 190, 60))
+                } else {
+                    ("cycle start", egui::Color32::from_gray(110))
+                };
+                plot.vline(VLine::new(name, cycle.t).color(color));
+            }
         });
 }
 

@@ -14,8 +14,9 @@ use bevy_egui::input::egui_wants_any_pointer_input;
 use std::sync::Arc;
 
 use super::AppState;
+use crate::control::CycleLog;
 use crate::gait::Gait;
-use crate::plugin::{Point, PointMode, PointPosition, TheoryPoint, Worm, WormMotion};
+use crate::plugin::{Point, PointMode, PointPosition, Simulation, TheoryPoint, Worm, WormMotion};
 use crate::terrain::Profile;
 
 /// Colours: resting points, sliding points, links (contracted → extended), ghost.
@@ -31,6 +32,11 @@ const GROUND: Color = Color::srgb(0.55, 0.50, 0.42);
 const ICE: Color = Color::srgb(0.55, 0.85, 1.00);
 const FRICTION: Color = Color::srgb(0.90, 0.75, 0.35);
 const VISCOUS: Color = Color::srgb(0.35, 0.75, 0.70);
+/// A controller's marks on the ground: cycle starts and gear shifts,
+/// brakes, throttling (the panel's colours).
+const GROUND_MARK: Color = Color::srgb(0.80, 0.80, 0.80);
+const BRAKE_MARK: Color = Color::srgb(0.47, 0.70, 1.00);
+const THROTTLE_MARK: Color = Color::srgb(1.00, 0.75, 0.24);
 
 /// Ground samples drawn on either side of the view's centre, a tenth of l0 apart.
 const GROUND_SAMPLES: i32 = 300;
@@ -201,6 +207,7 @@ fn draw(
     worms: Query<(&Worm, &WormMotion, &Children)>,
     points: Query<PointView>,
     camera: Single<&Transform, With<WorldCamera>>,
+    sim: Single<&Simulation>,
     mut gizmos: Gizmos,
 ) {
     let ground = ViewGround::of(&state);
@@ -217,6 +224,9 @@ fn draw(
             (lane, &ground),
             (centre, l0),
         );
+        if let Some(Some(control)) = sim.session().controls.get(worm.index) {
+            draw_cycles(&mut gizmos, control.sim.log(), (lane, &ground), l0);
+        }
         let height = worm_points.first().map_or(0.0, |(_, p, ..)| p.0.y as f32) + lane;
         let cell = worm.rest_length as f32;
         let radius = 0.07 * l0.min(3.0 * cell);
@@ -269,6 +279,36 @@ fn draw_ground(
     for k in first..first + 80 {
         let x = k as f32 * 0.5 * l0;
         gizmos.line_2d(ground(x), view.at(x - 0.12 * l0, lane - 0.12 * l0), GROUND);
+    }
+}
+
+/// A controller's cycles on the ground, as the book's figures mark them:
+/// a circle where a cycle starts, a cross where the gear shifts, a tick
+/// down where it brakes and up where it is throttled.
+fn draw_cycles(gizmos: &mut Gizmos, log: &CycleLog, (lane, view): (f32, &ViewGround), l0: f32) {
+    let mut gear = None;
+    for cycle in &log.cycles {
+        let s = cycle.s as f32;
+        let on_ground = view.at(s, lane);
+        gizmos.circle_2d(
+            Isometry2d::from_translation(on_ground),
+            0.05 * l0,
+            GROUND_MARK,
+        );
+        if gear.is_some_and(|a| a != cycle.resting) {
+            gizmos.cross_2d(
+                Isometry2d::from_translation(on_ground),
+                0.12 * l0,
+                GROUND_MARK,
+            );
+        }
+        gear = Some(cycle.resting);
+        if cycle.brake > 0.0 {
+            gizmos.line_2d(on_ground, view.at(s, lane - 0.35 * l0), BRAKE_MARK);
+        }
+        if cycle.throttle.is_some() {
+            gizmos.line_2d(on_ground, view.at(s, lane + 0.35 * l0), THROTTLE_MARK);
+        }
     }
 }
 

@@ -147,13 +147,24 @@ fn braking_text(picture: &Picture) -> usize {
     })
 }
 
+/// Pixels of the world view's brake ticks under the ground (120/179/255).
+fn brake_ticks(picture: &Picture) -> usize {
+    picture.count((0, 950), (0, 470), |[r, g, b]| {
+        (105..=135).contains(&r) && (165..=195).contains(&g) && b > 235
+    })
+}
+
 #[test]
-fn the_panel_shows_hillys_gear_and_brake_under_xvfb() {
+fn the_panel_and_the_ground_show_hillys_gear_and_brake_under_xvfb() {
     // HILLY 2 braking down the slope in gear 2: the panel's braking line
-    // (measured ~600 pixels) is there; on the HILLY 1 hill it is not.
+    // (measured ~600 pixels) and the braked cycles' ticks on the ground
+    // (~150) are there; on the HILLY 1 hill neither is.
     let braking = screenshot("scenes/hilly_2_descent.ron", "10");
-    let brake = braking_text(&braking);
-    assert!(brake > 300, "braking line: {brake} pixels");
+    let (line, ticks) = (braking_text(&braking), brake_ticks(&braking));
+    assert!(
+        line > 300 && ticks > 70,
+        "braking line {line}, ticks {ticks} pixels"
+    );
     let climbing = screenshot("scenes/hilly_gear_shift_strong_spikes.ron", "20");
-    assert_eq!(braking_text(&climbing), 0, "no brake on the way up");
+    assert_eq!((braking_text(&climbing), brake_ticks(&climbing)), (0, 0));
 }
