@@ -3,6 +3,7 @@
 mod adaptive;
 #[cfg(all(feature = "gui", feature = "cli"))]
 mod app;
+mod book_hills;
 #[cfg(feature = "cli")]
 mod cli;
 mod dynamic;
