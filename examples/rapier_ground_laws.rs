@@ -20,8 +20,8 @@
 use std::f64::consts::TAU;
 use std::sync::Arc;
 
-use vermis::rapier2d::prelude::*;
 use vermis::physics::ground::{GROUND_TAG, GroundHooks, GroundJoint, SPIKE_TAG};
+use vermis::rapier2d::prelude::*;
 use vermis::theory::ground::{Coulomb, GroundLaw, GroundMap};
 
 fn main() {
@@ -29,9 +29,10 @@ fn main() {
     let mut colliders = ColliderSet::new();
     let mut joints = ImpulseJointSet::new();
     let ground = bodies.insert(RigidBodyBuilder::fixed());
-    let halfspace = ColliderBuilder::halfspace(vermis::rapier2d::na::Unit::new_unchecked(Vector::Y))
-        .friction(0.0)
-        .user_data(GROUND_TAG);
+    let halfspace =
+        ColliderBuilder::halfspace(vermis::rapier2d::na::Unit::new_unchecked(Vector::Y))
+            .friction(0.0)
+            .user_data(GROUND_TAG);
     colliders.insert_with_parent(halfspace, ground, &mut bodies);
 
     // Your own bodies: boxes resting on the ground, frictionless themselves.

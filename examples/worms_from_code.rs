@@ -18,10 +18,10 @@
 //! Run with `cargo run --release --example worms_from_code`.
 
 use bevy::prelude::*;
-use vermis::rapier2d::prelude::*;
 use vermis::physics::ground::GroundJoint;
 use vermis::plugin::headless::headless_app_with_dt;
 use vermis::prelude::*;
+use vermis::rapier2d::prelude::*;
 use vermis::scene::GaitSpec;
 use vermis::scene::builder::{SceneBuilder, WormBuilder};
 use vermis::theory::ground::{Coulomb, GroundLaw};
