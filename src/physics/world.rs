@@ -318,10 +318,9 @@ impl PhysicsWorld {
                 worm.laws.push(law);
                 if let Some(ground) = ground {
                     if self.frame.is_curved() {
-                        let [nx, ny] = feet[i].normal();
-                        let support = Vector::new(feet[i].x, feet[i].y)
-                            + worm.centre_height * Vector::new(nx, ny);
-                        ground.set_place(worm.tangents[i], support);
+                        // On a curve the centre is held on the profile itself.
+                        let foot = Vector::new(feet[i].x, feet[i].y);
+                        ground.set_place(worm.tangents[i], foot);
                     }
                     match worm.chain {
                         // The chain solve sets the constraint just before the step.
