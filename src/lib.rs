@@ -10,6 +10,7 @@
 
 #[cfg(feature = "gui")]
 pub mod app;
+pub mod buffers;
 pub mod control;
 pub mod gait;
 pub mod physics;

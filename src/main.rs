@@ -198,24 +198,31 @@ fn run(path: &Path, duration: Option<f64>, out: Option<PathBuf>) -> Result<(), F
     let report = run.session.report(run.wall_seconds);
     let report_path = out.join("report.json");
     write_report(&report, &report_path).map_err(write_error(&report_path))?;
-    let csv_path = out.join("trajectory.csv");
-    write_trajectory(&run.session.recorder, &csv_path).map_err(write_error(&csv_path))?;
-    let names = &run.session.recorder.names;
-    for (w, name) in names.iter().enumerate().take(MAX_PLOTS) {
-        let png = out.join(format!("trajectory-{}.png", slug(name)));
-        plot_worm(&run.session.recorder, w, &png).map_err(write_error(&png))?;
-    }
+    let recorder = &run.session.recorder;
+    let written = if recorder.is_empty() {
+        // `record: Summary`: the report is all there is.
+        format!(
+            "{} (no trajectory: `record: Summary`)",
+            report_path.display()
+        )
+    } else {
+        let csv_path = out.join("trajectory.csv");
+        write_trajectory(recorder, &csv_path).map_err(write_error(&csv_path))?;
+        for (w, name) in recorder.names.iter().enumerate().take(MAX_PLOTS) {
+            let png = out.join(format!("trajectory-{}.png", slug(name)));
+            plot_worm(recorder, w, &png).map_err(write_error(&png))?;
+        }
+        format!("{} and {}", report_path.display(), csv_path.display())
+    };
     emit(&report.table());
-    if names.len() > MAX_PLOTS {
+    let worms = recorder.names.len();
+    if worms > MAX_PLOTS && !recorder.is_empty() {
         emit(&format!(
-            "plotted the first {MAX_PLOTS} of {} worms; trajectory.csv holds them all\n",
-            names.len()
+            "plotted the first {MAX_PLOTS} of {worms} worms; trajectory.csv holds them all\n"
         ));
     }
     emit(&format!(
-        "wrote {} and {} in {:.2} s (the run took {:.2} s)\n",
-        report_path.display(),
-        csv_path.display(),
+        "wrote {written} in {:.2} s (the run took {:.2} s)\n",
         writing.elapsed().as_secs_f64(),
         run.wall_seconds
     ));

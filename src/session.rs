@@ -46,6 +46,8 @@ pub struct Session {
     pub scans: Vec<PeriodScan>,
     /// Each worm's measurement after the last step (at t = 0 before the first).
     pub latest: Vec<WormMeasurement>,
+    /// The buffers the coming step is measured into.
+    measured: Vec<WormMeasurement>,
     /// Where the run stands.
     pub status: Status,
     /// Each worm's controllers, if it has any.
@@ -84,6 +86,7 @@ impl Session {
                 TrackSetup::new(&gait, &model, spec.rest_length, spec.gait_settle_time());
             setup.load_change = spec.load_change();
             let mut track = WormTrack::new(setup, &latest[w], &theory);
+            track.reserve_marks(scene.duration);
             track.loops = spec.adaptive_law().map(|law| {
                 let window = steady_window(scene.duration, gait.period());
                 TrackedLoops {
@@ -99,15 +102,16 @@ impl Session {
             theories.push(theory);
         }
         let names = scene.worms.iter().map(|w| w.name.clone()).collect();
-        let mut recorder = Recorder::new(names, scene.output.sample_every, scene.physics.dt);
+        let total_steps = (scene.duration / scene.physics.dt).round() as u64;
+        let sampling = (scene.output.sample_every, scene.physics.dt);
+        let mut recorder = Recorder::new(names, sampling, total_steps);
+        recorder.set_recording(scene.output.record);
         recorder.terrain = match scene.terrain.shape.straight_inclination() {
             Some(0.0) => TerrainColumns::Flat,
             Some(beta) => TerrainColumns::Slope(beta),
             None => TerrainColumns::Curve,
         };
-        let start: Vec<_> = latest.iter().zip(&theories).collect();
-        recorder.push(0.0, &start);
-        let total_steps = (scene.duration / scene.physics.dt).round() as u64;
+        recorder.push(0.0, &latest, &theories);
         Self {
             scene,
             world,
@@ -115,6 +119,7 @@ impl Session {
             tracks,
             recorder,
             scans,
+            measured: latest.clone(),
             latest,
             status: Status::Running,
             controls,
@@ -176,23 +181,22 @@ impl Session {
         }
         let t = self.world.time();
         let dt = self.world.dt();
-        let mut measurements = Vec::with_capacity(self.theories.len());
-        for w in 0..self.theories.len() {
-            let mut m = self.world.measure(w);
-            self.world.observe(w, &mut m);
-            if let Err(error) = self.world.check_health(w, &m) {
+        for (w, m) in self.measured.iter_mut().enumerate() {
+            self.world.measure_into(w, m);
+            self.world.observe(w, m);
+            if let Err(error) = self.world.check_health(w, m) {
                 self.status = Status::Failed(error);
                 return;
             }
             self.theories[w].advance(dt);
-            self.tracks[w].record(t, &m, &self.theories[w]);
-            measurements.push(m);
+            self.tracks[w].record(t, m, &self.theories[w]);
         }
+        // The step's measurements become the latest; the old ones' buffers
+        // are the next step's.
+        std::mem::swap(&mut self.latest, &mut self.measured);
         if self.recorder.wants(self.world.steps()) {
-            let rows: Vec<_> = measurements.iter().zip(&self.theories).collect();
-            self.recorder.push(t, &rows);
+            self.recorder.push(t, &self.latest, &self.theories);
         }
-        self.latest = measurements;
         if self.world.steps() >= self.total_steps {
             self.tracks.iter_mut().for_each(WormTrack::finish);
             self.status = Status::Finished;

@@ -13,17 +13,22 @@ use crate::control::CycleLog;
 use crate::plugin::Simulation;
 use crate::report::recorder::WormSample;
 
+/// The shown samples of the first worm, with their times.
+pub type Shown<'a> = [(f64, WormSample<'a>)];
+
 /// Simulated seconds shown in the plots.
 const WINDOW: f64 = 8.0;
 
 /// The plot panel along the bottom of `viewport`.
 pub fn bottom_panel(viewport: &mut egui::Ui, sim: &Simulation) {
     let session = sim.session();
-    let samples = &session.recorder.samples;
-    let t_end = samples.last().map_or(0.0, |s| s.0);
-    let shown: Vec<&(f64, Vec<WormSample>)> = samples
-        .iter()
-        .filter(|(t, _)| *t >= t_end - WINDOW)
+    let recorder = &session.recorder;
+    let t_end = recorder.times().last().copied().unwrap_or(0.0);
+    let shown: Vec<(f64, WormSample)> = (recorder.worm(0).rev())
+        .take_while(|(t, _)| *t >= t_end - WINDOW)
+        .collect::<Vec<_>>()
+        .into_iter()
+        .rev()
         .collect();
     let mean_speed = session
         .scans
@@ -76,31 +81,26 @@ fn tracking_context(sim: &Simulation) -> Option<TrackingContext> {
     })
 }
 
-fn series(
-    shown: &[&(f64, Vec<WormSample>)],
-    value: impl Fn(&WormSample) -> f64,
-) -> PlotPoints<'static> {
+fn series(shown: &Shown, value: impl Fn(&WormSample) -> f64) -> PlotPoints<'static> {
     shown
         .iter()
-        .map(|(t, row)| [*t, value(&row[0])])
+        .map(|(t, sample)| [*t, value(sample)])
         .collect::<Vec<[f64; 2]>>()
         .into()
 }
 
-fn positions(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
+fn positions(ui: &mut egui::Ui, shown: &Shown) {
     ui.label("x_i(t): simulation solid, theory dashed");
-    let points = shown.first().map_or(0, |(_, r)| r[0].sim.positions.len());
+    let points = shown.first().map_or(0, |(_, s)| s.positions().len());
     Plot::new("positions").allow_scroll(false).show(ui, |plot| {
         for i in 0..points {
             let color =
                 egui::Color32::from_rgb(90 + (i * 37 % 160) as u8, 140, 255 - (i * 29 % 140) as u8);
-            plot.line(
-                Line::new(format!("x{i}"), series(shown, |s| s.sim.positions[i])).color(color),
-            );
+            plot.line(Line::new(format!("x{i}"), series(shown, |s| s.positions()[i])).color(color));
             plot.line(
                 Line::new(
                     format!("theory x{i}"),
-                    series(shown, |s| s.theory_positions[i]),
+                    series(shown, |s| s.theory_positions()[i]),
                 )
                 .color(egui::Color32::WHITE)
                 .style(LineStyle::dashed_loose())
@@ -119,7 +119,7 @@ const OUTLINES: usize = 16;
 /// material points as solid lines, the spiked points dashed (all of them
 /// when there are a few; the traced ones when every point is spiked), and
 /// the body from tail to head at regular times.
-fn space_time(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)], spiked: &[bool]) {
+fn space_time(ui: &mut egui::Ui, shown: &Shown, spiked: &[bool]) {
     ui.label("space–time: material points solid, spikes dashed");
     let points = spiked.len();
     let step = points.div_ceil(TRACED).max(1);
@@ -128,7 +128,7 @@ fn space_time(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)], spiked: &[bo
     let path = |i: usize| -> PlotPoints<'static> {
         shown
             .iter()
-            .map(|(t, row)| [row[0].sim.positions[i], *t])
+            .map(|(t, s)| [s.positions()[i], *t])
             .collect::<Vec<[f64; 2]>>()
             .into()
     };
@@ -146,8 +146,8 @@ fn space_time(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)], spiked: &[bo
                 );
             }
             let every = (shown.len() / OUTLINES).max(1);
-            for (t, row) in shown.iter().step_by(every) {
-                let x = &row[0].sim.positions;
+            for (t, s) in shown.iter().step_by(every) {
+                let x = s.positions();
                 let outline = vec![[x[points - 1], *t], [x[0], *t]];
                 plot.line(Line::new("body", PlotPoints::from(outline)).color(egui::Color32::GRAY));
             }
@@ -158,12 +158,7 @@ fn space_time(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)], spiked: &[bo
 /// starts as vertical lines (blue where the cycle brakes, orange where it
 /// is throttled) instead of the scene gait's kinematic mean, which its
 /// changing gait does not keep.
-fn speed(
-    ui: &mut egui::Ui,
-    shown: &[&(f64, Vec<WormSample>)],
-    kinematic_mean: f64,
-    cycles: Option<&CycleLog>,
-) {
+fn speed(ui: &mut egui::Ui, shown: &Shown, kinematic_mean: f64, cycles: Option<&CycleLog>) {
     ui.label("centre-of-mass speed v*(t)");
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
     // The theory's v* = W_0 + w, differenced from its centre-of-mass samples.
@@ -171,7 +166,7 @@ fn speed(
         .windows(2)
         .map(|p| {
             let (t0, t1) = (p[0].0, p[1].0);
-            let dx = mean(&p[1].1[0].theory_positions) - mean(&p[0].1[0].theory_positions);
+            let dx = p[1].1.theory_centre_of_mass() - p[0].1.theory_centre_of_mass();
             [0.5 * (t0 + t1), dx / (t1 - t0).max(f64::MIN_POSITIVE)]
         })
         .collect();
@@ -181,7 +176,7 @@ fn speed(
         .show(ui, |plot| {
             plot.line(Line::new(
                 "simulation",
-                series(shown, |s| mean(&s.sim.velocities)),
+                series(shown, |s| mean(s.velocities())),
             ));
             plot.line(
                 Line::new("theory", PlotPoints::from(theory)).style(LineStyle::dashed_loose()),
@@ -207,12 +202,12 @@ fn speed(
         });
 }
 
-fn sigma(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
-    if shown.first().is_some_and(|(_, r)| r[0].sigma.is_none()) {
+fn sigma(ui: &mut egui::Ui, shown: &Shown) {
+    if shown.first().is_some_and(|(_, s)| s.sigma().is_none()) {
         return link_lengths(ui, shown);
     }
     ui.label("σ(t), skidding shaded");
-    let sigma = series(shown, |s| s.sigma.unwrap_or(f64::NAN));
+    let sigma = series(shown, |s| s.sigma().unwrap_or(f64::NAN));
     let (lo, hi) = sigma
         .points()
         .iter()
@@ -220,7 +215,7 @@ fn sigma(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
     let times: Vec<f64> = shown.iter().map(|(t, _)| *t).collect();
     let skid_top: Vec<f64> = shown
         .iter()
-        .map(|(_, r)| if r[0].w > Some(0.0) { hi } else { lo })
+        .map(|(_, s)| if s.w() > Some(0.0) { hi } else { lo })
         .collect();
     let bottom = vec![lo; times.len()];
     Plot::new("sigma").allow_scroll(false).show(ui, |plot| {
@@ -234,21 +229,21 @@ fn sigma(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
 }
 
 /// Under dynamic drives: the link lengths, simulation solid, theory dashed.
-fn link_lengths(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
+fn link_lengths(ui: &mut egui::Ui, shown: &Shown) {
     ui.label("link lengths l_j(t): simulation solid, theory dashed");
-    let links = shown
-        .first()
-        .map_or(0, |(_, r)| r[0].sim.positions.len() - 1);
+    let links = shown.first().map_or(0, |(_, s)| s.positions().len() - 1);
     Plot::new("lengths").allow_scroll(false).show(ui, |plot| {
         for j in 0..links {
             plot.line(Line::new(
                 format!("l{}", j + 1),
-                series(shown, |s| s.sim.positions[j] - s.sim.positions[j + 1]),
+                series(shown, |s| s.positions()[j] - s.positions()[j + 1]),
             ));
             plot.line(
                 Line::new(
                     format!("theory l{}", j + 1),
-                    series(shown, |s| s.theory_positions[j] - s.theory_positions[j + 1]),
+                    series(shown, |s| {
+                        s.theory_positions()[j] - s.theory_positions()[j + 1]
+                    }),
                 )
                 .style(LineStyle::dashed_loose()),
             );
@@ -256,7 +251,7 @@ fn link_lengths(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
     });
 }
 
-fn spike_forces(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
+fn spike_forces(ui: &mut egui::Ui, shown: &Shown) {
     ui.label("ground force resultant Σλ (spikes: vs N λ*)");
     Plot::new("forces")
         .allow_scroll(false)
@@ -264,10 +259,10 @@ fn spike_forces(ui: &mut egui::Ui, shown: &[&(f64, Vec<WormSample>)]) {
         .show(ui, |plot| {
             plot.line(Line::new(
                 "simulation Σλ",
-                series(shown, |s| s.sim.spike_forces.iter().sum()),
+                series(shown, |s| s.spike_forces().iter().sum()),
             ));
             plot.line(
-                Line::new("theory", series(shown, |s| s.theory_spike_sum))
+                Line::new("theory", series(shown, |s| s.theory_spike_sum()))
                     .style(LineStyle::dashed_loose()),
             );
         });

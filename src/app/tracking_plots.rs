@@ -8,9 +8,10 @@
 use bevy_egui::egui;
 use egui_plot::{HLine, Legend, Line, LineStyle, Plot, PlotPoints, PlotUi, VLine};
 
-use crate::control::{AdaptiveLaw, FeedbackSample, error_norm};
+use super::plots::Shown;
+use crate::control::{AdaptiveLaw, error_norm};
 use crate::gait::MimicInput;
-use crate::report::recorder::WormSample;
+use crate::report::recorder::{FeedbackView, WormSample};
 use crate::scene::events::Event;
 
 /// What the plots need besides the samples.
@@ -23,14 +24,12 @@ pub struct TrackingContext {
     pub events: Vec<Event>,
 }
 
-type Shown<'a> = [&'a (f64, Vec<WormSample>)];
-
 /// One side's loop in a sample.
-fn side(sample: &WormSample, reference: bool) -> Option<&FeedbackSample> {
+fn side<'a>(sample: &WormSample<'a>, reference: bool) -> Option<FeedbackView<'a>> {
     if reference {
-        sample.theory_feedback.as_ref()
+        sample.theory_feedback()
     } else {
-        sample.sim.feedback.as_ref()
+        sample.feedback()
     }
 }
 
@@ -38,17 +37,17 @@ fn side(sample: &WormSample, reference: bool) -> Option<&FeedbackSample> {
 fn series(
     shown: &Shown,
     reference: bool,
-    value: impl Fn(&FeedbackSample) -> f64,
+    value: impl Fn(&FeedbackView) -> f64,
 ) -> PlotPoints<'static> {
     shown
         .iter()
-        .filter_map(|(t, row)| side(&row[0], reference).map(|f| [*t, value(f)]))
+        .filter_map(|(t, sample)| side(sample, reference).map(|f| [*t, value(&f)]))
         .collect::<Vec<[f64; 2]>>()
         .into()
 }
 
 /// Both sides of one quantity: simulation solid, reference dashed.
-fn both(plot: &mut PlotUi, shown: &Shown, name: &str, value: impl Fn(&FeedbackSample) -> f64) {
+fn both(plot: &mut PlotUi, shown: &Shown, name: &str, value: impl Fn(&FeedbackView) -> f64) {
     plot.line(Line::new(name.to_string(), series(shown, false, &value)));
     plot.line(
         Line::new(format!("reference {name}"), series(shown, true, &value))
@@ -77,7 +76,7 @@ pub fn error_plot(ui: &mut egui::Ui, shown: &Shown, context: &TrackingContext) {
     Plot::new("tracking-error")
         .allow_scroll(false)
         .show(ui, |plot| {
-            both(plot, shown, "|e|", |f| error_norm(&f.errors));
+            both(plot, shown, "|e|", |f| error_norm(f.errors));
             plot.hline(HLine::new("λ", context.law.tolerance).color(egui::Color32::LIGHT_GREEN));
             if context.law.inner < context.law.tolerance {
                 plot.hline(
@@ -106,7 +105,7 @@ pub fn input_plot(ui: &mut egui::Ui, shown: &Shown, context: &TrackingContext) {
     ui.label("inputs u_j(t), u_mimic wide grey (inch-worm)");
     let links = shown
         .first()
-        .and_then(|(_, row)| side(&row[0], false))
+        .and_then(|(_, sample)| side(sample, false))
         .map_or(0, |f| f.inputs.len());
     Plot::new("tracking-inputs")
         .allow_scroll(false)

@@ -282,11 +282,16 @@ impl Tracking {
 
     /// What the loop shows: k, e_j and u_j of the last observation.
     pub fn sample(&self) -> FeedbackSample {
-        FeedbackSample {
-            gain: self.gain.gain(),
-            errors: self.errors.clone(),
-            inputs: self.inputs.clone(),
-        }
+        let mut sample = FeedbackSample::default();
+        self.sample_into(&mut sample);
+        sample
+    }
+
+    /// [`Self::sample`] into `sample`, keeping its buffers.
+    pub fn sample_into(&self, sample: &mut FeedbackSample) {
+        sample.gain = self.gain.gain();
+        sample.errors.clone_from(&self.errors);
+        sample.inputs.clone_from(&self.inputs);
     }
 }
 

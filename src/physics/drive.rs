@@ -215,11 +215,13 @@ pub fn drive_actuators(
     }
 }
 
-/// The input forces u_j of a dynamic drive at `t` (0-based links).
-pub fn input_forces(actuators: &Actuators, links: usize, t: f64) -> Vec<f64> {
+/// The input forces u_j of a dynamic drive at `t` (0-based links), into
+/// `forces`.
+pub fn input_forces(actuators: &Actuators, links: usize, t: f64, forces: &mut Vec<f64>) {
+    forces.clear();
     match &actuators.input {
-        ActuatorInput::Open(program) => (0..links).map(|j| program.force(j, t)).collect(),
-        ActuatorInput::Adaptive { .. } => vec![0.0; links],
+        ActuatorInput::Open(program) => forces.extend((0..links).map(|j| program.force(j, t))),
+        ActuatorInput::Adaptive { .. } => forces.resize(links, 0.0),
     }
 }
 

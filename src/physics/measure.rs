@@ -4,6 +4,7 @@ use rapier2d::prelude::*;
 
 use super::drive::x_of;
 use super::worm::WormBodies;
+use crate::buffers::refill;
 
 /// One worm's state after a step. Forces are impulses over the step divided by dt.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -32,8 +33,8 @@ pub struct WormMeasurement {
 
 impl WormMeasurement {
     /// Link lengths l_j = x_{j−1} − x_j.
-    pub fn lengths(&self) -> Vec<f64> {
-        self.positions.windows(2).map(|p| p[0] - p[1]).collect()
+    pub fn lengths(&self) -> impl Iterator<Item = f64> + '_ {
+        self.positions.windows(2).map(|p| p[0] - p[1])
     }
 
     /// Centre of mass x* (equal masses).
@@ -42,46 +43,53 @@ impl WormMeasurement {
     }
 }
 
-/// Reads one worm's state from the world after a step of `dt`.
-pub fn measure(
-    worm: &WormBodies,
-    ground: ColliderHandle,
-    dt: f64,
-    bodies: &RigidBodySet,
-    joints: &ImpulseJointSet,
-    narrow_phase: &NarrowPhase,
-) -> WormMeasurement {
-    let body = |h: RigidBodyHandle| bodies.get(h);
-    let spike_force = |spike: &Option<ColliderHandle>| {
-        spike
-            .and_then(|s| narrow_phase.contact_pair(s, ground))
-            .map_or(0.0, |pair| pair.total_impulse_magnitude() / dt)
-    };
-    // The motor impulse is positive when it pulls body 1 (rear) forward and
-    // body 2 (front) back: tension, the book's sign (checked against the
-    // two-point worm's μ_1 = −Γ − m l̈ in the tests).
-    let link_force = |h: &ImpulseJointHandle| {
-        joints.get(*h).map_or(f64::NAN, |j| {
-            j.data.motors[JointAxis::LinX as usize].impulse / dt
-        })
-    };
-    WormMeasurement {
-        positions: worm.points.iter().map(|&h| x_of(bodies, h)).collect(),
-        velocities: worm
-            .points
-            .iter()
-            .map(|&h| body(h).map_or(f64::NAN, |b| b.linvel().x))
-            .collect(),
-        heights: worm
-            .points
-            .iter()
-            .map(|&h| body(h).map_or(f64::NAN, |b| b.translation().y))
-            .collect(),
-        spike_forces: worm.spikes.iter().map(spike_force).collect(),
-        link_forces: worm.links.iter().map(link_force).collect(),
-        link_errors: Vec::new(),
-        sliding_back: Vec::new(),
-        feet: Vec::new(),
-        feedback: None,
+/// The rapier state one worm's measurement is read from.
+pub struct MeasuredWorld<'a> {
+    /// The ground collider the spikes touch.
+    pub ground: ColliderHandle,
+    /// The step's dt (impulses become forces).
+    pub dt: f64,
+    /// The bodies.
+    pub bodies: &'a RigidBodySet,
+    /// The joints.
+    pub joints: &'a ImpulseJointSet,
+    /// The narrow phase, for the spikes' contact impulses.
+    pub narrow_phase: &'a NarrowPhase,
+}
+
+impl MeasuredWorld<'_> {
+    /// Reads one worm's raw state after a step into `m`: x, ẋ and height in
+    /// rapier's frame, the spikes' contact forces and the links' motor
+    /// forces. The other fields are left for the world to fill (the
+    /// feedback stays as the tracking loop last wrote it).
+    pub fn read(&self, worm: &WormBodies, m: &mut WormMeasurement) {
+        let (bodies, dt) = (self.bodies, self.dt);
+        let body = |h: &RigidBodyHandle| bodies.get(*h);
+        let spike_force = |spike: &Option<ColliderHandle>| {
+            spike
+                .and_then(|s| self.narrow_phase.contact_pair(s, self.ground))
+                .map_or(0.0, |pair| pair.total_impulse_magnitude() / dt)
+        };
+        // The motor impulse is positive when it pulls body 1 (rear) forward and
+        // body 2 (front) back: tension, the book's sign (checked against the
+        // two-point worm's μ_1 = −Γ − m l̈ in the tests).
+        let link_force = |h: &ImpulseJointHandle| {
+            self.joints.get(*h).map_or(f64::NAN, |j| {
+                j.data.motors[JointAxis::LinX as usize].impulse / dt
+            })
+        };
+        refill(
+            &mut m.positions,
+            worm.points.iter().map(|&h| x_of(bodies, h)),
+        );
+        let velocity = |h| body(h).map_or(f64::NAN, |b| b.linvel().x);
+        refill(&mut m.velocities, worm.points.iter().map(velocity));
+        let height = |h| body(h).map_or(f64::NAN, |b| b.translation().y);
+        refill(&mut m.heights, worm.points.iter().map(height));
+        refill(&mut m.spike_forces, worm.spikes.iter().map(spike_force));
+        refill(&mut m.link_forces, worm.links.iter().map(link_force));
+        m.link_errors.clear();
+        m.sliding_back.clear();
+        m.feet.clear();
     }
 }

@@ -8,17 +8,18 @@ use rapier2d::prelude::*;
 use super::chain::{ChainPoint, ChainSolver, rest_tolerance};
 use super::drive::{Feedback, ImpressedForces, LinkDrive, drive_actuators, input_forces};
 use super::ground::GroundHooks;
-use super::measure::{WormMeasurement, measure};
+use super::measure::{MeasuredWorld, WormMeasurement};
 use super::terrain::Frame;
 use super::worm::{
     LinkMotor, WormBodies, WormLayout, aim_links, build, build_ground, centre_height,
 };
+use crate::buffers::refill;
 use crate::control::{Scheduled, SpikeFailures, Tracking};
 use crate::gait::{Drive, Gait};
 use crate::scene::Scene;
 use crate::terrain::{NO_SEGMENT, Place};
-use crate::theory::LinkProgram;
 use crate::theory::ground::{GroundLaw, Slip, slip_of};
+use crate::theory::{LinkProgram, LinkState};
 
 /// Contact stiffness against the fixed ground: natural frequency (Hz) and
 /// damping ratio. Rapier's default (60 Hz, ζ = 10) lets a loaded spike creep
@@ -108,6 +109,12 @@ pub struct SimWorm {
     chords: Vec<Vector>,
     /// The terrain segment each point's foot was last found in.
     segments: Vec<usize>,
+    /// The terrain place under every point at the step's start.
+    feet: Vec<Place>,
+    /// The links' arc lengths at the step's start.
+    lengths: Vec<f64>,
+    /// The program's L_j at the measurement (for the link errors).
+    program: Vec<LinkState>,
 }
 
 /// A rapier world with worms on the ground and the Vermis hooks.
@@ -228,6 +235,9 @@ impl PhysicsWorld {
                     tangents: Vec::new(),
                     chords: Vec::new(),
                     segments: Vec::new(),
+                    feet: Vec::new(),
+                    lengths: Vec::new(),
+                    program: Vec::new(),
                 }
             })
             .collect::<Vec<_>>();
@@ -294,11 +304,12 @@ impl PhysicsWorld {
         let middle = t_next - 0.5 * self.dt;
         self.hooks.time = middle;
         for worm in &mut self.worms {
-            let feet = worm.feet_tracked(&self.frame, &self.bodies);
-            worm.actuate(t_next, self.dt, &feet, &mut self.joints);
-            worm.tangents.clear();
-            worm.tangents
-                .extend(feet.iter().map(|p| Vector::from(p.tangent)));
+            worm.track_feet(&self.frame, &self.bodies);
+            worm.actuate(t_next, self.dt, &mut self.joints);
+            refill(
+                &mut worm.tangents,
+                worm.feet.iter().map(|p| Vector::from(p.tangent)),
+            );
             ImpressedForces {
                 loads: &worm.loads,
                 load_change: worm.load_change.mean_over(t_next - self.dt, t_next),
@@ -313,13 +324,13 @@ impl PhysicsWorld {
             for (i, ground) in worm.bodies.friction.iter_mut().enumerate() {
                 let touches = worm.contact[i] && !worm.failures.is_broken(i, middle);
                 let law = (self.hooks.ground)
-                    .law_of(touches, feet[i].s, middle)
+                    .law_of(touches, worm.feet[i].s, middle)
                     .braked(worm.brake);
                 worm.laws.push(law);
                 if let Some(ground) = ground {
                     if self.frame.is_curved() {
                         // On a curve the centre is held on the profile itself.
-                        let foot = Vector::new(feet[i].x, feet[i].y);
+                        let foot = Vector::new(worm.feet[i].x, worm.feet[i].y);
                         ground.set_place(worm.tangents[i], foot);
                     }
                     match worm.chain {
@@ -389,34 +400,41 @@ impl PhysicsWorld {
     }
 
     /// Measure: the state of worm `w` after the last step.
-    /// The link errors against the program are computed here, once per step,
-    /// for both the blow-up check and the report's tracking error.
-    pub fn measure(&self, w: usize) -> WormMeasurement {
-        let worm = &self.worms[w];
-        let mut m = measure(
-            &worm.bodies,
-            self.ground,
-            self.dt,
-            &self.bodies,
-            &self.joints,
-            &self.narrow_phase,
-        );
-        m.feet = worm.feet(&self.frame, &self.bodies);
-        m.positions = m.feet.iter().map(|p| p.s).collect();
-        for ((v, p), &h) in m
-            .velocities
-            .iter_mut()
-            .zip(&m.feet)
-            .zip(&worm.bodies.points)
-        {
+    pub fn measure(&mut self, w: usize) -> WormMeasurement {
+        let mut m = WormMeasurement::default();
+        self.measure_into(w, &mut m);
+        m
+    }
+
+    /// [`Self::measure`] into `m`, reusing its buffers (no allocation once
+    /// they have their sizes). The link errors against the program are
+    /// computed here, once per step, for both the blow-up check and the
+    /// report's tracking error.
+    pub fn measure_into(&mut self, w: usize, m: &mut WormMeasurement) {
+        let t = self.time();
+        let worm = &mut self.worms[w];
+        let world = MeasuredWorld {
+            ground: self.ground,
+            dt: self.dt,
+            bodies: &self.bodies,
+            joints: &self.joints,
+            narrow_phase: &self.narrow_phase,
+        };
+        world.read(&worm.bodies, m);
+        worm.feet_into(&self.frame, &self.bodies, &mut m.feet);
+        refill(&mut m.positions, m.feet.iter().map(|p| p.s));
+        let points = m.feet.iter().zip(&worm.bodies.points);
+        let along = |(p, &h): (&Place, &RigidBodyHandle)| {
             let velocity = self.bodies.get(h).map_or(Vector::NAN, |b| b.linvel());
-            *v = velocity.dot(Vector::from(p.tangent));
-        }
-        for (height, &h) in m.heights.iter_mut().zip(&worm.bodies.points) {
-            let centre = self.bodies.get(h).map_or(Vector::NAN, |b| b.translation());
-            *height = self.frame.height(centre);
-        }
-        m.sliding_back = vec![false; m.positions.len()];
+            velocity.dot(Vector::from(p.tangent))
+        };
+        refill(&mut m.velocities, points.map(along));
+        let height = |h: &RigidBodyHandle| {
+            let centre = self.bodies.get(*h).map_or(Vector::NAN, |b| b.translation());
+            self.frame.height(centre)
+        };
+        refill(&mut m.heights, worm.bodies.points.iter().map(height));
+        m.sliding_back.resize(m.positions.len(), false);
         for (i, ground) in worm.bodies.friction.iter().enumerate() {
             if let Some(ground) = ground {
                 m.spike_forces[i] += ground.force(&self.joints, &self.params);
@@ -445,16 +463,11 @@ impl PhysicsWorld {
             }
         }
         if worm.follows_gait {
-            let mut program = Vec::new();
-            worm.gait.links(self.time(), &mut program);
-            m.link_errors = m
-                .lengths()
-                .iter()
-                .zip(&program)
-                .map(|(l, p)| l - p.length)
-                .collect();
+            worm.gait.links(t, &mut worm.program);
+            let lengths = m.positions.windows(2).map(|p| p[0] - p[1]);
+            let errors = lengths.zip(&worm.program).map(|(l, p)| l - p.length);
+            refill(&mut m.link_errors, errors);
         }
-        m
     }
 
     /// Feeds worm `w`'s measurement to its λ-tracking loop (if it has one):
@@ -464,7 +477,7 @@ impl PhysicsWorld {
         let t = self.time();
         if let Some(tracking) = &mut self.worms[w].tracking {
             tracking.observe(t, &m.positions, &m.velocities);
-            m.feedback = Some(tracking.sample());
+            tracking.sample_into(m.feedback.get_or_insert_with(Default::default));
         }
     }
 
@@ -545,8 +558,7 @@ impl PhysicsWorld {
         // each other ("collisions between points must be disabled").
         let actuator = matches!(&worm.drive,
             Drive::Actuated(a) if a.is_visco_elastic() || a.input.is_adaptive());
-        let lengths = m.lengths();
-        if actuator && let Some((j, l)) = lengths.iter().enumerate().find(|(_, l)| **l <= 0.0) {
+        if actuator && let Some((j, l)) = m.lengths().enumerate().find(|(_, l)| *l <= 0.0) {
             return fail(format!("link {} collapsed to length {l:.4} ≤ 0", j + 1));
         }
         Ok(())
@@ -565,18 +577,20 @@ impl SimWorm {
     }
 
     /// Sets the links' motors for the step to `t_next`: the kinematic
-    /// drive's targets from the measured `feet`, or the actuators' springs,
+    /// drive's targets from the measured feet, or the actuators' springs,
     /// dampers and feedback and their input forces.
-    fn actuate(&mut self, t_next: f64, dt: f64, feet: &[Place], joints: &mut ImpulseJointSet) {
+    fn actuate(&mut self, t_next: f64, dt: f64, joints: &mut ImpulseJointSet) {
         match &self.drive {
             // The motors are set with the chain solve, just before the step.
             Drive::Kinematic => {
-                self.link_drive
-                    .plan(self.gait.as_ref(), (t_next, dt), &arc_lengths_between(feet))
+                arc_lengths_between(&self.feet, &mut self.lengths);
+                let program = self.gait.as_ref();
+                self.link_drive.plan(program, (t_next, dt), &self.lengths)
             }
             Drive::Actuated(actuators) => {
                 let middle = t_next - 0.5 * dt;
-                self.inputs = input_forces(actuators, self.bodies.links.len(), middle);
+                let links = self.bodies.links.len();
+                input_forces(actuators, links, middle, &mut self.inputs);
                 let feedback = self.tracking.as_ref().map(|tracking| Feedback {
                     tracking,
                     reference: self.gait.as_ref(),
@@ -690,28 +704,27 @@ impl SimWorm {
         }
     }
 
-    /// The terrain place under each point now, searched from where each
-    /// foot was the step before.
-    fn feet(&self, frame: &Frame, bodies: &RigidBodySet) -> Vec<Place> {
+    /// The terrain place under each point now into `feet`, searched from
+    /// where each foot was the step before.
+    fn feet_into(&self, frame: &Frame, bodies: &RigidBodySet, feet: &mut Vec<Place>) {
         let segment = |i: usize| self.segments.get(i).copied().unwrap_or(NO_SEGMENT);
-        (self.bodies.points.iter().enumerate())
-            .map(|(i, &h)| {
-                let centre = bodies.get(h).map_or(Vector::NAN, |b| b.translation());
-                frame.foot_near(centre, &mut segment(i))
-            })
-            .collect()
+        let foot = |(i, &h): (usize, &RigidBodyHandle)| {
+            let centre = bodies.get(h).map_or(Vector::NAN, |b| b.translation());
+            frame.foot_near(centre, &mut segment(i))
+        };
+        refill(feet, self.bodies.points.iter().enumerate().map(foot));
     }
 
-    /// [`Self::feet`], remembering each foot's segment for the next step.
-    fn feet_tracked(&mut self, frame: &Frame, bodies: &RigidBodySet) -> Vec<Place> {
+    /// [`Self::feet_into`] the worm's own `feet`, remembering each foot's
+    /// segment for the next step.
+    fn track_feet(&mut self, frame: &Frame, bodies: &RigidBodySet) {
         self.segments.resize(self.bodies.points.len(), NO_SEGMENT);
         let points = self.bodies.points.iter().zip(&mut self.segments);
-        points
-            .map(|(&h, segment)| {
-                let centre = bodies.get(h).map_or(Vector::NAN, |b| b.translation());
-                frame.foot_near(centre, segment)
-            })
-            .collect()
+        let feet = points.map(|(&h, segment)| {
+            let centre = bodies.get(h).map_or(Vector::NAN, |b| b.translation());
+            frame.foot_near(centre, segment)
+        });
+        refill(&mut self.feet, feet);
     }
 }
 
@@ -735,10 +748,10 @@ fn impress_links(
 }
 
 /// The links' lengths as the theory has them: the arc lengths between the
-/// points' feet (x_{j−1} − x_j on a straight terrain). On a curve the
-/// links' motors drive the chord between the centres, and their
-/// per-step feedback ((L − l)/dt with this l) makes the arcs follow the
-/// gait: the bead-on-a-wire worm of spec 02 §2.1, whose ζ_i are arcs.
-fn arc_lengths_between(feet: &[Place]) -> Vec<f64> {
-    feet.windows(2).map(|p| p[0].s - p[1].s).collect()
+/// points' feet (x_{j−1} − x_j on a straight terrain), into `lengths`. On
+/// a curve the links' motors drive the chord between the centres, and
+/// their per-step feedback ((L − l)/dt with this l) makes the arcs follow
+/// the gait: the bead-on-a-wire worm of spec 02 §2.1, whose ζ_i are arcs.
+fn arc_lengths_between(feet: &[Place], lengths: &mut Vec<f64>) {
+    refill(lengths, feet.windows(2).map(|p| p[0].s - p[1].s));
 }

@@ -358,7 +358,7 @@ fn worm_motion(session: &Session, w: usize) -> WormMotion {
         (_, _, 0) => WormMode::Skidding,
         _ => WormMode::Holding,
     };
-    let start = session.recorder.samples[0].1[w].sim.centre_of_mass();
+    let start = session.tracks[w].first.0;
     let centre_of_mass = m.centre_of_mass();
     WormMotion {
         mode,
@@ -371,7 +371,7 @@ fn worm_motion(session: &Session, w: usize) -> WormMotion {
 
 fn theory_motion(session: &Session, w: usize) -> TheoryMotion {
     let theory = &session.theories[w];
-    let start = mean(&session.recorder.samples[0].1[w].theory_positions);
+    let start = session.tracks[w].first.1;
     let centre_of_mass = theory.centre_of_mass();
     TheoryMotion {
         centre_of_mass,

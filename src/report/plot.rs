@@ -72,25 +72,20 @@ pub fn padded_range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
 /// Writes the plot of worm `w` of `recorder` to `path` (PNG, 1200 × 800).
 pub fn plot_worm(recorder: &Recorder, w: usize, path: &Path) -> std::io::Result<()> {
     ensure_font();
-    let samples = &recorder.samples;
-    let (Some(first), Some(last)) = (samples.first(), samples.last()) else {
+    let times = recorder.times();
+    let (Some(first), Some(last)) = (times.first(), times.last()) else {
         return Err(io_error("no samples to plot"));
     };
+    let samples = || recorder.worm(w);
     let name = &recorder.names[w];
-    let time = first.0..last.0;
-    let positions = padded_range(samples.iter().flat_map(|(_, r)| {
-        r[w].sim
-            .positions
-            .iter()
-            .chain(&r[w].theory_positions)
-            .copied()
+    let time = *first..*last;
+    let positions = padded_range(samples().flat_map(|(_, s)| {
+        let (x, theory) = (s.positions(), s.theory_positions());
+        x.iter().chain(theory).copied()
     }));
-    let forces = padded_range(samples.iter().flat_map(|(_, r)| {
-        [
-            r[w].sim.spike_forces.iter().sum::<f64>(),
-            r[w].theory_spike_sum,
-        ]
-    }));
+    let forces = padded_range(
+        samples().flat_map(|(_, s)| [s.spike_forces().iter().sum::<f64>(), s.theory_spike_sum()]),
+    );
 
     render_png(path, (1200, 800), |root| {
         root.fill(&WHITE).map_err(io_error)?;
@@ -112,10 +107,10 @@ pub fn plot_worm(recorder: &Recorder, w: usize, path: &Path) -> std::io::Result<
             .y_desc("x_i")
             .draw()
             .map_err(io_error)?;
-        let points = first.1[w].sim.positions.len();
+        let points = recorder.sample(0, w).positions().len();
         for i in 0..points {
             let color = Palette99::pick(i).to_rgba();
-            let sim = samples.iter().map(|(t, r)| (*t, r[w].sim.positions[i]));
+            let sim = samples().map(|(t, s)| (t, s.positions()[i]));
             chart
                 .draw_series(LineSeries::new(sim, color.stroke_width(2)))
                 .map_err(io_error)?
@@ -123,7 +118,7 @@ pub fn plot_worm(recorder: &Recorder, w: usize, path: &Path) -> std::io::Result<
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
                 });
-            let theory = samples.iter().map(|(t, r)| (*t, r[w].theory_positions[i]));
+            let theory = samples().map(|(t, s)| (t, s.theory_positions()[i]));
             chart
                 .draw_series(DashedLineSeries::new(theory, 5, 5, BLACK.stroke_width(1)))
                 .map_err(io_error)?;
@@ -152,13 +147,11 @@ pub fn plot_worm(recorder: &Recorder, w: usize, path: &Path) -> std::io::Result<
             .y_desc("force")
             .draw()
             .map_err(io_error)?;
-        let sim = samples
-            .iter()
-            .map(|(t, r)| (*t, r[w].sim.spike_forces.iter().sum::<f64>()));
+        let sim = samples().map(|(t, s)| (t, s.spike_forces().iter().sum::<f64>()));
         chart
             .draw_series(LineSeries::new(sim, BLUE.stroke_width(2)))
             .map_err(io_error)?;
-        let theory = samples.iter().map(|(t, r)| (*t, r[w].theory_spike_sum));
+        let theory = samples().map(|(t, s)| (t, s.theory_spike_sum()));
         chart
             .draw_series(DashedLineSeries::new(theory, 5, 5, BLACK.stroke_width(1)))
             .map_err(io_error)?;

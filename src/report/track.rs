@@ -1,6 +1,7 @@
 //! Per-step comparison of one simulated worm with its theory.
 
 use super::feedback::TrackedLoops;
+use crate::buffers::refill;
 use crate::gait::Gait;
 use crate::physics::WormMeasurement;
 use crate::theory::{LinkProgram, WormTheory};
@@ -122,29 +123,21 @@ impl Work {
         mu: Option<&[f64]>,
         g: &[f64],
     ) -> Self {
-        let mid: Vec<f64> = before
-            .iter()
-            .zip(after)
-            .map(|(a, b)| 0.5 * (a + b))
-            .collect();
+        let mid = |i: usize| 0.5 * (before[i] + after[i]);
         // The drag is the implicit damper −k0 v_{k+1} (physics::worm).
-        let drag = setup.drag * after.iter().zip(&mid).map(|(v, m)| v * m).sum::<f64>() * dt;
+        let drag = setup.drag * (0..after.len()).map(|i| after[i] * mid(i)).sum::<f64>() * dt;
         let change = setup.load_change.at(t - 0.5 * dt);
         let terrain = |s: f64| change + setup.terrain.as_ref().map_or(0.0, |load| (load.0)(s));
-        let load = setup
-            .loads
-            .iter()
-            .zip(positions)
-            .zip(&mid)
-            .map(|((l, s), v)| (l + terrain(*s)) * v)
+        let load = (setup.loads.iter().zip(positions).enumerate())
+            .map(|(i, (l, s))| (l + terrain(*s)) * mid(i))
             .sum::<f64>()
             * dt;
-        let ground = -g.iter().zip(&mid).map(|(g, v)| g * v).sum::<f64>() * dt;
+        let ground = -g.iter().enumerate().map(|(i, g)| g * mid(i)).sum::<f64>() * dt;
         let actuator = match mu {
             Some(mu) => {
                 -mu.iter()
-                    .zip(mid.windows(2))
-                    .map(|(mu, v)| mu * (v[0] - v[1]))
+                    .enumerate()
+                    .map(|(j, mu)| mu * (mid(j) - mid(j + 1)))
                     .sum::<f64>()
                     * dt
             }
@@ -231,6 +224,8 @@ pub struct WormTrack {
     pub marks: Vec<(f64, f64)>,
     /// Every point's x (sim, theory) at the first and the latest period mark.
     point_marks: Option<[(Vec<f64>, Vec<f64>); 2]>,
+    /// The theory's x_i and ẋ_i of the step being recorded (buffers).
+    theory_now: (Vec<f64>, Vec<f64>),
     /// x* of (sim, theory) at t = 0.
     pub first: (f64, f64),
     next_period_end: f64,
@@ -281,6 +276,7 @@ impl WormTrack {
             },
             marks: Vec::new(),
             point_marks: None,
+            theory_now: Default::default(),
             first,
             max_backslip: 0.0,
             max_tracking_error: 0.0,
@@ -302,6 +298,15 @@ impl WormTrack {
         }
     }
 
+    /// Room for the period marks of a run of `duration`: recording a mark
+    /// then allocates nothing.
+    pub fn reserve_marks(&mut self, duration: f64) {
+        let periods = (duration / self.setup.period).ceil() + 2.0;
+        if periods.is_finite() {
+            self.marks.reserve(periods as usize);
+        }
+    }
+
     /// Folds in the state after a step ending at `t`; `theory` has been advanced to `t`.
     pub fn record(&mut self, t: f64, m: &WormMeasurement, theory: &WormTheory) {
         let LastStep {
@@ -314,28 +319,29 @@ impl WormTrack {
             loops.record(t, m, theory);
         }
         // Evaluated once: for the central equation they are computed, not stored.
-        let theory_x = theory.positions();
-        let theory_v = theory.velocities();
+        let (mut theory_x, mut theory_v) = std::mem::take(&mut self.theory_now);
+        theory.positions_into(&mut theory_x);
+        theory.velocities_into(&mut theory_v);
         let theory_com = theory_x.iter().sum::<f64>() / theory_x.len() as f64;
         let com = (m.centre_of_mass(), theory_com);
         if t > self.setup.settle + 1e-9 * self.setup.period {
-            self.add_power((t, dt), m, theory, &theory_v);
+            self.add_power((t, dt), m, theory, (&theory_x, &theory_v));
         }
         while t >= self.next_mark - 1e-9 * self.setup.period {
             self.power_at_mark.clone_from(&self.power);
             let f = ((self.next_mark - t0) / dt).clamp(0.0, 1.0);
             self.marks
                 .push((sim0 + f * (com.0 - sim0), theory0 + f * (com.1 - theory0)));
-            let lerp = |a: &[f64], b: &[f64]| -> Vec<f64> {
-                a.iter().zip(b).map(|(a, b)| a + f * (b - a)).collect()
+            let lerp = |into: &mut Vec<f64>, a: &[f64], b: &[f64]| {
+                refill(into, a.iter().zip(b).map(|(a, b)| a + f * (b - a)));
             };
-            let mark = (
-                lerp(&self.previous.positions, &m.positions),
-                lerp(&self.previous.theory_positions, &theory_x),
-            );
-            match &mut self.point_marks {
-                Some([_, last]) => *last = mark,
-                None => self.point_marks = Some([mark.clone(), mark]),
+            // The first mark is kept; the latest is overwritten in place.
+            let first = self.point_marks.is_none();
+            let [_, latest] = self.point_marks.get_or_insert_with(Default::default);
+            lerp(&mut latest.0, &self.previous.positions, &m.positions);
+            lerp(&mut latest.1, &self.previous.theory_positions, &theory_x);
+            if first && let Some([start, latest]) = &mut self.point_marks {
+                start.clone_from(latest);
             }
             self.next_mark += self.setup.period;
         }
@@ -362,9 +368,11 @@ impl WormTrack {
         self.previous.t = t;
         self.previous.com = com;
         self.previous.positions.clone_from(&m.positions);
-        self.previous.theory_positions = theory_x;
         self.previous.velocities.0.clone_from(&m.velocities);
-        self.previous.velocities.1 = theory_v;
+        let previous = &mut self.previous;
+        std::mem::swap(&mut previous.theory_positions, &mut theory_x);
+        std::mem::swap(&mut previous.velocities.1, &mut theory_v);
+        self.theory_now = (theory_x, theory_v);
     }
 
     /// Σλ of the step against N λ* of the theory. Rapier integrates
@@ -402,7 +410,7 @@ impl WormTrack {
         (t, dt): (f64, f64),
         m: &WormMeasurement,
         theory: &WormTheory,
-        after: &[f64],
+        (positions, after): (&[f64], &[f64]),
     ) {
         let (sim_before, theory_before) = &self.previous.velocities;
         let sim = Work::of_step(
@@ -418,11 +426,10 @@ impl WormTrack {
             .0
             .add(&self.setup, dt, sim, sim_before, &m.velocities);
         let work = theory.last_work().unwrap_or_else(|| {
-            let positions = theory.positions();
             Work::of_step(
                 &self.setup,
                 (t, dt),
-                &positions,
+                positions,
                 theory_before,
                 after,
                 None,
@@ -435,14 +442,9 @@ impl WormTrack {
     }
 
     fn compare_resting(&mut self, t: f64, dt: f64, m: &WormMeasurement, theory_v: &[f64]) {
-        let resting = |v: &[f64]| -> Vec<bool> {
-            v.iter()
-                .enumerate()
-                .map(|(i, v)| self.setup.rests(i, *v))
-                .collect()
-        };
-        let sim = resting(&m.velocities);
-        if !sim.iter().any(|r| *r) {
+        let sim = |i: usize| self.setup.rests(i, m.velocities[i]);
+        let points = m.velocities.len();
+        if !(0..points).any(sim) {
             self.sim_skid_steps += 1;
         }
         if let Some(step) = self.setup.gait_step {
@@ -455,9 +457,8 @@ impl WormTrack {
         self.rest_compared += 1;
         let threshold = self.setup.rest_speed;
         let undecided = |v: f64| v.abs() > threshold / REST_BAND && v.abs() < threshold * REST_BAND;
-        let theory = resting(theory_v);
-        let agree = (sim.iter().zip(&theory).zip(theory_v))
-            .all(|((sim, theory), &v)| sim == theory || undecided(v));
+        let theory = |i: usize| self.setup.rests(i, theory_v[i]);
+        let agree = (0..points).all(|i| sim(i) == theory(i) || undecided(theory_v[i]));
         if agree {
             self.rest_equal += 1;
         }

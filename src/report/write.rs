@@ -6,7 +6,7 @@ use std::path::Path;
 
 use rayon::prelude::*;
 
-use super::recorder::{Recorder, TerrainColumns, WormSample};
+use super::recorder::{Recorder, TerrainColumns};
 use super::summary::Report;
 
 /// Writes `report.json`.
@@ -24,16 +24,19 @@ pub fn write_report(report: &Report, path: &Path) -> std::io::Result<()> {
 /// `theory_e<j>`, `theory_u<j>`.
 pub fn csv_header(recorder: &Recorder) -> String {
     let mut cols = vec!["t".to_string()];
-    let first = recorder
-        .samples
-        .first()
-        .map(|(_, row)| row.as_slice())
-        .unwrap_or_default();
-    for (name, s) in recorder.names.iter().zip(first) {
-        cols.extend((0..s.sim.positions.len()).map(|i| format!("{name}.x{i}")));
+    let first = |w: usize| (!recorder.is_empty()).then(|| recorder.sample(0, w));
+    let worms = || {
+        recorder
+            .names
+            .iter()
+            .enumerate()
+            .filter_map(|(w, name)| Some((name, first(w)?)))
+    };
+    for (name, s) in worms() {
+        cols.extend((0..s.positions().len()).map(|i| format!("{name}.x{i}")));
     }
-    for (name, s) in recorder.names.iter().zip(first) {
-        let n = s.sim.positions.len();
+    for (name, s) in worms() {
+        let n = s.positions().len();
         cols.extend((0..n).map(|i| format!("{name}.v{i}")));
         cols.extend((0..n).map(|i| format!("{name}.lambda{i}")));
         cols.extend((1..n).map(|j| format!("{name}.mu{j}")));
@@ -44,7 +47,7 @@ pub fn csv_header(recorder: &Recorder) -> String {
             cols.extend((0..n).map(|i| format!("{name}.s{i}")));
             cols.extend((0..n).map(|i| format!("{name}.y{i}")));
         }
-        if s.sim.feedback.is_some() {
+        if s.feedback().is_some() {
             for side in ["", "theory_"] {
                 cols.push(format!("{name}.{side}k"));
                 cols.extend((1..n).map(|j| format!("{name}.{side}e{j}")));
@@ -62,11 +65,9 @@ pub fn write_trajectory(recorder: &Recorder, path: &Path) -> std::io::Result<()>
     // Formatting the numbers is most of the cost (a 1000-worm herd writes
     // 360 MB): rows are formatted in parallel, a block at a time, and
     // written in order.
-    for block in recorder.samples.chunks(ROWS_PER_BLOCK) {
-        let lines: Vec<String> = block
-            .par_iter()
-            .map(|(t, row)| csv_line(*t, row, recorder.terrain))
-            .collect();
+    let rows: Vec<usize> = (0..recorder.len()).collect();
+    for block in rows.chunks(ROWS_PER_BLOCK) {
+        let lines: Vec<String> = block.par_iter().map(|&k| csv_line(recorder, k)).collect();
         for line in lines {
             writeln!(file, "{line}")?;
         }
@@ -78,10 +79,10 @@ pub fn write_trajectory(recorder: &Recorder, path: &Path) -> std::io::Result<()>
 /// that a herd's block stays a few MB.
 const ROWS_PER_BLOCK: usize = 16;
 
-/// One CSV row: t, then every worm's x_i, then per worm its velocities,
+/// CSV row `k`: t, then every worm's x_i, then per worm its velocities,
 /// forces, theory positions, σ and w.
-fn csv_line(t: f64, row: &[WormSample], terrain: TerrainColumns) -> String {
-    let mut line = format!("{t}");
+fn csv_line(recorder: &Recorder, k: usize) -> String {
+    let mut line = format!("{}", recorder.times()[k]);
     // Empty where a value is undefined (σ and w under dynamic drives).
     let mut put = |v: Option<f64>| {
         let _ = match v {
@@ -89,44 +90,42 @@ fn csv_line(t: f64, row: &[WormSample], terrain: TerrainColumns) -> String {
             None => write!(line, ","),
         };
     };
-    for s in row {
-        match terrain {
-            TerrainColumns::Curve => s.sim.feet.iter().for_each(|p| put(Some(p.x))),
-            _ => s.sim.positions.iter().for_each(|v| put(Some(*v))),
+    let row = || (0..recorder.names.len()).map(|w| recorder.sample(k, w));
+    for s in row() {
+        match s.feet() {
+            Some((x, _)) => x.iter().for_each(|v| put(Some(*v))),
+            None => s.positions().iter().for_each(|v| put(Some(*v))),
         }
     }
-    for s in row {
+    for s in row() {
         for column in [
-            &s.sim.velocities,
-            &s.sim.spike_forces,
-            &s.sim.link_forces,
-            &s.theory_positions,
+            s.velocities(),
+            s.spike_forces(),
+            s.link_forces(),
+            s.theory_positions(),
         ] {
             column.iter().for_each(|v| put(Some(*v)));
         }
-        put(s.sigma);
-        put(s.w);
-        match terrain {
-            TerrainColumns::Flat => {}
-            TerrainColumns::Slope(beta) => {
-                s.sim.positions.iter().for_each(|v| put(Some(*v)));
-                s.sim
-                    .positions
-                    .iter()
-                    .for_each(|v| put(Some(v * beta.sin())));
+        put(s.sigma());
+        put(s.w());
+        match (recorder.terrain, s.feet()) {
+            (TerrainColumns::Slope(beta), _) => {
+                s.positions().iter().for_each(|v| put(Some(*v)));
+                s.positions().iter().for_each(|v| put(Some(v * beta.sin())));
             }
-            TerrainColumns::Curve => {
-                s.sim.feet.iter().for_each(|p| put(Some(p.s)));
-                s.sim.feet.iter().for_each(|p| put(Some(p.y)));
+            (TerrainColumns::Curve, Some((_, y))) => {
+                s.positions().iter().for_each(|v| put(Some(*v)));
+                y.iter().for_each(|v| put(Some(*v)));
             }
+            _ => {}
         }
-        if s.sim.feedback.is_some() {
-            let links = s.sim.positions.len() - 1;
-            for feedback in [&s.sim.feedback, &s.theory_feedback] {
+        if s.feedback().is_some() {
+            let links = s.positions().len() - 1;
+            for feedback in [s.feedback(), s.theory_feedback()] {
                 match feedback {
                     Some(f) => {
                         put(Some(f.gain));
-                        f.errors.iter().chain(&f.inputs).for_each(|v| put(Some(*v)));
+                        f.errors.iter().chain(f.inputs).for_each(|v| put(Some(*v)));
                     }
                     None => (0..1 + 2 * links).for_each(|_| put(None)),
                 }

@@ -79,6 +79,12 @@ impl SceneBuilder {
         self
     }
 
+    /// `output.record`: [`Recording::Summary`] keeps no samples.
+    pub fn record(mut self, recording: Recording) -> Self {
+        self.scene.output.record = recording;
+        self
+    }
+
     /// Adds a worm.
     pub fn worm(mut self, worm: WormBuilder) -> Self {
         self.scene.worms.push(worm.spec);

@@ -97,11 +97,11 @@ fn check_run_length(scene: &Scene, points: usize) -> Result<(), Issue> {
     }
     let samples = scene.duration / scene.output.sample_every.max(dt);
     let values = samples * points as f64;
-    if values > MAX_RECORDED_VALUES {
+    if scene.output.record == Recording::Samples && values > MAX_RECORDED_VALUES {
         return Err(Issue::new(
             "output.sample_every",
             format!(
-                "{samples:.3e} samples of {points} points exceed the {MAX_RECORDED_VALUES:.0e} values the recorder keeps in memory; sample less often"
+                "{samples:.3e} samples of {points} points exceed the {MAX_RECORDED_VALUES:.0e} values the recorder keeps in memory; sample less often, or keep only the summary with `record: Summary`"
             ),
         ));
     }

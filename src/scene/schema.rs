@@ -672,10 +672,26 @@ impl<'de> Deserialize<'de> for Value {
 pub struct Output {
     /// Interval between trajectory samples.
     pub sample_every: f64,
+    /// Samples, or the summary statistics only.
+    pub record: Recording,
 }
 
 impl Default for Output {
     fn default() -> Self {
-        Self { sample_every: 0.01 }
+        Self {
+            sample_every: 0.01,
+            record: Recording::Samples,
+        }
     }
+}
+
+/// What a run keeps of its trajectory (`output.record`).
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+pub enum Recording {
+    /// A sample every `sample_every` (trajectory.csv, plots, the app).
+    #[default]
+    Samples,
+    /// The report's statistics only: a worm's memory stays bounded for any
+    /// duration (herds, optimisers). `vermis run` writes no trajectory.
+    Summary,
 }

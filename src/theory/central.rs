@@ -20,6 +20,7 @@ use std::sync::Arc;
 
 use super::kinematics::{KinematicState, WormModel};
 use super::program::LinkProgram;
+use crate::buffers::{mean, refill};
 
 /// Sub-steps per [`LinkProgram::time_scale`] (the gait step T/N of the book's gaits). The linear part is solved exactly with σ
 /// at sub-step midpoints, sub-steps end at the program's break points (where
@@ -243,19 +244,39 @@ impl CentralEquation {
 
     /// Positions x_i = x_0 − S_i of all points.
     pub fn positions(&self) -> Vec<f64> {
+        let mut x = Vec::new();
+        self.positions_into(&mut x);
+        x
+    }
+
+    /// [`Self::positions`] into `x` (its allocation kept).
+    pub fn positions_into(&self, x: &mut Vec<f64>) {
         let s = &self.state.kinematics.s;
-        s.iter().map(|si| self.state.head - si).collect()
+        refill(x, s.iter().map(|si| self.state.head - si));
     }
 
     /// Velocities ẋ_i = V_0 + w − Ṡ_i of all points.
     pub fn velocities(&self) -> Vec<f64> {
-        self.state.kinematics.velocities(self.state.w)
+        let mut v = Vec::new();
+        self.velocities_into(&mut v);
+        v
     }
 
-    /// Centre-of-mass position x* = x_0 − S.
+    /// [`Self::velocities`] into `v` (its allocation kept).
+    pub fn velocities_into(&self, v: &mut Vec<f64>) {
+        let k = &self.state.kinematics;
+        refill(v, k.s_rate.iter().map(|r| k.v0 + self.state.w - r));
+    }
+
+    /// Centre-of-mass position x* = x_0 − S̄.
     pub fn centre_of_mass(&self) -> f64 {
-        let p = self.positions();
-        p.iter().sum::<f64>() / p.len() as f64
+        self.state.head - mean(&self.state.kinematics.s)
+    }
+
+    /// Centre-of-mass velocity ẋ* = V_0 + w − mean(Ṡ).
+    pub fn centre_velocity(&self) -> f64 {
+        let k = &self.state.kinematics;
+        k.v0 + self.state.w - mean(&k.s_rate)
     }
 
     /// The resting set: the kinematical mode A(t) while w = 0, empty while skidding.

@@ -19,6 +19,7 @@ use super::LinkProgram;
 use super::ground::{GroundMap, Slip, slip_of};
 use super::kinematics::TerrainLoad;
 use super::substeps::{FineClock, FineStepper};
+use crate::buffers::refill;
 use crate::control::{AdaptiveLaw, Scheduled, SpikeFailures, Tracking};
 
 /// Sub-steps per drive period: the scheme is first order in its step.
@@ -173,6 +174,8 @@ pub struct DynamicTheory {
     forces: Vec<f64>,
     link_forces: Vec<f64>,
     inputs: Vec<f64>,
+    /// ẋ_i at a piece's start (a buffer).
+    before: Vec<f64>,
     /// The state's time (the clock's only moves by whole advances).
     now: f64,
     /// Boxed: most dynamic worms have none, and it would double the theory's size.
@@ -193,6 +196,7 @@ impl DynamicTheory {
             forces: vec![0.0; n],
             link_forces: vec![0.0; n - 1],
             inputs: vec![0.0; n - 1],
+            before: Vec::with_capacity(n),
             now: 0.0,
             tracking,
         };
@@ -257,15 +261,11 @@ impl FineStepper for DynamicTheory {
         self.x.len()
     }
 
-    /// Points at rest on a ground law that can hold them.
-    fn resting(&self) -> Vec<bool> {
-        (0..self.x.len())
-            .map(|i| {
-                let contact = self.model.touches(i, self.now);
-                let law = self.model.ground.law_of(contact, self.x[i], self.now);
-                self.slip[i] == Slip::Resting && law.touches()
-            })
-            .collect()
+    /// Point `i` is at rest on a ground law that can hold it.
+    fn rests(&self, i: usize) -> bool {
+        let contact = self.model.touches(i, self.now);
+        let law = self.model.ground.law_of(contact, self.x[i], self.now);
+        self.slip[i] == Slip::Resting && law.touches()
     }
 
     /// One sub-step, cut where a datum changes inside it.
@@ -297,7 +297,8 @@ impl DynamicTheory {
             self.forces[j] -= mu;
             self.forces[j + 1] += mu;
         }
-        let before = self.v.clone();
+        let mut before = std::mem::take(&mut self.before);
+        refill(&mut before, self.v.iter().copied());
         for i in 0..self.x.len() {
             let load = m.load(i, self.x[i]);
             let free = self.v[i] + h * self.forces[i] / m.mass;
@@ -317,6 +318,7 @@ impl DynamicTheory {
             let rate = 0.5 * (before[j] - before[j + 1] + self.v[j] - self.v[j + 1]);
             self.clock.work.actuator -= mu * rate * h;
         }
+        self.before = before;
         self.now = t + h;
         self.observe(self.now);
     }

@@ -24,6 +24,7 @@ use super::ground::{GroundLaw, GroundMap, Slip, StepLaw, slip_of};
 use super::kinematics::{KinematicState, WormModel};
 use super::program::LinkProgram;
 use super::substeps::{FineClock, FineStepper};
+use crate::buffers::{mean, refill};
 
 /// Sub-steps per gait period.
 const SUBSTEPS_PER_PERIOD: f64 = 2e4;
@@ -39,6 +40,10 @@ pub struct KinematicGroundTheory {
     speed: f64,
     slip: Vec<Slip>,
     kinematics: KinematicState,
+    /// x_i now (kept with the state: the resting test reads it per point).
+    x: Vec<f64>,
+    /// The sub-step's buffers.
+    scratch: Scratch,
     /// The state's time (the clock's only moves by whole advances).
     now: f64,
     /// A brake's forward friction on every spike (see [`GroundLaw::braked`]).
@@ -56,9 +61,12 @@ impl KinematicGroundTheory {
         let kinematics = KinematicState::at(program.as_ref(), &worm.spiked, 0.0);
         let n = worm.points() as f64;
         let mean_s = kinematics.s.iter().sum::<f64>() / n;
+        let com = head - mean_s;
         Self {
             clock: FineClock::new(program.period() / SUBSTEPS_PER_PERIOD, worm.points()),
-            com: head - mean_s,
+            x: kinematics.s.iter().map(|si| com + mean_s - si).collect(),
+            scratch: Scratch::default(),
+            com,
             speed: 0.0,
             slip: vec![Slip::Resting; worm.points()],
             kinematics,
@@ -94,18 +102,26 @@ impl KinematicGroundTheory {
             .braked(self.brake)
     }
 
-    /// x_i = x* + S̄ − S_i.
-    pub fn positions(&self) -> Vec<f64> {
-        let s = &self.kinematics.s;
-        let mean = s.iter().sum::<f64>() / s.len() as f64;
-        s.iter().map(|si| self.com + mean - si).collect()
+    /// x_i = x* + S̄ − S_i, into `x`.
+    pub fn positions_into(&self, x: &mut Vec<f64>) {
+        refill(x, self.x.iter().copied());
     }
 
-    /// ẋ_i = v* + mean(Ṡ) − Ṡ_i.
-    pub fn velocities(&self) -> Vec<f64> {
+    /// ẋ_i = v* + mean(Ṡ) − Ṡ_i, into `v`.
+    pub fn velocities_into(&self, v: &mut Vec<f64>) {
         let r = &self.kinematics.s_rate;
-        let mean = r.iter().sum::<f64>() / r.len() as f64;
-        r.iter().map(|ri| self.speed + mean - ri).collect()
+        let r_mean = mean(r);
+        refill(v, r.iter().map(|ri| self.speed + r_mean - ri));
+    }
+
+    /// x*.
+    pub fn centre_of_mass(&self) -> f64 {
+        self.com
+    }
+
+    /// ẋ* = v*.
+    pub fn centre_velocity(&self) -> f64 {
+        self.speed
     }
 }
 
@@ -122,13 +138,9 @@ impl FineStepper for KinematicGroundTheory {
         self.worm.points()
     }
 
-    /// Points in K at rest on a law that holds them.
-    fn resting(&self) -> Vec<bool> {
-        self.positions()
-            .iter()
-            .enumerate()
-            .map(|(i, &x)| self.slip[i] == Slip::Resting && self.law_at(i, x, self.now).touches())
-            .collect()
+    /// Point `i` is in K and at rest on a law that holds it.
+    fn rests(&self, i: usize) -> bool {
+        self.slip[i] == Slip::Resting && self.law_at(i, self.x[i], self.now).touches()
     }
 
     /// One backward-Euler step of v* to `t0 + h`.
@@ -136,63 +148,88 @@ impl FineStepper for KinematicGroundTheory {
         let n = self.worm.points();
         let nf = n as f64;
         let (m, k0) = (self.worm.mass, self.worm.drag);
-        let positions = self.positions();
-        let before = self.velocities();
-        let laws: Vec<StepLaw> = (0..n)
-            .map(|i| {
-                self.law_at(i, positions[i], t0 + 0.5 * h)
-                    .step_law(self.slip[i])
-            })
-            .collect();
+        let mut b = std::mem::take(&mut self.scratch);
+        self.velocities_into(&mut b.before);
+        let law = |i: usize| {
+            self.law_at(i, self.x[i], t0 + 0.5 * h)
+                .step_law(self.slip[i])
+        };
+        refill(&mut b.laws, (0..n).map(law));
+        self.worm.loads_into(&self.x, &mut b.loads);
         self.kinematics
             .fill(self.program.as_ref(), &self.worm.spiked, t0 + h);
-        let after_shape = self.velocities(); // with the old v*: ζ̇_i(t0 + h) + v*_old
-        let shape: Vec<f64> = after_shape.iter().map(|v| v - self.speed).collect();
-        let loads = self.worm.loads_at(&positions);
-        let load: f64 = loads.iter().sum();
+        // ζ̇_i(t0 + h): the velocities with the old v* taken out.
+        self.velocities_into(&mut b.shape);
+        b.shape.iter_mut().for_each(|v| *v -= self.speed);
+        let load: f64 = b.loads.iter().sum();
         let inertia = nf * m / h + nf * k0;
         let constant = -nf * m * self.speed / h + load;
-        let speed = solve(inertia, constant, &laws, &shape);
+        let speed = solve(inertia, constant, &b.laws, &b.shape, &mut b.kinks);
         // Ground forces: determinate for sliding points; resting points share the rest.
-        let mut forces = vec![0.0; n];
-        let mut resting = Vec::new();
+        refill(&mut b.forces, std::iter::repeat_n(0.0, n));
+        b.resting.clear();
         for i in 0..n {
-            let v = speed + shape[i];
-            let at_rest = v.abs() <= 1e-12 * (1.0 + shape[i].abs());
+            let v = speed + b.shape[i];
+            let at_rest = v.abs() <= 1e-12 * (1.0 + b.shape[i].abs());
             self.slip[i] = if at_rest { Slip::Resting } else { slip_of(v) };
-            if at_rest && laws[i] != StepLaw::NONE {
-                resting.push(i);
+            if at_rest && b.laws[i] != StepLaw::NONE {
+                b.resting.push(i);
             } else {
-                forces[i] = -laws[i].resistance(v).0;
+                b.forces[i] = -b.laws[i].resistance(v).0;
             }
         }
-        let sliding: f64 = forces.iter().sum();
+        let sliding: f64 = b.forces.iter().sum();
         let rest_total = inertia * speed + constant - sliding;
-        for &i in &resting {
-            forces[i] = rest_total / resting.len() as f64;
+        for &i in &b.resting {
+            b.forces[i] = rest_total / b.resting.len() as f64;
         }
         self.speed = speed;
         self.com += h * speed;
-        let after = self.velocities();
+        let s_mean = mean(&self.kinematics.s);
+        let x = self.kinematics.s.iter().map(|si| self.com + s_mean - si);
+        refill(&mut self.x, x);
+        self.velocities_into(&mut b.after);
         let mut step = Work::default();
-        for i in 0..n {
-            let mid = 0.5 * (before[i] + after[i]);
-            impulses[i] += forces[i] * h;
-            step.drag += k0 * after[i] * mid * h;
-            step.load += loads[i] * mid * h;
-            step.ground -= forces[i] * mid * h;
+        for (i, impulse) in impulses.iter_mut().enumerate().take(n) {
+            let mid = 0.5 * (b.before[i] + b.after[i]);
+            *impulse += b.forces[i] * h;
+            step.drag += k0 * b.after[i] * mid * h;
+            step.load += b.loads[i] * mid * h;
+            step.ground -= b.forces[i] * mid * h;
         }
         let kinetic = |v: &[f64]| 0.5 * m * v.iter().map(|v| v * v).sum::<f64>();
-        step.actuator = step.drag + step.load + step.ground + kinetic(&after) - kinetic(&before);
+        step.actuator =
+            step.drag + step.load + step.ground + kinetic(&b.after) - kinetic(&b.before);
         self.clock.work.add(step);
         self.now = t0 + h;
+        self.scratch = b;
     }
+}
+
+/// The buffers of one sub-step, kept from one to the next.
+#[derive(Clone, Debug, Default)]
+struct Scratch {
+    before: Vec<f64>,
+    after: Vec<f64>,
+    shape: Vec<f64>,
+    loads: Vec<f64>,
+    forces: Vec<f64>,
+    laws: Vec<StepLaw>,
+    resting: Vec<usize>,
+    kinks: Vec<f64>,
 }
 
 /// The v* with 0 ∈ R(v*) = inertia·v* + constant + Σ_i r_i(v* + shape_i),
 /// r_i the resistance of point i's step law: R is monotone and piecewise
 /// linear, with set-valued kinks at v* = −shape_i.
-fn solve(inertia: f64, constant: f64, laws: &[StepLaw], shape: &[f64]) -> f64 {
+/// `kinks` is a buffer.
+fn solve(
+    inertia: f64,
+    constant: f64,
+    laws: &[StepLaw],
+    shape: &[f64],
+    kinks: &mut Vec<f64>,
+) -> f64 {
     let residual = |v: f64| {
         let mut range = (inertia * v + constant, inertia * v + constant);
         for (law, s) in laws.iter().zip(shape) {
@@ -201,16 +238,15 @@ fn solve(inertia: f64, constant: f64, laws: &[StepLaw], shape: &[f64]) -> f64 {
         }
         range
     };
-    let mut kinks: Vec<f64> = laws
+    let held = laws
         .iter()
         .zip(shape)
-        .filter(|(law, _)| **law != StepLaw::NONE)
-        .map(|(_, s)| -s)
-        .collect();
+        .filter(|(law, _)| **law != StepLaw::NONE);
+    refill(kinks, held.map(|(_, s)| -s));
     kinks.sort_by(f64::total_cmp);
     kinks.dedup();
     let mut left = f64::NEG_INFINITY;
-    for &kink in &kinks {
+    for &kink in kinks.iter() {
         let (lo, hi) = residual(kink);
         if hi >= 0.0 {
             if lo <= 0.0 {

@@ -3,6 +3,7 @@
 use std::sync::Arc;
 
 use super::program::{LinkProgram, LinkState};
+use crate::buffers::refill;
 
 /// The load a curved terrain puts on a point at arc length s, Γ(s) =
 /// m g sin β(s) (spec 02 §2.1, (2.86)–(2.87)): on hills every point's load
@@ -55,12 +56,20 @@ impl WormModel {
 
     /// Γ_i of every point at `positions` (arc lengths on a curved terrain).
     pub fn loads_at(&self, positions: &[f64]) -> Vec<f64> {
+        let mut loads = Vec::new();
+        self.loads_into(positions, &mut loads);
+        loads
+    }
+
+    /// [`Self::loads_at`] into `loads` (its allocation kept).
+    pub fn loads_into(&self, positions: &[f64], loads: &mut Vec<f64>) {
         let terrain = |s: f64| self.terrain.as_ref().map_or(0.0, |load| (load.0)(s));
-        self.loads
+        let each = self
+            .loads
             .iter()
             .zip(positions)
-            .map(|(l, s)| l + terrain(*s))
-            .collect()
+            .map(|(l, s)| l + terrain(*s));
+        refill(loads, each);
     }
 
     /// Γ* with the head at `head` and the points at `head − S_i`: the

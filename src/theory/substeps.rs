@@ -19,20 +19,22 @@ pub struct AdvanceTally {
 
 /// Advances by `dt` in an even number of sub-steps of at most `max_substep`:
 /// `substep(k, h, impulses)` takes sub-step k of length h, adds each point's
-/// ground impulse, and says whether no point rests after it.
+/// ground impulse, and says whether no point rests after it. The tally's
+/// buffers are reused (`ground_forces` carries the impulses meanwhile).
 pub fn advance_in_substeps(
     dt: f64,
     max_substep: f64,
-    points: usize,
+    tally: &mut AdvanceTally,
     mut substep: impl FnMut(usize, f64, &mut [f64]) -> bool,
-) -> AdvanceTally {
+) {
     let half = ((0.5 * dt / max_substep).ceil() as usize).max(1);
     let h = dt / (2 * half) as f64;
-    let mut impulses = vec![0.0; points];
+    let impulses = &mut tally.ground_forces;
+    impulses.fill(0.0);
     let mut first_half = 0.0;
     let mut skidding = 0;
     for k in 0..2 * half {
-        if substep(k, h, &mut impulses) {
+        if substep(k, h, impulses) {
             skidding += 1;
         }
         if k + 1 == half {
@@ -40,11 +42,9 @@ pub fn advance_in_substeps(
         }
     }
     let total: f64 = impulses.iter().sum();
-    AdvanceTally {
-        ground_forces: impulses.iter().map(|i| i / dt).collect(),
-        ground_sum_halves: (2.0 * first_half / dt, 2.0 * (total - first_half) / dt),
-        skid_fraction: skidding as f64 / (2 * half) as f64,
-    }
+    impulses.iter_mut().for_each(|i| *i /= dt);
+    tally.ground_sum_halves = (2.0 * first_half / dt, 2.0 * (total - first_half) / dt);
+    tally.skid_fraction = skidding as f64 / (2 * half) as f64;
 }
 
 /// The clock of a fine-stepping integrator and what its last advance yielded.
@@ -85,17 +85,23 @@ pub trait FineStepper {
     fn points(&self) -> usize;
     /// One sub-step [t, t + h]; adds every point's ground impulse and the work done.
     fn substep(&mut self, t: f64, h: f64, impulses: &mut [f64]);
+    /// Point `i` is at rest on a law that holds it.
+    fn rests(&self, i: usize) -> bool;
+
     /// Points at rest on a law that holds them.
-    fn resting(&self) -> Vec<bool>;
+    fn resting(&self) -> Vec<bool> {
+        (0..self.points()).map(|i| self.rests(i)).collect()
+    }
 
     /// Advances by `dt` in an even number of equal sub-steps.
     fn advance(&mut self, dt: f64) {
         let (t, max_substep) = (self.clock().t, self.clock().max_substep);
         self.clock_mut().work = Work::default();
+        let mut tally = std::mem::take(&mut self.clock_mut().tally);
         let points = self.points();
-        let tally = advance_in_substeps(dt, max_substep, points, |k, h, impulses| {
+        advance_in_substeps(dt, max_substep, &mut tally, |k, h, impulses| {
             self.substep(t + k as f64 * h, h, impulses);
-            !self.resting().contains(&true)
+            !(0..points).any(|i| self.rests(i))
         });
         let clock = self.clock_mut();
         clock.t += dt;

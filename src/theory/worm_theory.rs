@@ -8,6 +8,7 @@ use super::central::CentralEquation;
 use super::dynamic::{DynamicTheory, Work};
 use super::kinematic_ground::KinematicGroundTheory;
 use super::substeps::{FineClock, FineStepper};
+use crate::buffers::{mean, refill};
 
 /// The theory of one worm.
 pub enum WormTheory {
@@ -60,26 +61,52 @@ impl WormTheory {
 
     /// x_i, head first.
     pub fn positions(&self) -> Vec<f64> {
+        let mut x = Vec::new();
+        self.positions_into(&mut x);
+        x
+    }
+
+    /// x_i, head first, into `x` (its allocation kept).
+    pub fn positions_into(&self, x: &mut Vec<f64>) {
         match self {
-            WormTheory::Kinematic(c) => c.positions(),
-            WormTheory::Ground(g) => g.positions(),
-            WormTheory::Dynamic(d) => d.positions().to_vec(),
+            WormTheory::Kinematic(c) => c.positions_into(x),
+            WormTheory::Ground(g) => g.positions_into(x),
+            WormTheory::Dynamic(d) => refill(x, d.positions().iter().copied()),
         }
     }
 
     /// ẋ_i, head first.
     pub fn velocities(&self) -> Vec<f64> {
+        let mut v = Vec::new();
+        self.velocities_into(&mut v);
+        v
+    }
+
+    /// ẋ_i, head first, into `v` (its allocation kept).
+    pub fn velocities_into(&self, v: &mut Vec<f64>) {
         match self {
-            WormTheory::Kinematic(c) => c.velocities(),
-            WormTheory::Ground(g) => g.velocities(),
-            WormTheory::Dynamic(d) => d.velocities().to_vec(),
+            WormTheory::Kinematic(c) => c.velocities_into(v),
+            WormTheory::Ground(g) => g.velocities_into(v),
+            WormTheory::Dynamic(d) => refill(v, d.velocities().iter().copied()),
         }
     }
 
     /// x* (equal masses).
     pub fn centre_of_mass(&self) -> f64 {
-        let p = self.positions();
-        p.iter().sum::<f64>() / p.len() as f64
+        match self {
+            WormTheory::Kinematic(c) => c.centre_of_mass(),
+            WormTheory::Ground(g) => g.centre_of_mass(),
+            WormTheory::Dynamic(d) => mean(d.positions()),
+        }
+    }
+
+    /// ẋ* (equal masses).
+    pub fn centre_velocity(&self) -> f64 {
+        match self {
+            WormTheory::Kinematic(c) => c.centre_velocity(),
+            WormTheory::Ground(g) => g.centre_velocity(),
+            WormTheory::Dynamic(d) => mean(d.velocities()),
+        }
     }
 
     /// Number of points N.

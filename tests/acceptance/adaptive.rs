@@ -10,8 +10,9 @@ use std::path::Path;
 use std::sync::OnceLock;
 
 use rayon::prelude::*;
-use vermis::control::{AdaptiveGain, AdaptiveLaw, Adaptor, FeedbackSample, Scheduled, error_norm};
+use vermis::control::{AdaptiveGain, AdaptiveLaw, Adaptor, Scheduled, error_norm};
 use vermis::report::WormReport;
+use vermis::report::recorder::FeedbackView;
 use vermis::scene::Scene;
 use vermis::session::Session;
 
@@ -44,11 +45,11 @@ struct LoopSamples {
 }
 
 impl LoopSamples {
-    fn push(&mut self, t: f64, sample: Option<&FeedbackSample>) {
+    fn push(&mut self, t: f64, sample: Option<FeedbackView>) {
         let sample = sample.expect("a tracking loop");
         self.t.push(t);
         self.gain.push(sample.gain);
-        self.error.push(error_norm(&sample.errors));
+        self.error.push(error_norm(sample.errors));
     }
 }
 
@@ -85,19 +86,18 @@ impl Run {
             .run_to_end()
             .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
         let (mut sim, mut reference) = (LoopSamples::default(), LoopSamples::default());
-        for (t, row) in &session.recorder.samples {
-            sim.push(*t, row[0].sim.feedback.as_ref());
-            reference.push(*t, row[0].theory_feedback.as_ref());
+        for (t, sample) in session.recorder.worm(0) {
+            sim.push(t, sample.feedback());
+            reference.push(t, sample.theory_feedback());
         }
         let samples = session
             .recorder
-            .samples
-            .iter()
-            .map(|(t, row)| Sample {
-                t: *t,
-                sim: row[0].sim.positions.clone(),
-                sim_velocities: row[0].sim.velocities.clone(),
-                reference: row[0].theory_positions.clone(),
+            .worm(0)
+            .map(|(t, s)| Sample {
+                t,
+                sim: s.positions().to_vec(),
+                sim_velocities: s.velocities().to_vec(),
+                reference: s.theory_positions().to_vec(),
             })
             .collect();
         Self {

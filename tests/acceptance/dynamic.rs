@@ -50,10 +50,10 @@ fn session(text: &str) -> Session {
 
 /// x*(t_end) − x*(0) over t_end: the book's Chapter 3 mean speed.
 fn book_mean_speed(session: &Session) -> f64 {
-    let samples = &session.recorder.samples;
-    let com = |i: usize| samples[i].1[0].sim.centre_of_mass();
-    let (t, _) = samples.last().expect("samples");
-    (com(samples.len() - 1) - com(0)) / t
+    let recorder = &session.recorder;
+    let com = |k: usize| recorder.sample(k, 0).centre_of_mass();
+    let t = recorder.times().last().expect("samples");
+    (com(recorder.len() - 1) - com(0)) / t
 }
 
 #[test]
@@ -145,27 +145,31 @@ fn the_inchworm_mimic_drive_realises_its_gait_for_all_four_actuators_v14() {
             "{what}: l off by {}",
             w.sim.link_tracking_error
         );
-        let last = &s.recorder.samples.last().expect("samples").1[0].sim;
-        assert_rel(last.positions[1], 2.5, 1.5e-2, &format!("{what}: x_1(10)"));
+        let last = s.recorder.worm(0).last().expect("samples").1;
+        assert_rel(
+            last.positions()[1],
+            2.5,
+            1.5e-2,
+            &format!("{what}: x_1(10)"),
+        );
         // Head rests on (0, 1) mod 2, tail on (1, 2): checked away from the switches.
         let mut peak: (f64, f64) = (0.0, 0.0);
-        for (t, row) in &s.recorder.samples {
-            let sim = &row[0].sim;
+        for (t, sim) in s.recorder.worm(0) {
             let phase = t % 2.0;
             if (0.05..0.95).contains(&phase) {
                 assert!(
-                    sim.velocities[0].abs() < 1e-3,
+                    sim.velocities()[0].abs() < 1e-3,
                     "{what}: head moves at t = {t}"
                 );
             }
             if (1.05..1.95).contains(&phase) {
                 assert!(
-                    sim.velocities[1].abs() < 1e-3,
+                    sim.velocities()[1].abs() < 1e-3,
                     "{what}: tail moves at t = {t}"
                 );
             }
-            if sim.spike_forces[0] > peak.0 {
-                peak = (sim.spike_forces[0], *t);
+            if sim.spike_forces()[0] > peak.0 {
+                peak = (sim.spike_forces()[0], t);
             }
         }
         // λ_0 peaks at 5.0566 at t ≈ 0.098 (mod 2); the samples are 0.01 apart.
@@ -236,8 +240,8 @@ fn the_inchworm_holds_still_exactly_inside_the_v15_band() {
                 input: Links([Sine(mean: {u1}, amplitude: 0.0, period: 1.0)])))])"
         );
         let s = session(&text);
-        let last = &s.recorder.samples.last().expect("samples").1[0].sim;
-        (last.positions[0], last.positions[1] + 1.0)
+        let last = s.recorder.worm(0).last().expect("samples").1;
+        (last.positions()[0], last.positions()[1] + 1.0)
     };
     for u1 in [-0.9 * gamma, 0.0, 0.9 * gamma] {
         let (head, tail) = hold(u1);

@@ -228,14 +228,14 @@ fn inchworm(ground: &str, load: f64, drag: f64, dt: f64) -> Session {
 
 /// x*(8)/8 of (sim, theory).
 fn book_speeds(session: &Session) -> (f64, f64) {
-    let samples = &session.recorder.samples;
-    let (first, last) = (&samples[0].1[0], &samples[samples.len() - 1].1[0]);
-    let theory = |s: &vermis::report::recorder::WormSample| {
-        s.theory_positions.iter().sum::<f64>() / s.theory_positions.len() as f64
-    };
+    let recorder = &session.recorder;
+    let (first, last) = (
+        recorder.sample(0, 0),
+        recorder.sample(recorder.len() - 1, 0),
+    );
     (
-        (last.sim.centre_of_mass() - first.sim.centre_of_mass()) / 8.0,
-        (theory(last) - theory(first)) / 8.0,
+        (last.centre_of_mass() - first.centre_of_mass()) / 8.0,
+        (last.theory_centre_of_mass() - first.theory_centre_of_mass()) / 8.0,
     )
 }
 
@@ -358,14 +358,13 @@ fn the_ideal_spike_is_the_limit_of_coulomb_friction() {
 }
 
 /// The simulated state of the first worm at the first sample at or after `t`.
-fn sample_at(session: &Session, t: f64) -> &vermis::physics::WormMeasurement {
-    let (_, row) = session
+fn sample_at(session: &Session, t: f64) -> vermis::report::recorder::WormSample<'_> {
+    let (_, sample) = session
         .recorder
-        .samples
-        .iter()
+        .worm(0)
         .find(|(s, _)| *s >= t - 1e-9)
         .expect("a sample at t");
-    &row[0].sim
+    sample
 }
 
 /// Mean of v* over [from, to] from the recorder (c.o.m. displacement).
@@ -393,7 +392,7 @@ fn stoky_worms_reach_the_speeds_of_c10() {
     );
     // Transient from rest: v*(1) = 0.282, v*(5) = 0.481 (means over the period ending there).
     assert_rel(window_speed(&n1, 0.0, 1.0), 0.1646, 1.8e-3, "x*(1)");
-    let v_star = |t| sample_at(&n1, t).velocities.iter().sum::<f64>() / 2.0;
+    let v_star = |t| sample_at(&n1, t).velocities().iter().sum::<f64>() / 2.0;
     assert_rel(v_star(1.0), 0.282, 1.8e-3, "v*(1)");
     assert_rel(v_star(5.0), 0.481, 3.2e-4, "v*(5)");
     let n2 = run_file("scenes/stoky_n2.ron", ("", ""));
@@ -539,9 +538,8 @@ fn c3_peaks_at_6_48_and_c6_dips_to_minus_0_18() {
     let c6 = inchworm("Slidy(backward: 3.5, forward: 0.0)", GAMMA0, 0.0, 1e-3);
     let slowest = c6
         .recorder
-        .samples
-        .iter()
-        .flat_map(|(_, row)| row[0].sim.velocities.clone())
+        .worm(0)
+        .flat_map(|(_, s)| s.velocities().to_vec())
         .fold(f64::INFINITY, f64::min);
     assert_abs(slowest, -0.18, 5e-3, "C6 minimum point speed");
 }

@@ -1,6 +1,7 @@
 //! Vermis acceptance tests: one test binary (Bevy links once), one module per layer.
 
 mod adaptive;
+mod allocations;
 #[cfg(all(feature = "gui", feature = "cli"))]
 mod app;
 mod book_hills;

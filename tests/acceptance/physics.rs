@@ -315,12 +315,11 @@ fn two_point_worm_rests_alternately_and_its_link_force_is_the_reaction() {
     ));
     session.run_to_end().expect("no blow-up");
     let mut checked = 0;
-    for (t, row) in &session.recorder.samples {
+    for (t, sample) in session.recorder.worm(0) {
         let phase = t.fract();
-        let sample = &row[0].sim;
         if (0.05..0.45).contains(&phase) {
             assert!(
-                sample.velocities[1].abs() < 1e-4 && sample.velocities[0] > 1e-2,
+                sample.velocities()[1].abs() < 1e-4 && sample.velocities()[0] > 1e-2,
                 "tail rests at t = {t}"
             );
             // The impulse of a step ending at t is the reaction at t − dt (see report::track).
@@ -328,17 +327,17 @@ fn two_point_worm_rests_alternately_and_its_link_force_is_the_reaction() {
             // f32 positions quantise a step's velocity to ulp(x)/dt, so forces carry
             // noise up to m ulp(x)/dt² (0.12 at x ≈ 1): allow three times that.
             let floor = 0.0;
-            let error = (sample.link_forces[0] - expected).abs();
+            let error = (sample.link_forces()[0] - expected).abs();
             assert!(
                 error < 0.02 + floor,
                 "μ_1({t}) = {} vs {expected}",
-                sample.link_forces[0]
+                sample.link_forces()[0]
             );
             checked += 1;
         }
         if (0.55..0.95).contains(&phase) {
             assert!(
-                sample.velocities[0].abs() < 1e-4 && sample.velocities[1] > 1e-2,
+                sample.velocities()[0].abs() < 1e-4 && sample.velocities()[1] > 1e-2,
                 "head rests at t = {t}"
             );
         }
@@ -359,9 +358,8 @@ fn points_without_spikes_behave_as_the_theory_says_example_2_15() {
     session.run_to_end().expect("no blow-up");
     let min_head_speed = session
         .recorder
-        .samples
-        .iter()
-        .map(|(_, r)| r[0].sim.velocities[0])
+        .worm(0)
+        .map(|(_, s)| s.velocities()[0])
         .fold(f64::INFINITY, f64::min);
     assert!(
         min_head_speed < -0.1,
@@ -404,7 +402,7 @@ fn same_scene_gives_the_same_trajectory_bit_for_bit() {
     let (mut a, mut b) = (Session::new(make()), Session::new(make()));
     a.run_to_end().expect("run a");
     b.run_to_end().expect("run b");
-    assert_eq!(a.recorder.samples, b.recorder.samples);
+    assert_eq!(a.recorder, b.recorder);
 }
 
 #[test]

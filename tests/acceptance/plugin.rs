@@ -102,7 +102,7 @@ fn a_headless_bevy_run_equals_the_plain_session_bit_for_bit() {
         let mut plain = Session::new(scene);
         plain.run_to_end().expect("no blow-up");
         assert_eq!(bevy_run.session.world.steps(), steps);
-        assert_eq!(bevy_run.session.recorder.samples, plain.recorder.samples);
+        assert_eq!(bevy_run.session.recorder, plain.recorder);
         let (a, b) = (bevy_run.session.report(1.0), plain.report(1.0));
         assert_eq!(a.worms, b.worms);
     }
@@ -151,7 +151,7 @@ fn two_worms_from_code_and_one_from_a_scene_file_share_an_app_as_entities() {
             .expect("simulation")
             .session();
         assert_eq!(
-            session.recorder.samples, plain.recorder.samples,
+            session.recorder, plain.recorder,
             "each simulation is its plain session"
         );
         let mut points = world.query::<(&Point, &PointPosition, &Transform, &TheoryPoint)>();

@@ -56,14 +56,13 @@ fn v1_some_spike_rests_at_every_instant_theorem_1() {
     session.run_to_end().expect("no blow-up");
     let slowest: Vec<(f64, f64)> = session
         .recorder
-        .samples
-        .iter()
+        .worm(0)
         // From the first period on: before t = 0.6 the links start one by
         // one, and at each onset the rates jump (the theorem needs a gait).
         .filter(|(t, _)| *t >= 1.0)
-        .map(|(t, row)| {
-            let v = row[0].sim.velocities.iter().map(|v| v.abs());
-            (*t, v.fold(f64::INFINITY, f64::min))
+        .map(|(t, s)| {
+            let v = s.velocities().iter().map(|v| v.abs());
+            (t, v.fold(f64::INFINITY, f64::min))
         })
         .collect();
     // A resting ratcheted point stands still to round-off: the motors'

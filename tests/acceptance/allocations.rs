@@ -1,0 +1,153 @@
+//! The hot path allocates nothing: after warm-up, 1000 steps (drive, the
+//! rapier step with the chain solve and the hooks, measurement, blow-up
+//! check, theory, statistics, recorder) and the plugin's writeback make no
+//! heap allocation of Vermis's own, for a shipped scene of every drive
+//! kind.
+//!
+//! A counting global allocator records a backtrace of every allocation of
+//! the current thread while a test watches (tests beside it run on other
+//! threads). Each allocation belongs to the innermost frame that is
+//! Vermis's source or an engine's (rapier, parry, Bevy): rapier keeps a
+//! few per-step lists of what was touched (its joint set's island events,
+//! its modified-bodies list) and allocates them afresh each step, which no
+//! caller can avoid; those are counted and shown, not failed.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::backtrace::Backtrace;
+use std::cell::{Cell, RefCell};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use vermis::scene::Scene;
+use vermis::session::Session;
+
+struct Watching;
+
+thread_local! {
+    static WATCHED: Cell<bool> = const { Cell::new(false) };
+    static SEEN: RefCell<Vec<Backtrace>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Records a backtrace if this thread is watched (not while recording one).
+fn note() {
+    if WATCHED.with(Cell::get) {
+        WATCHED.with(|w| w.set(false));
+        let trace = Backtrace::force_capture();
+        SEEN.with(|seen| seen.borrow_mut().push(trace));
+        WATCHED.with(|w| w.set(true));
+    }
+}
+
+// SAFETY: every call is forwarded to the system allocator unchanged; the
+// thread locals are const-initialised and the recording allocates only
+// while the flag that led to it is off.
+unsafe impl GlobalAlloc for Watching {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        note();
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        note();
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Watching = Watching;
+
+/// The allocations made by `f`, by owner: "engine", or Vermis's
+/// innermost source line (with its two callers).
+fn allocations(f: impl FnOnce()) -> BTreeMap<String, usize> {
+    WATCHED.with(|w| w.set(true));
+    f();
+    WATCHED.with(|w| w.set(false));
+    let seen = SEEN.with(|seen| std::mem::take(&mut *seen.borrow_mut()));
+    let mut owners = BTreeMap::new();
+    for trace in seen {
+        *owners.entry(owner(&trace.to_string())).or_default() += 1;
+    }
+    owners
+}
+
+const ENGINE: &str = "engine";
+
+/// Who made an allocation, from its backtrace's source locations.
+fn owner(trace: &str) -> String {
+    let files: Vec<&str> = trace
+        .lines()
+        .map(str::trim)
+        .filter_map(|line| line.strip_prefix("at "))
+        .collect();
+    let ours = |file: &&str| file.starts_with("./src/");
+    let engines = ["/rapier2d-f64-", "/parry2d-f64-", "/bevy_"];
+    let engine = |file: &&str| engines.iter().any(|e| file.contains(e));
+    match files.iter().position(|f| ours(f) || engine(f)) {
+        Some(i) if ours(&files[i]) => {
+            let lines: Vec<&str> = files[i..].iter().copied().filter(ours).take(3).collect();
+            lines.join(" < ")
+        }
+        Some(_) => ENGINE.to_string(),
+        // Without source locations the test could not tell; it says so.
+        None => "unattributed (no source locations in the backtrace)".to_string(),
+    }
+}
+
+/// Vermis's own allocations in `owners`, as a readable list.
+fn ours(owners: &BTreeMap<String, usize>) -> Vec<(&str, usize)> {
+    (owners.iter())
+        .filter(|(owner, _)| *owner != ENGINE)
+        .map(|(owner, n)| (owner.as_str(), *n))
+        .collect()
+}
+
+/// A shipped scene of each drive kind (and the controller, the curved
+/// terrain and the strain wave), long enough for warm-up and the test.
+const SCENES: [&str; 7] = [
+    "scenes/gait_n7_a4.ron",
+    "scenes/force_n3.ron",
+    "scenes/inchworm_mimic.ron",
+    "scenes/adaptive/inchworm_a4.ron",
+    "scenes/hilly_gear_shift_gentle.ron",
+    "scenes/soliton_2_31.ron",
+    "scenes/hill_2_36_gentle.ron",
+];
+
+/// Warm-up steps: past the first period marks of every scene above.
+const WARM_UP: usize = 3000;
+const WATCHED_STEPS: usize = 1000;
+
+fn scene(path: &str) -> Scene {
+    let mut scene = Scene::load(Path::new(path)).unwrap_or_else(|e| panic!("{e}"));
+    scene.duration = scene.duration.max(10.0);
+    scene
+}
+
+#[test]
+fn the_hot_path_allocates_nothing_after_warm_up() {
+    for path in SCENES {
+        let mut session = Session::new(scene(path));
+        (0..WARM_UP).for_each(|_| session.advance());
+        let owners = allocations(|| (0..WATCHED_STEPS).for_each(|_| session.advance()));
+        assert!(session.is_running(), "{path}: the run ended in the test");
+        assert_eq!(ours(&owners), [], "{path}: Vermis allocates per step");
+        let engine = owners.get(ENGINE).copied().unwrap_or(0);
+        eprintln!("{path}: rapier's own {engine} allocations in {WATCHED_STEPS} steps");
+    }
+}
+
+#[test]
+fn the_watch_sees_vermis_allocations() {
+    // The report is built when asked for, and allocates in Vermis's code:
+    // the attribution above must see it (or the test above proves nothing).
+    let mut session = Session::new(scene("scenes/gait_n7_a4.ron"));
+    session.advance();
+    let owners = allocations(|| drop(session.report(1.0)));
+    let found = ours(&owners);
+    assert!(
+        found.iter().any(|(owner, _)| owner.contains("session.rs")),
+        "allocations of Session::report not attributed to Vermis: {owners:?}"
+    );
+}
