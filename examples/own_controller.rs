@@ -1,4 +1,4 @@
-//! Your own controller as a Bevy system in [`VermisSet::Control`]: it reads
+//! Your own controller as a Bevy system in [`VermisSystems::Control`]: it reads
 //! the worm's components from the last step and sets [`PointForce`]s that
 //! act in this one.
 //!
@@ -37,7 +37,7 @@ fn main() -> Result<(), vermis::scene::error::Issue> {
     // MinimalPlugins, the plugin, Time<Fixed> at dt, 100 fixed steps per update.
     let mut app = headless_app_with_dt(scene.physics.dt, 100);
     app.add_systems(Startup, fit_brakes)
-        .add_systems(FixedUpdate, pacemaker.in_set(VermisSet::Control))
+        .add_systems(FixedUpdate, pacemaker.in_set(VermisSystems::Control))
         .add_systems(Update, report_at_the_end);
     app.world_mut().spawn(Simulation::new(scene));
     app.run();
@@ -64,7 +64,7 @@ fn pacemaker(
         let brake = (GAIN * (motion.centre_of_mass - pace)).clamp(0.0, MAX_BRAKE);
         let mut each = brakes.iter_many_mut(points);
         while let Some(mut force) = each.fetch_next() {
-            force.0 = DVec2::new(-brake / points.len() as f64, 0.0);
+            *force = PointForce::AlongGround(DVec2::new(-brake / points.len() as f64, 0.0));
         }
     }
 }
@@ -78,7 +78,7 @@ fn report_at_the_end(
         for (sim, theory) in &worms {
             println!(
                 "mean speed {:.4} with the pacemaker at {TARGET} (the worm's theory without it: {:.4})",
-                sim.mean_speed, theory.mean_speed
+                sim.average_speed, theory.average_speed
             );
         }
         println!("finished at t = {}", run.time);

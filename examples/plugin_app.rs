@@ -24,7 +24,7 @@ fn main() -> Result<(), SceneError> {
     app.add_plugins((MinimalPlugins, VermisPlugin::default()))
         .insert_resource(Time::<Fixed>::from_seconds(scene.physics.dt))
         .insert_resource(TimeUpdateStrategy::FixedTimesteps(100))
-        .add_systems(FixedUpdate, report.after(VermisSet::Writeback))
+        .add_systems(FixedUpdate, report.after(VermisSystems::Writeback))
         .add_systems(Update, exit_when_finished);
     // Virtual time is clamped to 250 ms per update by default, which would
     // drop fixed steps from a batch of 100 at dt = 1/60.

@@ -46,12 +46,12 @@ fn main() -> Result<(), vermis::scene::error::Issue> {
     let mut app = headless_app_with_dt(scene.physics.dt, 100);
     app.init_resource::<OwnFriction>()
         .add_systems(Startup, add_payload_and_obstacle)
-        .add_systems(FixedUpdate, prepare_friction.in_set(VermisSet::Control))
+        .add_systems(FixedUpdate, prepare_friction.in_set(VermisSystems::Control))
         .add_systems(
             FixedUpdate,
             finish_friction
-                .after(VermisSet::Step)
-                .before(VermisSet::Measure),
+                .after(VermisSystems::Step)
+                .before(VermisSystems::Measure),
         )
         .add_systems(Update, report_at_the_end);
     app.world_mut().spawn(Simulation::new(scene));
@@ -145,7 +145,7 @@ fn report_at_the_end(
         for (worm, sim, theory) in &worms {
             println!(
                 "{:>5}: mean speed {:.4} simulated, {:.4} by the theory without your bodies",
-                worm.name, sim.mean_speed, theory.mean_speed
+                worm.name, sim.average_speed, theory.average_speed
             );
         }
         println!("finished at t = {}", run.time);

@@ -33,9 +33,10 @@ pub mod prelude {
     pub use crate::physics::PhysicsError;
     pub use crate::plugin::headless::{headless_app, run_headless};
     pub use crate::plugin::{
-        BlowUp, GroundForce, Point, PointForce, PointMode, PointPosition, PointVelocity,
-        RunFinished, Simulation, TheoryMotion, TheoryPoint, VermisPlugin, VermisSet, Worm,
-        WormMode, WormMotion, single_threaded_fixed_schedules,
+        AlongGround, BlowUp, BrakeChanged, Gear, GearShifted, Point, PointForce, PointMode,
+        PointPosition, PointVelocity, RunFinished, Simulation, SpikeFailed, SpikeFailure,
+        TheoryMotion, TheoryPoint, VermisPlugin, VermisSystems, Worm, WormMode, WormMotion,
+        single_threaded_fixed_schedules,
     };
     pub use crate::scene::{Scene, SceneError};
     pub use crate::session::{Session, Status};

@@ -2,21 +2,26 @@
 //!
 //! Spawn an entity with a [`Simulation`] (a scene file, or a scene built in
 //! code with [`crate::scene::builder`]); the plugin gives it a child entity
-//! per worm ([`Worm`], [`WormMotion`], [`TheoryMotion`]) and a grandchild per
-//! mass point ([`Point`], `Transform`, [`PointVelocity`], [`GroundForce`]),
-//! all written back every step. Several simulations may run at once, each
-//! its own rapier world; despawning the entity ends its run and removes its
-//! worms. Each step runs in the plugin's schedule (`FixedUpdate` unless
-//! [`VermisPlugin::in_schedule`] says otherwise) as five ordered, public sets:
+//! per worm ([`Worm`], [`WormMotion`], [`TheoryMotion`], `Name`) and a
+//! grandchild per mass point ([`Point`], `Transform`, [`PointPosition`],
+//! [`PointVelocity`], [`AlongGround`], [`PointMode`], [`TheoryPoint`],
+//! `Name`), written back after every step that changes them (see
+//! [`entities`] for their frames). Several simulations may run at once,
+//! each its own rapier world; despawning the entity ends its run and
+//! removes its worms. Each step runs in the plugin's schedule
+//! (`FixedUpdate` unless [`VermisPlugin::in_schedule`] says otherwise) as
+//! five ordered, public sets:
 //!
-//! 1. [`VermisSet::Control`]: empty; your controllers go here. What they
-//!    put in a point's [`PointForce`] acts in this step.
-//! 2. [`VermisSet::Drive`]: motor targets for t + dt, loads, ground laws,
-//!    the points' [`PointForce`]s.
-//! 3. [`VermisSet::Step`]: one rapier step with the ground hooks.
-//! 4. [`VermisSet::Measure`]: read-back, blow-up check, the theory advanced
-//!    to the same t, the recorder; [`RunFinished`] and [`BlowUp`] messages.
-//! 5. [`VermisSet::Writeback`]: the components above.
+//! 1. [`VermisSystems::Control`]: your controllers go here. What they put
+//!    in a point's [`PointForce`] acts in this step.
+//! 2. [`VermisSystems::Drive`]: the scene's controllers at cycle starts,
+//!    motor targets for t + dt, loads, ground laws, the points'
+//!    [`PointForce`]s.
+//! 3. [`VermisSystems::Step`]: one rapier step with the ground hooks.
+//! 4. [`VermisSystems::Measure`]: read-back, blow-up check, the theory
+//!    advanced to the same t, the recorder; the messages ([`RunFinished`],
+//!    [`BlowUp`], [`GearShifted`], [`BrakeChanged`], [`SpikeFailed`]).
+//! 5. [`VermisSystems::Writeback`]: the components above.
 //!
 //! Simulations do not interact, so Drive, Step and Measure run them in
 //! parallel on Bevy's compute task pool; each one's trajectory is the plain
@@ -46,10 +51,10 @@ use bevy::ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
 use bevy::prelude::*;
 
 pub use entities::{
-    GroundForce, Point, PointForce, PointMode, PointPosition, PointVelocity, TheoryMotion,
+    AlongGround, Gear, Point, PointForce, PointMode, PointPosition, PointVelocity, TheoryMotion,
     TheoryPoint, Worm, WormMode, WormMotion,
 };
-pub use messages::{BlowUp, RunFinished};
+pub use messages::{BlowUp, BrakeChanged, GearShifted, RunFinished, SpikeFailed, SpikeFailure};
 
 use crate::scene::Scene;
 use crate::session::Session;
@@ -58,33 +63,56 @@ use crate::session::Session;
 /// its worm and point entities as children.
 #[derive(Component)]
 #[require(messages::Announced, Transform)]
-pub struct Simulation(Session);
+pub struct Simulation {
+    session: Session,
+    /// The step the components were last written for.
+    written: Option<u64>,
+}
 
 impl Simulation {
     /// A simulation of a validated scene at t = 0.
     pub fn new(scene: Scene) -> Self {
-        Self(Session::new(scene))
+        Self {
+            session: Session::new(scene),
+            written: None,
+        }
     }
 
     /// The engine underneath: world, theory, recorder.
     pub fn session(&self) -> &Session {
-        &self.0
+        &self.session
     }
 
     /// The engine, mutably: add your own bodies to `session_mut().world`.
     pub fn session_mut(&mut self) -> &mut Session {
-        &mut self.0
+        &mut self.session
     }
 
     /// The engine, taken out (a finished run's report and recorder).
     pub fn into_session(self) -> Session {
-        self.0
+        self.session
+    }
+
+    /// Whether a step was taken since the components were last written.
+    fn stepped_since_writeback(&self) -> bool {
+        self.written != Some(self.session.world.steps())
+    }
+
+    fn mark_written(&mut self) {
+        self.written = Some(self.session.world.steps());
     }
 }
 
 /// The ordered phases of one step; see the module docs.
+#[deprecated(
+    since = "0.2.0",
+    note = "renamed `VermisSystems`, as Bevy names its sets"
+)]
+pub type VermisSet = VermisSystems;
+
+/// The ordered phases of one step; see the module docs.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum VermisSet {
+pub enum VermisSystems {
     /// Your controllers: read the last step's components, set [`PointForce`].
     Control,
     /// Motor targets, loads, ground laws and point forces for the coming step.
@@ -121,9 +149,22 @@ impl VermisPlugin {
 
 impl Plugin for VermisPlugin {
     fn build(&self, app: &mut App) {
-        use VermisSet::*;
+        use VermisSystems::*;
         app.add_message::<RunFinished>()
             .add_message::<BlowUp>()
+            .add_message::<GearShifted>()
+            .add_message::<BrakeChanged>()
+            .add_message::<SpikeFailed>()
+            .register_type::<Worm>()
+            .register_type::<WormMotion>()
+            .register_type::<TheoryMotion>()
+            .register_type::<Point>()
+            .register_type::<PointPosition>()
+            .register_type::<PointVelocity>()
+            .register_type::<AlongGround>()
+            .register_type::<PointMode>()
+            .register_type::<TheoryPoint>()
+            .register_type::<PointForce>()
             .insert_resource(entities::PluginSchedule(self.schedule))
             .add_observer(entities::spawn_worms)
             .configure_sets(
@@ -135,8 +176,15 @@ impl Plugin for VermisPlugin {
                 (
                     (drive, entities::apply_point_forces).chain().in_set(Drive),
                     step.in_set(Step),
-                    (measure, messages::announce).chain().in_set(Measure),
-                    (entities::write_points, entities::write_worms).in_set(Writeback),
+                    (measure, messages::announce, messages::watch_worms)
+                        .chain()
+                        .in_set(Measure),
+                    (
+                        (entities::write_points, entities::write_worms),
+                        entities::mark_written,
+                    )
+                        .chain()
+                        .in_set(Writeback),
                 ),
             );
     }

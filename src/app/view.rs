@@ -16,7 +16,7 @@ use std::sync::Arc;
 use super::AppState;
 use crate::control::CycleLog;
 use crate::gait::Gait;
-use crate::plugin::{Point, PointMode, PointPosition, Simulation, TheoryPoint, Worm, WormMotion};
+use crate::plugin::{AlongGround, Point, PointMode, Simulation, TheoryPoint, Worm, WormMotion};
 use crate::terrain::Profile;
 
 /// Colours: resting points, sliding points, links (contracted → extended), ghost.
@@ -200,7 +200,7 @@ impl ViewGround {
 }
 
 /// One point as the plugin wrote it back.
-type PointView<'a> = (&'a Point, &'a PointPosition, &'a PointMode, &'a TheoryPoint);
+type PointView<'a> = (&'a Point, &'a AlongGround, &'a PointMode, &'a TheoryPoint);
 
 fn draw(
     state: Res<AppState>,
@@ -215,7 +215,7 @@ fn draw(
     for (worm, motion, children) in &worms {
         let mut worm_points: Vec<_> = points.iter_many(children).collect();
         worm_points.sort_by_key(|(p, ..)| p.index);
-        let x: Vec<f64> = worm_points.iter().map(|(_, p, ..)| p.0.x).collect();
+        let x: Vec<f64> = worm_points.iter().map(|(_, p, ..)| p.s).collect();
         let l0 = view_unit(&worm.gait, worm.rest_length);
         let lane = -(worm.index as f32) * LANE * l0;
         draw_ground(
@@ -227,7 +227,10 @@ fn draw(
         if let Some(Some(control)) = sim.session().controls.get(worm.index) {
             draw_cycles(&mut gizmos, control.sim.log(), (lane, &ground), l0);
         }
-        let height = worm_points.first().map_or(0.0, |(_, p, ..)| p.0.y as f32) + lane;
+        let height = worm_points
+            .first()
+            .map_or(0.0, |(_, p, ..)| p.height as f32)
+            + lane;
         let cell = worm.rest_length as f32;
         let radius = 0.07 * l0.min(3.0 * cell);
         let body = Body {
@@ -244,7 +247,7 @@ fn draw(
         }
         for (i, (_, p, mode, _)) in worm_points.iter().enumerate() {
             if **mode != PointMode::Free {
-                body.spike(&mut gizmos, p.0.x as f32, radius, resting(i));
+                body.spike(&mut gizmos, p.s as f32, radius, resting(i));
             }
         }
         gizmos.cross_2d(

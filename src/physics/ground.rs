@@ -85,7 +85,7 @@ pub struct GroundHooks {
 impl GroundHooks {
     /// The hooks of `ground` on a straight terrain (the world's x axis).
     pub fn new(ground: Arc<GroundMap>) -> Self {
-        Self::on(ground, Frame::Line)
+        Self::on(ground, Frame::Line(0.0))
     }
 
     /// The hooks of `ground` on the terrain `frame`.

@@ -27,8 +27,9 @@ use crate::terrain::{Place, Profile};
 /// How the world's coordinates map onto the terrain.
 #[derive(Clone, Debug)]
 pub enum Frame {
-    /// The world's x axis is the terrain (Flat, Slope).
-    Line,
+    /// The world's x axis is the terrain (Flat, Slope), a line through the
+    /// plane's origin inclined by this β (radians).
+    Line(f64),
     /// The points ride on this profile in the plane.
     Curve(Arc<Profile>),
 }
@@ -38,7 +39,7 @@ impl Frame {
     /// the normal through it.
     pub fn foot(&self, centre: Vector) -> Place {
         match self {
-            Frame::Line => Place {
+            Frame::Line(_) => Place {
                 s: centre.x,
                 x: centre.x,
                 y: 0.0,
@@ -53,7 +54,7 @@ impl Frame {
     /// which it updates.
     pub fn foot_near(&self, centre: Vector, segment: &mut usize) -> Place {
         match self {
-            Frame::Line => self.foot(centre),
+            Frame::Line(_) => self.foot(centre),
             Frame::Curve(profile) => profile.foot_place_near([centre.x, centre.y], segment),
         }
     }
@@ -62,7 +63,7 @@ impl Frame {
     /// (its support radius while it rests on it).
     pub fn height(&self, centre: Vector) -> f64 {
         match self {
-            Frame::Line => centre.y,
+            Frame::Line(_) => centre.y,
             Frame::Curve(_) => {
                 let place = self.foot(centre);
                 let [nx, ny] = place.normal();
@@ -75,7 +76,7 @@ impl Frame {
     /// has its centre.
     pub fn centre_at(&self, s: f64, radius: f64) -> Vector {
         match self {
-            Frame::Line => Vector::new(s, radius),
+            Frame::Line(_) => Vector::new(s, radius),
             Frame::Curve(profile) => {
                 let place = profile.at(s);
                 let [nx, ny] = place.normal();
@@ -87,8 +88,26 @@ impl Frame {
     /// The gravity vector: tilted by a straight terrain's β, else down.
     pub fn gravity(&self, g: f64, straight_beta: f64) -> Vector {
         match self {
-            Frame::Line => Vector::new(-g * straight_beta.sin(), -g * straight_beta.cos()),
+            Frame::Line(_) => Vector::new(-g * straight_beta.sin(), -g * straight_beta.cos()),
             Frame::Curve(_) => Vector::new(0.0, -g),
+        }
+    }
+
+    /// A vector of the world (rapier's frame) in the plane, x right and y
+    /// up: the line's frame turned by its β; a curve is simulated in the
+    /// plane already.
+    pub fn to_plane(&self, v: Vector) -> Vector {
+        match self {
+            Frame::Line(beta) => rotated(v, *beta),
+            Frame::Curve(_) => v,
+        }
+    }
+
+    /// A vector of the plane in the world's frame (see [`Self::to_plane`]).
+    pub fn from_plane(&self, v: Vector) -> Vector {
+        match self {
+            Frame::Line(beta) => rotated(v, -beta),
+            Frame::Curve(_) => v,
         }
     }
 
@@ -96,6 +115,12 @@ impl Frame {
     pub fn is_curved(&self) -> bool {
         matches!(self, Frame::Curve(_))
     }
+}
+
+/// `v` turned counter-clockwise by `angle`.
+fn rotated(v: Vector, angle: f64) -> Vector {
+    let (sin, cos) = angle.sin_cos();
+    Vector::new(cos * v.x - sin * v.y, sin * v.x + cos * v.y)
 }
 
 /// The ground collider: a half-space below y = 0 on a line, the profile's
@@ -108,7 +133,7 @@ impl Frame {
 /// still measured on the full profile.
 pub fn ground_shape(frame: &Frame, min_segment: f64) -> ColliderBuilder {
     match frame {
-        Frame::Line => ColliderBuilder::halfspace(rapier2d::na::Unit::new_unchecked(Vector::Y)),
+        Frame::Line(_) => ColliderBuilder::halfspace(rapier2d::na::Unit::new_unchecked(Vector::Y)),
         Frame::Curve(profile) => {
             let all: Vec<[f64; 2]> = profile.vertices().into_iter().flatten().collect();
             let mut vertices = vec![Vector::new(all[0][0], all[0][1])];

@@ -158,7 +158,7 @@ impl PhysicsWorld {
         let mut joints = ImpulseJointSet::new();
         let beta = scene.terrain.shape.straight_inclination();
         let frame = match beta {
-            Some(_) => Frame::Line,
+            Some(beta) => Frame::Line(beta),
             None => Frame::Curve(scene.terrain.profile()),
         };
         let shortest = scene
@@ -349,11 +349,46 @@ impl PhysicsWorld {
     }
 
     /// Adds a force on point `i` of worm `w` for the coming step, on top of
-    /// what [`Self::apply_drives`] set (call it after that).
+    /// what [`Self::apply_drives`] set (call it after that). `force` is in
+    /// the world's frame: the line's on a straight terrain (x along it),
+    /// the plane on a curve; see [`Self::add_point_force_in_plane`] and
+    /// [`Self::add_point_force_along_ground`].
     pub fn add_point_force(&mut self, w: usize, i: usize, force: Vector) {
         let handle = self.point_body(w, i);
         if let Some(body) = self.bodies.get_mut(handle) {
             body.add_force(force, false);
+        }
+    }
+
+    /// [`Self::add_point_force`] of a force given in the plane (x right, y up).
+    pub fn add_point_force_in_plane(&mut self, w: usize, i: usize, force: Vector) {
+        let force = self.frame.from_plane(force);
+        self.add_point_force(w, i, force);
+    }
+
+    /// [`Self::add_point_force`] of a force `along` the ground's forward
+    /// tangent under the point and along its `normal` (pointing away from
+    /// the ground), as the drive found them for the coming step.
+    pub fn add_point_force_along_ground(
+        &mut self,
+        w: usize,
+        i: usize,
+        (along, normal): (f64, f64),
+    ) {
+        let tangent = self.worms[w].tangents.get(i).copied().unwrap_or(Vector::X);
+        let outward = Vector::new(-tangent.y, tangent.x);
+        self.add_point_force(w, i, along * tangent + normal * outward);
+    }
+
+    /// Point `i` of worm `w` in the plane: its centre and velocity (NaN if
+    /// its body is gone).
+    pub fn point_in_plane(&self, w: usize, i: usize) -> (Vector, Vector) {
+        match self.bodies.get(self.point_body(w, i)) {
+            Some(body) => (
+                self.frame.to_plane(body.translation()),
+                self.frame.to_plane(body.linvel()),
+            ),
+            None => (Vector::NAN, Vector::NAN),
         }
     }
 
@@ -510,7 +545,7 @@ impl PhysicsWorld {
         }
         let limit = BLOW_UP_TOLERANCE * worm.rest_length;
         let contact_limit = match self.frame {
-            Frame::Line => limit,
+            Frame::Line(_) => limit,
             Frame::Curve(_) => LOST_CONTACT * worm.rest_length,
         };
         let off = |h: &f64| h - worm.centre_height;
@@ -526,7 +561,7 @@ impl PhysicsWorld {
             ));
         }
         let (first, last) = match &self.frame {
-            Frame::Line => (f64::NEG_INFINITY, f64::INFINITY),
+            Frame::Line(_) => (f64::NEG_INFINITY, f64::INFINITY),
             Frame::Curve(profile) => profile.ends(),
         };
         if let Some((i, s)) = m

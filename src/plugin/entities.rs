@@ -1,11 +1,18 @@
 //! Worms and mass points as entities: spawned when a [`Simulation`] is
-//! added, written back every step, and the one way in for forces of your
-//! own ([`PointForce`]).
+//! added, written back after every step that changed them, and the one
+//! way in for forces of your own ([`PointForce`]).
 //!
-//! Coordinates are the simulation's: x along the ground (forward, f64, as
-//! the world has it), y normal to it. `Transform` carries the same in f32,
-//! relative to the simulation entity, for drawing and for systems that work
-//! in Bevy's types.
+//! **Frames.** [`PointPosition`], [`PointVelocity`] and `Transform` are in
+//! the plane, where the point is drawn: x right, y up, on every terrain (a
+//! slope's worm climbs in them). Along-ground quantities (arc length,
+//! height over the ground, speed along its tangent, the ground's force)
+//! are in [`AlongGround`], which is what the theory speaks of ([`TheoryPoint`],
+//! [`WormMotion`]). `Transform` is relative to the simulation entity, in
+//! f32; the others are f64, as the world has them.
+//!
+//! **Change detection.** A component is written only when its value
+//! changes, and nothing is written once the run has ended, so
+//! `Changed<T>` means what it says.
 
 use std::sync::Arc;
 
@@ -25,7 +32,8 @@ use crate::session::{Session, Status};
 pub(crate) struct PluginSchedule(pub Interned<dyn ScheduleLabel>);
 
 /// A worm of a simulation; child of the simulation entity.
-#[derive(Component, Clone, Debug)]
+#[derive(Component, Clone, Debug, Reflect)]
+#[reflect(Component, Debug, from_reflect = false)]
 #[require(Transform, WormMotion, TheoryMotion)]
 pub struct Worm {
     /// The simulation entity.
@@ -36,12 +44,41 @@ pub struct Worm {
     pub name: String,
     /// Rest length l0 of a link.
     pub rest_length: f64,
-    /// The link program the worm follows (its gait; l0 held for prescribed forces).
+    /// The link program the worm follows now: its gait, or a controller's
+    /// current cycle (l0 held for prescribed forces).
+    #[reflect(ignore)]
     pub gait: Arc<Gait>,
+    /// A controller's current gear (`None` without a controller, or before
+    /// its first cycle).
+    pub gear: Option<Gear>,
+}
+
+/// The gear of a controller's current cycle (HILLY, a gear schedule).
+#[derive(Clone, Copy, Debug, PartialEq, Reflect)]
+pub struct Gear {
+    /// Resting points a.
+    pub resting: usize,
+    /// Stroke ε.
+    pub amplitude: f64,
+    /// Brake B (0 unbraked).
+    pub brake: f64,
+    /// ε' where HILLY 2's throttle holds the stroke below ε.
+    pub throttle: Option<f64>,
+}
+
+impl From<&crate::control::Cycle> for Gear {
+    fn from(cycle: &crate::control::Cycle) -> Self {
+        Self {
+            resting: cycle.resting,
+            amplitude: cycle.amplitude,
+            brake: cycle.brake,
+            throttle: cycle.throttle,
+        }
+    }
 }
 
 /// What a worm is doing in the last step.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Reflect)]
 pub enum WormMode {
     /// Not stepped yet.
     #[default]
@@ -57,41 +94,45 @@ pub enum WormMode {
     Failed,
 }
 
-/// The simulated worm after the last step.
-#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+/// The simulated worm after the last step, along the ground.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Reflect)]
+#[reflect(Component, Debug, Default)]
 pub struct WormMotion {
     /// What the worm is doing.
     pub mode: WormMode,
     /// Points of K at rest (speed below the report's rest threshold).
     pub resting: usize,
-    /// Centre of mass x*.
+    /// Centre of mass x* (arc length).
     pub centre_of_mass: f64,
-    /// ẋ*.
+    /// ẋ* along the ground.
     pub velocity: f64,
-    /// (x*(t) − x*(0)) / t.
-    pub mean_speed: f64,
+    /// The running average (x*(t) − x*(0)) / t. Not report.json's
+    /// `mean_speed`, which averages whole gait periods after the first.
+    pub average_speed: f64,
 }
 
 /// The theory's worm at the same time (the prediction the run is checked
-/// against).
-#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+/// against), along the ground.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Reflect)]
+#[reflect(Component, Debug, Default)]
 pub struct TheoryMotion {
     /// Centre of mass x*.
     pub centre_of_mass: f64,
     /// ẋ*.
     pub velocity: f64,
-    /// (x*(t) − x*(0)) / t.
-    pub mean_speed: f64,
+    /// The running average (x*(t) − x*(0)) / t.
+    pub average_speed: f64,
 }
 
 /// A mass point of a worm (head 0); child of its [`Worm`] entity.
-#[derive(Component, Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Reflect)]
+#[reflect(Component, Debug)]
 #[require(
     Transform,
     PointPosition,
     PointVelocity,
     PointMode,
-    GroundForce,
+    AlongGround,
     TheoryPoint
 )]
 pub struct Point {
@@ -103,19 +144,34 @@ pub struct Point {
     pub index: usize,
 }
 
-/// The point's position: x along the ground (the arc length s on a curved
-/// terrain), y its centre's height along the ground's normal. Its
-/// `Transform` is in the line's frame on a straight terrain and in the
-/// plane on a curved one.
-#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+/// The point's centre in the plane (x right, y up), where it is drawn.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Reflect)]
+#[reflect(Component, Debug, Default)]
 pub struct PointPosition(pub DVec2);
 
-/// The point's velocity.
-#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+/// The point's velocity in the plane.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Reflect)]
+#[reflect(Component, Debug, Default)]
 pub struct PointVelocity(pub DVec2);
 
+/// The point along the ground: what the theory's x_i, ẋ_i and λ_i are.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Reflect)]
+#[reflect(Component, Debug, Default)]
+pub struct AlongGround {
+    /// Arc length s of its foot (x on Flat).
+    pub s: f64,
+    /// Its centre's height over the ground, along the normal.
+    pub height: f64,
+    /// Its speed along the ground's forward tangent.
+    pub speed: f64,
+    /// The ground's force along the ground over the last step, forward
+    /// positive: a spike's reaction λ_i, a friction or viscous force.
+    pub force: f64,
+}
+
 /// How the point meets the ground in the last step.
-#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Eq, Reflect)]
+#[reflect(Component, Debug, Default)]
 pub enum PointMode {
     /// Not in the ground law's set K: the ground does not hold it.
     #[default]
@@ -126,15 +182,11 @@ pub enum PointMode {
     Sliding,
 }
 
-/// The ground's force along the ground on the point over the last step,
-/// forward positive: a spike's reaction λ_i, a friction or viscous force.
-#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
-pub struct GroundForce(pub f64);
-
-/// The theory's x and ẋ of the same point.
-#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
+/// The theory's x and ẋ of the same point, along the ground.
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Reflect)]
+#[reflect(Component, Debug, Default)]
 pub struct TheoryPoint {
-    /// The theory's x_i.
+    /// The theory's x_i (arc length).
     pub x: f64,
     /// The theory's ẋ_i.
     pub velocity: f64,
@@ -142,8 +194,18 @@ pub struct TheoryPoint {
 
 /// A force of your own on the point, applied in every step's Drive until
 /// you change it (insert it on the point entity).
-#[derive(Component, Clone, Copy, Debug, Default, PartialEq)]
-pub struct PointForce(pub DVec2);
+#[derive(Component, Clone, Copy, Debug, Default, PartialEq, Reflect)]
+#[reflect(Component, Debug, Default)]
+pub enum PointForce {
+    /// No force.
+    #[default]
+    None,
+    /// In the plane: x right, y up.
+    Plane(DVec2),
+    /// Along the ground's forward tangent under the point (x) and its
+    /// outward normal (y), as they are at the step's start.
+    AlongGround(DVec2),
+}
 
 /// Spawns the worm and point entities of a new simulation.
 pub(crate) fn spawn_worms(
@@ -159,19 +221,24 @@ pub(crate) fn spawn_worms(
     };
     let session = sim.session();
     warn_on_timestep_mismatch(session, &schedule, fixed.as_deref());
+    let mut theory = TheoryBuffers::default();
     for (w, spec) in session.scene.worms.iter().enumerate() {
-        let theory = TheoryPoints::of(session, w);
-        let worm = commands
+        theory.fill(session, w);
+        let worm = Worm {
+            simulation,
+            index: w,
+            name: spec.name.clone(),
+            rest_length: spec.rest_length,
+            gait: Arc::clone(&session.world.worms[w].gait),
+            gear: None,
+        };
+        let entity = commands
             .spawn((
-                Worm {
-                    simulation,
-                    index: w,
-                    name: spec.name.clone(),
-                    rest_length: spec.rest_length,
-                    gait: Arc::clone(&session.world.worms[w].gait),
-                },
+                Name::new(spec.name.clone()),
                 worm_motion(session, w),
                 theory_motion(session, w),
+                super::messages::WormWatch::new(spec.points),
+                worm,
                 ChildOf(simulation),
             ))
             .id();
@@ -181,8 +248,9 @@ pub(crate) fn spawn_worms(
                 worm: w,
                 index,
             };
-            let mut entity = commands.spawn((point, ChildOf(worm)));
-            entity.insert(point_state(session, &theory, &point));
+            let state = point_state(session, &theory, &point);
+            let name = Name::new(format!("{} point {index}", spec.name));
+            commands.spawn((point, name, state, ChildOf(entity)));
         }
     }
 }
@@ -222,41 +290,31 @@ type PointState = (
     PointPosition,
     PointVelocity,
     PointMode,
-    GroundForce,
+    AlongGround,
     TheoryPoint,
 );
 
-/// The theory's x_i and ẋ_i of one worm, computed once for all its points.
-struct TheoryPoints {
+/// The theory's x_i and ẋ_i of one worm, computed once for all its points
+/// into buffers kept from step to step.
+#[derive(Default)]
+pub(crate) struct TheoryBuffers {
     positions: Vec<f64>,
     velocities: Vec<f64>,
 }
 
-impl TheoryPoints {
-    fn of(session: &Session, w: usize) -> Self {
+impl TheoryBuffers {
+    fn fill(&mut self, session: &Session, w: usize) {
         let theory = &session.theories[w];
-        Self {
-            positions: theory.positions(),
-            velocities: theory.velocities(),
-        }
+        theory.positions_into(&mut self.positions);
+        theory.velocities_into(&mut self.velocities);
     }
 }
 
 /// A point's components from the session's latest measurement and theory.
-fn point_state(session: &Session, theory: &TheoryPoints, point: &Point) -> PointState {
+fn point_state(session: &Session, theory: &TheoryBuffers, point: &Point) -> PointState {
     let m = &session.latest[point.worm];
     let i = point.index;
-    let position = DVec2::new(m.positions[i], m.heights[i]);
-    // The Transform is where the point is drawn: in the line's frame on a
-    // straight terrain, in the plane on a curved one (its foot plus its
-    // height along the normal).
-    let placed = match m.feet.get(i) {
-        Some(foot) if session.world.frame.is_curved() => {
-            let [nx, ny] = foot.normal();
-            DVec2::new(foot.x + position.y * nx, foot.y + position.y * ny)
-        }
-        _ => position,
-    };
+    let (centre, velocity) = session.world.point_in_plane(point.worm, i);
     let setup = session.tracks[point.worm].setup();
     let mode = match (setup.spiked[i], setup.rests(i, m.velocities[i])) {
         (false, _) => PointMode::Free,
@@ -264,11 +322,16 @@ fn point_state(session: &Session, theory: &TheoryPoints, point: &Point) -> Point
         (true, false) => PointMode::Sliding,
     };
     (
-        Transform::from_xyz(placed.x as f32, placed.y as f32, 0.0),
-        PointPosition(position),
-        PointVelocity(DVec2::new(m.velocities[i], 0.0)),
+        Transform::from_xyz(centre.x as f32, centre.y as f32, 0.0),
+        PointPosition(DVec2::new(centre.x, centre.y)),
+        PointVelocity(DVec2::new(velocity.x, velocity.y)),
         mode,
-        GroundForce(m.spike_forces[i]),
+        AlongGround {
+            s: m.positions[i],
+            height: m.heights[i],
+            speed: m.velocities[i],
+            force: m.spike_forces[i],
+        },
         TheoryPoint {
             x: theory.positions[i],
             velocity: theory.velocities[i],
@@ -282,66 +345,108 @@ pub(crate) fn apply_point_forces(
     mut sims: Query<&mut Simulation>,
 ) {
     for (point, force) in &points {
-        if let Ok(mut sim) = sims.get_mut(point.simulation)
-            && sim.session().is_running()
-        {
-            let force = Vector::new(force.0.x, force.0.y);
-            sim.session_mut()
-                .world
-                .add_point_force(point.worm, point.index, force);
+        let Ok(mut sim) = sims.get_mut(point.simulation) else {
+            continue;
+        };
+        if !sim.session().is_running() {
+            continue;
+        }
+        let world = &mut sim.session_mut().world;
+        let (w, i) = (point.worm, point.index);
+        match *force {
+            PointForce::None => {}
+            PointForce::Plane(f) => world.add_point_force_in_plane(w, i, Vector::new(f.x, f.y)),
+            PointForce::AlongGround(f) => world.add_point_force_along_ground(w, i, (f.x, f.y)),
         }
     }
 }
 
 type PointComponents<'a> = (
     &'a Point,
-    &'a mut Transform,
-    &'a mut PointPosition,
-    &'a mut PointVelocity,
-    &'a mut PointMode,
-    &'a mut GroundForce,
-    &'a mut TheoryPoint,
+    Mut<'a, Transform>,
+    Mut<'a, PointPosition>,
+    Mut<'a, PointVelocity>,
+    Mut<'a, PointMode>,
+    Mut<'a, AlongGround>,
+    Mut<'a, TheoryPoint>,
 );
 
-/// Writes every point's components, worm by worm (the theory's points are
-/// computed once per worm).
+/// Writes every point's components that changed in the step just taken,
+/// worm by worm (the theory's points are computed once per worm).
 pub(crate) fn write_points(
     worms: Query<(&Worm, &Children)>,
     mut points: Query<PointComponents>,
     sims: Query<&Simulation>,
+    mut theory: Local<TheoryBuffers>,
 ) {
     for (worm, children) in &worms {
         let Ok(sim) = sims.get(worm.simulation) else {
             continue;
         };
+        if !sim.stepped_since_writeback() {
+            continue;
+        }
         let session = sim.session();
-        let theory = TheoryPoints::of(session, worm.index);
+        theory.fill(session, worm.index);
         let mut each = points.iter_many_mut(children);
-        while let Some((point, mut t, mut x, mut v, mut mode, mut f, mut th)) = each.fetch_next() {
-            (*t, *x, *v, *mode, *f, *th) = point_state(session, &theory, point);
+        while let Some((point, mut t, mut x, mut v, mut mode, mut along, mut th)) =
+            each.fetch_next()
+        {
+            let (t1, x1, v1, mode1, along1, th1) = point_state(session, &theory, point);
+            t.set_if_neq(t1);
+            x.set_if_neq(x1);
+            v.set_if_neq(v1);
+            mode.set_if_neq(mode1);
+            along.set_if_neq(along1);
+            th.set_if_neq(th1);
         }
     }
 }
 
-/// Writes every worm's motion and its theory's.
+/// Writes every worm's motion, its theory's and its gait and gear, where
+/// they changed.
 pub(crate) fn write_worms(
-    mut worms: Query<(&Worm, &mut WormMotion, &mut TheoryMotion)>,
+    mut worms: Query<(&mut Worm, &mut WormMotion, &mut TheoryMotion)>,
     sims: Query<&Simulation>,
 ) {
-    for (worm, mut motion, mut theory) in &mut worms {
-        if let Ok(sim) = sims.get(worm.simulation) {
-            *motion = worm_motion(sim.session(), worm.index);
-            *theory = theory_motion(sim.session(), worm.index);
+    for (mut worm, mut motion, mut theory) in &mut worms {
+        let Ok(sim) = sims.get(worm.simulation) else {
+            continue;
+        };
+        if !sim.stepped_since_writeback() {
+            continue;
+        }
+        let session = sim.session();
+        motion.set_if_neq(worm_motion(session, worm.index));
+        theory.set_if_neq(theory_motion(session, worm.index));
+        let gait = &session.world.worms[worm.index].gait;
+        if !Arc::ptr_eq(&worm.gait, gait) {
+            worm.gait = Arc::clone(gait);
+        }
+        let gear = current_gear(session, worm.index);
+        if worm.gear != gear {
+            worm.gear = gear;
         }
     }
 }
 
-fn mean(values: &[f64]) -> f64 {
-    values.iter().sum::<f64>() / values.len() as f64
+/// Marks every simulation's step as written back.
+pub(crate) fn mark_written(mut sims: Query<&mut Simulation>) {
+    for mut sim in &mut sims {
+        if sim.stepped_since_writeback() {
+            sim.mark_written();
+        }
+    }
+}
+
+/// The gear of worm `w`'s current cycle.
+pub(crate) fn current_gear(session: &Session, w: usize) -> Option<Gear> {
+    let control = session.controls[w].as_ref()?;
+    control.sim.log().cycles.last().map(Gear::from)
 }
 
 /// (x*(t) − x*(0)) / t, 0 at t = 0.
-fn mean_speed(now: f64, start: f64, t: f64) -> f64 {
+fn average_speed(now: f64, start: f64, t: f64) -> f64 {
     if t > 0.0 { (now - start) / t } else { 0.0 }
 }
 
@@ -364,8 +469,8 @@ fn worm_motion(session: &Session, w: usize) -> WormMotion {
         mode,
         resting,
         centre_of_mass,
-        velocity: mean(&m.velocities),
-        mean_speed: mean_speed(centre_of_mass, start, session.world.time()),
+        velocity: crate::buffers::mean(&m.velocities),
+        average_speed: average_speed(centre_of_mass, start, session.world.time()),
     }
 }
 
@@ -375,7 +480,7 @@ fn theory_motion(session: &Session, w: usize) -> TheoryMotion {
     let centre_of_mass = theory.centre_of_mass();
     TheoryMotion {
         centre_of_mass,
-        velocity: mean(&theory.velocities()),
-        mean_speed: mean_speed(centre_of_mass, start, session.world.time()),
+        velocity: theory.centre_velocity(),
+        average_speed: average_speed(centre_of_mass, start, session.world.time()),
     }
 }

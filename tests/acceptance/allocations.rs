@@ -18,6 +18,7 @@ use std::cell::{Cell, RefCell};
 use std::collections::BTreeMap;
 use std::path::Path;
 
+use vermis::plugin::headless::{headless_app, single_session};
 use vermis::scene::Scene;
 use vermis::session::Session;
 
@@ -135,6 +136,20 @@ fn the_hot_path_allocates_nothing_after_warm_up() {
         assert_eq!(ours(&owners), [], "{path}: Vermis allocates per step");
         let engine = owners.get(ENGINE).copied().unwrap_or(0);
         eprintln!("{path}: rapier's own {engine} allocations in {WATCHED_STEPS} steps");
+    }
+}
+
+#[test]
+fn the_plugins_writeback_allocates_nothing_either() {
+    for path in ["scenes/gait_n7_a4.ron", "scenes/hill_2_36_gentle.ron"] {
+        let mut app = headless_app(scene(path), 100);
+        (0..WARM_UP / 100).for_each(|_| app.update());
+        let owners = allocations(|| (0..WATCHED_STEPS / 100).for_each(|_| app.update()));
+        assert!(
+            single_session(&mut app).is_running(),
+            "{path}: the run ended"
+        );
+        assert_eq!(ours(&owners), [], "{path}: the plugin allocates per step");
     }
 }
 

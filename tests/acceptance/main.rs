@@ -18,6 +18,7 @@ mod hostile;
 mod payload;
 mod physics;
 mod plugin;
+mod plugin_components;
 mod scenes;
 mod soliton;
 mod support;

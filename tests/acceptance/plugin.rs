@@ -44,7 +44,7 @@ fn listen<M: Message + Clone>(app: &mut App) {
         (|mut read: MessageReader<M>, mut heard: ResMut<Heard<M>>| {
             heard.0.extend(read.read().cloned())
         })
-        .after(VermisSet::Writeback),
+        .after(VermisSystems::Writeback),
     );
 }
 
@@ -76,7 +76,7 @@ fn each_update_runs_the_requested_fixed_steps_in_order() {
             seen.0
                 .extend(sims.iter().map(|s| s.session().world.steps()))
         })
-        .after(VermisSet::Measure),
+        .after(VermisSystems::Measure),
     );
     // Bevy's first update only starts the clock; every later one runs 25 steps.
     for _ in 0..5 {
@@ -257,7 +257,7 @@ fn a_point_force_of_minus_gamma_on_every_point_is_the_load_gamma() {
     for point in points {
         world
             .entity_mut(point)
-            .insert(PointForce(DVec2::new(-gamma, 0.0)));
+            .insert(PointForce::Plane(DVec2::new(-gamma, 0.0)));
     }
     for _ in 0..25 {
         app.update();
@@ -326,34 +326,4 @@ fn the_plugin_steps_in_the_schedule_it_is_given() {
         app.update();
     }
     assert_eq!(single_session(&mut app).world.steps(), 7);
-}
-
-#[test]
-fn on_a_curved_terrain_a_points_transform_is_its_place_in_the_plane() {
-    let hill = Scene::load(std::path::Path::new("scenes/hill_2_36_gentle.ron")).expect("scene");
-    let mut app = headless_app(hill, 50);
-    for _ in 0..3 {
-        app.update();
-    }
-    let world = app.world_mut();
-    let mut sims = world.query::<&Simulation>();
-    let session = sims.single(world).expect("one simulation").session();
-    let bodies: Vec<_> = (0..7)
-        .map(|i| session.world.bodies[session.world.point_body(0, i)].translation())
-        .collect();
-    let arcs = session.latest[0].positions.clone();
-    let mut points = world.query::<(&Point, &PointPosition, &Transform)>();
-    for (point, position, transform) in points.iter(world) {
-        let body = bodies[point.index];
-        let placed = transform.translation.truncate().as_dvec2();
-        assert!(
-            (placed - DVec2::new(body.x, body.y)).length() < 1e-5,
-            "point {}",
-            point.index
-        );
-        assert_eq!(
-            position.0.x, arcs[point.index],
-            "PointPosition keeps the arc length"
-        );
-    }
 }
