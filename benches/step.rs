@@ -17,6 +17,8 @@
 //!   whole session step against its drive + rapier step alone.
 //! - `hill_vs_flat_n7`: drive + step of the HILLY worm on the stretched
 //!   Example 2.36 hill against the same worm on flat ground.
+//! - `plugin_step_n7_dt1e-3`: one simulation's fixed step through the
+//!   plugin against the plain session step and the empty app's.
 //! - `adaptive`: the inch-worm's step under λ-tracking against the same
 //!   worm under its open-loop mimicking input (session, and world alone).
 
@@ -174,6 +176,32 @@ fn real_time(c: &mut Criterion) {
         group.throughput(Throughput::Elements(STEPS as u64));
         group.bench_function(name, |b| b.iter(|| app.update()));
     }
+    group.finish();
+}
+
+/// The plugin's cost per fixed step of one simulation (the shipped N = 7
+/// scene at dt = 1e-3, 100 fixed steps per update as `vermis run` has
+/// them) against its parts, side by side: the plain session step, and an
+/// update of the same headless app with no simulation (Bevy's empty fixed
+/// steps and its per-frame schedules).
+fn plugin_step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("plugin_step_n7_dt1e-3");
+    let shipped = Scene::load(Path::new("scenes/gait_n7_a4.ron")).unwrap_or_else(|e| panic!("{e}"));
+    let mut scene = shipped.clone();
+    scene.duration = 1e6 * 1e-3 * STEPS as f64;
+    group.throughput(Throughput::Elements(STEPS as u64));
+    let mut plain = warmed_up(scene.clone());
+    group.bench_function("plain_session", |b| {
+        b.iter(|| (0..STEPS).for_each(|_| plain.advance()))
+    });
+    drop(plain);
+    let mut empty = vermis::plugin::headless::headless_app_with_dt(1e-3, STEPS);
+    empty.update();
+    group.bench_function("empty_app", |b| b.iter(|| empty.update()));
+    drop(empty);
+    let mut app = headless_app(scene, STEPS);
+    app.update();
+    group.bench_function("plugin", |b| b.iter(|| app.update()));
     group.finish();
 }
 
@@ -386,6 +414,7 @@ fn hill_vs_flat(c: &mut Criterion) {
 
 criterion_group!(
     benches,
+    plugin_step,
     hill_vs_flat,
     adaptive,
     herd,

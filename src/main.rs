@@ -187,18 +187,19 @@ fn load(path: &Path, duration: Option<f64>) -> Result<Scene, Failure> {
 fn run(path: &Path, duration: Option<f64>, out: Option<PathBuf>) -> Result<(), Failure> {
     let scene = load(path, duration)?;
     let out = output_dir(&scene, out)?;
+    let name = scene.name.clone();
     let bar = progress_bar(0, "{bar:40} {pos}/{len} steps {per_sec} ETA {eta}");
     let run = run_headless(scene, |done, total| {
         bar.set_length(total);
         bar.set_position(done);
     });
     bar.finish_and_clear();
-    let run = run.map_err(|e| Failure::Simulation(e.to_string()))?;
+    let mut run = run.map_err(|e| Failure::Simulation(e.to_string()))?;
     let writing = std::time::Instant::now();
-    let report = run.session.report(run.wall_seconds);
+    let report = run.report(&name);
     let report_path = out.join("report.json");
     write_report(&report, &report_path).map_err(write_error(&report_path))?;
-    let recorder = &run.session.recorder;
+    let recorder = &run.take_recorder();
     let written = if recorder.is_empty() {
         // `record: Summary`: the report is all there is.
         format!(

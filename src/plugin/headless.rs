@@ -1,7 +1,15 @@
-//! Headless Bevy runs: `MinimalPlugins`, the Vermis plugin, one simulation
-//! entity, `Time<Fixed>` at the scene's dt and a fixed number of fixed steps
-//! per `App::update`, so a run is deterministic and independent of the wall
-//! clock.
+//! Headless Bevy runs: `MinimalPlugins`, the Vermis plugin, the scene's
+//! simulations, `Time<Fixed>` at the scene's dt and a fixed number of fixed
+//! steps per `App::update`, so a run is deterministic and independent of the
+//! wall clock.
+//!
+//! **Herds.** Worms of one scene never touch each other (their points
+//! collide only with the ground), so a scene of many worms runs as groups
+//! of [`WORMS_PER_SIMULATION`] worms, each group its own simulation, which
+//! the plugin steps in parallel; one rapier world of 1000 worms runs on one
+//! core. The groups' reports and trajectories are merged into the scene's,
+//! in its order. `physics: (one_world: true)` keeps every worm in one
+//! world.
 
 use std::time::{Duration, Instant};
 
@@ -11,6 +19,7 @@ use bevy::time::TimeUpdateStrategy;
 
 use super::{Simulation, VermisPlugin, simulation_task_pools, single_threaded_fixed_schedules};
 use crate::physics::PhysicsError;
+use crate::report::{Recorder, Report};
 use crate::scene::Scene;
 use crate::session::{Session, Status};
 
@@ -18,12 +27,49 @@ use crate::session::{Session, Status};
 /// large enough that Bevy's per-update cost is negligible.
 const STEPS_PER_UPDATE: u32 = 100;
 
+/// Worms per simulation of a herd: the plugin then balances many small
+/// simulations over the cores (groups of 10 ran 1000 worms fastest, against
+/// groups of 1 and 100).
+pub const WORMS_PER_SIMULATION: usize = 10;
+
 /// A finished headless run.
 pub struct HeadlessRun {
-    /// The session at its end.
-    pub session: Session,
+    /// The sessions at their end: one, or a herd's groups in scene order.
+    pub sessions: Vec<Session>,
     /// Wall-clock time of the stepping loop.
     pub wall_seconds: f64,
+}
+
+impl HeadlessRun {
+    /// The report of the whole scene: its groups' worms in scene order.
+    pub fn report(&self, scene_name: &str) -> Report {
+        let mut reports = self.sessions.iter().map(|s| s.report(self.wall_seconds));
+        let mut report = reports.next().expect("a run has a session");
+        report.scene = scene_name.to_string();
+        reports.for_each(|part| report.worms.extend(part.worms));
+        report
+    }
+
+    /// The whole scene's trajectory: the groups' recorders, taken out of
+    /// the sessions (no copy), side by side.
+    pub fn take_recorder(&mut self) -> Recorder {
+        let taken = self.sessions.iter_mut().map(|s| s.recorder.take());
+        Recorder::side_by_side(taken.collect())
+    }
+}
+
+/// The simulations a headless run of `scene` steps: the scene itself, or a
+/// herd's groups of [`WORMS_PER_SIMULATION`] worms.
+pub fn simulations_of(scene: Scene) -> Vec<Scene> {
+    if scene.physics.one_world || scene.worms.len() <= WORMS_PER_SIMULATION {
+        return vec![scene];
+    }
+    let groups = scene.worms.chunks(WORMS_PER_SIMULATION);
+    let group = |worms: &[crate::scene::WormSpec]| Scene {
+        worms: worms.to_vec(),
+        ..scene.clone()
+    };
+    groups.map(group).collect()
 }
 
 /// An app with `MinimalPlugins` (every core stepping simulations, see
@@ -88,40 +134,45 @@ pub fn single_session(app: &mut App) -> &Session {
         .expect("one simulation")
 }
 
-/// Runs `scene` to its end in a headless app; `progress(done, total)` is
-/// called after every update.
+/// Runs `scene` to its end in a headless app (a herd as parallel groups,
+/// see the module docs); `progress(done, total)` is called after every
+/// update.
 pub fn run_headless(
     scene: Scene,
     mut progress: impl FnMut(u64, u64),
 ) -> Result<HeadlessRun, PhysicsError> {
-    let mut app = headless_app(scene, STEPS_PER_UPDATE);
+    let mut app = headless_app_with_dt(scene.physics.dt, STEPS_PER_UPDATE);
+    let entities: Vec<Entity> = (simulations_of(scene).into_iter())
+        .map(|part| app.world_mut().spawn(Simulation::new(part)).id())
+        .collect();
     let started = Instant::now();
     loop {
         app.update();
-        let session = single_session(&mut app);
-        progress(session.world.steps(), session.total_steps());
-        if !session.is_running() {
+        let world = app.world();
+        let session = |e: Entity| world.get::<Simulation>(e).map(Simulation::session);
+        let sessions: Vec<&Session> = entities.iter().filter_map(|e| session(*e)).collect();
+        let done = sessions.iter().map(|s| s.world.steps()).min().unwrap_or(0);
+        progress(done, sessions.first().map_or(0, |s| s.total_steps()));
+        if !sessions.iter().any(|s| s.is_running()) {
             break;
         }
     }
     let wall_seconds = started.elapsed().as_secs_f64();
     let world = app.world_mut();
-    let entity = world
-        .query_filtered::<Entity, With<Simulation>>()
-        .single(world)
-        .expect("one simulation");
-    let Some(session) = world
-        .entity_mut(entity)
-        .take::<Simulation>()
-        .map(Simulation::into_session)
-    else {
-        unreachable!("the entity holds the simulation");
-    };
-    match &session.status {
-        Status::Failed(error) => Err(error.clone()),
-        _ => Ok(HeadlessRun {
-            session,
-            wall_seconds,
-        }),
+    let mut sessions = Vec::with_capacity(entities.len());
+    for entity in entities {
+        let taken = world.entity_mut(entity).take::<Simulation>();
+        sessions.extend(taken.map(Simulation::into_session));
     }
+    if let Some(Status::Failed(error)) = sessions
+        .iter()
+        .map(|s| &s.status)
+        .find(|s| matches!(s, Status::Failed(_)))
+    {
+        return Err(error.clone());
+    }
+    Ok(HeadlessRun {
+        sessions,
+        wall_seconds,
+    })
 }

@@ -316,6 +316,35 @@ impl Recorder {
             .collect();
     }
 
+    /// This recorder's samples, leaving it empty.
+    pub fn take(&mut self) -> Recorder {
+        let empty = Recorder {
+            names: Vec::new(),
+            terrain: self.terrain,
+            stride: self.stride,
+            recording: self.recording,
+            expected: 0,
+            times: Vec::new(),
+            traces: Vec::new(),
+            theory_x: Vec::new(),
+        };
+        std::mem::replace(self, empty)
+    }
+
+    /// The recorders of simultaneous runs (a herd's groups, same dt and
+    /// sampling) as one: their worms side by side, in order.
+    pub fn side_by_side(parts: Vec<Recorder>) -> Recorder {
+        let mut parts = parts.into_iter();
+        let Some(mut whole) = parts.next() else {
+            return Recorder::new(Vec::new(), (1.0, 1.0), 0);
+        };
+        for part in parts {
+            whole.names.extend(part.names);
+            whole.traces.extend(part.traces);
+        }
+        whole
+    }
+
     /// Number of samples.
     pub fn len(&self) -> usize {
         self.times.len()

@@ -56,6 +56,11 @@ pub struct PhysicsSettings {
     pub solver_iterations: Option<usize>,
     /// Gravity g (acceleration, > 0 points down into the ground).
     pub gravity: f64,
+    /// Every worm in one rapier world, even a herd's. Worms never touch
+    /// each other, so by default `vermis run` steps a herd (more than 10
+    /// worms) as groups in parallel; ask for one world when bodies of your
+    /// own are to meet several worms.
+    pub one_world: bool,
 }
 
 impl PhysicsSettings {
@@ -82,6 +87,7 @@ impl Default for PhysicsSettings {
             dt: 1e-3,
             solver_iterations: None,
             gravity: 9.81,
+            one_world: false,
         }
     }
 }

@@ -11,6 +11,7 @@ mod dynamic;
 mod exact_ground;
 mod friction;
 mod gait;
+mod herds;
 mod hills;
 mod hilly;
 mod hilly_2;

@@ -101,9 +101,10 @@ fn a_headless_bevy_run_equals_the_plain_session_bit_for_bit() {
         let bevy_run = run_headless(scene.clone(), |_, _| {}).expect("no blow-up");
         let mut plain = Session::new(scene);
         plain.run_to_end().expect("no blow-up");
-        assert_eq!(bevy_run.session.world.steps(), steps);
-        assert_eq!(bevy_run.session.recorder, plain.recorder);
-        let (a, b) = (bevy_run.session.report(1.0), plain.report(1.0));
+        let bevy_run = &bevy_run.sessions[0];
+        assert_eq!(bevy_run.world.steps(), steps);
+        assert_eq!(bevy_run.recorder, plain.recorder);
+        let (a, b) = (bevy_run.report(1.0), plain.report(1.0));
         assert_eq!(a.worms, b.worms);
     }
 }

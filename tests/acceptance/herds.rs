@@ -1,0 +1,75 @@
+//! Herds: a scene of many worms runs as groups of worms stepped in
+//! parallel, and its report and trajectory are those of the one world it
+//! describes, in the scene's order.
+
+use std::path::Path;
+
+use vermis::plugin::headless::{WORMS_PER_SIMULATION, run_headless};
+use vermis::scene::Scene;
+
+/// `worms` copies of the shipped N = 7 worm at dt = 1/60, spread along the
+/// ground, each with its own load so that their speeds differ.
+fn herd(worms: usize, one_world: bool) -> Scene {
+    let worm = |w: usize| {
+        format!(
+            "(name: \"w{w}\", points: 7, mass: 1.0, rest_length: 1.0, start: {start}, load: {load},
+              gait: Constructed(resting: {resting}, wave: HeadToTail, amplitude: 0.1, period: 1.0, smoothness: D2))",
+            start = 10.0 * w as f64,
+            load = 14.0 + 0.5 * w as f64,
+            resting = 2 + w % 3,
+        )
+    };
+    let list: Vec<String> = (0..worms).map(worm).collect();
+    let text = format!(
+        "(name: \"herd\", duration: 4.0, physics: (dt: 0.016666666666666666, one_world: {one_world}),
+          terrain: (shape: Flat, ground: Spikes), worms: [{}], output: (sample_every: 0.1))",
+        list.join(",")
+    );
+    Scene::parse(&text, Path::new("herd.ron")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn a_herd_runs_in_groups_and_reports_as_one_world() {
+    let worms = 3 * WORMS_PER_SIMULATION + 4;
+    let mut split = run_headless(herd(worms, false), |_, _| {}).expect("no blow-up");
+    let mut whole = run_headless(herd(worms, true), |_, _| {}).expect("no blow-up");
+    assert_eq!(split.sessions.len(), 4, "groups of {WORMS_PER_SIMULATION}");
+    assert_eq!(whole.sessions.len(), 1, "one_world keeps one simulation");
+    let (a, b) = (split.report("herd"), whole.report("herd"));
+    assert_eq!(a.scene, "herd");
+    assert_eq!(a.steps, b.steps);
+    let names =
+        |r: &vermis::report::Report| r.worms.iter().map(|w| w.name.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&a), names(&b), "the scene's order");
+    // Worms never touch each other: a worm's world is the same physics
+    // alone or among the others; only the solver's batching of the
+    // independent islands may differ, at round-off.
+    for (a, b) in a.worms.iter().zip(&b.worms) {
+        let (va, vb) = (a.sim.mean_speed, b.sim.mean_speed);
+        assert!(
+            (va - vb).abs() <= 1e-12 * vb.abs().max(1.0),
+            "{}: {va} vs {vb}",
+            a.name
+        );
+        assert_eq!(a.theory.mean_speed, b.theory.mean_speed, "{}", a.name);
+    }
+    let (ra, rb) = (split.take_recorder(), whole.take_recorder());
+    assert_eq!(ra.names, rb.names);
+    assert_eq!(ra.times(), rb.times());
+    let header = |r: &vermis::report::Recorder| vermis::report::write::csv_header(r);
+    assert_eq!(
+        header(&ra),
+        header(&rb),
+        "trajectory.csv has the same columns"
+    );
+    for w in 0..worms {
+        let last = ra.len() - 1;
+        let (pa, pb) = (
+            ra.sample(last, w).positions(),
+            rb.sample(last, w).positions(),
+        );
+        for (x, y) in pa.iter().zip(pb) {
+            assert!((x - y).abs() < 1e-9, "worm {w}: {x} vs {y}");
+        }
+    }
+}
