@@ -37,9 +37,13 @@
 //! an obstacle on the ground. The ground admits every collision group;
 //! Vermis's hook turns only spike–ground contacts into ratchets.
 
+#[cfg(feature = "debug-draw")]
+pub mod debug;
 pub mod entities;
 pub mod headless;
 pub mod messages;
+#[cfg(feature = "assets")]
+pub mod scenes;
 
 use bevy::app::{
     FixedFirst, FixedLast, FixedMain, FixedPostUpdate, FixedPreUpdate, TaskPoolOptions,

@@ -1,47 +1,13 @@
-//! Scene files as Bevy assets, so the asset server's file watcher reloads
-//! them on every save (hot reload). A file that fails to parse or validate
-//! still loads, as its error: the app shows it and keeps the last good scene.
+//! The opened scene file, watched through the plugin's scene assets, so
+//! the asset server's file watcher reloads it on every save (hot reload).
+//! A file that fails to parse or validate still loads, as its error: the
+//! app shows it and keeps the last good scene.
 
-use bevy::asset::io::Reader;
-use bevy::asset::{AssetLoader, LoadContext};
 use bevy::prelude::*;
 
 use super::AppState;
 use super::controls::Restart;
-use crate::scene::Scene;
-
-/// A scene file: the validated scene, or the error that names file, line and field.
-#[derive(Asset, TypePath, Debug)]
-pub struct SceneFile(pub Result<Scene, String>);
-
-/// Parses `.ron` scene files with the same validation as the CLI.
-#[derive(Default, TypePath)]
-pub struct SceneLoader;
-
-impl AssetLoader for SceneLoader {
-    type Asset = SceneFile;
-    type Settings = ();
-    type Error = std::io::Error;
-
-    async fn load(
-        &self,
-        reader: &mut dyn Reader,
-        _: &(),
-        context: &mut LoadContext<'_>,
-    ) -> Result<SceneFile, Self::Error> {
-        let mut bytes = Vec::new();
-        reader.read_to_end(&mut bytes).await?;
-        let text = String::from_utf8_lossy(&bytes);
-        let path = context.path().path().to_path_buf();
-        Ok(SceneFile(
-            Scene::parse(&text, &path).map_err(|e| e.to_string()),
-        ))
-    }
-
-    fn extensions(&self) -> &[&str] {
-        &["ron"]
-    }
-}
+use crate::plugin::scenes::{SceneFile, VermisScenesPlugin};
 
 /// The scene file the app watches.
 #[derive(Resource)]
@@ -52,8 +18,7 @@ pub struct SceneAssetPlugin;
 
 impl Plugin for SceneAssetPlugin {
     fn build(&self, app: &mut App) {
-        app.init_asset::<SceneFile>()
-            .init_asset_loader::<SceneLoader>()
+        app.add_plugins(VermisScenesPlugin)
             .add_systems(Startup, watch_opened_scene)
             .add_systems(Update, apply_scene_file_changes);
     }
@@ -65,7 +30,7 @@ fn watch_opened_scene(mut commands: Commands, assets: Res<AssetServer>, state: R
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    commands.insert_resource(WatchedScene(assets.load(name)));
+    commands.insert_resource(WatchedScene(assets.load::<SceneFile>(name)));
 }
 
 /// A (re)loaded watched file restarts the run with its scene, unless it is

@@ -168,3 +168,58 @@ fn the_panel_and_the_ground_show_hillys_gear_and_brake_under_xvfb() {
     let climbing = screenshot("scenes/hilly_gear_shift_strong_spikes.ron", "20");
     assert_eq!((braking_text(&climbing), brake_ticks(&climbing)), (0, 0));
 }
+
+/// The windowed example of a user's own app (DefaultPlugins, the plugin,
+/// scene assets and the debug drawing) after 2.5 simulated seconds.
+fn debug_draw_screenshot() -> Picture {
+    let out = tempfile::tempdir().expect("temp dir");
+    let shot = out.path().join("debug_draw.png");
+    let runtime = tempfile::tempdir().expect("runtime dir");
+    // `cargo test` builds the examples beside the test binary's directory.
+    let exe = std::env::current_exe().expect("test binary");
+    let example = exe
+        .parent()
+        .and_then(Path::parent)
+        .expect("target directory")
+        .join("examples/debug_draw");
+    let result = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1280x720x24"])
+        .arg(&example)
+        .env("VERMIS_SCREENSHOT", &shot)
+        .env("BEVY_ASSET_ROOT", env!("CARGO_MANIFEST_DIR"))
+        .env("XDG_RUNTIME_DIR", runtime.path())
+        .env("WGPU_BACKEND", "vulkan")
+        .output()
+        .expect("xvfb-run and the debug_draw example");
+    let log = String::from_utf8_lossy(&result.stderr);
+    assert!(result.status.success(), "the example failed:\n{log}");
+    Picture::load(&shot)
+}
+
+#[test]
+fn the_debug_plugin_draws_modes_theory_and_terrain_in_a_users_window() {
+    let picture = debug_draw_screenshot();
+    let all = ((0, 1280), (0, 720));
+    // t = 2.5: four points rest (green), three slide (orange).
+    let green = picture.count(all.0, all.1, |[r, g, b]| g > 170 && r < 140 && b < 150);
+    let orange = picture.count(all.0, all.1, |[r, g, b]| {
+        r > 220 && (110..200).contains(&g) && b < 100
+    });
+    assert!(
+        green > 100 && orange > 80,
+        "resting {green} and sliding {orange} pixels"
+    );
+    // The terrain line runs across the whole window.
+    let terrain = |[r, g, b]: [u8; 3]| {
+        (120..175).contains(&r) && (110..165).contains(&g) && b < 130 && r > b + 20
+    };
+    let left = picture.count((0, 200), all.1, terrain);
+    let right = picture.count((1080, 1280), all.1, terrain);
+    assert!(
+        left > 100 && right > 100,
+        "terrain pixels {left} left, {right} right"
+    );
+    // The theory's ghost: a light grey line above the worm.
+    let ghost = picture.count(all.0, (0, 380), |[r, g, b]| r > 150 && g > 150 && b > 150);
+    assert!(ghost > 300, "ghost pixels {ghost}");
+}
