@@ -21,6 +21,7 @@ pub mod session;
 pub mod sweep;
 pub mod terrain;
 pub mod theory;
+pub mod time;
 
 /// The rapier build Vermis runs on (`rapier2d-f64`, f64 throughout): add
 /// your own bodies, colliders and joints with `vermis::rapier2d::prelude::*`

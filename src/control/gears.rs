@@ -7,8 +7,8 @@ use std::sync::Arc;
 
 use super::cycles::{Cycle, CycleLog};
 use super::hilly::Hilly;
-use super::schedule::GearSchedule;
 use crate::gait::ShiftingGait;
+use crate::time::GearSchedule;
 
 /// Γ(s): the load on a point at arc length s (constant loads plus the
 /// terrain's m g sin β(s)).

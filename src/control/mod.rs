@@ -5,7 +5,6 @@
 //!
 //! - [`hilly`]: HILLY's gear shift, brake and throttle (spec 02 §2.4–§2.5).
 //! - [`adaptive`]: λ-tracking with an adaptive gain, Adaptors 1–5 (spec 03 §3).
-//! - [`schedule`]: gear changes and worm data at given times.
 //! - [`cycles`]: the cycles a controller chose, and the book's forecast chain.
 //! - [`gears`]: one controller instance on one worm's gait in a run.
 
@@ -13,10 +12,8 @@ pub mod adaptive;
 pub mod cycles;
 pub mod gears;
 pub mod hilly;
-pub mod schedule;
 
 pub use adaptive::{AdaptiveGain, AdaptiveLaw, Adaptor, FeedbackSample, Tracking, error_norm};
 pub use cycles::{Cycle, CycleLog, forecast};
 pub use gears::{Decision, GearController, LoadAt, Rule};
 pub use hilly::{Choice, Hilly, HillyWorm, Tools};
-pub use schedule::{GearSchedule, Interpolate, Scheduled, SpikeFailure, SpikeFailures};

@@ -12,9 +12,9 @@ use std::sync::Arc;
 
 use super::Gait;
 use super::harmonic::Sine;
-use crate::control::Scheduled;
 use crate::theory::LinkProgram;
 use crate::theory::dynamic::{Actuators, ForceProgram};
+use crate::time::Scheduled;
 
 /// The drive of one worm.
 #[derive(Clone)]

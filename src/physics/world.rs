@@ -14,12 +14,13 @@ use super::worm::{
     LinkMotor, WormBodies, WormLayout, aim_links, build, build_ground, centre_height,
 };
 use crate::buffers::refill;
-use crate::control::{Scheduled, SpikeFailures, Tracking};
+use crate::control::Tracking;
 use crate::gait::{Drive, Gait};
 use crate::scene::Scene;
 use crate::terrain::{NO_SEGMENT, Place};
 use crate::theory::ground::{GroundLaw, Slip, slip_of};
 use crate::theory::{LinkProgram, LinkState};
+use crate::time::{Scheduled, SpikeFailures};
 
 /// Contact stiffness against the fixed ground: natural frequency (Hz) and
 /// damping ratio. Rapier's default (60 Hz, ζ = 10) lets a loaded spike creep

@@ -43,7 +43,7 @@ pub struct TrackSetup {
     /// A curved terrain's Γ(s) on top of `loads`.
     pub terrain: Option<crate::theory::kinematics::TerrainLoad>,
     /// Γ(t) − Γ(0) of a load Schedule, on top of `loads`.
-    pub load_change: crate::control::Scheduled,
+    pub load_change: crate::time::Scheduled,
 }
 
 impl TrackSetup {
@@ -80,7 +80,7 @@ impl TrackSetup {
             drag: model.drag,
             loads: model.loads.clone(),
             terrain: model.terrain.clone(),
-            load_change: crate::control::Scheduled::Constant(0.0),
+            load_change: crate::time::Scheduled::Constant(0.0),
             rest_length,
             period,
             settle,

@@ -5,9 +5,10 @@
 use std::sync::Arc;
 
 use super::{ControlSpec, Scene};
-use crate::control::{GearController, GearSchedule, Hilly, HillyWorm, Rule, Tools};
+use crate::control::{GearController, Hilly, HillyWorm, Rule, Tools};
 use crate::gait::{Gait, ShiftingGait};
 use crate::theory::thresholds::ConstructedGaitData;
+use crate::time::GearSchedule;
 
 /// The simulation's and the theory's controller of one worm.
 #[derive(Clone)]

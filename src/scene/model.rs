@@ -5,7 +5,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use super::schema::*;
-use crate::control::{AdaptiveLaw, Adaptor, Interpolate, Scheduled, SpikeFailure, SpikeFailures};
+use crate::control::{AdaptiveLaw, Adaptor};
 use crate::gait::{
     ConstructedGait, Drive as LinkDrive, Gait, HarmonicGait, MimicInput, Profile, Sine, SineForces,
     Soliton, Wave,
@@ -18,6 +18,7 @@ use crate::theory::kinematic_ground::KinematicGroundTheory;
 use crate::theory::kinematics::TerrainLoad;
 use crate::theory::thresholds::{Bump, ConstructedGaitData};
 use crate::theory::{CentralEquation, LinkProgram, WormModel, WormTheory};
+use crate::time::{Interpolate, Scheduled, SpikeFailure, SpikeFailures};
 
 impl Value {
     /// The datum as a function of time.

@@ -20,7 +20,8 @@ use super::ground::{GroundMap, Slip, slip_of};
 use super::kinematics::TerrainLoad;
 use super::substeps::{FineClock, FineStepper};
 use crate::buffers::refill;
-use crate::control::{AdaptiveLaw, Scheduled, SpikeFailures, Tracking};
+use crate::control::{AdaptiveLaw, Tracking};
+use crate::time::{Scheduled, SpikeFailures};
 
 /// Sub-steps per drive period: the scheme is first order in its step.
 const SUBSTEPS_PER_PERIOD: f64 = 1e5;

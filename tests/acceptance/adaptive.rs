@@ -10,11 +10,12 @@ use std::path::Path;
 use std::sync::OnceLock;
 
 use rayon::prelude::*;
-use vermis::control::{AdaptiveGain, AdaptiveLaw, Adaptor, Scheduled, error_norm};
+use vermis::control::{AdaptiveGain, AdaptiveLaw, Adaptor, error_norm};
 use vermis::report::WormReport;
 use vermis::report::recorder::FeedbackView;
 use vermis::scene::Scene;
 use vermis::session::Session;
+use vermis::time::Scheduled;
 
 use crate::support::{assert_abs, assert_rel};
 

@@ -8,13 +8,13 @@ use std::sync::Arc;
 
 use crate::physics::{run, scene};
 use crate::support::assert_rel;
-use vermis::control::Scheduled;
 use vermis::gait::{Sine, SineForces};
 use vermis::report::Report;
 use vermis::session::Session;
 use vermis::theory::dynamic::{ActuatorInput, Actuators, DynamicModel, DynamicTheory};
 use vermis::theory::ground::{GroundLaw, GroundMap};
 use vermis::theory::substeps::FineStepper;
+use vermis::time::Scheduled;
 
 /// Γ0 = m a l0 Ω²/2 of the inch-worm gait with a = 0.25, Ω = π (spec 02 §3.4).
 const INCHWORM_GAMMA0: f64 = PI * PI / 8.0;
