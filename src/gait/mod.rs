@@ -24,6 +24,7 @@ pub use harmonic::{HarmonicGait, Sine};
 pub use shifting::ShiftingGait;
 pub use soliton::{Profile, Soliton};
 
+use crate::theory::continuum::StrainField;
 use crate::theory::{LinkProgram, LinkState};
 
 /// Any gait the scene can name.
@@ -71,7 +72,7 @@ impl Gait {
                 .iter()
                 .map(|l| l.amplitude.abs())
                 .fold(0.0, f64::max),
-            Gait::Soliton(s) => s.amplitude.abs() * s.phase_speed() * s.run_time(),
+            Gait::Soliton(s) => s.speed_scale() * s.run_time(),
             Gait::Shifting(g) => g.base().amplitude * g.base().rest_length,
         }
     }

@@ -10,6 +10,7 @@
 //! cell of 1/8.
 
 use super::Wave;
+use crate::theory::continuum::StrainField;
 use crate::theory::{LinkProgram, LinkState};
 use std::f64::consts::PI;
 
@@ -149,34 +150,6 @@ impl Soliton {
         self.wave_number * d - c.phase
     }
 
-    /// The material points where some component of the strain starts, ends
-    /// or crests at time `t`, inside the body, and how many components
-    /// overlap the body. Between landmarks each component is monotone.
-    pub fn landmarks(&self, t: f64) -> (Vec<f64>, usize) {
-        let l0 = self.body_length();
-        let mut points = Vec::new();
-        let mut active = 0;
-        for c in self.components(t) {
-            let (u_head, u_tail) = (self.argument(&c, 0.0), self.argument(&c, l0));
-            if u_head.min(u_tail) < 0.0 && u_head.max(u_tail) > -WIDTH {
-                active += 1;
-            }
-            for u in [0.0, self.profile.crest(), -WIDTH] {
-                // Invert u = κ d(ξ) − φ.
-                let d = (u + c.phase) / self.wave_number;
-                let xi = match c.direction {
-                    Wave::HeadToTail => d,
-                    Wave::TailToHead => l0 - d,
-                };
-                if xi > 0.0 && xi < l0 {
-                    points.push(xi);
-                }
-            }
-        }
-        points.sort_by(f64::total_cmp);
-        (points, active)
-    }
-
     /// ε(ξ, t).
     pub fn strain(&self, xi: f64, t: f64) -> f64 {
         self.components(t)
@@ -208,18 +181,6 @@ impl Soliton {
             Wave::TailToHead => -1.0,
         };
         orientation * c.sign * self.amplitude / self.wave_number
-    }
-
-    /// s_t(ξ, t) = ∫_0^ξ ε_t dη: how fast material point ξ falls behind the
-    /// head (spec 02 §1.5), exact. The rate part of the primitive alone, for
-    /// the continuum theory, which needs nothing else and many of them.
-    pub fn lag_rate(&self, xi: f64, t: f64) -> f64 {
-        let rate = |x: f64| -> f64 {
-            self.components(t)
-                .map(|c| -self.scale(&c) * self.omega * self.profile.value(self.argument(&c, x)).0)
-                .sum()
-        };
-        rate(xi) - rate(0.0)
     }
 
     /// ∫_a^b (1 + ε) dξ and its first two time derivatives: the current length
@@ -264,6 +225,58 @@ fn difference(length: f64, from: LinkState, to: LinkState) -> LinkState {
         length: length + to.length - from.length,
         rate: to.rate - from.rate,
         accel: to.accel - from.accel,
+    }
+}
+
+/// The continuum theory's view of the wave (spec 02 §1.5–§1.7): the field
+/// alone, without the cells.
+impl StrainField for Soliton {
+    fn body_length(&self) -> f64 {
+        Soliton::body_length(self)
+    }
+
+    fn run_time(&self) -> f64 {
+        Soliton::run_time(self)
+    }
+
+    fn speed_scale(&self) -> f64 {
+        self.amplitude.abs() * self.phase_speed()
+    }
+
+    /// The rate part of the primitive alone: the continuum theory needs
+    /// nothing else, and many of them.
+    fn lag_rate(&self, xi: f64, t: f64) -> f64 {
+        let rate = |x: f64| -> f64 {
+            self.components(t)
+                .map(|c| -self.scale(&c) * self.omega * self.profile.value(self.argument(&c, x)).0)
+                .sum()
+        };
+        rate(xi) - rate(0.0)
+    }
+
+    fn landmarks(&self, t: f64) -> (Vec<f64>, usize) {
+        let l0 = self.body_length();
+        let mut points = Vec::new();
+        let mut active = 0;
+        for c in self.components(t) {
+            let (u_head, u_tail) = (self.argument(&c, 0.0), self.argument(&c, l0));
+            if u_head.min(u_tail) < 0.0 && u_head.max(u_tail) > -WIDTH {
+                active += 1;
+            }
+            for u in [0.0, self.profile.crest(), -WIDTH] {
+                // Invert u = κ d(ξ) − φ.
+                let d = (u + c.phase) / self.wave_number;
+                let xi = match c.direction {
+                    Wave::HeadToTail => d,
+                    Wave::TailToHead => l0 - d,
+                };
+                if xi > 0.0 && xi < l0 {
+                    points.push(xi);
+                }
+            }
+        }
+        points.sort_by(f64::total_cmp);
+        (points, active)
     }
 }
 

@@ -10,9 +10,35 @@
 //!
 //! This works on the strain field itself, with no link program and no
 //! mass points: the discrete theory and the simulation of the same worm are
-//! checked against it, and converge to it as cells are added.
+//! checked against it, and converge to it as cells are added. It reads the
+//! field through [`StrainField`], which the gait layer's strain-wave gaits
+//! implement, so the theory names no gait (DESIGN.md "Layers").
 
-use crate::gait::Soliton;
+/// What the continuum theory reads of a strain wave ε(ξ, t) (spec 02
+/// §1.5), as [`LinkProgram`](super::LinkProgram) is what the discrete
+/// theory reads of a gait: the lag rate s_{,t} at any material point and
+/// where it may have its extrema.
+pub trait StrainField {
+    /// Reference body length l0.
+    fn body_length(&self) -> f64;
+
+    /// One run T: the wave enters, crosses (and with a reflection comes
+    /// back) and leaves; the body is relaxed again at its end.
+    fn run_time(&self) -> f64;
+
+    /// |ε̂| c, the crest's strain times the phase speed: the scale of the
+    /// speeds the wave causes, to which the mean speed's integral is held.
+    fn speed_scale(&self) -> f64;
+
+    /// s_{,t}(ξ, t) = ∫_0^ξ ε_{,t} dη: how fast material point ξ falls
+    /// behind the head (spec 02 §1.5), exact.
+    fn lag_rate(&self, xi: f64, t: f64) -> f64;
+
+    /// The material points inside the body where some component of the
+    /// strain starts, ends or crests at time `t`, sorted, and how many
+    /// components overlap the body. Between them each component is monotone.
+    fn landmarks(&self, t: f64) -> (Vec<f64>, usize);
+}
 
 /// Where the spikes are.
 #[derive(Clone, Debug, PartialEq)]
@@ -60,13 +86,13 @@ const OVERLAP_GRID: usize = 2048;
 
 /// The continuum theory of one wave on one spike set.
 pub struct Continuum<'a> {
-    wave: &'a Soliton,
+    wave: &'a dyn StrainField,
     spikes: SpikeSet,
 }
 
 impl<'a> Continuum<'a> {
     /// The theory of `wave` on the spike set `spikes`.
-    pub fn new(wave: &'a Soliton, spikes: SpikeSet) -> Self {
+    pub fn new(wave: &'a dyn StrainField, spikes: SpikeSet) -> Self {
         Self { wave, spikes }
     }
 
@@ -144,7 +170,7 @@ impl<'a> Continuum<'a> {
     /// body is relaxed again when the run ends.
     pub fn mean_speed(&self) -> f64 {
         let run = self.wave.run_time();
-        let scale = self.wave.amplitude.abs() * self.wave.phase_speed() * run;
+        let scale = self.wave.speed_scale() * run;
         adaptive_simpson(&|t| self.head_speed(t), 0.0, run, MEAN_TOLERANCE * scale) / run
     }
 
