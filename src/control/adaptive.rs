@@ -12,11 +12,12 @@
 //! two samples is located by linear interpolation and t_e is that instant.
 //! The simulation observes once per step of dt, the reference once per
 //! sub-step: the same law on two feedbacks, as DESIGN.md's `control` layer
-//! asks.
+//! asks. The reference integrator reads the loop through the theory's
+//! [`ClosedLoop`], which [`Tracking`] implements.
 
 use std::sync::Arc;
 
-use crate::theory::{LinkProgram, LinkState};
+use crate::theory::{ClosedLoop, LinkProgram, LinkState};
 
 /// The five adaptors of spec 03 §3, (4.7) and (4.9)–(4.12).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -245,10 +246,17 @@ impl Tracking {
         }
     }
 
+    /// The gain and its memory.
+    pub fn adaptive_gain(&self) -> &AdaptiveGain {
+        &self.gain
+    }
+}
+
+impl ClosedLoop for Tracking {
     /// Reads the points' positions and velocities (head first) at `t`: the
     /// links' e = l − L(t) and ė = l̇ − L̇(t), k integrated up to `t`, and
     /// u = k (e + κ ė).
-    pub fn observe(&mut self, t: f64, positions: &[f64], velocities: &[f64]) {
+    fn observe(&mut self, t: f64, positions: &[f64], velocities: &[f64]) {
         self.reference.links(t, &mut self.program);
         for (j, wanted) in self.program.iter().enumerate() {
             self.errors[j] = positions[j] - positions[j + 1] - wanted.length;
@@ -261,47 +269,20 @@ impl Tracking {
 
     /// Tracks `reference` from now on (a gear schedule changed the gait at
     /// a cycle end, where the two agree).
-    pub fn set_reference(&mut self, reference: Arc<dyn LinkProgram>) {
+    fn set_reference(&mut self, reference: Arc<dyn LinkProgram>) {
         self.reference = reference;
     }
 
-    /// u_j of the last observation, link 1 first.
-    pub fn inputs(&self) -> &[f64] {
+    fn inputs(&self) -> &[f64] {
         &self.inputs
     }
 
-    /// e_j of the last observation.
-    pub fn errors(&self) -> &[f64] {
+    /// e_j = l_j − L_j(t) of the last observation.
+    fn errors(&self) -> &[f64] {
         &self.errors
     }
 
-    /// The gain and its memory.
-    pub fn gain(&self) -> &AdaptiveGain {
-        &self.gain
+    fn gain(&self) -> f64 {
+        self.gain.gain()
     }
-
-    /// What the loop shows: k, e_j and u_j of the last observation.
-    pub fn sample(&self) -> FeedbackSample {
-        let mut sample = FeedbackSample::default();
-        self.sample_into(&mut sample);
-        sample
-    }
-
-    /// [`Self::sample`] into `sample`, keeping its buffers.
-    pub fn sample_into(&self, sample: &mut FeedbackSample) {
-        sample.gain = self.gain.gain();
-        sample.errors.clone_from(&self.errors);
-        sample.inputs.clone_from(&self.inputs);
-    }
-}
-
-/// A tracking loop's state at one instant, for the outputs.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct FeedbackSample {
-    /// k.
-    pub gain: f64,
-    /// e_j = l_j − L_j(t), link 1 first.
-    pub errors: Vec<f64>,
-    /// u_j = k (e_j + κ ė_j).
-    pub inputs: Vec<f64>,
 }

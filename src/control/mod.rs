@@ -13,7 +13,7 @@ pub mod cycles;
 pub mod gears;
 pub mod hilly;
 
-pub use adaptive::{AdaptiveGain, AdaptiveLaw, Adaptor, FeedbackSample, Tracking, error_norm};
+pub use adaptive::{AdaptiveGain, AdaptiveLaw, Adaptor, Tracking, error_norm};
 pub use cycles::{Cycle, CycleLog, forecast};
 pub use gears::{Decision, GearController, LoadAt, Rule};
 pub use hilly::{Choice, Hilly, HillyWorm, Tools};

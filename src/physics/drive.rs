@@ -179,7 +179,8 @@ pub fn drive_actuators(
     let damping = actuators.damping.mean_over(from, to);
     let l0 = actuators.rest_length;
     let (k, kappa) = feedback.as_ref().map_or((0.0, 0.0), |f| {
-        (f.tracking.gain().gain(), f.tracking.gain().law().kappa)
+        let gain = f.tracking.adaptive_gain();
+        (gain.gain(), gain.law().kappa)
     });
     for (j, &handle) in worm.links.iter().enumerate() {
         // Link by link: no per-step buffer on the physics' hot path.
@@ -221,7 +222,7 @@ pub fn input_forces(actuators: &Actuators, links: usize, t: f64, forces: &mut Ve
     forces.clear();
     match &actuators.input {
         ActuatorInput::Open(program) => forces.extend((0..links).map(|j| program.force(j, t))),
-        ActuatorInput::Adaptive { .. } => forces.resize(links, 0.0),
+        ActuatorInput::Closed => forces.resize(links, 0.0),
     }
 }
 

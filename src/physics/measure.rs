@@ -28,7 +28,7 @@ pub struct WormMeasurement {
     /// spike of finite strength giving way).
     pub sliding_back: Vec<bool>,
     /// The λ-tracking loop's gain, errors and inputs, under an adaptive input.
-    pub feedback: Option<crate::control::FeedbackSample>,
+    pub feedback: Option<crate::theory::FeedbackSample>,
 }
 
 impl WormMeasurement {

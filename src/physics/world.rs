@@ -19,7 +19,7 @@ use crate::gait::{Drive, Gait};
 use crate::scene::Scene;
 use crate::terrain::{NO_SEGMENT, Place};
 use crate::theory::ground::{GroundLaw, Slip, slip_of};
-use crate::theory::{LinkProgram, LinkState};
+use crate::theory::{ClosedLoop, LinkProgram, LinkState};
 use crate::time::{Scheduled, SpikeFailures};
 
 /// Contact stiffness against the fixed ground: natural frequency (Hz) and
@@ -181,7 +181,7 @@ impl PhysicsWorld {
                 let drive = spec.drive(&gait, &model);
                 let links = match &drive {
                     Drive::Kinematic => LinkMotor::Velocity,
-                    Drive::Actuated(a) if !a.is_visco_elastic() && !a.input.is_adaptive() => {
+                    Drive::Actuated(a) if !a.is_visco_elastic() && !a.input.is_closed_loop() => {
                         LinkMotor::Free
                     }
                     Drive::Actuated(a) => LinkMotor::Spring {
@@ -190,10 +190,7 @@ impl PhysicsWorld {
                         rest_length: a.rest_length,
                     },
                 };
-                let tracking = match &drive {
-                    Drive::Actuated(a) => a.input.tracking(),
-                    Drive::Kinematic => None,
-                };
+                let tracking = spec.tracking(&gait);
                 let kinematic = drive.is_kinematic();
                 let layout = WormLayout {
                     mass: spec.mass,
@@ -593,7 +590,7 @@ impl PhysicsWorld {
         // free points (drive I) are exempt: spec 01 V13 lets the points pass
         // each other ("collisions between points must be disabled").
         let actuator = matches!(&worm.drive,
-            Drive::Actuated(a) if a.is_visco_elastic() || a.input.is_adaptive());
+            Drive::Actuated(a) if a.is_visco_elastic() || a.input.is_closed_loop());
         if actuator && let Some((j, l)) = m.lengths().enumerate().find(|(_, l)| *l <= 0.0) {
             return fail(format!("link {} collapsed to length {l:.4} ≤ 0", j + 1));
         }

@@ -141,10 +141,10 @@ impl TrackedLoops {
             };
             self.sim.add(&state, mimic);
         }
-        if let Some(theirs) = theory.tracking() {
+        if let Some(theirs) = theory.closed_loop() {
             let state = LoopState {
                 t,
-                gain: theirs.gain().gain(),
+                gain: theirs.gain(),
                 errors: theirs.errors(),
                 inputs: theirs.inputs(),
             };

@@ -7,9 +7,9 @@
 //! per sample, and a run that keeps only its summary
 //! ([`Recording::Summary`]) keeps no samples at all.
 
-use crate::control::FeedbackSample;
 use crate::physics::WormMeasurement;
 use crate::scene::Recording;
+use crate::theory::FeedbackSample;
 use crate::theory::WormTheory;
 
 /// What the terrain adds to `trajectory.csv` (DESIGN.md): nothing on
@@ -92,12 +92,12 @@ impl Trace {
         if let Some(f) = &m.feedback {
             push_loop(v, f.gain, &f.errors, &f.inputs);
         }
-        if let Some(tracking) = theory.tracking() {
+        if let Some(closed_loop) = theory.closed_loop() {
             push_loop(
                 v,
-                tracking.gain().gain(),
-                tracking.errors(),
-                tracking.inputs(),
+                closed_loop.gain(),
+                closed_loop.errors(),
+                closed_loop.inputs(),
             );
         }
     }

@@ -5,7 +5,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use super::schema::*;
-use crate::control::{AdaptiveLaw, Adaptor};
+use crate::control::{AdaptiveLaw, Adaptor, Tracking};
 use crate::gait::{
     ConstructedGait, Drive as LinkDrive, Gait, HarmonicGait, MimicInput, Profile, Sine, SineForces,
     Soliton, Wave,
@@ -17,7 +17,7 @@ use crate::theory::ground::{Coulomb, GroundLaw as PointLaw, GroundMap, Patch, Vi
 use crate::theory::kinematic_ground::KinematicGroundTheory;
 use crate::theory::kinematics::TerrainLoad;
 use crate::theory::thresholds::{Bump, ConstructedGaitData};
-use crate::theory::{CentralEquation, LinkProgram, WormModel, WormTheory};
+use crate::theory::{CentralEquation, ClosedLoop, LinkProgram, WormModel, WormTheory};
 use crate::time::{Interpolate, Scheduled, SpikeFailure, SpikeFailures};
 
 impl Value {
@@ -393,6 +393,14 @@ impl WormSpec {
         }
     }
 
+    /// A fresh λ-tracking loop on `gait`, under an `Adaptive` input (spec
+    /// 03 §3): the simulation and the reference integrator each run their
+    /// own, on their own state.
+    pub fn tracking(&self, gait: &Arc<Gait>) -> Option<Tracking> {
+        self.adaptive_law()
+            .map(|law| Tracking::new(law, gait.clone()))
+    }
+
     /// The link drive, with the gait it mimics or tracks where it has one
     /// and the worm's Γ* (slope included) for the mimicking input.
     pub fn drive(&self, gait: &Arc<Gait>, model: &WormModel) -> LinkDrive {
@@ -411,10 +419,7 @@ impl WormSpec {
                 let mimic = self.mimic_input(gait, model, stiffness, damping);
                 let (stiffness, damping) = (stiffness.scheduled(), damping.scheduled());
                 let input = match (input.adaptive_law(), input) {
-                    (Some(law), _) => ActuatorInput::Adaptive {
-                        law,
-                        reference: gait.clone(),
-                    },
+                    (Some(_), _) => ActuatorInput::Closed,
                     (None, Input::Links(links)) => {
                         ActuatorInput::Open(Arc::new(sine_forces(links)))
                     }
@@ -613,6 +618,8 @@ impl Scene {
                 model,
                 spec.initial_positions(gait),
                 gait.period(),
+                spec.tracking(gait)
+                    .map(|tracking| Box::new(tracking) as Box<dyn ClosedLoop>),
             )),
             None => {
                 let model = spec.model(&self.physics, &self.terrain);

@@ -16,11 +16,11 @@
 use std::sync::Arc;
 
 use super::LinkProgram;
+use super::closed_loop::ClosedLoop;
 use super::ground::{GroundMap, Slip, slip_of};
 use super::kinematics::TerrainLoad;
 use super::substeps::{FineClock, FineStepper};
 use crate::buffers::refill;
-use crate::control::{AdaptiveLaw, Tracking};
 use crate::time::{Scheduled, SpikeFailures};
 
 /// Sub-steps per drive period: the scheme is first order in its step.
@@ -52,30 +52,17 @@ pub struct Actuators {
 pub enum ActuatorInput {
     /// Prescribed in time.
     Open(Arc<dyn ForceProgram>),
-    /// λ-tracking of `reference` (spec 03 §3): each side of the comparison
-    /// runs its own [`Tracking`] loop with `law`.
-    Adaptive {
-        /// The controller's data.
-        law: AdaptiveLaw,
-        /// The gait the links must follow.
-        reference: Arc<dyn LinkProgram>,
-    },
+    /// Set by a closed loop on the worm's own state (λ-tracking, spec 03
+    /// §3): each side of the comparison runs its own instance, the
+    /// reference integrator the [`ClosedLoop`] it is given at
+    /// [`DynamicTheory::new`].
+    Closed,
 }
 
 impl ActuatorInput {
     /// Whether a controller sets u (λ-tracking).
-    pub fn is_adaptive(&self) -> bool {
-        matches!(self, ActuatorInput::Adaptive { .. })
-    }
-
-    /// A fresh tracking loop, for an adaptive input.
-    pub fn tracking(&self) -> Option<Tracking> {
-        match self {
-            ActuatorInput::Open(_) => None,
-            ActuatorInput::Adaptive { law, reference } => {
-                Some(Tracking::new(*law, Arc::clone(reference)))
-            }
-        }
+    pub fn is_closed_loop(&self) -> bool {
+        matches!(self, ActuatorInput::Closed)
     }
 }
 
@@ -179,15 +166,24 @@ pub struct DynamicTheory {
     before: Vec<f64>,
     /// The state's time (the clock's only moves by whole advances).
     now: f64,
-    /// Boxed: most dynamic worms have none, and it would double the theory's size.
-    tracking: Option<Box<Tracking>>,
+    /// The loop that sets u under a closed-loop input (a trait object: the
+    /// controller lives in a layer above this one).
+    closed_loop: Option<Box<dyn ClosedLoop>>,
 }
 
 impl DynamicTheory {
-    /// Starts at t = 0 at rest at `positions`, with sub-steps of at most T/10⁵.
-    pub fn new(model: DynamicModel, positions: Vec<f64>, period: f64) -> Self {
+    /// Starts at t = 0 at rest at `positions`, with sub-steps of at most
+    /// T/10⁵. `closed_loop`, when given, sets u from the state it observes
+    /// from t = 0 on: for an [`ActuatorInput::Closed`] input, a fresh
+    /// instance of the theory's own, which the scene's factory makes (a
+    /// closed input without one has u = 0).
+    pub fn new(
+        model: DynamicModel,
+        positions: Vec<f64>,
+        period: f64,
+        closed_loop: Option<Box<dyn ClosedLoop>>,
+    ) -> Self {
         let n = positions.len();
-        let tracking = model.actuators.input.tracking().map(Box::new);
         let mut theory = Self {
             model,
             v: vec![0.0; n],
@@ -199,43 +195,43 @@ impl DynamicTheory {
             inputs: vec![0.0; n - 1],
             before: Vec::with_capacity(n),
             now: 0.0,
-            tracking,
+            closed_loop,
         };
         theory.observe(0.0);
         theory
     }
 
-    /// The tracking loop reads the links at `t`, the state's time.
+    /// The closed loop reads the points at `t`, the state's time.
     fn observe(&mut self, t: f64) {
-        if let Some(tracking) = &mut self.tracking {
-            tracking.observe(t, &self.x, &self.v);
+        if let Some(closed_loop) = &mut self.closed_loop {
+            closed_loop.observe(t, &self.x, &self.v);
         }
     }
 
     /// u_j for the sub-step from `t`: prescribed at its midpoint, or the
-    /// tracking loop's feedback on the state at its start.
+    /// closed loop's feedback on the state at its start.
     fn set_inputs(&mut self, t: f64, h: f64) {
-        match (&self.model.actuators.input, &self.tracking) {
-            (_, Some(tracking)) => self.inputs.copy_from_slice(tracking.inputs()),
+        match (&self.model.actuators.input, &self.closed_loop) {
+            (_, Some(closed_loop)) => self.inputs.copy_from_slice(closed_loop.inputs()),
             (ActuatorInput::Open(program), None) => {
                 for (j, u) in self.inputs.iter_mut().enumerate() {
                     *u = program.force(j, t + 0.5 * h);
                 }
             }
-            (ActuatorInput::Adaptive { .. }, None) => self.inputs.fill(0.0),
+            (ActuatorInput::Closed, None) => self.inputs.fill(0.0),
         }
     }
 
-    /// The gait an adaptive input tracks from now on (a gear change).
+    /// The gait a closed-loop input tracks from now on (a gear change).
     pub fn set_reference(&mut self, reference: Arc<dyn LinkProgram>) {
-        if let Some(tracking) = &mut self.tracking {
-            tracking.set_reference(reference);
+        if let Some(closed_loop) = &mut self.closed_loop {
+            closed_loop.set_reference(reference);
         }
     }
 
-    /// The λ-tracking loop, under an adaptive input.
-    pub fn tracking(&self) -> Option<&Tracking> {
-        self.tracking.as_deref()
+    /// The loop that sets u, under a closed-loop input.
+    pub fn closed_loop(&self) -> Option<&dyn ClosedLoop> {
+        self.closed_loop.as_deref()
     }
 
     /// x_i, head first.

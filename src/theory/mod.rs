@@ -19,6 +19,8 @@
 //!   block of Example 3.1 (C8) and the stick-slip oscillator (C9).
 //! - [`dynamic`]: worms under dynamic drives (spec 01 §5–§6): prescribed
 //!   forces and visco-elastic actuators, by exact non-smooth time stepping.
+//! - [`closed_loop`]: what the reference integrator needs of a controller
+//!   that sets its inputs (λ-tracking, spec 03 §3), which `control` provides.
 //! - [`kinematic_ground`]: kinematic drive on any ground (finite spikes,
 //!   Coulomb, viscous, patches): one degree of freedom, solved exactly per step.
 //! - [`stoky`]: the viscous worm's normalised ODE (3.20) and asymptotic
@@ -32,6 +34,7 @@
 //! forward motion. Links are indexed 0..n in code: `links[j - 1]` is link j.
 
 pub mod central;
+pub mod closed_loop;
 pub mod continuum;
 pub mod coulomb_block;
 pub mod dynamic;
@@ -45,6 +48,7 @@ pub mod thresholds;
 pub mod worm_theory;
 
 pub use central::{CentralEquation, TheoryState};
+pub use closed_loop::{ClosedLoop, FeedbackSample};
 pub use kinematics::{KinematicState, WormModel};
 pub use program::{LinkProgram, LinkState};
 pub use worm_theory::WormTheory;

@@ -5,6 +5,7 @@
 //! compare the simulation with this, one step at a time.
 
 use super::central::CentralEquation;
+use super::closed_loop::{ClosedLoop, FeedbackSample};
 use super::dynamic::{DynamicTheory, Work};
 use super::kinematic_ground::KinematicGroundTheory;
 use super::substeps::{FineClock, FineStepper};
@@ -172,17 +173,17 @@ impl WormTheory {
         }
     }
 
-    /// The reference's λ-tracking loop, under an adaptive input.
-    pub fn tracking(&self) -> Option<&crate::control::Tracking> {
+    /// The reference's closed loop (λ-tracking), under a closed-loop input.
+    pub fn closed_loop(&self) -> Option<&dyn ClosedLoop> {
         match self {
-            WormTheory::Dynamic(d) => d.tracking(),
+            WormTheory::Dynamic(d) => d.closed_loop(),
             WormTheory::Kinematic(_) | WormTheory::Ground(_) => None,
         }
     }
 
-    /// k, e_j and u_j of the reference's λ-tracking loop, under an adaptive input.
-    pub fn feedback(&self) -> Option<crate::control::FeedbackSample> {
-        self.tracking().map(crate::control::Tracking::sample)
+    /// k, e_j and u_j of the reference's closed loop, under a closed-loop input.
+    pub fn feedback(&self) -> Option<FeedbackSample> {
+        self.closed_loop().map(ClosedLoop::sample)
     }
 
     /// The resting set.

@@ -85,7 +85,7 @@ fn the_reference_integrator_reproduces_the_v13_closed_forms() {
             input: ActuatorInput::Open(Arc::new(SineForces(vec![sine(20.0), sine(-60.0)]))),
         },
     };
-    let mut theory = DynamicTheory::new(model, vec![0.0, -1.0, -2.0], 0.5);
+    let mut theory = DynamicTheory::new(model, vec![0.0, -1.0, -2.0], 0.5, None);
     theory.advance(0.5);
     let start = theory.positions().to_vec();
     theory.advance(4.0);
