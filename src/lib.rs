@@ -2,8 +2,12 @@
 //! checked against the analytic theory of worm locomotion (Steigenberger &
 //! Behn, *Worm-like Locomotion Systems*, 2012; see the repository's spec).
 //!
-//! Layers, each depending only on those above it:
-//! [`theory`] → [`gait`] → [`scene`] → [`physics`] → [`plugin`] → [`report`].
+//! Layers (DESIGN.md "Layers"), each depending only on those before it:
+//! [`time`], [`terrain`] → [`theory`] → [`gait`] → [`control`] → [`scene`]
+//! → [`physics`] → [`report`] → [`session`] → [`plugin`], [`sweep`] → the
+//! `app` (feature `gui`) and the `vermis` command. The layers up to
+//! [`control`] are plain f64 and never see Bevy or rapier; [`buffers`] is a
+//! helper any layer may use.
 
 // Every public item is documented; an undocumented one fails the build.
 #![deny(missing_docs)]

@@ -1,7 +1,11 @@
 //! Controllers that close a loop (DESIGN.md layer `control`): they read a
 //! worm's state and choose what its drive does next, the next cycle's gait
-//! (gear shift) or the links' input forces (λ-tracking). The simulation and the theory each run their own instance on
-//! their own state, so the comparison stays honest.
+//! (gear shift) or the links' input forces (λ-tracking). The simulation and
+//! the theory each run their own instance on their own state, so the
+//! comparison stays honest. This layer sits above `theory` and `gait` and
+//! reads both; the theory's reference integrator drives a λ-tracking loop
+//! through its own `ClosedLoop` trait, which [`Tracking`] implements, and
+//! the schedules controllers read are plain functions of time in `time`.
 //!
 //! - [`hilly`]: HILLY's gear shift, brake and throttle (spec 02 §2.4–§2.5).
 //! - [`adaptive`]: λ-tracking with an adaptive gain, Adaptors 1–5 (spec 03 §3).
