@@ -8,13 +8,13 @@ use std::sync::Arc;
 
 use crate::physics::{run, scene};
 use crate::support::assert_rel;
-use vermis::control::Scheduled;
 use vermis::gait::{Sine, SineForces};
 use vermis::report::Report;
 use vermis::session::Session;
 use vermis::theory::dynamic::{ActuatorInput, Actuators, DynamicModel, DynamicTheory};
 use vermis::theory::ground::{GroundLaw, GroundMap};
 use vermis::theory::substeps::FineStepper;
+use vermis::time::Scheduled;
 
 /// Γ0 = m a l0 Ω²/2 of the inch-worm gait with a = 0.25, Ω = π (spec 02 §3.4).
 const INCHWORM_GAMMA0: f64 = PI * PI / 8.0;
@@ -85,7 +85,7 @@ fn the_reference_integrator_reproduces_the_v13_closed_forms() {
             input: ActuatorInput::Open(Arc::new(SineForces(vec![sine(20.0), sine(-60.0)]))),
         },
     };
-    let mut theory = DynamicTheory::new(model, vec![0.0, -1.0, -2.0], 0.5);
+    let mut theory = DynamicTheory::new(model, vec![0.0, -1.0, -2.0], 0.5, None);
     theory.advance(0.5);
     let start = theory.positions().to_vec();
     theory.advance(4.0);
