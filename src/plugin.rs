@@ -71,6 +71,8 @@ pub struct Simulation {
     session: Session,
     /// The step the components were last written for.
     written: Option<u64>,
+    /// Whether the plugin gives it worm and point entities.
+    entities: bool,
 }
 
 impl Simulation {
@@ -79,7 +81,22 @@ impl Simulation {
         Self {
             session: Session::new(scene),
             written: None,
+            entities: true,
         }
+    }
+
+    /// The same simulation without worm and point entities: a headless run
+    /// that reads only the session (`vermis run` does) saves writing a
+    /// herd's points back every step. Only [`RunFinished`] and [`BlowUp`]
+    /// are sent for it.
+    pub fn without_entities(mut self) -> Self {
+        self.entities = false;
+        self
+    }
+
+    /// Whether the plugin gives it worm and point entities.
+    pub fn has_entities(&self) -> bool {
+        self.entities
     }
 
     /// The engine underneath: world, theory, recorder.

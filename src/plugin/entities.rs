@@ -221,6 +221,9 @@ pub(crate) fn spawn_worms(
     };
     let session = sim.session();
     warn_on_timestep_mismatch(session, &schedule, fixed.as_deref());
+    if !sim.has_entities() {
+        return;
+    }
     let mut theory = TheoryBuffers::default();
     for (w, spec) in session.scene.worms.iter().enumerate() {
         theory.fill(session, w);

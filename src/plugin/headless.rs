@@ -30,7 +30,7 @@ const STEPS_PER_UPDATE: u32 = 100;
 /// Worms per simulation of a herd: the plugin then balances many small
 /// simulations over the cores (groups of 10 ran 1000 worms fastest, against
 /// groups of 1 and 100).
-pub const WORMS_PER_SIMULATION: usize = 10;
+pub const WORMS_PER_SIMULATION: usize = crate::scene::limits::WORMS_PER_WORLD;
 
 /// A finished headless run.
 pub struct HeadlessRun {
@@ -61,7 +61,7 @@ impl HeadlessRun {
 /// The simulations a headless run of `scene` steps: the scene itself, or a
 /// herd's groups of [`WORMS_PER_SIMULATION`] worms.
 pub fn simulations_of(scene: Scene) -> Vec<Scene> {
-    if scene.physics.one_world || scene.worms.len() <= WORMS_PER_SIMULATION {
+    if crate::scene::limits::one_world(&scene) {
         return vec![scene];
     }
     let groups = scene.worms.chunks(WORMS_PER_SIMULATION);
@@ -143,7 +143,10 @@ pub fn run_headless(
 ) -> Result<HeadlessRun, PhysicsError> {
     let mut app = headless_app_with_dt(scene.physics.dt, STEPS_PER_UPDATE);
     let entities: Vec<Entity> = (simulations_of(scene).into_iter())
-        .map(|part| app.world_mut().spawn(Simulation::new(part)).id())
+        .map(|part| {
+            let simulation = Simulation::new(part).without_entities();
+            app.world_mut().spawn(simulation).id()
+        })
         .collect();
     let started = Instant::now();
     loop {

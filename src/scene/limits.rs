@@ -13,9 +13,23 @@ use super::validate::shown;
 /// spec 02 §1.4 need a few hundred.
 pub const MAX_POINTS_PER_WORM: usize = 1000;
 
-/// Points of all worms of a scene: every point is a rapier body with two
-/// colliders and up to three joints, and a column group in `trajectory.csv`.
+/// Points of all worms in one rapier world: every point is a rapier body
+/// with two colliders and up to three joints, and a column group in
+/// `trajectory.csv`.
 pub const MAX_POINTS_PER_SCENE: usize = 20_000;
+
+/// Worms per world of a herd: a scene of more worms runs as worlds of this
+/// many, stepped in parallel (unless `physics.one_world`).
+pub const WORMS_PER_WORLD: usize = 10;
+
+/// Points of all worms of a herd run as many worlds (10 000 worms of 7
+/// points take ~1 GB; see the README).
+pub const MAX_POINTS_PER_HERD: usize = 200_000;
+
+/// Whether `scene` runs as one rapier world (else as a herd's groups).
+pub fn one_world(scene: &Scene) -> bool {
+    scene.physics.one_world || scene.worms.len() <= WORMS_PER_WORLD
+}
 
 /// Fixed steps of one run: ~10 µs each for a 7-point worm, so this is about
 /// a quarter of an hour of wall time per worm.
@@ -71,11 +85,19 @@ pub fn check(scene: &Scene) -> Result<(), Issue> {
         }
         total += worm.points;
     }
-    if total > MAX_POINTS_PER_SCENE {
+    if one_world(scene) && total > MAX_POINTS_PER_SCENE {
         return Err(Issue::new(
             "worms",
             format!(
-                "at most {MAX_POINTS_PER_SCENE} points in all worms together (each is a rapier body), got {total}"
+                "at most {MAX_POINTS_PER_SCENE} points in all worms of one world together (each is a rapier body), got {total}"
+            ),
+        ));
+    }
+    if total > MAX_POINTS_PER_HERD {
+        return Err(Issue::new(
+            "worms",
+            format!(
+                "at most {MAX_POINTS_PER_HERD} points in all worms of a herd together, got {total}"
             ),
         ));
     }

@@ -32,7 +32,7 @@ const SUBSTEPS_PER_GAIT_STEP: f64 = 500.0;
 
 /// Sub-steps per simulation step that a theory run beside a simulation
 /// needs at least (see [`CentralEquation::beside_steps_of`]).
-const SUBSTEPS_PER_SIMULATION_STEP: f64 = 30.0;
+const SUBSTEPS_PER_SIMULATION_STEP: f64 = 8.0;
 
 /// The theory's state at its current time.
 #[derive(Clone, Debug, PartialEq)]
@@ -105,13 +105,14 @@ impl CentralEquation {
     }
 
     /// The theory run beside a simulation of step `dt`: sub-steps of
-    /// 1/500 of the program's time scale, or of dt/30 where that is longer.
+    /// 1/500 of the program's time scale, or of dt/8 where that is longer.
     /// At dt = 1e-3 and the book's gaits the first rule holds (4 sub-steps
-    /// per step, as before); at dt = 1/60 the second (30 instead of 59).
-    /// Measured at dt = 1/60 over 10 periods, the mean speed moves by 1e-7
-    /// (Example 2.21, kinematic) and 2.5e-6 (its skidding load) relative,
-    /// far below the simulation's own error at that dt (1.2e-3, README
-    /// "Accuracy"), and the theory's share of a herd's step halves.
+    /// per step, as before); at dt = 1/60 the second (8 instead of 59).
+    /// Measured at dt = 1/60 over 20 periods of Example 2.21, the theory's
+    /// mean speed moves by 4.2e-6 (kinematic: 0.3000013 against the exact
+    /// 0.3) and 3.8e-5 (its skidding load) relative to sub-steps of dt/30,
+    /// both far below the simulation's own error at that dt (1.2e-3 and
+    /// 2.2e-2, README "Accuracy"); a herd's step costs ~15 % less.
     pub fn beside_steps_of(mut self, dt: f64) -> Self {
         self.max_substep = self.max_substep.max(dt / SUBSTEPS_PER_SIMULATION_STEP);
         self

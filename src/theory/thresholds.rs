@@ -159,10 +159,12 @@ pub fn scan_period(program: &dyn LinkProgram, worm: &WormModel) -> PeriodScan {
     let n = worm.points() as f64;
     let (mut lo, mut hi, mut strength, mut w0_sum) =
         (f64::INFINITY, f64::NEG_INFINITY, 0.0_f64, 0.0);
+    // One state's buffers for every sample.
+    let mut state = KinematicState::default();
     for k in 0..SCAN_SAMPLES {
         // Sample mid-cells so that no sample sits on a gait-step boundary.
         let t = start + period * (k as f64 + 0.5) / SCAN_SAMPLES as f64;
-        let state = KinematicState::at(program, &worm.spiked, t);
+        state.fill(program, &worm.spiked, t);
         let sigma = state.sigma(worm, 0.0);
         w0_sum += state.w0;
         lo = lo.min(sigma);

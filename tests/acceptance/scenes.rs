@@ -449,10 +449,10 @@ const MALFORMED: [(&str, usize, usize, &str, &str); 93] = [
     ),
     (
         "too_many_points_in_all",
-        4,
+        5,
         5,
         "worms",
-        "at most 20000 points in all worms",
+        "at most 20000 points in all worms of one world",
     ),
     (
         "too_many_samples",
