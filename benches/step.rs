@@ -30,7 +30,12 @@ use rapier2d::prelude::ActiveHooks;
 
 use vermis::physics::PhysicsWorld;
 use vermis::plugin::headless::headless_app;
-use vermis::scene::Scene;
+use vermis::scene::{Scene, ValidScene};
+
+/// A benchmark's scene, validated (it was changed in code).
+fn valid(scene: Scene) -> ValidScene {
+    scene.validated().unwrap_or_else(|issue| panic!("{issue}"))
+}
 use vermis::session::Session;
 
 /// `worms` constructed worms of `points` points (a = points/2 or 1), kinematic
@@ -51,7 +56,9 @@ fn scene_with_period(worms: usize, points: usize, dt: f64, period: f64) -> Scene
         list.join(","),
         duration / 1e3
     );
-    Scene::parse(&text, Path::new("bench.ron")).unwrap_or_else(|e| panic!("{e}"))
+    Scene::parse(&text, Path::new("bench.ron"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .into_scene()
 }
 
 /// [`scene_with_period`] with T = 1 (gait steps of T/N).
@@ -65,7 +72,7 @@ fn session(worms: usize, points: usize, dt: f64) -> Session {
 }
 
 fn warmed_up(scene: Scene) -> Session {
-    let mut session = Session::new(scene);
+    let mut session = Session::new(valid(scene));
     for _ in 0..100 {
         session.advance();
     }
@@ -156,7 +163,9 @@ fn ground_laws(c: &mut Criterion) {
 /// (and 100 copies of its worm), 100 fixed steps per measured update.
 fn real_time(c: &mut Criterion) {
     let mut group = c.benchmark_group("real_time_headless_bevy");
-    let shipped = Scene::load(Path::new("scenes/gait_n7_a4.ron")).unwrap_or_else(|e| panic!("{e}"));
+    let shipped = Scene::load(Path::new("scenes/gait_n7_a4.ron"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .into_scene();
     let mut herd = shipped.clone();
     herd.worms = (0..100)
         .map(|i| renamed_copy(&shipped.worms[0], i))
@@ -171,7 +180,7 @@ fn real_time(c: &mut Criterion) {
         // The real-time runs record as the shipped scene does; criterion's
         // few thousand updates stay far inside this duration.
         scene.duration = 1e6 * dt * STEPS as f64;
-        let mut app = headless_app(scene, STEPS);
+        let mut app = headless_app(valid(scene), STEPS);
         app.update();
         group.throughput(Throughput::Elements(STEPS as u64));
         group.bench_function(name, |b| b.iter(|| app.update()));
@@ -186,7 +195,9 @@ fn real_time(c: &mut Criterion) {
 /// steps and its per-frame schedules).
 fn plugin_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("plugin_step_n7_dt1e-3");
-    let shipped = Scene::load(Path::new("scenes/gait_n7_a4.ron")).unwrap_or_else(|e| panic!("{e}"));
+    let shipped = Scene::load(Path::new("scenes/gait_n7_a4.ron"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .into_scene();
     let mut scene = shipped.clone();
     scene.duration = 1e6 * 1e-3 * STEPS as f64;
     group.throughput(Throughput::Elements(STEPS as u64));
@@ -199,7 +210,7 @@ fn plugin_step(c: &mut Criterion) {
     empty.update();
     group.bench_function("empty_app", |b| b.iter(|| empty.update()));
     drop(empty);
-    let mut app = headless_app(scene, STEPS);
+    let mut app = headless_app(valid(scene), STEPS);
     app.update();
     group.bench_function("plugin", |b| b.iter(|| app.update()));
     group.finish();
@@ -255,7 +266,9 @@ fn earthworm(cells: usize) -> Scene {
         duration / 1e3,
         0.6 * m
     );
-    Scene::parse(&text, Path::new("bench.ron")).unwrap_or_else(|e| panic!("{e}"))
+    Scene::parse(&text, Path::new("bench.ron"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .into_scene()
 }
 
 fn soliton_cells(c: &mut Criterion) {
@@ -291,7 +304,9 @@ fn soliton_cells(c: &mut Criterion) {
 fn herd(c: &mut Criterion) {
     let mut group = c.benchmark_group("herd_dt1_60");
     group.sample_size(10);
-    let shipped = Scene::load(Path::new("scenes/gait_n7_a4.ron")).unwrap_or_else(|e| panic!("{e}"));
+    let shipped = Scene::load(Path::new("scenes/gait_n7_a4.ron"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .into_scene();
     let herd_of = |worms: usize| {
         let mut scene = shipped.clone();
         scene.physics.dt = 1.0 / 60.0;
@@ -321,7 +336,7 @@ fn herd(c: &mut Criterion) {
             let mut app = vermis::plugin::headless::headless_app_with_dt(1.0 / 60.0, 1);
             for _ in 0..simulations {
                 app.world_mut()
-                    .spawn(vermis::plugin::Simulation::new(herd_of(each)));
+                    .spawn(vermis::plugin::Simulation::new(valid(herd_of(each))));
             }
             app.update();
             app.update();
@@ -348,7 +363,9 @@ fn inchworm(input: &str) -> Scene {
             drive: ViscoElastic(stiffness: 9.869604401089358, damping: 6.283185307179586, input: {input}))])",
         duration / 1e3
     );
-    Scene::parse(&text, Path::new("bench.ron")).unwrap_or_else(|e| panic!("{e}"))
+    Scene::parse(&text, Path::new("bench.ron"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .into_scene()
 }
 
 /// What the λ-tracking controller adds to a step (issue 12's ≤ 10 %): the
@@ -398,8 +415,9 @@ fn hill_vs_flat(c: &mut Criterion) {
         .replace("rest_length: 1.0,", "rest_length: 1.0, load: 3.0,");
     assert!(flat.contains("Flat") && flat.contains("load: 3.0"));
     for (name, text) in [("hill", hill), ("flat", flat)] {
-        let mut scene =
-            Scene::parse(&text, Path::new("bench.ron")).unwrap_or_else(|e| panic!("{e}"));
+        let mut scene = Scene::parse(&text, Path::new("bench.ron"))
+            .unwrap_or_else(|e| panic!("{e}"))
+            .into_scene();
         scene.duration = 0.5 * vermis::scene::limits::MAX_STEPS * scene.physics.dt;
         let mut world = warmed_up(scene).world;
         group.bench_function(name, |b| {

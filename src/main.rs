@@ -14,8 +14,8 @@ use vermis::plugin::headless::run_headless;
 use vermis::report::plot::plot_worm;
 use vermis::report::prediction::{TheoryReport, predict};
 use vermis::report::write::{slug, write_report, write_trajectory};
-use vermis::scene::Scene;
 use vermis::scene::overrides::set_number;
+use vermis::scene::{Scene, ValidScene};
 use vermis::sweep::shard::{self, Manifest};
 use vermis::sweep::{Shard, SweepParam, csv as sweep_csv, grid, plot as plot_sweep, run_sweep};
 
@@ -177,7 +177,7 @@ fn main() -> ExitCode {
 }
 
 /// Loads a scene, with the `--duration` override validated like the file.
-fn load(path: &Path, duration: Option<f64>) -> Result<Scene, Failure> {
+fn load(path: &Path, duration: Option<f64>) -> Result<ValidScene, Failure> {
     Scene::load(path)
         .map_err(|e| Failure::BadInput(e.to_string()))?
         .with_duration(duration)

@@ -60,7 +60,7 @@ pub use entities::{
 };
 pub use messages::{BlowUp, BrakeChanged, GearShifted, RunFinished, SpikeFailed, SpikeFailure};
 
-use crate::scene::Scene;
+use crate::scene::ValidScene;
 use crate::session::Session;
 
 /// A scene being simulated: put it on an entity to run it. The plugin adds
@@ -77,7 +77,7 @@ pub struct Simulation {
 
 impl Simulation {
     /// A simulation of a validated scene at t = 0.
-    pub fn new(scene: Scene) -> Self {
+    pub fn new(scene: ValidScene) -> Self {
         Self {
             session: Session::new(scene),
             written: None,

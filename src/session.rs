@@ -15,7 +15,7 @@ use crate::report::recorder::TerrainColumns;
 use crate::report::summary::WormContext;
 use crate::report::track::TrackSetup;
 use crate::report::{Recorder, Report, WormReport, WormTrack};
-use crate::scene::Scene;
+use crate::scene::{Scene, ValidScene};
 use crate::theory::thresholds::{PeriodScan, scan_period};
 use crate::theory::{LinkProgram, WormTheory};
 
@@ -57,7 +57,8 @@ pub struct Session {
 
 impl Session {
     /// Builds the world and the theory of a validated scene at t = 0.
-    pub fn new(scene: Scene) -> Self {
+    pub fn new(scene: ValidScene) -> Self {
+        let scene = scene.into_scene();
         let mut world = PhysicsWorld::from_scene(&scene);
         let mut controls = Vec::new();
         for w in 0..scene.worms.len() {

@@ -16,8 +16,8 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use crate::report::prediction::theory_mean_speed;
-use crate::scene::Scene;
 use crate::scene::overrides::set_number;
+use crate::scene::{Scene, ValidScene};
 use crate::session::Session;
 
 /// Grid points of one sweep: each keeps its row in memory and its run in a
@@ -154,7 +154,7 @@ pub fn scene_at(
     params: &[SweepParam],
     values: &[f64],
     duration: Option<f64>,
-) -> Result<Scene, String> {
+) -> Result<ValidScene, String> {
     let mut text = text.to_string();
     for (p, v) in params.iter().zip(values) {
         text = set_number(&text, &p.path, *v)?;

@@ -11,11 +11,11 @@ use super::AppState;
 use super::panel::EditForm;
 use crate::plugin::{BlowUp, Simulation};
 use crate::report::write::write_trajectory;
-use crate::scene::Scene;
+use crate::scene::ValidScene;
 
 /// Restart the run with this scene (reset, an applied edit, a reloaded file).
 #[derive(Message, Clone, Debug)]
-pub struct Restart(pub Scene);
+pub struct Restart(pub ValidScene);
 
 /// Save a screenshot and the trajectory under `out/<scene name>/`.
 #[derive(Message, Clone, Debug)]

@@ -36,7 +36,7 @@ use bevy::window::WindowResolution;
 use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
 
 use crate::plugin::{VermisPlugin, single_threaded_fixed_schedules};
-use crate::scene::Scene;
+use crate::scene::{Scene, ValidScene};
 
 /// How the app was asked to start.
 #[derive(Clone, Debug)]
@@ -53,7 +53,7 @@ pub struct AppState {
     /// The scene file shown; its directory is the scene picker's.
     pub scene_path: PathBuf,
     /// The scene running now: the last one that loaded and validated.
-    pub scene: Scene,
+    pub scene: ValidScene,
     /// The latest error (a broken scene file, an invalid edit, a blow-up).
     pub error: Option<String>,
     /// Whether the run is paused (virtual time stopped).

@@ -13,7 +13,7 @@ use super::controls::{Export, Restart, SHORTCUTS, StepOnce};
 use super::scene_asset::WatchedScene;
 use crate::control::AdaptiveLaw;
 use crate::plugin::Simulation;
-use crate::scene::validate::validate;
+use crate::scene::ValidScene;
 use crate::scene::{Drive, GaitSpec, GroundLaw, Input, Load, Scene, WaveSpec, WormSpec};
 
 /// The editable fields of the first worm.
@@ -68,7 +68,7 @@ impl EditForm {
     }
 
     /// `scene` with the form's values, validated like a scene file.
-    pub fn apply_to(&self, scene: &Scene) -> Result<Scene, String> {
+    pub fn apply_to(&self, scene: &Scene) -> Result<ValidScene, String> {
         let mut scene = scene.clone();
         scene.terrain.ground = self.ground;
         let worm = &mut scene.worms[0];
@@ -104,8 +104,7 @@ impl EditForm {
         {
             *input = Input::from(law);
         }
-        validate(&scene).map_err(|issue| format!("{}: {}", issue.field, issue.reason))?;
-        Ok(scene)
+        (scene.validated()).map_err(|issue| format!("{}: {}", issue.field, issue.reason))
     }
 }
 

@@ -20,7 +20,7 @@ use bevy::time::TimeUpdateStrategy;
 use super::{Simulation, VermisPlugin, simulation_task_pools, single_threaded_fixed_schedules};
 use crate::physics::PhysicsError;
 use crate::report::{Recorder, Report};
-use crate::scene::Scene;
+use crate::scene::ValidScene;
 use crate::session::{Session, Status};
 
 /// Fixed steps per app update: small enough for a smooth progress bar,
@@ -56,20 +56,6 @@ impl HeadlessRun {
         let taken = self.sessions.iter_mut().map(|s| s.recorder.take());
         Recorder::side_by_side(taken.collect())
     }
-}
-
-/// The simulations a headless run of `scene` steps: the scene itself, or a
-/// herd's groups of [`WORMS_PER_SIMULATION`] worms.
-pub fn simulations_of(scene: Scene) -> Vec<Scene> {
-    if crate::scene::limits::one_world(&scene) {
-        return vec![scene];
-    }
-    let groups = scene.worms.chunks(WORMS_PER_SIMULATION);
-    let group = |worms: &[crate::scene::WormSpec]| Scene {
-        worms: worms.to_vec(),
-        ..scene.clone()
-    };
-    groups.map(group).collect()
 }
 
 /// An app with `MinimalPlugins` (every core stepping simulations, see
@@ -115,7 +101,7 @@ fn single_threaded_main_schedules(app: &mut App) {
 
 /// [`headless_app_with_dt`] at the scene's dt, with the scene's simulation
 /// spawned.
-pub fn headless_app(scene: Scene, steps_per_update: u32) -> App {
+pub fn headless_app(scene: ValidScene, steps_per_update: u32) -> App {
     let mut app = headless_app_with_dt(scene.physics.dt, steps_per_update);
     app.world_mut().spawn(Simulation::new(scene));
     app
@@ -138,11 +124,11 @@ pub fn single_session(app: &mut App) -> &Session {
 /// see the module docs); `progress(done, total)` is called after every
 /// update.
 pub fn run_headless(
-    scene: Scene,
+    scene: ValidScene,
     mut progress: impl FnMut(u64, u64),
 ) -> Result<HeadlessRun, PhysicsError> {
     let mut app = headless_app_with_dt(scene.physics.dt, STEPS_PER_UPDATE);
-    let entities: Vec<Entity> = (simulations_of(scene).into_iter())
+    let entities: Vec<Entity> = (scene.worlds().into_iter())
         .map(|part| {
             let simulation = Simulation::new(part).without_entities();
             app.world_mut().spawn(simulation).id()

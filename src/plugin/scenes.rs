@@ -14,11 +14,11 @@ use bevy::asset::{AssetLoader, LoadContext};
 use bevy::prelude::*;
 
 use super::Simulation;
-use crate::scene::Scene;
+use crate::scene::{Scene, ValidScene};
 
 /// A scene file: its validated scene, or the error that locates the fault.
 #[derive(Asset, TypePath, Debug)]
-pub struct SceneFile(pub Result<Scene, String>);
+pub struct SceneFile(pub Result<ValidScene, String>);
 
 /// Parses scene files with the validation of `vermis check`.
 #[derive(Default, TypePath)]

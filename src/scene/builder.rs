@@ -6,9 +6,9 @@
 //! `examples/worms_from_code.rs` builds two worms this way (compiled by
 //! `cargo test`; doc tests are off, see `Cargo.toml`).
 
+use super::ValidScene;
 use super::error::Issue;
 use super::schema::*;
-use super::validate::validate;
 
 /// A scene under construction.
 #[derive(Clone, Debug)]
@@ -92,9 +92,8 @@ impl SceneBuilder {
     }
 
     /// The validated scene, or the first rule it breaks.
-    pub fn build(self) -> Result<Scene, Issue> {
-        validate(&self.scene)?;
-        Ok(self.scene)
+    pub fn build(self) -> Result<ValidScene, Issue> {
+        self.scene.validated()
     }
 }
 

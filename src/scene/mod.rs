@@ -25,9 +25,63 @@ pub use schema::*;
 
 use std::path::Path;
 
+/// A scene that passed validation: what a [`crate::session::Session`] and
+/// a [`crate::plugin::Simulation`] take, so that nothing unvalidated (a
+/// short `Loads` list, an impossible gait) reaches the engine. Only
+/// validation makes one: [`Scene::load`], [`Scene::parse`], the builder
+/// and [`Scene::validated`]. It reads as the scene it holds; to change
+/// it, take the scene out ([`ValidScene::into_scene`]) and validate again.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ValidScene(Scene);
+
+impl ValidScene {
+    /// The scene, to edit (validate it again to run it).
+    pub fn into_scene(self) -> Scene {
+        self.0
+    }
+
+    /// The rapier worlds the scene runs as: itself, or a herd's groups of
+    /// [`limits::WORMS_PER_WORLD`] worms (valid as parts of a valid scene:
+    /// the rules are per worm, and a part has fewer points and names).
+    pub fn worlds(self) -> Vec<ValidScene> {
+        if limits::one_world(&self) {
+            return vec![self];
+        }
+        let scene = self.0;
+        let group = |worms: &[WormSpec]| {
+            ValidScene(Scene {
+                worms: worms.to_vec(),
+                ..scene.clone()
+            })
+        };
+        scene
+            .worms
+            .chunks(limits::WORMS_PER_WORLD)
+            .map(group)
+            .collect()
+    }
+}
+
+impl std::ops::Deref for ValidScene {
+    type Target = Scene;
+
+    fn deref(&self) -> &Scene {
+        &self.0
+    }
+}
+
 impl Scene {
+    /// The scene if it is valid, or the first rule it breaks (a scene
+    /// built or changed in code; a file's errors are located by
+    /// [`Scene::parse`]).
+    pub fn validated(mut self) -> Result<ValidScene, error::Issue> {
+        self.fill_defaults();
+        validate::validate(&self)?;
+        Ok(ValidScene(self))
+    }
+
     /// Reads, parses and validates a scene file.
-    pub fn load(path: &Path) -> Result<Scene, SceneError> {
+    pub fn load(path: &Path) -> Result<ValidScene, SceneError> {
         let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
             file: path.to_path_buf(),
             source,
@@ -36,7 +90,7 @@ impl Scene {
     }
 
     /// Parses and validates scene `text`; `file` names it in errors.
-    pub fn parse(text: &str, file: &Path) -> Result<Scene, SceneError> {
+    pub fn parse(text: &str, file: &Path) -> Result<ValidScene, SceneError> {
         let index = locate::FieldIndex::new(text);
         let mut scene: Scene =
             ron::from_str(text).map_err(|e| error::from_ron(e, text, &index, file))?;
@@ -45,18 +99,20 @@ impl Scene {
             .map_err(|issue| error::from_issue(issue, text, &index, file))?;
         scene.fill_defaults();
         validate::validate(&scene).map_err(|issue| error::from_issue(issue, text, &index, file))?;
-        Ok(scene)
+        Ok(ValidScene(scene))
     }
+}
 
+impl ValidScene {
     /// The scene with its duration replaced if `duration` is given (the
     /// `--duration` of `run`, `theory` and `sweep`), validated like the file.
-    pub fn with_duration(mut self, duration: Option<f64>) -> Result<Scene, String> {
+    pub fn with_duration(self, duration: Option<f64>) -> Result<ValidScene, String> {
         let Some(duration) = duration else {
             return Ok(self);
         };
-        self.duration = duration;
-        validate::validate(&self)
-            .map_err(|issue| format!("--duration {duration}: {}: {}", issue.field, issue.reason))?;
-        Ok(self)
+        let mut scene = self.0;
+        scene.duration = duration;
+        (scene.validated())
+            .map_err(|issue| format!("--duration {duration}: {}: {}", issue.field, issue.reason))
     }
 }

@@ -22,7 +22,9 @@ use crate::support::{assert_abs, assert_rel};
 /// A shipped adaptive scene.
 fn adaptive_scene(name: &str) -> Scene {
     let path = format!("scenes/adaptive/{name}.ron");
-    Scene::load(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}"))
+    Scene::load(std::path::Path::new(&path))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .into_scene()
 }
 
 /// One shipped adaptive scene, simulated beside its reference.
@@ -82,7 +84,7 @@ fn runs() -> &'static [Run] {
 impl Run {
     fn of(file: &Path) -> Self {
         let scene = Scene::load(file).unwrap_or_else(|e| panic!("{e}"));
-        let mut session = Session::new(scene);
+        let mut session = Session::new(crate::support::valid(scene));
         session
             .run_to_end()
             .unwrap_or_else(|e| panic!("{}: {e}", file.display()));

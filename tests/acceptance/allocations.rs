@@ -121,7 +121,9 @@ const WARM_UP: usize = 3000;
 const WATCHED_STEPS: usize = 1000;
 
 fn scene(path: &str) -> Scene {
-    let mut scene = Scene::load(Path::new(path)).unwrap_or_else(|e| panic!("{e}"));
+    let mut scene = Scene::load(Path::new(path))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .into_scene();
     scene.duration = scene.duration.max(10.0);
     scene
 }
@@ -129,7 +131,7 @@ fn scene(path: &str) -> Scene {
 #[test]
 fn the_hot_path_allocates_nothing_after_warm_up() {
     for path in SCENES {
-        let mut session = Session::new(scene(path));
+        let mut session = Session::new(crate::support::valid(scene(path)));
         (0..WARM_UP).for_each(|_| session.advance());
         let owners = allocations(|| (0..WATCHED_STEPS).for_each(|_| session.advance()));
         assert!(session.is_running(), "{path}: the run ended in the test");
@@ -142,7 +144,7 @@ fn the_hot_path_allocates_nothing_after_warm_up() {
 #[test]
 fn the_plugins_writeback_allocates_nothing_either() {
     for path in ["scenes/gait_n7_a4.ron", "scenes/hill_2_36_gentle.ron"] {
-        let mut app = headless_app(scene(path), 100);
+        let mut app = headless_app(crate::support::valid(scene(path)), 100);
         (0..WARM_UP / 100).for_each(|_| app.update());
         let owners = allocations(|| (0..WATCHED_STEPS / 100).for_each(|_| app.update()));
         assert!(
@@ -157,7 +159,7 @@ fn the_plugins_writeback_allocates_nothing_either() {
 fn the_watch_sees_vermis_allocations() {
     // The report is built when asked for, and allocates in Vermis's code:
     // the attribution above must see it (or the test above proves nothing).
-    let mut session = Session::new(scene("scenes/gait_n7_a4.ron"));
+    let mut session = Session::new(crate::support::valid(scene("scenes/gait_n7_a4.ron")));
     session.advance();
     let owners = allocations(|| drop(session.report(1.0)));
     let found = ours(&owners);

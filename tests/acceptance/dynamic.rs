@@ -43,7 +43,7 @@ fn inchworm_scene(load: f64, drag: f64, omega0: f64, damping_ratio: f64, duratio
 
 /// Runs a scene text and keeps the session (recorder samples included).
 fn session(text: &str) -> Session {
-    let mut session = Session::new(scene(text));
+    let mut session = Session::new(crate::support::valid(scene(text)));
     session.run_to_end().unwrap_or_else(|e| panic!("{e}"));
     session
 }
@@ -410,7 +410,7 @@ fn reference_and_simulation_change_their_data_at_the_exact_instant() {
     );
     // Rapier's fixed step cannot be cut: the step that holds τ applies the
     // load averaged over it, which gives the same impulse.
-    let mut session = Session::new(scene);
+    let mut session = Session::new(crate::support::valid(scene));
     for _ in 0..1000 {
         session.advance();
     }

@@ -221,7 +221,7 @@ fn inchworm(ground: &str, load: f64, drag: f64, dt: f64) -> Session {
         PI * PI,
         2.0 * PI
     );
-    let mut session = Session::new(scene(&text));
+    let mut session = Session::new(crate::support::valid(scene(&text)));
     session.run_to_end().unwrap_or_else(|e| panic!("{e}"));
     session
 }
@@ -379,7 +379,7 @@ fn stoky_worms_reach_the_speeds_of_c10() {
         let text = std::fs::read_to_string(file)
             .expect("scene file")
             .replace(replace.0, replace.1);
-        let mut session = Session::new(scene(&text));
+        let mut session = Session::new(crate::support::valid(scene(&text)));
         session.run_to_end().unwrap_or_else(|e| panic!("{e}"));
         session
     };
@@ -551,7 +551,7 @@ fn a_thousand_seconds_of_stoky_keep_the_accuracy_of_forty() {
     let text = std::fs::read_to_string("scenes/stoky_n1.ron")
         .expect("scene file")
         .replace("duration: 40.0", "duration: 1000.0");
-    let mut session = Session::new(scene(&text));
+    let mut session = Session::new(crate::support::valid(scene(&text)));
     session.run_to_end().unwrap_or_else(|e| panic!("{e}"));
     assert!(sample_at(&session, 1000.0).centre_of_mass() > 480.0);
     assert_rel(
@@ -572,9 +572,9 @@ fn a_thousand_seconds_of_stoky_keep_the_accuracy_of_forty() {
 fn ordinary_backward_sliding_is_no_overload() {
     // SLIDY slides back by design (C6): overload counts only laws meant to
     // hold a point (spikes, stiction without sliding friction).
-    let mut slidy = Session::new(scene(
+    let mut slidy = Session::new(crate::support::valid(scene(
         &std::fs::read_to_string("scenes/inchworm_slidy.ron").expect("scene"),
-    ));
+    )));
     slidy.run_to_end().expect("no blow-up");
     let w = &slidy.report(1.0).worms[0];
     assert!(
@@ -584,9 +584,9 @@ fn ordinary_backward_sliding_is_no_overload() {
     );
     assert_eq!(w.sim.overload_fraction, 0.0);
     // The STICKY catastrophe breaks its stiction: that is overload.
-    let mut sticky = Session::new(scene(
+    let mut sticky = Session::new(crate::support::valid(scene(
         &std::fs::read_to_string("scenes/inchworm_sticky_catastrophe.ron").expect("scene"),
-    ));
+    )));
     sticky.run_to_end().expect("no blow-up");
     assert!(sticky.report(1.0).worms[0].sim.overload_fraction > 0.0);
 }

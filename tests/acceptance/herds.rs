@@ -25,14 +25,18 @@ fn herd(worms: usize, one_world: bool) -> Scene {
           terrain: (shape: Flat, ground: Spikes), worms: [{}], output: (sample_every: 0.1))",
         list.join(",")
     );
-    Scene::parse(&text, Path::new("herd.ron")).unwrap_or_else(|e| panic!("{e}"))
+    Scene::parse(&text, Path::new("herd.ron"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .into_scene()
 }
 
 #[test]
 fn a_herd_runs_in_groups_and_reports_as_one_world() {
     let worms = 3 * WORMS_PER_SIMULATION + 4;
-    let mut split = run_headless(herd(worms, false), |_, _| {}).expect("no blow-up");
-    let mut whole = run_headless(herd(worms, true), |_, _| {}).expect("no blow-up");
+    let mut split =
+        run_headless(crate::support::valid(herd(worms, false)), |_, _| {}).expect("no blow-up");
+    let mut whole =
+        run_headless(crate::support::valid(herd(worms, true)), |_, _| {}).expect("no blow-up");
     assert_eq!(split.sessions.len(), 4, "groups of {WORMS_PER_SIMULATION}");
     assert_eq!(whole.sessions.len(), 1, "one_world keeps one simulation");
     let (a, b) = (split.report("herd"), whole.report("herd"));

@@ -165,7 +165,7 @@ fn a_worm_that_runs_off_the_terrain_stops_and_says_where() {
         .expect("scene")
         .replace("to: 120.0", "to: 21.5")
         .replace("resting: 6", "resting: 2");
-    let mut session = vermis::session::Session::new(scene(&text));
+    let mut session = vermis::session::Session::new(crate::support::valid(scene(&text)));
     let error = session
         .run_to_end()
         .expect_err("the head must run off the end");

@@ -23,7 +23,9 @@ const BOOK_2_37: HillyWorm = HillyWorm {
 };
 
 fn load(file: &str) -> Scene {
-    Scene::load(Path::new(file)).unwrap_or_else(|e| panic!("{e}"))
+    Scene::load(Path::new(file))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .into_scene()
 }
 
 /// `scene` with its first worm's HILLY tools set to `tools`.
@@ -53,7 +55,7 @@ fn cycles(w: &WormReport) -> (&ControlSummary, &ControlSummary) {
 
 /// The cycles HILLY 1 chooses on `scene` in the simulation.
 fn hilly_1(scene: Scene) -> CycleLog {
-    let mut session = Session::new(with_tools(scene, HILLY_1));
+    let mut session = Session::new(crate::support::valid(with_tools(scene, HILLY_1)));
     let _ = session.run_to_end();
     session.controls[0].as_ref().unwrap().sim.log().clone()
 }
@@ -95,7 +97,7 @@ fn hilly_2_brakes_down_a_slope_where_hilly_1_finds_no_gear() {
 fn the_brakes_friction_on_the_sliding_spikes_adds_up_to_n_times_b_at_every_step() {
     // ((N − a)/N) F+ = B: the N − a sliding spikes' forward friction sums
     // to −N B. Measured to round-off at every step of every braked cycle.
-    let mut session = Session::new(load("scenes/hilly_2_descent.ron"));
+    let mut session = Session::new(crate::support::valid(load("scenes/hilly_2_descent.ron")));
     let mut checked = 0;
     while session.is_running() {
         session.advance();

@@ -139,7 +139,7 @@ fn parse_and_step(text: &str, file: &Path) -> Result<(), String> {
         }
         Err(other) => Err(format!("unexpected error kind: {other}")),
         Ok(scene) => {
-            let mut session = Session::new(scene);
+            let mut session = Session::new(crate::support::valid(scene));
             for _ in 0..STEPS {
                 session.advance();
             }

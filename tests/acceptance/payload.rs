@@ -28,6 +28,7 @@ fn scene(tail_extra: f64) -> Scene {
         )
         .build()
         .unwrap_or_else(|e| panic!("{e}"))
+        .into_scene()
 }
 
 /// A box half a rest length behind the tail, on Coulomb friction F both
@@ -72,9 +73,11 @@ struct Comparison {
 
 /// The worm with its payload against the theory with the end force F.
 fn compare(friction: f64) -> Comparison {
-    let mut sim = Session::new(scene(0.0));
+    let mut sim = Session::new(crate::support::valid(scene(0.0)));
     let mut ground = attach_payload(&mut sim, friction);
-    let mut theory = Session::new(scene(friction)).theories.remove(0);
+    let mut theory = Session::new(crate::support::valid(scene(friction)))
+        .theories
+        .remove(0);
     let dt = sim.world.dt();
     let (mut squared, mut reference, mut worst, mut sliding) = (0.0, 0.0, 0.0_f64, 0);
     let mut centres = Vec::new();

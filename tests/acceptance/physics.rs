@@ -15,12 +15,14 @@ use vermis::theory::thresholds::scan_period;
 
 /// Parses a scene written inline.
 pub fn scene(text: &str) -> Scene {
-    Scene::parse(text, Path::new("inline.ron")).unwrap_or_else(|e| panic!("{e}"))
+    Scene::parse(text, Path::new("inline.ron"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .into_scene()
 }
 
 /// Runs a scene to the end outside Bevy and reports it.
-pub fn run(scene: Scene) -> Report {
-    let mut session = Session::new(scene);
+pub fn run(scene: impl crate::support::IntoValid) -> Report {
+    let mut session = Session::new(crate::support::valid(scene));
     session.run_to_end().unwrap_or_else(|e| panic!("{e}"));
     session.report(1.0)
 }
@@ -310,9 +312,9 @@ fn skidding_regime_at_60_hz_stays_within_its_readme_column() {
 fn two_point_worm_rests_alternately_and_its_link_force_is_the_reaction() {
     // V4 with Γ = 5: tail rests on (0, T/2). There the head moves with the
     // link, m ẍ_0 = −Γ − μ_1, so μ_1 = −Γ − m l̈ = −5 − 9.8696 cos ωt.
-    let mut session = Session::new(scene(
+    let mut session = Session::new(crate::support::valid(scene(
         &std::fs::read_to_string("scenes/two_point.ron").expect("scene file"),
-    ));
+    )));
     session.run_to_end().expect("no blow-up");
     let mut checked = 0;
     for (t, sample) in session.recorder.worm(0) {
@@ -353,8 +355,9 @@ fn two_point_worm_rests_alternately_and_its_link_force_is_the_reaction() {
 
 #[test]
 fn points_without_spikes_behave_as_the_theory_says_example_2_15() {
-    let mut session =
-        Session::new(Scene::load(Path::new("scenes/harmonic_n5_spikes_134.ron")).expect("scene"));
+    let mut session = Session::new(crate::support::valid(
+        Scene::load(Path::new("scenes/harmonic_n5_spikes_134.ron")).expect("scene"),
+    ));
     session.run_to_end().expect("no blow-up");
     let min_head_speed = session
         .recorder
@@ -399,7 +402,10 @@ fn a_slope_adds_m_g_sin_beta_to_the_load() {
 #[test]
 fn same_scene_gives_the_same_trajectory_bit_for_bit() {
     let make = || constructed_scene(4, 2, "HeadToTail", 0.1, "D2", 3.0, 1.0, 1e-3, 3.0);
-    let (mut a, mut b) = (Session::new(make()), Session::new(make()));
+    let (mut a, mut b) = (
+        Session::new(crate::support::valid(make())),
+        Session::new(crate::support::valid(make())),
+    );
     a.run_to_end().expect("run a");
     b.run_to_end().expect("run b");
     assert_eq!(a.recorder, b.recorder);
@@ -409,7 +415,7 @@ fn same_scene_gives_the_same_trajectory_bit_for_bit() {
 fn an_exploding_simulation_stops_and_says_why() {
     // Validated scenes do not blow up (the ratchet holds any load, the drag is
     // implicit), so corrupt the state the way a numerical failure would.
-    let mut session = Session::new(constructed_scene(
+    let mut session = Session::new(crate::support::valid(constructed_scene(
         3,
         1,
         "HeadToTail",
@@ -419,7 +425,7 @@ fn an_exploding_simulation_stops_and_says_why() {
         0.0,
         1e-3,
         3.0,
-    ));
+    )));
     for _ in 0..100 {
         session.advance();
     }
@@ -449,13 +455,13 @@ fn an_exploding_simulation_stops_and_says_why() {
 /// Final velocity of a two-point worm of rigid links on frictionless ground,
 /// pushed by `force` per point against Stokes drag `k0`, at 60 Hz.
 fn terminal_velocity(force: f64, k0: f64, duration: f64) -> f64 {
-    let mut session = Session::new(scene(&format!(
+    let mut session = Session::new(crate::support::valid(scene(&format!(
         "(name: \"drag\", duration: {duration}, physics: (dt: 0.016666666666666666),
           terrain: (ground: Frictionless),
           worms: [(name: \"w\", points: 2, mass: 1.0, rest_length: 1.0, drag: {k0}, load: {},
                    gait: Links([Sine(mean: 1.0, amplitude: 0.0, period: 1.0)]))])",
         -force
-    )));
+    ))));
     session.run_to_end().expect("no blow-up");
     session.world.measure(0).velocities[0]
 }

@@ -31,6 +31,7 @@ fn two_worms_from_code() -> Scene {
         )
         .build()
         .unwrap_or_else(|e| panic!("{e}"))
+        .into_scene()
 }
 
 /// Every message of type `M` the plugin sends, in order.
@@ -69,7 +70,7 @@ fn run_all(app: &mut App) -> Vec<RunFinished> {
 fn each_update_runs_the_requested_fixed_steps_in_order() {
     #[derive(Resource, Default)]
     struct Seen(Vec<u64>);
-    let mut app = headless_app(scene(), 25);
+    let mut app = headless_app(crate::support::valid(scene()), 25);
     app.init_resource::<Seen>().add_systems(
         FixedUpdate,
         (|sims: Query<&Simulation>, mut seen: ResMut<Seen>| {
@@ -97,9 +98,10 @@ fn a_headless_bevy_run_equals_the_plain_session_bit_for_bit() {
     // ground joints carry a slip state from step to step.
     let sticky =
         Scene::load("scenes/inchworm_sticky.ron".as_ref()).unwrap_or_else(|e| panic!("{e}"));
-    for (scene, steps) in [(scene(), 2000), (sticky, 8000)] {
-        let bevy_run = run_headless(scene.clone(), |_, _| {}).expect("no blow-up");
-        let mut plain = Session::new(scene);
+    for (scene, steps) in [(scene(), 2000), (sticky.into_scene(), 8000)] {
+        let bevy_run =
+            run_headless(crate::support::valid(scene.clone()), |_, _| {}).expect("no blow-up");
+        let mut plain = Session::new(crate::support::valid(scene));
         plain.run_to_end().expect("no blow-up");
         let bevy_run = &bevy_run.sessions[0];
         assert_eq!(bevy_run.world.steps(), steps);
@@ -116,8 +118,14 @@ fn two_worms_from_code_and_one_from_a_scene_file_share_an_app_as_entities() {
         .unwrap_or_else(|e| panic!("{e}"));
     let code = two_worms_from_code();
     let mut app = headless_app_with_dt(1e-3, 100);
-    let from_code = app.world_mut().spawn(Simulation::new(code.clone())).id();
-    let from_file = app.world_mut().spawn(Simulation::new(file.clone())).id();
+    let from_code = app
+        .world_mut()
+        .spawn(Simulation::new(crate::support::valid(code.clone())))
+        .id();
+    let from_file = app
+        .world_mut()
+        .spawn(Simulation::new(crate::support::valid(file.clone())))
+        .id();
     let finished = run_all(&mut app);
 
     let mut ends: Vec<_> = finished.iter().map(|f| (f.simulation, f.time)).collect();
@@ -144,8 +152,8 @@ fn two_worms_from_code_and_one_from_a_scene_file_share_an_app_as_entities() {
     want.sort();
     assert_eq!(worms, want, "a worm entity per worm of each scene");
 
-    for (entity, scene) in [(from_code, code), (from_file, file)] {
-        let mut plain = Session::new(scene);
+    for (entity, scene) in [(from_code, code), (from_file, file.into_scene())] {
+        let mut plain = Session::new(crate::support::valid(scene));
         plain.run_to_end().expect("no blow-up");
         let session = world
             .get::<Simulation>(entity)
@@ -203,7 +211,8 @@ fn the_plugin_leaves_the_apps_fixed_timestep_alone() {
     app.add_plugins(MinimalPlugins)
         .insert_resource(Time::<Fixed>::from_hz(240.0))
         .add_plugins(VermisPlugin::default());
-    app.world_mut().spawn(Simulation::new(scene()));
+    app.world_mut()
+        .spawn(Simulation::new(crate::support::valid(scene())));
     for _ in 0..3 {
         app.update();
     }
@@ -213,7 +222,7 @@ fn the_plugin_leaves_the_apps_fixed_timestep_alone() {
 
 #[test]
 fn a_blow_up_arrives_as_a_message_and_fails_the_worm() {
-    let mut app = headless_app(scene(), 10);
+    let mut app = headless_app(crate::support::valid(scene()), 10);
     listen::<BlowUp>(&mut app);
     app.update();
     app.update();
@@ -249,7 +258,7 @@ fn a_point_force_of_minus_gamma_on_every_point_is_the_load_gamma() {
     let mut unloaded = loaded.clone();
     unloaded.worms[0].load = vermis::scene::Load::Uniform(0.0);
     let gamma = 4.0;
-    let mut app = headless_app(unloaded, 100);
+    let mut app = headless_app(crate::support::valid(unloaded), 100);
     let world = app.world_mut();
     let points: Vec<Entity> = world
         .query_filtered::<Entity, With<Point>>()
@@ -264,7 +273,7 @@ fn a_point_force_of_minus_gamma_on_every_point_is_the_load_gamma() {
         app.update();
     }
     let pushed = single_session(&mut app);
-    let mut reference = Session::new(loaded);
+    let mut reference = Session::new(crate::support::valid(loaded));
     reference.run_to_end().expect("no blow-up");
     assert_eq!(pushed.world.steps(), reference.world.steps());
     for (a, b) in pushed.latest[0]
@@ -279,7 +288,10 @@ fn a_point_force_of_minus_gamma_on_every_point_is_the_load_gamma() {
 #[test]
 fn progress_reaches_the_total() {
     let mut last = (0, 1);
-    run_headless(scene(), |done, total| last = (done, total)).expect("no blow-up");
+    run_headless(crate::support::valid(scene()), |done, total| {
+        last = (done, total)
+    })
+    .expect("no blow-up");
     assert_eq!(last, (2000, 2000));
 }
 
@@ -322,7 +334,8 @@ fn the_plugin_steps_in_the_schedule_it_is_given() {
     // In `Update`: one step per frame, whatever Time<Fixed> says.
     let mut app = App::new();
     app.add_plugins((MinimalPlugins, VermisPlugin::in_schedule(Update)));
-    app.world_mut().spawn(Simulation::new(scene()));
+    app.world_mut()
+        .spawn(Simulation::new(crate::support::valid(scene())));
     for _ in 0..7 {
         app.update();
     }

@@ -14,7 +14,9 @@ use vermis::prelude::*;
 use vermis::terrain::Place;
 
 fn load(path: &str) -> Scene {
-    Scene::load(Path::new(path)).unwrap_or_else(|e| panic!("{e}"))
+    Scene::load(Path::new(path))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .into_scene()
 }
 
 /// Where a point `height` above the ground at arc length `s` is in the
@@ -33,7 +35,7 @@ fn points_are_in_the_plane_and_along_the_ground_on_flat_slope_and_curve() {
     ] {
         let scene = load(path);
         let profile = scene.terrain.profile();
-        let mut app = headless_app(scene, 100);
+        let mut app = headless_app(crate::support::valid(scene), 100);
         (0..5).for_each(|_| app.update());
         let world = app.world_mut();
         let mut points =
@@ -83,7 +85,7 @@ fn pushed_like_loaded(scene: Scene, force: impl Fn(f64) -> PointForce) {
         ref other => panic!("a uniform load, not {other:?}"),
     };
     unloaded.worms[0].load = vermis::scene::Load::Uniform(0.0);
-    let mut app = headless_app(unloaded, 100);
+    let mut app = headless_app(crate::support::valid(unloaded), 100);
     let world = app.world_mut();
     let points: Vec<Entity> = (world.query_filtered::<Entity, With<Point>>())
         .iter(world)
@@ -93,7 +95,7 @@ fn pushed_like_loaded(scene: Scene, force: impl Fn(f64) -> PointForce) {
     }
     (0..20).for_each(|_| app.update());
     let pushed = single_session(&mut app);
-    let mut reference = Session::new(scene);
+    let mut reference = Session::new(crate::support::valid(scene));
     while reference.world.steps() < pushed.world.steps() {
         reference.advance();
     }
@@ -124,9 +126,9 @@ fn a_point_force_along_the_ground_or_in_the_plane_acts_in_its_frame() {
 #[test]
 fn nothing_is_written_after_the_run_and_only_what_changed_before() {
     let mut scene = load("scenes/gait_n7_a4.ron");
-    scene.duration = 0.2;
-    let mut app = headless_app(scene, 100);
-    (0..3).for_each(|_| app.update());
+    scene.duration = 2.0;
+    let mut app = headless_app(crate::support::valid(scene), 100);
+    (0..21).for_each(|_| app.update());
     let world = app.world_mut();
     assert!(!single_session_of(world).is_running(), "the run ended");
     let ticks = |world: &mut World| -> Vec<_> {
@@ -176,7 +178,7 @@ fn hear<M: Message + Clone>(mut reader: MessageReader<M>, mut heard: ResMut<Hear
 }
 
 fn listening(scene: Scene) -> App {
-    let mut app = headless_app(scene, 100);
+    let mut app = headless_app(crate::support::valid(scene), 100);
     app.init_resource::<Heard<GearShifted>>()
         .init_resource::<Heard<BrakeChanged>>()
         .init_resource::<Heard<SpikeFailed>>()

@@ -16,7 +16,7 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
     for file in files {
         let scene = Scene::load(&file).unwrap_or_else(|e| panic!("{e}"));
         let curved = scene.terrain.shape.straight_inclination().is_none();
-        let mut session = Session::new(scene);
+        let mut session = Session::new(crate::support::valid(scene));
         session
             .run_to_end()
             .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
@@ -713,4 +713,23 @@ fn solver_iterations_is_a_plain_number_with_a_dt_dependent_default() {
         zero.contains("physics.solver_iterations: must be between 1 and 256"),
         "{zero}"
     );
+}
+
+#[test]
+fn only_validation_makes_a_scene_that_runs() {
+    // A scene changed in code must pass validation again before a Session
+    // or a Simulation takes it: a short Loads list used to index out of
+    // bounds in the drive.
+    let mut scene = Scene::load(Path::new("scenes/gait_n7_a4.ron"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .into_scene();
+    scene.worms[0].load = vermis::scene::Load::Loads(vec![1.0, 2.0]);
+    let issue = scene
+        .clone()
+        .validated()
+        .expect_err("two loads for seven points");
+    assert_eq!(issue.field, "worms[0].load", "{issue}");
+    scene.worms[0].load = vermis::scene::Load::Loads(vec![19.792; 7]);
+    let valid = scene.validated().unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(valid.worms[0].points, 7, "a valid scene reads as its scene");
 }

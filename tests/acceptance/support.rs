@@ -141,3 +141,27 @@ pub fn assert_abs(actual: f64, expected: f64, tol: f64, what: &str) {
         "{what}: {actual} vs {expected}, error {err:.2e} > {tol:.0e}"
     );
 }
+
+/// A scene to run, whether it came validated (a file, the builder) or was
+/// changed in code since (validated again here).
+pub trait IntoValid {
+    /// The validated scene; panics with the rule it breaks.
+    fn into_valid(self) -> vermis::scene::ValidScene;
+}
+
+impl IntoValid for vermis::scene::Scene {
+    fn into_valid(self) -> vermis::scene::ValidScene {
+        self.validated().unwrap_or_else(|issue| panic!("{issue}"))
+    }
+}
+
+impl IntoValid for vermis::scene::ValidScene {
+    fn into_valid(self) -> vermis::scene::ValidScene {
+        self
+    }
+}
+
+/// [`IntoValid::into_valid`] as a function.
+pub fn valid(scene: impl IntoValid) -> vermis::scene::ValidScene {
+    scene.into_valid()
+}

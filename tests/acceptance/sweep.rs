@@ -63,9 +63,11 @@ fn every_row_equals_a_single_run_and_bad_points_become_error_rows() {
             assert!(error.contains("as short as"), "{error}");
             continue;
         }
-        let mut scene = scene_at(&text, file, &p, &row.values, None).expect("valid point");
+        let mut scene = (scene_at(&text, file, &p, &row.values, None))
+            .expect("valid point")
+            .into_scene();
         scene.duration = 3.0;
-        let mut single = Session::new(scene);
+        let mut single = Session::new(crate::support::valid(scene));
         single.run_to_end().expect("no blow-up");
         let expected = &single.report(1.0).worms[0];
         let got = row.result.as_ref().expect("run");
@@ -165,9 +167,9 @@ fn a_swept_path_changes_exactly_the_value_it_names() {
         Scene::parse(&text, file).unwrap_or_else(|e| panic!("{path}: {e}"))
     };
     // A list element: the second spike, nothing else (it used to rewrite `load`).
-    let mut expected = base.clone();
+    let mut expected = base.clone().into_scene();
     expected.worms[0].spikes = Spikes::Points(vec![1, 2, 4]);
-    assert_eq!(changed("worms[0].spikes[1]", 2.0), expected);
+    assert_eq!(changed("worms[0].spikes[1]", 2.0).into_scene(), expected);
     // A field of one list element of a `Links` gait.
     let swept = changed("worms[0].gait[2].amplitude", 0.125);
     let link = |s: &Scene, j| match &s.worms[0].gait {

@@ -110,7 +110,10 @@ fn a_csv_profile_runs_bit_for_bit_as_the_same_points_written_in_the_scene() {
 
     let from_file = Scene::load(&scene_file).unwrap_or_else(|e| panic!("{e}"));
     let written = Scene::parse(&polyline, Path::new("bump.ron")).unwrap_or_else(|e| panic!("{e}"));
-    let (mut a, mut b) = (Session::new(from_file), Session::new(written));
+    let (mut a, mut b) = (
+        Session::new(crate::support::valid(from_file)),
+        Session::new(crate::support::valid(written)),
+    );
     let mut steps = 0;
     while a.is_running() {
         a.advance();

@@ -52,7 +52,7 @@ fn v1_some_spike_rests_at_every_instant_theorem_1() {
     // that stands still.
     let scene =
         vermis::scene::Scene::load(std::path::Path::new("scenes/harmonic_n5.ron")).expect("scene");
-    let mut session = vermis::session::Session::new(scene);
+    let mut session = vermis::session::Session::new(crate::support::valid(scene));
     session.run_to_end().expect("no blow-up");
     let slowest: Vec<(f64, f64)> = session
         .recorder
