@@ -136,9 +136,36 @@ fn the_hot_path_allocates_nothing_after_warm_up() {
         let owners = allocations(|| (0..WATCHED_STEPS).for_each(|_| session.advance()));
         assert!(session.is_running(), "{path}: the run ended in the test");
         assert_eq!(ours(&owners), [], "{path}: Vermis allocates per step");
+        // Rapier's own per-step lists: measured 3 to 16 a step over these
+        // scenes (16 001 in 1000 steps of the strain wave: one list grew
+        // once); more would be a new allocation inside the engine's step.
         let engine = owners.get(ENGINE).copied().unwrap_or(0);
-        eprintln!("{path}: rapier's own {engine} allocations in {WATCHED_STEPS} steps");
+        assert!(
+            engine <= 16 * WATCHED_STEPS + 10,
+            "{path}: rapier's own {engine} allocations in {WATCHED_STEPS} steps"
+        );
     }
+}
+
+#[test]
+fn a_sample_costs_eight_bytes_a_value_and_a_summary_none() {
+    // The N = 7 kinematic worm records x, ẋ, λ (7 each), μ (6), the
+    // theory's x (7), Σλ, σ and w: 37 values, 296 bytes, plus the time.
+    let scene = scene("scenes/gait_n7_a4.ron");
+    let samples = (scene.duration / scene.output.sample_every).round() as usize + 1;
+    let session = Session::new(crate::support::valid(scene.clone()));
+    let per_sample = (37 + 1) * size_of::<f64>();
+    assert_eq!(
+        session.recorder.bytes(),
+        samples * per_sample,
+        "reserved for the run"
+    );
+    let mut summary = scene;
+    summary.output.record = vermis::scene::Recording::Summary;
+    let mut session = Session::new(crate::support::valid(summary));
+    (0..WARM_UP).for_each(|_| session.advance());
+    assert_eq!(session.recorder.bytes(), 0, "a summary keeps no samples");
+    assert!(session.recorder.is_empty());
 }
 
 #[test]
