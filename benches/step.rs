@@ -372,7 +372,8 @@ fn inchworm(input: &str) -> Scene {
 /// inch-worm under its adaptive input against the same worm under the
 /// open-loop mimicking input, as the whole session step (the reference
 /// runs its own loop every sub-step) and as the rapier world's part alone
-/// (drive, step, measurement and the loop's observation).
+/// (drive, step and measurement, the tracking law held at the gain the
+/// warm-up left).
 fn adaptive(c: &mut Criterion) {
     let mimic = "Mimic";
     let tracking = "Adaptive(adaptor: A5, gamma: 500.0, delta: 0.2, hold: 1.0, tolerance: 0.02, inner: 0.015, gain: 250.0)";
@@ -389,9 +390,7 @@ fn adaptive(c: &mut Criterion) {
             b.iter(|| {
                 world.apply_drives();
                 world.step();
-                let mut m = world.measure(0);
-                world.observe(0, &mut m);
-                black_box(m)
+                black_box(world.measure(0))
             })
         });
     }

@@ -12,11 +12,14 @@
 //! (`FixedUpdate` unless [`VermisPlugin::in_schedule`] says otherwise) as
 //! five ordered, public sets:
 //!
-//! 1. [`VermisSystems::Control`]: your controllers go here. What they put
-//!    in a point's [`PointForce`] acts in this step.
-//! 2. [`VermisSystems::Drive`]: the scene's controllers at cycle starts,
-//!    motor targets for t + dt, loads, ground laws, the points'
-//!    [`PointForce`]s.
+//! 1. [`VermisSystems::Control`]: every worm's controllers read the last
+//!    step's state and set the drive for this one, the scene's (HILLY's
+//!    gear shift and brake, a gear schedule, λ-tracking) and those added
+//!    with [`Session::add_controller`], all behind one interface
+//!    ([`crate::control::Controller`]). Your systems go here too: what they
+//!    put in a point's [`PointForce`] acts in this step.
+//! 2. [`VermisSystems::Drive`]: motor targets for t + dt, loads, ground
+//!    laws, the points' [`PointForce`]s.
 //! 3. [`VermisSystems::Step`]: one rapier step with the ground hooks.
 //! 4. [`VermisSystems::Measure`]: read-back, blow-up check, the theory
 //!    advanced to the same t, the recorder; the messages ([`RunFinished`],
@@ -134,13 +137,15 @@ pub type VermisSet = VermisSystems;
 /// The ordered phases of one step; see the module docs.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum VermisSystems {
-    /// Your controllers: read the last step's components, set [`PointForce`].
+    /// Every worm's controllers (the scene's and those added to its
+    /// session) on the last step's state; your systems that read the last
+    /// step's components and set [`PointForce`].
     Control,
     /// Motor targets, loads, ground laws and point forces for the coming step.
     Drive,
     /// One rapier step per simulation.
     Step,
-    /// Read-back, blow-up check, theory, recorder, messages.
+    /// Read-back, blow-up check, theory, messages.
     Measure,
     /// Worm and point components from this step's measurement.
     Writeback,
@@ -195,6 +200,7 @@ impl Plugin for VermisPlugin {
             .add_systems(
                 self.schedule,
                 (
+                    control.in_set(Control),
                     (drive, entities::apply_point_forces).chain().in_set(Drive),
                     step.in_set(Step),
                     (measure, messages::announce, messages::watch_worms)
@@ -217,6 +223,10 @@ impl Plugin for VermisPlugin {
 /// (15.8 against 18.3 ms a step with it; eight batches per thread: 21 ms).
 fn batches() -> BatchingStrategy {
     BatchingStrategy::fixed(1)
+}
+
+fn control(sims: Query<&mut Simulation>) {
+    each_simulation(sims, Session::control);
 }
 
 fn drive(sims: Query<&mut Simulation>) {

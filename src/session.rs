@@ -2,12 +2,14 @@
 //! recorder, advanced together one fixed step at a time (DESIGN.md "Data flow
 //! of one fixed step"). The Bevy plugin calls the three phases from its
 //! system sets; tests and benchmarks may call [`Session::advance`] directly.
+//! Before every step the worms' controllers ([`WormControllers`]) read the
+//! last state and set the drive for the step.
 
 use std::sync::Arc;
 
 pub use crate::scene::control::WormControl;
 
-use crate::gait::Gait;
+use crate::control::{Command, Controller, CycleLog, Feedback};
 use crate::physics::measure::WormMeasurement;
 use crate::physics::{PhysicsError, PhysicsWorld};
 use crate::report::feedback::{FeedbackStats, TrackedLoops, steady_window};
@@ -50,9 +52,56 @@ pub struct Session {
     measured: Vec<WormMeasurement>,
     /// Where the run stands.
     pub status: Status,
-    /// Each worm's controllers, if it has any.
-    pub controls: Vec<Option<WormControl>>,
+    /// Each worm's controllers, the scene's first; a user may add their own
+    /// ([`Self::add_controller`]).
+    pub controls: Vec<WormControllers>,
+    /// The controllers' command for the coming step.
+    command: Command,
+    /// The theory's positions and velocities, as its controllers read them.
+    theory_state: (Vec<f64>, Vec<f64>),
     total_steps: u64,
+}
+
+/// The controllers of one worm: the simulation's on its measurement, the
+/// theory's on the theory's state, each run in order before every step.
+#[derive(Default)]
+pub struct WormControllers {
+    /// On the simulation's feedback.
+    pub sim: Vec<Box<dyn Controller>>,
+    /// On the theory's.
+    pub theory: Vec<Box<dyn Controller>>,
+}
+
+impl WormControllers {
+    /// The scene's controllers of worm `w` (its gear controller, its
+    /// λ-tracking loop), the simulation's gait set to the one they drive.
+    fn of(scene: &Scene, w: usize, world: &mut PhysicsWorld) -> Self {
+        let mut controls = Self::default();
+        let gears = WormControl::of(scene, w).map(|(control, gait)| {
+            world.worms[w].set_gait(Arc::new(gait));
+            control
+        });
+        // The loop reads the last step's links before a gear decision can
+        // change the gait it tracks.
+        if let Some(tracking) = scene.worms[w].tracking(&world.worms[w].gait) {
+            controls.sim.push(Box::new(tracking));
+        }
+        if let Some(WormControl { sim, theory }) = gears {
+            controls.sim.push(Box::new(sim));
+            controls.theory.push(Box::new(theory));
+        }
+        controls
+    }
+
+    /// The gear cycles the simulation's controllers chose, if any chooses gears.
+    pub fn cycles(&self) -> Option<&CycleLog> {
+        self.sim.iter().find_map(|c| c.cycles())
+    }
+
+    /// The gear cycles the theory's controllers chose.
+    pub fn theory_cycles(&self) -> Option<&CycleLog> {
+        self.theory.iter().find_map(|c| c.cycles())
+    }
 }
 
 impl Session {
@@ -60,21 +109,10 @@ impl Session {
     pub fn new(scene: ValidScene) -> Self {
         let scene = scene.into_scene();
         let mut world = PhysicsWorld::from_scene(&scene);
-        let mut controls = Vec::new();
-        for w in 0..scene.worms.len() {
-            let control = WormControl::of(&scene, w).map(|(control, gait)| {
-                world.worms[w].set_gait(Arc::new(gait));
-                control
-            });
-            controls.push(control);
-        }
-        let latest: Vec<_> = (0..scene.worms.len())
-            .map(|w| {
-                let mut m = world.measure(w);
-                world.observe(w, &mut m);
-                m
-            })
+        let controls = (0..scene.worms.len())
+            .map(|w| WormControllers::of(&scene, w, &mut world))
             .collect();
+        let latest: Vec<_> = (0..scene.worms.len()).map(|w| world.measure(w)).collect();
         let mut theories = Vec::new();
         let mut tracks = Vec::new();
         let mut scans = Vec::new();
@@ -96,9 +134,6 @@ impl Session {
                     mimic: spec.mimic(&gait, &model),
                 }
             });
-            if let Some(loops) = &mut track.loops {
-                loops.record(0.0, &latest[w], &theory);
-            }
             tracks.push(track);
             theories.push(theory);
         }
@@ -112,7 +147,6 @@ impl Session {
             Some(beta) => TerrainColumns::Slope(beta),
             None => TerrainColumns::Curve,
         };
-        recorder.push(0.0, &latest, &theories);
         Self {
             scene,
             world,
@@ -124,6 +158,8 @@ impl Session {
             latest,
             status: Status::Running,
             controls,
+            command: Command::default(),
+            theory_state: Default::default(),
             total_steps,
         }
     }
@@ -138,33 +174,92 @@ impl Session {
         self.total_steps
     }
 
-    /// Phase 1: the controllers' decisions at cycle starts, then motor
-    /// targets, loads and drag for the coming step.
+    /// Adds a controller of worm `w` on the simulation's feedback: it runs
+    /// before every step, after the scene's own (in the plugin's
+    /// `VermisSystems::Control`).
+    pub fn add_controller(&mut self, w: usize, controller: Box<dyn Controller>) {
+        self.controls[w].sim.push(controller);
+    }
+
+    /// Phase 0: every controller reads the last step's state (the
+    /// simulation's its measurement, the theory's the theory's) and sets
+    /// what the drive does in the coming step; that state is recorded.
+    pub fn control(&mut self) {
+        if self.is_running() {
+            self.close_loops(self.world.dt());
+        }
+    }
+
+    /// Phase 1: motor targets, loads and drag for the coming step.
     pub fn drive(&mut self) {
         if self.is_running() {
-            self.control();
             self.world.apply_drives();
         }
     }
 
-    /// Each controller decides a cycle that starts within the coming step,
-    /// the simulation's from the measured centre, the theory's from its own.
-    fn control(&mut self) {
-        let (t, dt) = (self.world.time(), self.world.dt());
-        for (w, control) in self.controls.iter_mut().enumerate() {
-            let Some(control) = control else { continue };
-            let centre = self.latest[w].centre_of_mass();
-            if let Some(cycle) = control.sim.before_step(t, dt, centre) {
-                let worm = &mut self.world.worms[w];
-                worm.set_gait(Arc::new(Gait::Shifting(cycle.gait.clone())));
-                worm.brake = cycle.brake_friction;
+    /// Runs every worm's controllers on the state at the current time, for
+    /// a coming step of `dt` (0 after the last), and records that state.
+    fn close_loops(&mut self, dt: f64) {
+        let t = self.world.time();
+        for w in 0..self.controls.len() {
+            self.control_simulation(w, t, dt);
+            self.control_theory(w, t, dt);
+            if let Some(loops) = &mut self.tracks[w].loops {
+                loops.record(t, &self.latest[w], &self.theories[w]);
             }
-            let centre = self.theories[w].centre_of_mass();
-            if let Some(cycle) = control.theory.before_step(t, dt, centre) {
-                let theory = &mut self.theories[w];
-                theory.set_program(Arc::new(Gait::Shifting(cycle.gait.clone())));
-                theory.set_brake(cycle.brake_friction);
-            }
+        }
+        if self.recorder.wants(self.world.steps()) {
+            self.recorder.push(t, &self.latest, &self.theories);
+        }
+    }
+
+    /// Worm `w`'s simulation controllers on its latest measurement; a
+    /// tracking loop's state goes into that measurement for the outputs.
+    fn control_simulation(&mut self, w: usize, t: f64, dt: f64) {
+        let controllers = &mut self.controls[w].sim;
+        if controllers.is_empty() {
+            return;
+        }
+        let m = &self.latest[w];
+        let feedback = Feedback {
+            t,
+            dt,
+            positions: &m.positions,
+            velocities: &m.velocities,
+            ground_forces: &m.spike_forces,
+            centre: m.centre_of_mass(),
+        };
+        run_controllers(controllers, &feedback, &mut self.command);
+        self.world.command(w, &self.command);
+        if let Some(closed_loop) = controllers.iter().find_map(|c| c.closed_loop()) {
+            closed_loop.sample_into(self.latest[w].feedback.get_or_insert_with(Default::default));
+        }
+    }
+
+    /// Worm `w`'s theory controllers on the theory's own state.
+    fn control_theory(&mut self, w: usize, t: f64, dt: f64) {
+        let controllers = &mut self.controls[w].theory;
+        if controllers.is_empty() {
+            return;
+        }
+        let theory = &mut self.theories[w];
+        let (positions, velocities) = &mut self.theory_state;
+        theory.positions_into(positions);
+        theory.velocities_into(velocities);
+        let feedback = Feedback {
+            t,
+            dt,
+            positions,
+            velocities,
+            ground_forces: &[],
+            centre: theory.centre_of_mass(),
+        };
+        run_controllers(controllers, &feedback, &mut self.command);
+        if let Some(gait) = &self.command.gait {
+            theory.set_program(gait.clone());
+        }
+        if let Some(friction) = self.command.brake_friction {
+            theory.set_brake(friction);
         }
     }
 
@@ -175,7 +270,8 @@ impl Session {
         }
     }
 
-    /// Phase 3: measure, check for blow-up, advance the theory, record.
+    /// Phase 3: measure, check for blow-up, advance the theory; after the
+    /// last step the controllers' final reading, and the record.
     pub fn measure(&mut self) {
         if !self.is_running() {
             return;
@@ -184,7 +280,6 @@ impl Session {
         let dt = self.world.dt();
         for (w, m) in self.measured.iter_mut().enumerate() {
             self.world.measure_into(w, m);
-            self.world.observe(w, m);
             if let Err(error) = self.world.check_health(w, m) {
                 self.status = Status::Failed(error);
                 return;
@@ -193,19 +288,19 @@ impl Session {
             self.tracks[w].record(t, m, &self.theories[w]);
         }
         // The step's measurements become the latest; the old ones' buffers
-        // are the next step's.
+        // are the next step's. The controllers read them (and the recorder
+        // keeps them) before the next step, or now after the last.
         std::mem::swap(&mut self.latest, &mut self.measured);
-        if self.recorder.wants(self.world.steps()) {
-            self.recorder.push(t, &self.latest, &self.theories);
-        }
         if self.world.steps() >= self.total_steps {
+            self.close_loops(0.0);
             self.tracks.iter_mut().for_each(WormTrack::finish);
             self.status = Status::Finished;
         }
     }
 
-    /// All three phases.
+    /// All four phases.
     pub fn advance(&mut self) {
+        self.control();
         self.drive();
         self.step();
         self.measure();
@@ -243,9 +338,10 @@ impl Session {
                         && self.scans[w].sigma_min >= 0.0,
                 };
                 let mut report = WormReport::new(context, &self.tracks[w], &self.scans[w]);
-                if let Some(control) = &self.controls[w] {
-                    report.sim.control = Some(control.sim.log().into());
-                    report.theory.control = Some(control.theory.log().into());
+                let control = &self.controls[w];
+                if let (Some(sim), Some(theory)) = (control.cycles(), control.theory_cycles()) {
+                    report.sim.control = Some(sim.into());
+                    report.theory.control = Some(theory.into());
                 }
                 if let Some((sim, theory)) =
                     self.tracks[w].loops.as_ref().map(TrackedLoops::summaries)
@@ -264,6 +360,24 @@ impl Session {
             wall_seconds,
             real_time_factor: simulated / wall_seconds.max(f64::MIN_POSITIVE),
             worms,
+        }
+    }
+}
+
+/// Runs `controllers` in order on `feedback` into a fresh `command`, and
+/// tells them all of a gait it changes.
+fn run_controllers(
+    controllers: &mut [Box<dyn Controller>],
+    feedback: &Feedback<'_>,
+    command: &mut Command,
+) {
+    command.clear();
+    for controller in controllers.iter_mut() {
+        controller.control(feedback, command);
+    }
+    if let Some(gait) = &command.gait {
+        for controller in controllers.iter_mut() {
+            controller.gait_changed(gait);
         }
     }
 }

@@ -286,10 +286,10 @@ fn status(ui: &mut egui::Ui, sim: &Simulation) {
             ui.label(format!("σ(t) = {sigma:.4}   w = {skid:.4}"));
         }
         terrain_under(ui, session, w);
-        if let Some(control) = &session.controls[w] {
+        if let Some(log) = session.controls[w].cycles() {
             // Its gait changes every cycle: the scene's gait's σ and
             // thresholds below would describe a gait it is not running.
-            cycle(ui, control.sim.log(), worm);
+            cycle(ui, log, worm);
             continue;
         }
         if !session.scene.terrain.spiky() {

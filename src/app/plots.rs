@@ -56,13 +56,8 @@ pub fn bottom_panel(viewport: &mut egui::Ui, sim: &Simulation) {
                 } else {
                     positions(&mut columns[0], &shown);
                 }
-                let cycles = session.controls.first().and_then(|c| c.as_ref());
-                speed(
-                    &mut columns[1],
-                    &shown,
-                    mean_speed,
-                    cycles.map(|c| c.sim.log()),
-                );
+                let cycles = session.controls.first().and_then(|c| c.cycles());
+                speed(&mut columns[1], &shown, mean_speed, cycles);
                 sigma(&mut columns[2], &shown);
                 spike_forces(&mut columns[3], &shown);
             });

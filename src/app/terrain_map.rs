@@ -41,8 +41,8 @@ pub fn whole_terrain(ui: &mut egui::Ui, sim: &Simulation) {
                 if latest.positions.is_empty() {
                     continue;
                 }
-                if let Some(control) = &session.controls[w] {
-                    marks(plot, &profile, control.sim.log());
+                if let Some(log) = session.controls[w].cycles() {
+                    marks(plot, &profile, log);
                 }
                 let place = profile.at(latest.centre_of_mass());
                 let name = &session.scene.worms[w].name;

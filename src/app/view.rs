@@ -224,8 +224,13 @@ fn draw(
             (lane, &ground),
             (centre, l0),
         );
-        if let Some(Some(control)) = sim.session().controls.get(worm.index) {
-            draw_cycles(&mut gizmos, control.sim.log(), (lane, &ground), l0);
+        if let Some(log) = sim
+            .session()
+            .controls
+            .get(worm.index)
+            .and_then(|c| c.cycles())
+        {
+            draw_cycles(&mut gizmos, log, (lane, &ground), l0);
         }
         let height = worm_points
             .first()

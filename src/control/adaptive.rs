@@ -17,6 +17,8 @@
 
 use std::sync::Arc;
 
+use super::interface::{Command, Controller, Feedback, LinkFeedback};
+use crate::gait::Gait;
 use crate::theory::{ClosedLoop, LinkProgram, LinkState};
 
 /// The five adaptors of spec 03 §3, (4.7) and (4.9)–(4.12).
@@ -220,9 +222,10 @@ pub fn error_norm(errors: &[f64]) -> f64 {
 }
 
 /// One λ-tracking loop on one worm: the reference gait, the gain, and the
-/// error and input of the last observation. The simulation feeds it the
-/// measured links after every step, the reference integrator its own after
-/// every sub-step.
+/// error and input of the last observation. As the simulation's
+/// [`Controller`] it reads the measured links before every step; the
+/// reference integrator reads its own after every sub-step through
+/// [`ClosedLoop`].
 pub struct Tracking {
     gain: AdaptiveGain,
     reference: Arc<dyn LinkProgram>,
@@ -284,5 +287,26 @@ impl ClosedLoop for Tracking {
 
     fn gain(&self) -> f64 {
         self.gain.gain()
+    }
+}
+
+impl Controller for Tracking {
+    /// Integrates k up to the feedback's time and hands the drive the law
+    /// u = k (e + κ ė) for the coming step, which the drive solves
+    /// implicitly against the gait at the step's end.
+    fn control(&mut self, feedback: &Feedback<'_>, command: &mut Command) {
+        self.observe(feedback.t, feedback.positions, feedback.velocities);
+        command.link_feedback = Some(LinkFeedback {
+            gain: self.gain.gain(),
+            kappa: self.gain.law().kappa,
+        });
+    }
+
+    fn gait_changed(&mut self, gait: &Arc<Gait>) {
+        self.set_reference(gait.clone());
+    }
+
+    fn closed_loop(&self) -> Option<&dyn ClosedLoop> {
+        Some(self)
     }
 }

@@ -7,7 +7,8 @@ use std::sync::Arc;
 
 use super::cycles::{Cycle, CycleLog};
 use super::hilly::Hilly;
-use crate::gait::ShiftingGait;
+use super::interface::{Command, Controller, Feedback};
+use crate::gait::{Gait, ShiftingGait};
 use crate::time::GearSchedule;
 
 /// Γ(s): the load on a point at arc length s (constant loads plus the
@@ -98,5 +99,23 @@ impl GearController {
     /// The cycles so far (a stopped worm's resting cycle included).
     pub fn log(&self) -> &CycleLog {
         &self.log
+    }
+}
+
+impl Controller for GearController {
+    /// At a cycle start within the coming step: the cycle's gait and the
+    /// brake that realises it.
+    fn control(&mut self, feedback: &Feedback<'_>, command: &mut Command) {
+        if feedback.is_final() {
+            return;
+        }
+        if let Some(cycle) = self.before_step(feedback.t, feedback.dt, feedback.centre) {
+            command.gait = Some(Arc::new(Gait::Shifting(cycle.gait.clone())));
+            command.brake_friction = Some(cycle.brake_friction);
+        }
+    }
+
+    fn cycles(&self) -> Option<&CycleLog> {
+        Some(self.log())
     }
 }

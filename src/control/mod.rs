@@ -7,6 +7,7 @@
 //! through its own `ClosedLoop` trait, which [`Tracking`] implements, and
 //! the schedules controllers read are plain functions of time in `time`.
 //!
+//! - [`interface`]: the one interface all of them have ([`Controller`]).
 //! - [`hilly`]: HILLY's gear shift, brake and throttle (spec 02 §2.4–§2.5).
 //! - [`adaptive`]: λ-tracking with an adaptive gain, Adaptors 1–5 (spec 03 §3).
 //! - [`cycles`]: the cycles a controller chose, and the book's forecast chain.
@@ -16,8 +17,10 @@ pub mod adaptive;
 pub mod cycles;
 pub mod gears;
 pub mod hilly;
+pub mod interface;
 
 pub use adaptive::{AdaptiveGain, AdaptiveLaw, Adaptor, Tracking, error_norm};
 pub use cycles::{Cycle, CycleLog, forecast};
 pub use gears::{Decision, GearController, LoadAt, Rule};
 pub use hilly::{Choice, Hilly, HillyWorm, Tools};
+pub use interface::{Command, Controller, Feedback, LinkFeedback};

@@ -27,7 +27,7 @@
 use rapier2d::prelude::*;
 
 use super::worm::{MOTOR_GAIN, WormBodies, aim_along};
-use crate::control::Tracking;
+use crate::control::LinkFeedback;
 use crate::theory::dynamic::{ActuatorInput, Actuators};
 use crate::theory::{LinkProgram, LinkState};
 
@@ -139,8 +139,8 @@ impl LinkDrive {
 
 /// What a λ-tracking actuator needs for its coming step.
 pub struct Feedback<'a> {
-    /// The loop, with the gain of the last measurement.
-    pub tracking: &'a Tracking,
+    /// The loop's law, with the gain its controller read last.
+    pub law: LinkFeedback,
     /// The gait the links track.
     pub reference: &'a dyn LinkProgram,
     /// The step's end.
@@ -178,10 +178,9 @@ pub fn drive_actuators(
     let c = actuators.stiffness.mean_over(from, to);
     let damping = actuators.damping.mean_over(from, to);
     let l0 = actuators.rest_length;
-    let (k, kappa) = feedback.as_ref().map_or((0.0, 0.0), |f| {
-        let gain = f.tracking.adaptive_gain();
-        (gain.gain(), gain.law().kappa)
-    });
+    let (k, kappa) = feedback
+        .as_ref()
+        .map_or((0.0, 0.0), |f| (f.law.gain, f.law.kappa));
     for (j, &handle) in worm.links.iter().enumerate() {
         // Link by link: no per-step buffer on the physics' hot path.
         let wanted = feedback

@@ -14,12 +14,12 @@ use super::worm::{
     LinkMotor, WormBodies, WormLayout, aim_links, build, build_ground, centre_height,
 };
 use crate::buffers::refill;
-use crate::control::Tracking;
+use crate::control::{Command, LinkFeedback};
 use crate::gait::{Drive, Gait};
 use crate::scene::Scene;
 use crate::terrain::{NO_SEGMENT, Place};
 use crate::theory::ground::{GroundLaw, Slip, slip_of};
-use crate::theory::{ClosedLoop, LinkProgram, LinkState};
+use crate::theory::{LinkProgram, LinkState};
 use crate::time::{Scheduled, SpikeFailures};
 
 /// Contact stiffness against the fixed ground: natural frequency (Hz) and
@@ -77,8 +77,9 @@ pub struct SimWorm {
     pub failures: SpikeFailures,
     /// The input forces u_j applied in the last step.
     inputs: Vec<f64>,
-    /// The simulation's λ-tracking loop, under an adaptive input.
-    tracking: Option<Tracking>,
+    /// The λ-tracking law its controller set for the coming step, under an
+    /// adaptive input.
+    link_feedback: Option<LinkFeedback>,
     /// Rest length l0 of a link.
     pub rest_length: f64,
     /// Γ_i from the scene (the slope's share comes from tilted gravity).
@@ -190,7 +191,6 @@ impl PhysicsWorld {
                         rest_length: a.rest_length,
                     },
                 };
-                let tracking = spec.tracking(&gait);
                 let kinematic = drive.is_kinematic();
                 let layout = WormLayout {
                     mass: spec.mass,
@@ -217,7 +217,7 @@ impl PhysicsWorld {
                     follows_gait: spec.gait.is_some(),
                     drive,
                     inputs: Vec::new(),
-                    tracking,
+                    link_feedback: None,
                     failures: spec.failures(),
                     contact,
                     rest_length: spec.rest_length,
@@ -503,14 +503,17 @@ impl PhysicsWorld {
         }
     }
 
-    /// Feeds worm `w`'s measurement to its λ-tracking loop (if it has one):
-    /// the gain is integrated up to now and the next step's feedback set;
-    /// the loop's state goes into the measurement.
-    pub fn observe(&mut self, w: usize, m: &mut WormMeasurement) {
-        let t = self.time();
-        if let Some(tracking) = &mut self.worms[w].tracking {
-            tracking.observe(t, &m.positions, &m.velocities);
-            tracking.sample_into(m.feedback.get_or_insert_with(Default::default));
+    /// Carries out worm `w`'s controllers' command for the coming step.
+    pub fn command(&mut self, w: usize, command: &Command) {
+        let worm = &mut self.worms[w];
+        if let Some(gait) = &command.gait {
+            worm.set_gait(gait.clone());
+        }
+        if let Some(friction) = command.brake_friction {
+            worm.brake = friction;
+        }
+        if command.link_feedback.is_some() {
+            worm.link_feedback = command.link_feedback;
         }
     }
 
@@ -600,11 +603,8 @@ impl PhysicsWorld {
 
 impl SimWorm {
     /// The gait from now on (a controller changed it at a cycle end): the
-    /// kinematic drive's program, or the reference its tracking loop follows.
+    /// kinematic drive's program, or the reference its tracking law follows.
     pub fn set_gait(&mut self, gait: Arc<Gait>) {
-        if let Some(tracking) = &mut self.tracking {
-            tracking.set_reference(gait.clone());
-        }
         self.link_drive.forget();
         self.gait = gait;
     }
@@ -624,8 +624,8 @@ impl SimWorm {
                 let middle = t_next - 0.5 * dt;
                 let links = self.bodies.links.len();
                 input_forces(actuators, links, middle, &mut self.inputs);
-                let feedback = self.tracking.as_ref().map(|tracking| Feedback {
-                    tracking,
+                let feedback = self.link_feedback.map(|law| Feedback {
+                    law,
                     reference: self.gait.as_ref(),
                     t_next,
                 });

@@ -444,8 +444,7 @@ pub(crate) fn mark_written(mut sims: Query<&mut Simulation>) {
 
 /// The gear of worm `w`'s current cycle.
 pub(crate) fn current_gear(session: &Session, w: usize) -> Option<Gear> {
-    let control = session.controls[w].as_ref()?;
-    control.sim.log().cycles.last().map(Gear::from)
+    session.controls[w].cycles()?.cycles.last().map(Gear::from)
 }
 
 /// (x*(t) − x*(0)) / t, 0 at t = 0.

@@ -133,10 +133,10 @@ fn watch_cycles(
         &mut MessageWriter<BrakeChanged>,
     ),
 ) {
-    let Some(control) = &session.controls[w] else {
+    let Some(log) = session.controls[w].cycles() else {
         return;
     };
-    let cycles = &control.sim.log().cycles;
+    let cycles = &log.cycles;
     if cycles.len() == watch.cycles {
         return;
     }

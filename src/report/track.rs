@@ -315,9 +315,6 @@ impl WormTrack {
             ..
         } = self.previous;
         let dt = t - t0;
-        if let Some(loops) = &mut self.loops {
-            loops.record(t, m, theory);
-        }
         // Evaluated once: for the central equation they are computed, not stored.
         let (mut theory_x, mut theory_v) = std::mem::take(&mut self.theory_now);
         theory.positions_into(&mut theory_x);

@@ -153,7 +153,9 @@ fn a_sample_costs_eight_bytes_a_value_and_a_summary_none() {
     // theory's x (7), Σλ, σ and w: 37 values, 296 bytes, plus the time.
     let scene = scene("scenes/gait_n7_a4.ron");
     let samples = (scene.duration / scene.output.sample_every).round() as usize + 1;
-    let session = Session::new(crate::support::valid(scene.clone()));
+    let mut session = Session::new(crate::support::valid(scene.clone()));
+    // The first sample (t = 0, read before the first step) reserves the run.
+    session.advance();
     let per_sample = (37 + 1) * size_of::<f64>();
     assert_eq!(
         session.recorder.bytes(),

@@ -57,7 +57,7 @@ fn cycles(w: &WormReport) -> (&ControlSummary, &ControlSummary) {
 fn hilly_1(scene: Scene) -> CycleLog {
     let mut session = Session::new(crate::support::valid(with_tools(scene, HILLY_1)));
     let _ = session.run_to_end();
-    session.controls[0].as_ref().unwrap().sim.log().clone()
+    session.controls[0].cycles().unwrap().clone()
 }
 
 const HILLY_1: Tools = Tools {
@@ -101,7 +101,7 @@ fn the_brakes_friction_on_the_sliding_spikes_adds_up_to_n_times_b_at_every_step(
     let mut checked = 0;
     while session.is_running() {
         session.advance();
-        let log = session.controls[0].as_ref().unwrap().sim.log();
+        let log = session.controls[0].cycles().unwrap();
         let cycle = *log.cycles.last().unwrap();
         let m = &session.latest[0];
         let sliding: Vec<usize> = (0..4).filter(|&i| m.velocities[i] > 1e-6).collect();

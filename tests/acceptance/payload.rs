@@ -84,6 +84,7 @@ fn compare(friction: f64) -> Comparison {
     let (mut sim_skids, mut theory_skids, mut steps) = (0.0, 0.0, 0.0);
     let rest_speed = sim.tracks[0].setup().rest_speed;
     while sim.is_running() {
+        sim.control();
         sim.drive();
         ground.prepare(ground.law, &mut sim.world.bodies, &mut sim.world.joints);
         sim.step();

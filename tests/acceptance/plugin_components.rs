@@ -205,12 +205,7 @@ fn the_worm_shows_its_gear_and_a_message_marks_every_shift() {
     let mut app = listening(load("scenes/hilly_gear_shift_strong_spikes.ron"));
     run_to_end(&mut app);
     let session = single_session(&mut app);
-    let log = session.controls[0]
-        .as_ref()
-        .expect("a controller")
-        .sim
-        .log()
-        .clone();
+    let log = session.controls[0].cycles().expect("a controller").clone();
     let world = app.world_mut();
     let shifts = world.resource::<Heard<GearShifted>>().0.clone();
     // The log's own gear changes, counted from its cycles.
