@@ -20,6 +20,7 @@
 
 use std::sync::Arc;
 
+use parry2d_f64::shape::{HalfSpace, Polyline, PolylineFlags, SharedShape};
 use rapier2d::prelude::*;
 
 use crate::terrain::{Place, Profile};
@@ -131,9 +132,15 @@ fn rotated(v: Vector, angle: f64) -> Vector {
 /// depart from the profile by κ d²/8 (1e-4 l0 for d = 0.1 l0 and a radius
 /// of curvature of 10 l0), within the contacts' own give; the points are
 /// still measured on the full profile.
+///
+/// The shapes are parry's, named directly (Vermis declares parry at
+/// rapier's version): its polyline projection was measured against the
+/// profile's own foot query for the points' feet, and lost (see the
+/// `terrain` bench), so parry builds the colliders and the profile answers
+/// the points' queries.
 pub fn ground_shape(frame: &Frame, min_segment: f64) -> ColliderBuilder {
-    match frame {
-        Frame::Line(_) => ColliderBuilder::halfspace(rapier2d::na::Unit::new_unchecked(Vector::Y)),
+    let shape = match frame {
+        Frame::Line(_) => SharedShape::new(HalfSpace::new(Vector::Y)),
         Frame::Curve(profile) => {
             let all: Vec<[f64; 2]> = profile.vertices().into_iter().flatten().collect();
             let mut vertices = vec![Vector::new(all[0][0], all[0][1])];
@@ -145,7 +152,12 @@ pub fn ground_shape(frame: &Frame, min_segment: f64) -> ColliderBuilder {
                 }
             }
             vertices.reverse();
-            ColliderBuilder::oriented_polyline(vertices, None)
+            SharedShape::new(Polyline::with_flags(
+                vertices,
+                None,
+                PolylineFlags::ORIENTED,
+            ))
         }
-    }
+    };
+    ColliderBuilder::new(shape)
 }
