@@ -120,7 +120,7 @@ impl Session {
             let model = spec.model(&scene.physics, &scene.terrain);
             let gait = Arc::clone(&world.worms[w].gait);
             scans.push(scan_period(gait.as_ref(), &model));
-            let theory = scene.worm_theory(w, &gait);
+            let theory = scene.worm_theory_scanned(w, &gait, Some(&scans[w]));
             let mut setup =
                 TrackSetup::new(&gait, &model, spec.rest_length, spec.gait_settle_time());
             setup.load_change = spec.load_change();

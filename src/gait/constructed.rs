@@ -165,6 +165,12 @@ impl LinkProgram for ConstructedGait {
     fn period(&self) -> f64 {
         self.data.period
     }
+
+    /// In gait step k the same block of points rests throughout (spec 01
+    /// §4.4): the steps' boundaries are the breaks.
+    fn resting_fixed_between_breaks(&self) -> bool {
+        true
+    }
 }
 
 /// Where in the cycle a time falls: step k, and the integrated bump B(θ) ∈ [0, 1]

@@ -100,4 +100,7 @@ impl LinkProgram for Gait {
     fn time_scale(&self) -> f64 {
         self.program().time_scale()
     }
+    fn resting_fixed_between_breaks(&self) -> bool {
+        self.program().resting_fixed_between_breaks()
+    }
 }

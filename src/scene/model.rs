@@ -16,7 +16,7 @@ use crate::theory::dynamic::{ActuatorInput, Actuators, DynamicModel};
 use crate::theory::ground::{Coulomb, GroundLaw as PointLaw, GroundMap, Patch, Viscous};
 use crate::theory::kinematic_ground::KinematicGroundTheory;
 use crate::theory::kinematics::TerrainLoad;
-use crate::theory::thresholds::{Bump, ConstructedGaitData};
+use crate::theory::thresholds::{Bump, ConstructedGaitData, PeriodScan, scan_period};
 use crate::theory::{CentralEquation, ClosedLoop, LinkProgram, WormModel, WormTheory};
 use crate::time::{Interpolate, Scheduled, SpikeFailure, SpikeFailures};
 
@@ -612,6 +612,18 @@ impl Scene {
     /// The theory of worm `w`: the central equation under kinematic drive,
     /// the reference integrator under a dynamic drive.
     pub fn worm_theory(&self, w: usize, gait: &Arc<Gait>) -> WormTheory {
+        self.worm_theory_scanned(w, gait, None)
+    }
+
+    /// [`Self::worm_theory`] with the gait's period scan at hand if the
+    /// caller has it (the central equation reads it to move in closed form
+    /// where the worm provably never skids; without it, it scans).
+    pub fn worm_theory_scanned(
+        &self,
+        w: usize,
+        gait: &Arc<Gait>,
+        scan: Option<&PeriodScan>,
+    ) -> WormTheory {
         let spec = &self.worms[w];
         match spec.dynamic_model(self, gait) {
             Some(model) => WormTheory::Dynamic(DynamicTheory::new(
@@ -625,9 +637,13 @@ impl Scene {
                 let model = spec.model(&self.physics, &self.terrain);
                 let program: Arc<dyn LinkProgram> = gait.clone();
                 if self.terrain.all_spikes() {
+                    let scan = scan
+                        .copied()
+                        .unwrap_or_else(|| scan_period(gait.as_ref(), &model));
                     WormTheory::Kinematic(
                         CentralEquation::new(model, program, spec.start)
-                            .beside_steps_of(self.physics.dt),
+                            .beside_steps_of(self.physics.dt)
+                            .closed_form_without_skidding(&scan),
                     )
                 } else {
                     WormTheory::Ground(KinematicGroundTheory::new(

@@ -13,13 +13,16 @@
 //! point of the program (gait-step boundaries, link onsets), where σ jumps,
 //! so the scheme stays second order; at 1/500 of the program's time scale (the gait step T/N) its error (~1e-5
 //! relative) is far below every tolerance the simulation is held to. Beside
-//! a simulation of a coarse step the sub-steps may be up to dt/30 long
-//! ([`CentralEquation::beside_steps_of`]).
+//! a simulation of a coarse step the sub-steps may be up to dt/8 long
+//! ([`CentralEquation::beside_steps_of`]). A worm that provably never skids
+//! moves in closed form instead
+//! ([`CentralEquation::closed_form_without_skidding`]).
 
 use std::sync::Arc;
 
 use super::kinematics::{KinematicState, WormModel};
 use super::program::LinkProgram;
+use super::thresholds::PeriodScan;
 use crate::buffers::{mean, refill};
 
 /// Sub-steps per [`LinkProgram::time_scale`] (the gait step T/N of the book's gaits). The linear part is solved exactly with σ
@@ -79,6 +82,10 @@ pub struct CentralEquation {
     state: TheoryState,
     /// Reused for the mid-sub-step evaluations.
     scratch: KinematicState,
+    /// The kinematics at the end of a closed-form piece.
+    piece_end: KinematicState,
+    /// Whether w stays 0 for good ([`Self::closed_form_without_skidding`]).
+    never_skids: bool,
 }
 
 impl CentralEquation {
@@ -101,7 +108,59 @@ impl CentralEquation {
             worm,
             program,
             scratch: KinematicState::default(),
+            piece_end: KinematicState::default(),
+            never_skids: false,
         }
+    }
+
+    /// Advances in closed form where the worm provably never skids: σ > 0
+    /// over the whole period (the period scan, with a margin of 1e-6 of its
+    /// range for the scan's resolution), V_0 never falls at a break point
+    /// (where w would take up the fall), loads that do not depend on where
+    /// the worm is, and a program whose resting set changes only at its
+    /// break points (a constructed gait). Then w ≡ 0 is the kinematical
+    /// theory (2.32): over a piece between breaks the head moves by
+    /// S_κ(b) − S_κ(a) for any resting κ, and the spikes' impulse is
+    /// ∫ σ = m ΔW_0 + k0 ∫ W_0 + Γ* (b − a) with ∫ W_0 = Δ(S_κ − S̄), all
+    /// exact. The sub-stepped scheme is second order: beside dt = 1/60 its
+    /// mean speed of Example 2.21 was 4.2e-6 off the exact 0.3, and it
+    /// evaluated the program 9 times a step where this takes 2.
+    ///
+    /// `scan` is [`super::thresholds::scan_period`] of this program and worm.
+    pub fn closed_form_without_skidding(mut self, scan: &PeriodScan) -> Self {
+        if !self.program.resting_fixed_between_breaks() || self.worm.terrain.is_some() {
+            return self;
+        }
+        let range = scan.sigma_max.abs().max(scan.sigma_min.abs());
+        self.never_skids = scan.sigma_min > 1e-6 * range
+            && self.no_fall_at_breaks(1e-9 * scan.kinematic_mean_speed.abs());
+        self
+    }
+
+    /// W_0 (and so V_0 − mean Ṡ) falls by no more than `tolerance` at any
+    /// break of a period (a D² gait's rates meet there to rounding, 3e-16).
+    fn no_fall_at_breaks(&mut self, tolerance: f64) -> bool {
+        let program = Arc::clone(&self.program);
+        let from = program.periodic_from();
+        let until = from + program.period();
+        let mut brk = program.next_break(from);
+        while brk <= until {
+            let (before, after) = self.w0_around(program.as_ref(), brk);
+            if after - before < -tolerance {
+                return false;
+            }
+            brk = program.next_break(brk);
+        }
+        true
+    }
+
+    /// (W_0(t⁻), W_0(t⁺)) at a break `t`.
+    fn w0_around(&mut self, program: &dyn LinkProgram, t: f64) -> (f64, f64) {
+        let left = t - BREAK_OFFSET * program.period();
+        self.scratch.fill(program, &self.worm.spiked, left);
+        let before = self.scratch.w0;
+        self.scratch.fill(program, &self.worm.spiked, t);
+        (before, self.scratch.w0)
     }
 
     /// The theory run beside a simulation of step `dt`: sub-steps of
@@ -120,8 +179,10 @@ impl CentralEquation {
 
     /// Replaces the link program from now on (a controller changed the
     /// gait; the lengths it prescribes must be continuous at the change).
+    /// The new program is sub-stepped: nothing has proved it never skids.
     pub fn set_program(&mut self, program: Arc<dyn LinkProgram>) {
         self.program = program;
+        self.never_skids = false;
     }
 
     /// The worm the theory describes.
@@ -138,6 +199,10 @@ impl CentralEquation {
     /// never straddle a break point of the program (see [`LinkProgram::next_break`]).
     pub fn advance(&mut self, dt: f64) {
         let start = self.state.t;
+        if self.never_skids && start >= self.program.periodic_from() {
+            self.advance_in_closed_form(dt);
+            return;
+        }
         let end = start + dt;
         let mut acc = Accumulator {
             middle: start + 0.5 * dt,
@@ -222,6 +287,83 @@ impl CentralEquation {
         }
         self.state.head += h * self.scratch.v0 + 0.5 * skid * (w0 + w1);
         self.state.w = w1;
+    }
+
+    /// [`Self::advance`] with w ≡ 0, piece by piece between the program's
+    /// breaks (see [`Self::closed_form_without_skidding`]): two evaluations
+    /// of the program a step, one more at a break.
+    fn advance_in_closed_form(&mut self, dt: f64) {
+        let start = self.state.t;
+        let end = start + dt;
+        let mut acc = Accumulator {
+            middle: start + 0.5 * dt,
+            ..Accumulator::default()
+        };
+        let mut a = start;
+        loop {
+            let brk = self.program.next_break(a);
+            let b = brk.min(end);
+            let w0_before = (brk <= end).then(|| self.w0_left_of(brk));
+            let program = self.program.as_ref();
+            self.piece_end.fill(program, &self.worm.spiked, b);
+            let w0_before = w0_before.unwrap_or(self.piece_end.w0);
+            self.closed_form_piece(a, b, w0_before, &mut acc);
+            if brk <= end {
+                // W_0 rises at the break (never falls, see above): an impulse.
+                acc.impulse += self.worm.mass * (self.piece_end.w0 - w0_before);
+                if brk < acc.middle {
+                    acc.first_half_impulse = acc.impulse;
+                }
+            }
+            std::mem::swap(&mut self.state.kinematics, &mut self.piece_end);
+            if b >= end {
+                break;
+            }
+            a = b;
+        }
+        self.state.t = end;
+        self.state.sigma = self.state.kinematics.sigma(&self.worm, self.state.head);
+        self.state.lambda_star = acc.impulse / dt;
+        let second = acc.impulse - acc.first_half_impulse;
+        self.state.lambda_star_halves = (acc.first_half_impulse / (0.5 * dt), second / (0.5 * dt));
+        self.state.skid_fraction = 0.0;
+    }
+
+    /// W_0(t⁻), the left limit at a break `t`.
+    fn w0_left_of(&mut self, t: f64) -> f64 {
+        let left = t - BREAK_OFFSET * self.program.period();
+        self.scratch
+            .fill(self.program.as_ref(), &self.worm.spiked, left);
+        self.scratch.w0
+    }
+
+    /// One piece [a, b] without a break inside, from the kinematics at a⁺
+    /// (`state.kinematics`) to those at b (`piece_end`, W_0(b⁻) =
+    /// `w0_before`): the head's move and the spikes' impulse, and the first
+    /// half's share of it where the step's middle falls inside.
+    fn closed_form_piece(&mut self, a: f64, b: f64, w0_before: f64, acc: &mut Accumulator) {
+        let middle = acc.middle;
+        let inside = a < middle && middle < b;
+        let inner = if inside { middle } else { 0.5 * (a + b) };
+        self.scratch
+            .fill(self.program.as_ref(), &self.worm.spiked, inner);
+        // The resting set inside the piece (at its ends all rates may tie).
+        let kappa = self.scratch.resting.iter().position(|&r| r).unwrap_or(0);
+        let (worm, from) = (&self.worm, &self.state.kinematics);
+        let impulse = |to: &KinematicState, w0_to: f64, length: f64| {
+            let moved = to.s[kappa] - from.s[kappa];
+            let rigid = moved - (mean(&to.s) - mean(&from.s));
+            worm.mass * (w0_to - from.w0) + worm.drag * rigid + worm.mean_load() * length
+        };
+        let piece = impulse(&self.piece_end, w0_before, b - a);
+        if inside {
+            acc.first_half_impulse =
+                acc.impulse + impulse(&self.scratch, self.scratch.w0, middle - a);
+        } else if b <= middle {
+            acc.first_half_impulse = acc.impulse + piece;
+        }
+        acc.impulse += piece;
+        self.state.head += self.piece_end.s[kappa] - from.s[kappa];
     }
 
     /// A break point at `t`: if W_0 jumps there, v* = W_0 + w cannot jump down

@@ -55,4 +55,12 @@ pub trait LinkProgram: Send + Sync {
     fn periodic_from(&self) -> f64 {
         0.0
     }
+
+    /// Whether the set of points with the largest Ṡ_i changes only at
+    /// [`Self::next_break`]s (a constructed gait's resting block), so that
+    /// the head of a worm that never skids moves with one of them from
+    /// break to break. Smooth gaits' maxima cross anywhere.
+    fn resting_fixed_between_breaks(&self) -> bool {
+        false
+    }
 }

@@ -36,7 +36,14 @@ fn a_straight_polyline_incline_moves_the_worm_as_the_slope_does() {
             slope.sim.mean_speed
         );
         assert_eq!(polyline.theory.model, slope.theory.model);
-        assert!((polyline.theory.mean_speed / slope.theory.mean_speed - 1.0).abs() < 1e-9);
+        // The slope's theory moves in closed form where it never skids, the
+        // polyline's (its load read off the terrain) in sub-steps, second
+        // order: 7.4e-9 apart measured (1e-16 when both sub-step).
+        let theories = (polyline.theory.mean_speed / slope.theory.mean_speed - 1.0).abs();
+        assert!(
+            theories < 5e-8,
+            "load {load}: theories {theories:.1e} apart"
+        );
         let limit = if load > 0.0 { 5e-5 } else { 1.5e-3 };
         assert!(polyline.relative_error < limit, "load {load}: {polyline:?}");
         assert!(

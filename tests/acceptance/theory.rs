@@ -338,3 +338,52 @@ fn central_equation_balances_momentum_in_every_mode() {
     );
     assert!(residual.abs() < 1e-3, "momentum residual {residual}");
 }
+
+/// Example 2.21 (N = 7, a = 4, ε = 0.1, D² bumps) at its shipped load, 1.5×
+/// the no-skid threshold, advanced in steps of `dt` for 20 periods: the
+/// sub-stepped central equation, and the closed form that a worm which
+/// provably never skids is integrated with.
+fn example_2_21_advanced(dt: f64, closed_form: bool) -> vermis::theory::CentralEquation {
+    let gait = constructed(7, 4, 0.1, 1.0, Bump::D2, Wave::HeadToTail);
+    let worm = worm(7, 1.0, 0.0, 19.792);
+    let mut theory =
+        vermis::theory::CentralEquation::new(worm.clone(), std::sync::Arc::new(gait.clone()), 0.0);
+    if closed_form {
+        let scan = thresholds::scan_period(&gait, &worm);
+        theory = theory.closed_form_without_skidding(&scan);
+    }
+    for _ in 0..(20.0 / dt).round() as usize {
+        theory.advance(dt);
+    }
+    theory
+}
+
+#[test]
+fn a_worm_that_never_skids_moves_in_closed_form_as_the_sub_steps_converge_to() {
+    for dt in [1e-3, 1.0 / 60.0] {
+        let closed = example_2_21_advanced(dt, true);
+        let stepped = example_2_21_advanced(dt, false);
+        // 20 periods of ε l0 (N − a) / T = 0.3 from x_0 = 0, to rounding
+        // (1.2e-14 measured).
+        assert_abs(closed.state().head, 6.0, 1e-12, "closed form: x_0(20)");
+        // Sub-steps of T/N/500 are second order: 5e-8 off at t = 20.
+        assert_abs(stepped.state().head, 6.0, 5e-7, "sub-steps: x_0(20)");
+        let (a, b) = (closed.state(), stepped.state());
+        assert_eq!(a.w, 0.0, "the closed form never skids");
+        // The sub-steps' midpoint rule on σ: 7.5e-8 (dt = 1e-3) and 2.0e-6
+        // (dt = 1/60, 59 sub-steps) off the exact impulse of the last step.
+        assert_rel(a.lambda_star, b.lambda_star, 1e-5, "λ* of the last step");
+        if dt == 1e-3 {
+            // Four sub-steps split the step at its middle as the closed form
+            // does (1.1e-7 and 3.7e-8 measured); an odd count splits it
+            // elsewhere.
+            let halves = [
+                (a.lambda_star_halves.0, b.lambda_star_halves.0),
+                (a.lambda_star_halves.1, b.lambda_star_halves.1),
+            ];
+            for (exact, stepped) in halves {
+                assert_rel(exact, stepped, 1e-6, "λ* over a half step");
+            }
+        }
+    }
+}
