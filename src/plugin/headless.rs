@@ -16,6 +16,7 @@ use std::time::{Duration, Instant};
 use bevy::ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
+use rayon::prelude::*;
 
 use super::{Simulation, VermisPlugin, simulation_task_pools, single_threaded_fixed_schedules};
 use crate::physics::PhysicsError;
@@ -128,11 +129,14 @@ pub fn run_headless(
     mut progress: impl FnMut(u64, u64),
 ) -> Result<HeadlessRun, PhysicsError> {
     let mut app = headless_app_with_dt(scene.physics.dt, STEPS_PER_UPDATE);
-    let entities: Vec<Entity> = (scene.worlds().into_iter())
-        .map(|part| {
-            let simulation = Simulation::new(part).without_entities();
-            app.world_mut().spawn(simulation).id()
-        })
+    // Built on every core: a world's setup (its worms' bodies, theories and
+    // period scans) is independent of the others', and 1000 worms took
+    // 3.6 s to set up one after the other.
+    let simulations: Vec<Simulation> = (scene.worlds().into_par_iter())
+        .map(|part| Simulation::new(part).without_entities())
+        .collect();
+    let entities: Vec<Entity> = (simulations.into_iter())
+        .map(|simulation| app.world_mut().spawn(simulation).id())
         .collect();
     let started = Instant::now();
     loop {
