@@ -290,7 +290,7 @@ pub fn csv(params: &[SweepParam], rows: &[SweepRow]) -> String {
                 )
             }
             // Errors may hold commas and quotes: quote them the CSV way.
-            Err(e) => out += &format!(",,,,,,\"{}\"", e.replace('"', "\"\"").replace('\n', " ")),
+            Err(e) => out += &format!(",,,,,,{}", shard::quote_csv(e)),
         }
         out += &format!(",{}\n", row.run);
     }

@@ -65,6 +65,12 @@ pub struct SimSummary {
     pub max_spike_force_sum: f64,
     /// Fraction of steps with no resting spiked point.
     pub skid_fraction: f64,
+    /// Fraction of steps in which the ground pushed no spike (Σλ = 0):
+    /// skidding judged by force. It sees skids near the no-skid threshold
+    /// (2.49) that are too short and slow for the velocity rule of
+    /// `skid_fraction` (a skid 0.1 % above the threshold lasts ~3 ms at
+    /// ~1e-5 l0/T, under the resting threshold 1e-2 ε l0/T).
+    pub unloaded_fraction: f64,
     /// Largest single spike (ground) force λ_i.
     pub max_spike_force: f64,
     /// Fraction of steps in which a spike of finite strength gave way (a
@@ -281,6 +287,7 @@ impl WormReport {
                     .filter(|_| compare_spike_forces),
                 max_spike_force_sum: track.max_spike_force_sum,
                 skid_fraction: sim_skid,
+                unloaded_fraction: track.unloaded_steps as f64 / track.steps().max(1) as f64,
                 max_spike_force: track.max_spike_force,
                 overload_fraction: track.overload_steps as f64 / track.steps().max(1) as f64,
                 power: sim_power.into(),

@@ -10,6 +10,10 @@ use crate::theory::{LinkProgram, WormTheory};
 /// 1e-2 of the gait's characteristic speed (stroke / period).
 const REST_THRESHOLD: f64 = 1e-2;
 
+/// Σλ at most this share of the run's largest Σλ counts as no push at all
+/// (an unloaded step): rounding, not a force.
+const UNLOADED: f64 = 1e-9;
+
 /// Points whose theoretical speed lies within this factor of the threshold
 /// (either way) are not judged in the resting-set comparison. Under a
 /// smooth gait (a strain wave) points come to rest and leave it gradually,
@@ -249,6 +253,8 @@ pub struct WormTrack {
     pub overload_steps: u64,
     /// Largest single ground force λ_i.
     pub max_spike_force: f64,
+    /// Steps in which the ground pushed no spike (Σλ = 0).
+    pub unloaded_steps: u64,
     /// Power tallies (sim, theory) since `settle`, running and at the last period mark.
     power: (PowerTally, PowerTally),
     /// (sim, theory) power over whole periods after `settle`.
@@ -292,6 +298,7 @@ impl WormTrack {
             elapsed: 0.0,
             overload_steps: 0,
             max_spike_force: 0.0,
+            unloaded_steps: 0,
             power: Default::default(),
             power_at_mark: Default::default(),
             setup,
@@ -386,6 +393,9 @@ impl WormTrack {
         self.max_spike_force_sum = self.max_spike_force_sum.max(force_sum);
         let largest = m.spike_forces.iter().copied().fold(0.0, f64::max);
         self.max_spike_force = self.max_spike_force.max(largest);
+        if force_sum <= UNLOADED * self.max_spike_force_sum {
+            self.unloaded_steps += 1;
+        }
         let (first, second) = theory.ground_sum_halves();
         if let Some(previous) = self.previous_second_half
             && t > self.setup.settle

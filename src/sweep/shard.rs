@@ -143,28 +143,39 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(Manifest, Vec<SweepRow>), String> {
             ));
         }
     }
-    let mut seen = vec![false; first.shard.count];
-    for (dir, (m, _)) in dirs.iter().zip(&shards) {
-        if std::mem::replace(&mut seen[m.shard.index - 1], true) {
-            return Err(format!(
-                "{}: shard {}/{} is given twice",
-                dir.display(),
-                m.shard.index,
-                m.shard.count
-            ));
-        }
-    }
-    let missing: Vec<String> = (1..=first.shard.count)
-        .filter(|i| !seen[i - 1])
-        .map(|i| format!("{i}/{}", first.shard.count))
-        .collect();
-    if !missing.is_empty() {
-        return Err(format!("shards missing: {}", missing.join(", ")));
-    }
+    check_coverage(dirs, shards.iter().map(|(m, _)| m.shard), first.shard.count)?;
     let mut rows: Vec<SweepRow> = shards.drain(..).flat_map(|(_, r)| r).collect();
     // Stable: a grid point's worms keep their scene order.
     rows.sort_by_key(|r| r.run);
     Ok((first, rows))
+}
+
+/// Refuses a shard given twice and missing shards: `shards` (read from
+/// `dirs`, in order) must hold each index of `count` shards once.
+pub fn check_coverage(
+    dirs: &[PathBuf],
+    shards: impl Iterator<Item = Shard>,
+    count: usize,
+) -> Result<(), String> {
+    let mut seen = vec![false; count];
+    for (dir, shard) in dirs.iter().zip(shards) {
+        if std::mem::replace(&mut seen[shard.index - 1], true) {
+            return Err(format!(
+                "{}: shard {}/{} is given twice",
+                dir.display(),
+                shard.index,
+                shard.count
+            ));
+        }
+    }
+    let missing: Vec<String> = (1..=count)
+        .filter(|i| !seen[i - 1])
+        .map(|i| format!("{i}/{count}"))
+        .collect();
+    if !missing.is_empty() {
+        return Err(format!("shards missing: {}", missing.join(", ")));
+    }
+    Ok(())
 }
 
 /// One shard directory's manifest and rows.
@@ -241,8 +252,14 @@ fn row_of(fields: &[String], params: usize) -> Result<SweepRow, String> {
     })
 }
 
+/// A CSV field that may hold commas, quotes or line breaks: quoted, with
+/// "" for a quote and line breaks as spaces.
+pub fn quote_csv(field: &str) -> String {
+    format!("\"{}\"", field.replace('"', "\"\"").replace('\n', " "))
+}
+
 /// Splits a CSV line into fields, honouring double quotes ("" inside is ").
-fn split_csv(line: &str) -> Vec<String> {
+pub fn split_csv(line: &str) -> Vec<String> {
     let mut fields = vec![String::new()];
     let mut quoted = false;
     let mut chars = line.chars().peekable();
