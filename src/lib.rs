@@ -4,7 +4,8 @@
 //!
 //! Layers (DESIGN.md "Layers"), each depending only on those before it:
 //! [`time`], [`terrain`] → [`theory`] → [`gait`] → [`control`] → [`scene`]
-//! → [`physics`] → [`report`] → [`session`] → [`plugin`], [`sweep`] → the
+//! → [`physics`] → [`report`] → [`session`] → [`plugin`], [`sweep`],
+//! [`optimize`] → the
 //! `app` (feature `gui`) and the `vermis` command. The layers up to
 //! [`control`] are plain f64 and never see Bevy or rapier; [`buffers`] is a
 //! helper any layer may use.
@@ -17,6 +18,7 @@ pub mod app;
 pub mod buffers;
 pub mod control;
 pub mod gait;
+pub mod optimize;
 pub mod physics;
 pub mod plugin;
 pub mod report;

@@ -10,6 +10,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
+use vermis::optimize;
 use vermis::plugin::headless::run_headless;
 use vermis::report::plot::plot_worm;
 use vermis::report::prediction::{TheoryReport, predict};
@@ -92,6 +93,18 @@ enum Command {
         #[arg(required = true)]
         shards: Vec<PathBuf>,
     },
+    /// Search scene fields for the best objective under constraints (CMA-ES):
+    /// optimize.csv, optimize.json, best.ron and convergence.png.
+    Optimize(OptimizeArgs),
+    /// Join restarts run as shards into DIR (the best of all, every row, the plot).
+    OptimizeMerge {
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+        /// The shards' output directories (each with optimize.csv and optimize.json).
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+    },
     /// Print the analytic prediction for a scene, without simulating it.
     Theory {
         scene: PathBuf,
@@ -103,6 +116,57 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+#[derive(clap::Args)]
+struct OptimizeArgs {
+    scene: PathBuf,
+    /// A searched field: PATH=LO..HI (integer fields take every whole number
+    /// in the range), or PATH=V1,V2,… to enumerate values or variants; repeat.
+    #[arg(long = "param", required = true, value_name = "PATH=LO..HI")]
+    params: Vec<String>,
+    /// speed, efficiency, distance, power (its negative is maximised) or a report.json path.
+    #[arg(long)]
+    objective: String,
+    /// Minimise the objective instead of maximising it.
+    #[arg(long)]
+    minimize: bool,
+    /// Constraints: holds, no-skid[<=S], max-force<=X, no-failure (comma-separated).
+    #[arg(long)]
+    require: Vec<String>,
+    /// Evaluations of all restarts together.
+    #[arg(long, default_value_t = 200)]
+    budget: usize,
+    /// The seed: the same seed gives the same optimize.csv on any number of threads.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Population λ of the first restart (default 4 + ⌊3 ln d⌋ for d continuous fields).
+    #[arg(long)]
+    population: Option<usize>,
+    /// sim (the simulation) or theory (the analytic prediction, a fast surrogate).
+    #[arg(long, default_value = "sim")]
+    model: String,
+    /// Re-run the best point on the simulation and report the gap.
+    #[arg(long)]
+    verify: bool,
+    /// Evaluate every point on each of these values too, PATH=V1,V2,… (the mean objective).
+    #[arg(long, value_name = "PATH=V1,V2,...")]
+    over: Vec<String>,
+    /// With --over: the worst case instead of the mean.
+    #[arg(long, requires = "over")]
+    worst: bool,
+    /// Independent restarts, the population doubling each time (IPOP).
+    #[arg(long, default_value_t = 1)]
+    restarts: usize,
+    /// Run only restarts I, I+N, … (1 ≤ I ≤ N); join them with `vermis optimize-merge`.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<String>,
+    /// Simulated time of every evaluation, overriding the scene's `duration`.
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Output directory (default: out/<scene name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 /// A failure and the exit code it maps to.
@@ -148,6 +212,8 @@ fn main() -> ExitCode {
             shard,
         } => sweep(&scene, &params, duration, out, shard.as_deref()),
         Command::SweepMerge { out, shards } => sweep_merge(&out, &shards),
+        Command::Optimize(args) => optimize(&args),
+        Command::OptimizeMerge { out, shards } => optimize_merge(&out, &shards),
         Command::Theory {
             scene,
             duration,
@@ -335,6 +401,101 @@ fn write_sweep(
         written.push(png_path.display().to_string());
     }
     Ok(written.join(", "))
+}
+
+/// `vermis optimize`: the arguments checked, the restarts run, the files written.
+fn optimize(args: &OptimizeArgs) -> Result<(), Failure> {
+    let scene = load(&args.scene, args.duration)?;
+    let manifest = optimize_manifest(args)?;
+    let problem = manifest.problem().map_err(Failure::BadInput)?;
+    let settings = manifest.settings().map_err(Failure::BadInput)?;
+    optimize::search::check_budget(&problem, &settings).map_err(Failure::BadInput)?;
+    problem.probe().map_err(Failure::BadInput)?;
+    let out = output_dir(&scene, args.out.clone())?;
+    let started = std::time::Instant::now();
+    let owned = (1..=settings.restarts).filter(|r| settings.shard.owns(*r));
+    let total: usize = owned
+        .map(|r| optimize::search::restart_budget(&settings, r))
+        .sum();
+    let bar = progress_bar(total as u64, "{bar:40} {pos}/{len} evaluations, ETA {eta}");
+    let rows = optimize::optimize(&problem, &settings, &|n| bar.inc(n as u64));
+    bar.finish_and_clear();
+    let best = optimize::output::best(&rows, problem.minimize);
+    let verify = match (args.verify, best) {
+        (true, Some(row)) => Some(optimize::verify(&problem, row).map_err(Failure::Simulation)?),
+        _ => None,
+    };
+    let whole = settings.shard == Shard::WHOLE;
+    let timing = (started.elapsed().as_secs_f64(), verify);
+    let written = optimize::output::write_all(&out, &manifest, &problem, &rows, timing, whole)
+        .map_err(Failure::BadInput)?;
+    emit(&optimize_message(&problem, &rows, &written));
+    Ok(())
+}
+
+/// The manifest of `vermis optimize`'s arguments.
+fn optimize_manifest(args: &OptimizeArgs) -> Result<optimize::Manifest, Failure> {
+    let text = std::fs::read_to_string(&args.scene)
+        .map_err(|e| Failure::BadInput(format!("{}: {e}", args.scene.display())))?;
+    let shard = (args.shard.as_deref())
+        .map_or(Ok(Shard::WHOLE), Shard::parse)
+        .map_err(Failure::BadInput)?;
+    Ok(optimize::Manifest {
+        scene_file: args.scene.clone(),
+        scene_text: text,
+        params: args.params.clone(),
+        objective: args.objective.clone(),
+        minimize: args.minimize,
+        require: args.require.clone(),
+        model: optimize::Model::parse(&args.model).map_err(Failure::BadInput)?,
+        over: args.over.clone(),
+        worst: args.worst,
+        duration: args.duration,
+        budget: args.budget,
+        seed: args.seed,
+        population: args.population,
+        restarts: args.restarts,
+        shard,
+    })
+}
+
+/// `vermis optimize-merge`: the shards' rows in restart order, the best of all.
+fn optimize_merge(out: &Path, shards: &[PathBuf]) -> Result<(), Failure> {
+    let (manifest, rows, wall) = optimize::shard::merge(shards).map_err(Failure::BadInput)?;
+    let problem = manifest.problem().map_err(Failure::BadInput)?;
+    std::fs::create_dir_all(out).map_err(write_error(out))?;
+    let written = optimize::output::write_all(out, &manifest, &problem, &rows, (wall, None), true)
+        .map_err(Failure::BadInput)?;
+    emit(&format!("merged {} shards; ", shards.len()));
+    emit(&optimize_message(&problem, &rows, &written));
+    Ok(())
+}
+
+/// The best point in one line, and the files written.
+fn optimize_message(
+    problem: &optimize::Problem,
+    rows: &[optimize::Row],
+    written: &[String],
+) -> String {
+    let best = match optimize::output::best(rows, problem.minimize) {
+        Some(row) => {
+            let values: Vec<String> = (problem.params.iter().zip(&row.point))
+                .map(|(p, v)| format!("{} = {v}", p.path))
+                .collect();
+            let objective = row.evaluation.objective.unwrap_or(f64::NAN);
+            format!(
+                "best {} = {objective} at {}",
+                problem.objective.name(),
+                values.join(", ")
+            )
+        }
+        None => optimize::output::infeasible_reason(rows),
+    };
+    format!(
+        "{} evaluations: {best}\nwrote {}\n",
+        rows.len(),
+        written.join(", ")
+    )
 }
 
 /// An I/O failure on an output file, naming the file.

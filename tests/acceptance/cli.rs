@@ -178,10 +178,37 @@ fn bad_input_exits_1_with_a_reason() {
     assert!(!Path::new("out/none").exists());
 }
 
+/// A searchable field of scenes/gait_n7_a4.ron.
+const AMPLITUDE: &str = "worms[0].gait.amplitude=0.02..0.2";
+
 #[test]
 fn hostile_arguments_end_in_a_located_error_not_a_panic() {
     let sweep = |param: &'static str| -> Vec<&'static str> {
         vec!["sweep", "scenes/two_point.ron", "--param", param]
+    };
+    // On the theory (fast): what is wrong is the command, never a point.
+    let optimize = |param: &'static str, more: &[&'static str]| -> Vec<&'static str> {
+        let scene = "scenes/gait_n7_a4.ron";
+        let default = |flag: &'static str, value: &'static str| {
+            if more.contains(&flag) {
+                vec![]
+            } else {
+                vec![flag, value]
+            }
+        };
+        let base = ["optimize", scene, "--param", param];
+        let (objective, model) = (
+            default("--objective", "speed"),
+            default("--model", "theory"),
+        );
+        [
+            &base[..],
+            &objective,
+            &model,
+            more,
+            &["--out", "/tmp/vermis-hostile-optimize"],
+        ]
+        .concat()
     };
     let cases: Vec<Vec<&str>> = vec![
         vec!["run", "scenes/two_point.ron", "--duration", "1e300"],
@@ -206,6 +233,28 @@ fn hostile_arguments_end_in_a_located_error_not_a_panic() {
         .concat(),
         vec!["sweep-merge", "--out", "/tmp", "scenes"],
         vec!["sweep-merge", "--out", "/tmp", "no/such/shard"],
+        optimize("worms[0].nope=0..1", &[]),
+        optimize("worms[0].gait.amplitude=0.4..0.1", &[]),
+        optimize("worms[0].gait.amplitude=0.1..NaN", &[]),
+        optimize("worms[0].gait.amplitude", &[]),
+        optimize("worms[0].gait=0..1", &[]),
+        optimize("worms[0].gait.resting=1.5..1.9", &[]),
+        optimize("worms[0].gait.wave=Sideways,HeadToTail", &[]),
+        optimize(AMPLITUDE, &["--objective", "worms[0].theory.model"]),
+        optimize(AMPLITUDE, &["--objective", "worms[0].sim.nothing"]),
+        optimize(AMPLITUDE, &["--objective", "efficiency"]),
+        optimize(AMPLITUDE, &["--budget", "0"]),
+        optimize(AMPLITUDE, &["--budget", "-1"]),
+        optimize(AMPLITUDE, &["--require", "holds,fast"]),
+        optimize(AMPLITUDE, &["--require", "max-force<=inf"]),
+        optimize(AMPLITUDE, &["--require", "no-skid<=0.1"]),
+        optimize(AMPLITUDE, &["--model", "exact"]),
+        optimize(AMPLITUDE, &["--restarts", "0"]),
+        optimize(AMPLITUDE, &["--restarts", "2", "--shard", "3/3"]),
+        optimize(AMPLITUDE, &["--over", "worms[0].load=1..2"]),
+        optimize("worms[0].gait.resting=1..6", &["--budget", "5"]),
+        vec!["optimize-merge", "--out", "/tmp", "scenes"],
+        vec!["optimize-merge", "--out", "/tmp", "no/such/shard"],
     ];
     for args in cases {
         let result = vermis(&args);

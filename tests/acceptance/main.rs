@@ -16,6 +16,7 @@ mod hills;
 mod hilly;
 mod hilly_2;
 mod hostile;
+mod optimize;
 mod payload;
 mod physics;
 mod plugin;

@@ -1,0 +1,88 @@
+//! `convergence.png`: every evaluation's objective in evaluation order
+//! (feasible points coloured by restart, infeasible ones grey) and each
+//! restart's best feasible objective so far as a line; the title names the
+//! searched paths. Drawn like `sweep.png`, with the report's plot helpers.
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use super::search::Row;
+use crate::report::plot::{ensure_font, io_error, padded_range, render_png};
+
+/// Writes the plot of `rows` (in file order) to `path`.
+pub fn convergence(
+    rows: &[Row],
+    paths: &[&str],
+    objective: &str,
+    minimize: bool,
+    path: &Path,
+) -> std::io::Result<()> {
+    ensure_font();
+    let points: Vec<(f64, f64, &Row)> = (rows.iter().enumerate())
+        .filter_map(|(k, r)| r.evaluation.objective.map(|v| ((k + 1) as f64, v, r)))
+        .collect();
+    let xs = 0.0..(rows.len().max(1) as f64 + 1.0);
+    let ys = padded_range(points.iter().map(|p| p.1));
+    let restarts: Vec<usize> = {
+        let mut r: Vec<usize> = rows.iter().map(|r| r.restart).collect();
+        r.dedup();
+        r
+    };
+    render_png(path, (1000, 650), |root| {
+        root.fill(&WHITE).map_err(io_error)?;
+        let goal = if minimize { "minimised" } else { "maximised" };
+        let mut chart = ChartBuilder::on(root)
+            .caption(
+                format!("{objective} ({goal}) over {}", paths.join(", ")),
+                ("sans-serif", 20),
+            )
+            .margin(14)
+            .x_label_area_size(40)
+            .y_label_area_size(64)
+            .build_cartesian_2d(xs, ys)
+            .map_err(io_error)?;
+        chart
+            .configure_mesh()
+            .x_desc("evaluation")
+            .y_desc(objective)
+            .draw()
+            .map_err(io_error)?;
+        let grey = RGBColor(170, 170, 170);
+        let infeasible = points.iter().filter(|p| !p.2.evaluation.feasible);
+        chart
+            .draw_series(infeasible.map(|p| Cross::new((p.0, p.1), 3, grey.stroke_width(1))))
+            .map_err(io_error)?;
+        for (series, restart) in restarts.iter().enumerate() {
+            let color = Palette99::pick(series).to_rgba();
+            let mine: Vec<&(f64, f64, &Row)> = (points.iter())
+                .filter(|p| p.2.restart == *restart && p.2.evaluation.feasible)
+                .collect();
+            chart
+                .draw_series(
+                    mine.iter()
+                        .map(|p| Circle::new((p.0, p.1), 3, color.filled())),
+                )
+                .map_err(io_error)?;
+            let better = |a: f64, b: f64| if minimize { a.min(b) } else { a.max(b) };
+            let line = mine.iter().scan(None, |best: &mut Option<f64>, p| {
+                let b = best.map_or(p.1, |b| better(b, p.1));
+                *best = Some(b);
+                Some((p.0, b))
+            });
+            chart
+                .draw_series(LineSeries::new(line, color.stroke_width(2)))
+                .map_err(io_error)?
+                .label(format!("restart {restart}: best so far"))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(io_error)
+    })
+}

@@ -1,0 +1,104 @@
+//! The theory as a fast surrogate: the `vermis theory --json` report, with
+//! the motion's mean speed read off the scan of σ over one period where
+//! the theory itself says the motion is kinematic.
+//!
+//! By spec 01 Theorem 2 a worm on spikes with σ ≥ 0 throughout never skids
+//! (w ≡ 0), so its mean speed over whole periods is ⟨W_0⟩ over one period
+//! (2.53), which the scan already gives; and by (2.39)/(2.50) spikes of
+//! finite strength that hold N σ ≤ a λ̂ never give way, so they move the
+//! worm as ideal ones. Where both hold, integrating the central equation
+//! (or the exact breakable-spike integrator) over the whole duration only
+//! recomputes that number, at 10 to 100 times the cost of the scan. Anything
+//! else (skidding, spikes too weak, friction ground, hills, controllers,
+//! dynamic drives, schedules) takes the full prediction, but for a point
+//! that the scan already shows to break a required constraint: its motion
+//! would only be thrown away, so its mean speed is left out (null).
+
+use serde_json::Value;
+
+use crate::report::prediction::{PredictedTheory, TheoryReport, TheoryWorm, predict};
+use crate::scene::{Drive, GaitSpec, Load, Scene};
+use crate::theory::thresholds::{PeriodScan, scan_period};
+
+/// Which required constraints a scan alone decides (`--require`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Required {
+    /// `no-skid`: σ ≥ 0 throughout (2.49).
+    pub no_skid: bool,
+    /// `holds`: N σ ≤ a λ̂ throughout (2.50).
+    pub holds: bool,
+}
+
+/// The theory report of `scene`, by the scan where it suffices.
+pub fn theory_report(scene: &Scene, required: Required) -> Result<Value, serde_json::Error> {
+    let Some(scans) = plain_scans(scene) else {
+        return serde_json::to_value(TheoryReport::new(scene, &predict(scene)));
+    };
+    let strength = scene.terrain.ground.strength().unwrap_or(f64::INFINITY);
+    let skids = |s: &PeriodScan| s.sigma_min < 0.0;
+    let breaks = |s: &PeriodScan| s.spike_strength_bound > strength;
+    let refused = |s: &PeriodScan| (required.no_skid && skids(s)) || (required.holds && breaks(s));
+    if scans.iter().any(|(s, _)| refused(s)) {
+        return serde_json::to_value(from_scans(scene, &scans, |_| f64::NAN));
+    }
+    if scans.iter().all(|(s, _)| !skids(s) && !breaks(s)) {
+        return serde_json::to_value(from_scans(scene, &scans, |s| s.kinematic_mean_speed));
+    }
+    serde_json::to_value(TheoryReport::new(scene, &predict(scene)))
+}
+
+/// Each worm's scan and Γ*, if every worm is a plain kinematic gait on
+/// straight spiked ground (what σ and its scan describe completely).
+fn plain_scans(scene: &Scene) -> Option<Vec<(PeriodScan, f64)>> {
+    let terrain = &scene.terrain;
+    if !terrain.spiky() || terrain.shape.straight_inclination().is_none() {
+        return None;
+    }
+    let plain = |w: &crate::scene::WormSpec| {
+        w.drive == Drive::Kinematic
+            && w.control.is_none()
+            && w.spike_failures.is_empty()
+            && !matches!(w.load, Load::Schedule(_))
+            && matches!(
+                w.gait,
+                Some(GaitSpec::Constructed { .. } | GaitSpec::Links(_) | GaitSpec::Inchworm { .. })
+            )
+    };
+    (scene.worms.iter())
+        .map(|w| {
+            let model = w.model(&scene.physics, terrain);
+            plain(w).then(|| (scan_period(&w.gait(), &model), model.mean_load()))
+        })
+        .collect()
+}
+
+/// The report `predict` would give, with the mean speeds `speed` gives
+/// (NaN, written as null, where it is not computed).
+fn from_scans(
+    scene: &Scene,
+    scans: &[(PeriodScan, f64)],
+    speed: impl Fn(&PeriodScan) -> f64,
+) -> TheoryReport {
+    let worms = (scene.worms.iter().zip(scans).enumerate())
+        .map(|(w, (spec, (scan, mean_load)))| TheoryWorm {
+            name: spec.name.clone(),
+            points: spec.points,
+            theory: PredictedTheory {
+                model: scene.theory_model(w, scan.sigma_min),
+                mean_speed: speed(scan),
+                point_speeds: None,
+                kinematic_mean_speed: scan.kinematic_mean_speed,
+                mean_load: *mean_load,
+                sigma_min: scan.sigma_min,
+                no_skid_load: scan.no_skid_load,
+                spike_strength_bound: scan.spike_strength_bound,
+                control: None,
+            },
+        })
+        .collect();
+    TheoryReport {
+        scene: scene.name.clone(),
+        duration: scene.duration,
+        worms,
+    }
+}
