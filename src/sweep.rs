@@ -338,7 +338,7 @@ pub fn plot(
     rows: &[SweepRow],
     path: &Path,
 ) -> std::io::Result<()> {
-    use crate::report::plot::{ensure_font, io_error, padded_range, render_png};
+    use crate::report::plot::{ensure_font, io_error, labelled_chart, padded_range, render_png};
     use plotters::prelude::*;
 
     ensure_font();
@@ -361,26 +361,12 @@ pub fn plot(
     );
 
     render_png(path, (1000, 650), |root| {
-        root.fill(&WHITE).map_err(io_error)?;
-        let mut chart = ChartBuilder::on(root)
-            .caption(
-                format!(
-                    "mean speed against {}: simulation (points), theory (lines)",
-                    params[0].path
-                ),
-                ("sans-serif", 20),
-            )
-            .margin(14)
-            .x_label_area_size(40)
-            .y_label_area_size(64)
-            .build_cartesian_2d(xs, ys)
-            .map_err(io_error)?;
-        chart
-            .configure_mesh()
-            .x_desc(params[0].path.as_str())
-            .y_desc("mean speed")
-            .draw()
-            .map_err(io_error)?;
+        let caption = format!(
+            "mean speed against {}: simulation (points), theory (lines)",
+            params[0].path
+        );
+        let axes = (params[0].path.as_str(), "mean speed");
+        let mut chart = labelled_chart(root, &caption, (xs, ys), axes)?;
         for (series, (rest, curve)) in rests.iter().zip(&curves).enumerate() {
             let color = Palette99::pick(series).to_rgba();
             let label = params[1..]

@@ -107,6 +107,20 @@ impl Manifest {
         if params.is_empty() {
             return Err("give at least one --param".into());
         }
+        let mut paths: Vec<&str> = params
+            .iter()
+            .chain(&over)
+            .map(|p| p.path.as_str())
+            .collect();
+        paths.sort_unstable();
+        if let Some(twice) = paths.windows(2).find(|w| w[0] == w[1]) {
+            return Err(format!(
+                "`{}` is given twice (--param and --over name different fields)",
+                twice[0]
+            ));
+        }
+        params::combinations(&params)?;
+        params::combinations(&over).map_err(|e| format!("--over: {e}"))?;
         Ok(Problem {
             text: text.clone(),
             file: self.scene_file.clone(),

@@ -8,7 +8,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::search::Row;
-use crate::report::plot::{ensure_font, io_error, padded_range, render_png};
+use crate::report::plot::{ensure_font, io_error, labelled_chart, padded_range, render_png};
 
 /// Writes the plot of `rows` (in file order) to `path`.
 pub fn convergence(
@@ -30,24 +30,9 @@ pub fn convergence(
         r
     };
     render_png(path, (1000, 650), |root| {
-        root.fill(&WHITE).map_err(io_error)?;
         let goal = if minimize { "minimised" } else { "maximised" };
-        let mut chart = ChartBuilder::on(root)
-            .caption(
-                format!("{objective} ({goal}) over {}", paths.join(", ")),
-                ("sans-serif", 20),
-            )
-            .margin(14)
-            .x_label_area_size(40)
-            .y_label_area_size(64)
-            .build_cartesian_2d(xs, ys)
-            .map_err(io_error)?;
-        chart
-            .configure_mesh()
-            .x_desc("evaluation")
-            .y_desc(objective)
-            .draw()
-            .map_err(io_error)?;
+        let caption = format!("{objective} ({goal}) over {}", paths.join(", "));
+        let mut chart = labelled_chart(root, &caption, (xs, ys), ("evaluation", objective))?;
         let grey = RGBColor(170, 170, 170);
         let infeasible = points.iter().filter(|p| !p.2.evaluation.feasible);
         chart

@@ -148,7 +148,9 @@ impl Run<'_> {
         let lambda = settings
             .population
             .unwrap_or_else(|| default_population(bounds.len()));
-        let mut cma = Cmaes::new(start, SIGMA0, lambda << (self.restart - 1).min(20));
+        // IPOP's doubling, but never a generation larger than the budget.
+        let population = (lambda << (self.restart - 1)).min(budget.max(2));
+        let mut cma = Cmaes::new(start, SIGMA0, population);
         let mut rows: Vec<Row> = Vec::new();
         let mut generation = 0;
         while rows.len() < budget {

@@ -8,7 +8,11 @@
 //! finite strength that hold N σ ≤ a λ̂ never give way, so they move the
 //! worm as ideal ones. Where both hold, integrating the central equation
 //! (or the exact breakable-spike integrator) over the whole duration only
-//! recomputes that number, at 10 to 100 times the cost of the scan. Anything
+//! recomputes that number, at 10 to 100 times the cost of the scan. For a
+//! constructed gait with every point spiked the scan itself is replaced by
+//! its closed forms (2.49), (2.50), (2.53), exact where the scan resolves
+//! the extremes to ~1e-6 (20 000 samples, 93 % of a scanned evaluation's
+//! time). Anything
 //! else (skidding, spikes too weak, friction ground, hills, controllers,
 //! dynamic drives, schedules) takes the full prediction, but for a point
 //! that the scan already shows to break a required constraint: its motion
@@ -16,8 +20,10 @@
 
 use serde_json::Value;
 
+use crate::gait::Gait;
 use crate::report::prediction::{PredictedTheory, TheoryReport, TheoryWorm, predict};
-use crate::scene::{Drive, GaitSpec, Load, Scene};
+use crate::scene::{Drive, GaitSpec, Load, Scene, Spikes, WormSpec};
+use crate::theory::kinematics::WormModel;
 use crate::theory::thresholds::{PeriodScan, scan_period};
 
 /// Which required constraints a scan alone decides (`--require`).
@@ -54,7 +60,7 @@ fn plain_scans(scene: &Scene) -> Option<Vec<(PeriodScan, f64)>> {
     if !terrain.spiky() || terrain.shape.straight_inclination().is_none() {
         return None;
     }
-    let plain = |w: &crate::scene::WormSpec| {
+    let plain = |w: &WormSpec| {
         w.drive == Drive::Kinematic
             && w.control.is_none()
             && w.spike_failures.is_empty()
@@ -67,9 +73,38 @@ fn plain_scans(scene: &Scene) -> Option<Vec<(PeriodScan, f64)>> {
     (scene.worms.iter())
         .map(|w| {
             let model = w.model(&scene.physics, terrain);
-            plain(w).then(|| (scan_period(&w.gait(), &model), model.mean_load()))
+            plain(w).then(|| (thresholds(w, &model), model.mean_load()))
         })
         .collect()
+}
+
+/// σ's bounds over a period: closed forms for a constructed gait on K = N
+/// with its default first mode, the scan otherwise.
+fn thresholds(w: &WormSpec, model: &WormModel) -> PeriodScan {
+    let gait = w.gait();
+    let closed = match (&gait, &w.gait, &w.spikes) {
+        (
+            Gait::Constructed(g),
+            Some(GaitSpec::Constructed {
+                first_mode: None, ..
+            }),
+            Spikes::All,
+        ) => Some(*g.data()),
+        _ => None,
+    };
+    let Some(d) = closed else {
+        return scan_period(&gait, model);
+    };
+    let load = model.mean_load();
+    let bound = d.spike_strength_bound(model.mass, model.drag, load);
+    let no_skid_load = d.no_skid_load(model.mass, model.drag);
+    PeriodScan {
+        sigma_min: load - no_skid_load,
+        sigma_max: bound * d.resting as f64 / d.points as f64,
+        no_skid_load,
+        spike_strength_bound: bound,
+        kinematic_mean_speed: d.mean_speed(),
+    }
 }
 
 /// The report `predict` would give, with the mean speeds `speed` gives

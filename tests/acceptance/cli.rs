@@ -253,6 +253,8 @@ fn hostile_arguments_end_in_a_located_error_not_a_panic() {
         optimize(AMPLITUDE, &["--restarts", "2", "--shard", "3/3"]),
         optimize(AMPLITUDE, &["--over", "worms[0].load=1..2"]),
         optimize("worms[0].gait.resting=1..6", &["--budget", "5"]),
+        optimize(AMPLITUDE, &["--param", "worms[0].gait.amplitude=0.1..0.2"]),
+        optimize(AMPLITUDE, &["--over", "worms[0].gait.amplitude=0.1,0.2"]),
         vec!["optimize-merge", "--out", "/tmp", "scenes"],
         vec!["optimize-merge", "--out", "/tmp", "no/such/shard"],
     ];

@@ -85,7 +85,13 @@ fn manifest(
     }
 }
 
-/// Every row of the optimisation and its best point's numbers.
+/// The amplitude searched in [0.02, 0.45] on the theory, 300 evaluations.
+fn amplitude_search(text: &str, require: &[&str]) -> Manifest {
+    let param = ["worms[0].gait.amplitude=0.02..0.45"];
+    manifest(text, &param, require, Model::Theory, 300)
+}
+
+/// Every row of the optimisation, its best point's numbers and objective.
 fn run(m: &Manifest) -> (Vec<Row>, Vec<f64>, f64) {
     let problem = m.problem().unwrap_or_else(|e| panic!("{e}"));
     let settings = m.settings().unwrap_or_else(|e| panic!("{e}"));
@@ -95,7 +101,8 @@ fn run(m: &Manifest) -> (Vec<Row>, Vec<f64>, f64) {
     let values = row
         .point
         .iter()
-        .map(|s| s.to_string().parse().expect("a number"))
+        // A variant name is no number: NaN in its place.
+        .map(|s| s.to_string().parse().unwrap_or(f64::NAN))
         .collect();
     let objective = row.evaluation.objective.expect("an objective");
     (rows, values, objective)
@@ -117,9 +124,7 @@ fn the_fastest_gait_that_neither_skids_nor_breaks_a_spike_sits_on_the_no_skid_th
     // (2.49) binds first: ε* = Γ* / (42π) = 0.1499997; (2.50) would allow 0.283.
     assert_rel(expected, load / (21.0 * TAU), 1e-12, "ε* by bisection");
     let text = scene(load, strength, 4);
-    let param = ["worms[0].gait.amplitude=0.02..0.45"];
-    let m = manifest(&text, &param, &["holds,no-skid"], Model::Theory, 300);
-    let (_, eps, speed) = run(&m);
+    let (_, eps, speed) = run(&amplitude_search(&text, &["holds,no-skid"]));
     assert_rel(eps[0], expected, 1e-3, "theory: ε of the best point");
     assert_rel(
         speed,
@@ -145,13 +150,7 @@ fn with_no_constraint_the_fastest_amplitude_is_where_the_spikes_start_to_give_wa
     // Past the bound the theory integrates the runaway: 4 s (three periods) suffice.
     let m = Manifest {
         duration: Some(4.0),
-        ..manifest(
-            &text,
-            &["worms[0].gait.amplitude=0.02..0.45"],
-            &[],
-            Model::Theory,
-            300,
-        )
+        ..amplitude_search(&text, &[])
     };
     let (_, eps, _) = run(&m);
     assert_rel(eps[0], expected, 1e-3, "ε of the fastest gait");
@@ -276,6 +275,28 @@ fn vermis(args: &[&str]) -> Output {
         .expect("vermis runs")
 }
 
+/// `vermis optimize SCENE --param PARAM --objective speed MORE --out DIR`,
+/// which must succeed: DIR and its optimize.json.
+fn optimize_cli(param: &str, more: &[&str]) -> (tempfile::TempDir, serde_json::Value) {
+    let out = tempfile::tempdir().expect("dir");
+    let dir = out.path().to_str().expect("utf-8");
+    let args = [
+        "optimize",
+        SCENE,
+        "--param",
+        param,
+        "--objective",
+        "speed",
+        "--out",
+        dir,
+    ];
+    let result = vermis(&[&args[..], more].concat());
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert!(result.status.success(), "{stderr}");
+    let summary = json(&out.path().join("optimize.json"));
+    (out, summary)
+}
+
 fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).expect("file")).expect("json")
 }
@@ -284,36 +305,23 @@ fn json(path: &Path) -> serde_json::Value {
 /// exact chain solve makes finite spikes and the no-skid threshold sharp
 /// (skids are judged by force, `sim.unloaded_fraction`), so the best
 /// amplitude is ε* of (2.49) again. Four simulated seconds (three periods
-/// averaged, 28 minima of σ sampled at dt = 1e-3) resolve it.
+/// averaged, 28 minima of σ sampled at dt = 1e-3) resolve it: with this
+/// seed the best point is within 1e-3 after 109 evaluations and ends
+/// 1.5e-4 above ε* (a skid that short escapes the sampling).
 #[test]
 fn optimize_finds_the_no_skid_threshold_on_the_simulation_and_best_ron_reproduces_it() {
-    let out = tempfile::tempdir().expect("dir");
-    let dir = out.path().to_str().expect("utf-8");
-    let args = [
-        "optimize",
-        SCENE,
-        "--param",
-        "worms[0].gait.amplitude=0.02..0.45",
-        "--objective",
-        "speed",
+    let amplitude = "worms[0].gait.amplitude=0.02..0.45";
+    let more = [
         "--require",
         "holds,no-skid",
         "--duration",
         "4",
         "--budget",
-        "200",
+        "150",
         "--seed",
         "3",
-        "--out",
-        dir,
     ];
-    let result = vermis(&args);
-    assert!(
-        result.status.success(),
-        "{}",
-        String::from_utf8_lossy(&result.stderr)
-    );
-    let summary = json(&out.path().join("optimize.json"));
+    let (out, summary) = optimize_cli(amplitude, &more);
     let best = &summary["best"];
     let eps = best["params"]["worms[0].gait.amplitude"]
         .as_f64()
@@ -324,13 +332,13 @@ fn optimize_finds_the_no_skid_threshold_on_the_simulation_and_best_ron_reproduce
     for key in ["evaluations", "seed", "method", "model", "wall_seconds"] {
         assert!(!summary[key].is_null(), "optimize.json lacks {key}");
     }
-    assert_eq!(summary["evaluations"], 200);
+    assert_eq!(summary["evaluations"], 150);
     assert_eq!(summary["model"], "sim");
     let csv = std::fs::read_to_string(out.path().join("optimize.csv")).expect("csv");
     assert!(csv.starts_with(
         "restart,eval,generation,worms[0].gait.amplitude,objective,theory_objective,holds,no_skid,feasible,reason\n"
     ));
-    assert_eq!(csv.lines().count(), 201);
+    assert_eq!(csv.lines().count(), 151);
     assert!(out.path().join("convergence.png").exists());
     // best.ron is a scene like any other, and its run repeats the evaluation.
     let best_ron = out.path().join("best.ron");
@@ -352,30 +360,16 @@ fn optimize_finds_the_no_skid_threshold_on_the_simulation_and_best_ron_reproduce
 
 #[test]
 fn a_requirement_no_point_meets_is_an_infeasible_result_not_an_error() {
-    let out = tempfile::tempdir().expect("dir");
-    let dir = out.path().to_str().expect("utf-8");
-    let result = vermis(&[
-        "optimize",
-        SCENE,
-        "--param",
-        "worms[0].gait.amplitude=0.02..0.45",
-        "--objective",
-        "speed",
+    let amplitude = "worms[0].gait.amplitude=0.02..0.45";
+    let more = [
         "--require",
         "max-force<=1",
         "--model",
         "theory",
         "--budget",
         "12",
-        "--out",
-        dir,
-    ]);
-    assert!(
-        result.status.success(),
-        "{}",
-        String::from_utf8_lossy(&result.stderr)
-    );
-    let summary = json(&out.path().join("optimize.json"));
+    ];
+    let (out, summary) = optimize_cli(amplitude, &more);
     assert!(summary["best"].is_null());
     let reason = summary["reason"].as_str().expect("a reason");
     assert!(reason.starts_with("infeasible everywhere"), "{reason}");
@@ -394,13 +388,7 @@ fn a_robust_optimum_over_two_loads_is_bounded_by_the_lighter_load() {
         let m = Manifest {
             over: vec!["worms[0].load=30,19.792".into()],
             worst,
-            ..manifest(
-                &text,
-                &["worms[0].gait.amplitude=0.02..0.45"],
-                &["no-skid"],
-                Model::Theory,
-                300,
-            )
+            ..amplitude_search(&text, &["no-skid"])
         };
         let (_, eps, _) = run(&m);
         assert_rel(eps[0], expected, 1e-3, "ε over both loads");
@@ -409,15 +397,8 @@ fn a_robust_optimum_over_two_loads_is_bounded_by_the_lighter_load() {
 
 #[test]
 fn verify_reruns_the_theory_best_on_the_simulation() {
-    let out = tempfile::tempdir().expect("dir");
-    let dir = out.path().to_str().expect("utf-8");
-    let result = vermis(&[
-        "optimize",
-        SCENE,
-        "--param",
-        "worms[0].gait.amplitude=0.02..0.1",
-        "--objective",
-        "speed",
+    let amplitude = "worms[0].gait.amplitude=0.02..0.1";
+    let more = [
         "--require",
         "holds,no-skid",
         "--model",
@@ -427,17 +408,40 @@ fn verify_reruns_the_theory_best_on_the_simulation() {
         "--duration",
         "4",
         "--verify",
-        "--out",
-        dir,
-    ]);
-    assert!(
-        result.status.success(),
-        "{}",
-        String::from_utf8_lossy(&result.stderr)
-    );
-    let verify = &json(&out.path().join("optimize.json"))["verify"];
+    ];
+    let (_out, summary) = optimize_cli(amplitude, &more);
+    let verify = &summary["verify"];
     let gap = verify["relative_gap"].as_f64().expect("a gap");
     // Well inside the no-skid region the simulation is kinematic to ~1e-8.
     assert!(gap.abs() < 1e-5, "{verify}");
     assert_eq!(verify["sim_feasible"], true);
+}
+
+/// A variant is enumerated: each wave direction gets its own search, and
+/// both find (2.49)'s ε*, which does not depend on the direction (spec 01
+/// Exercise 2.24 (a): the reversed cycle has the same W_0 in every step).
+#[test]
+fn each_wave_direction_is_searched_and_written_back_as_a_name() {
+    let text = scene(19.792, 100.0, 4);
+    let params = [
+        "worms[0].gait.wave=TailToHead,HeadToTail",
+        "worms[0].gait.amplitude=0.02..0.45",
+    ];
+    let m = manifest(&text, &params, &["holds,no-skid"], Model::Theory, 600);
+    let (rows, _, _) = run(&m);
+    let expected = bisect(0.02, 0.45, |e| feasible(e, 4.0, 19.792, 100.0));
+    for wave in ["TailToHead", "HeadToTail"] {
+        let mine: Vec<Row> = (rows.iter())
+            .filter(|r| r.point[0].to_string() == wave)
+            .cloned()
+            .collect();
+        assert_eq!(mine.len(), 300, "{wave}");
+        let eps = best(&mine, false).expect("feasible").point[1].to_string();
+        assert_rel(eps.parse().expect("ε"), expected, 1e-3, wave);
+    }
+    let problem = m.problem().expect("problem");
+    let row = best(&rows, false).expect("feasible");
+    let ron = vermis::optimize::output::best_scene(&problem, row).expect("best.ron");
+    let wave = row.point[0].to_string();
+    assert!(ron.contains(&format!("wave: {wave},")), "{ron}");
 }
