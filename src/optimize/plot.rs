@@ -23,18 +23,25 @@ pub fn convergence(
         .filter_map(|(k, r)| r.evaluation.objective.map(|v| ((k + 1) as f64, v, r)))
         .collect();
     let xs = 0.0..(rows.len().max(1) as f64 + 1.0);
-    let ys = padded_range(points.iter().map(|p| p.1));
+    // The feasible points set the scale (a worm that runs away backwards
+    // would squash them); infeasible ones outside it are left out.
+    let feasible = points.iter().filter(|p| p.2.evaluation.feasible);
+    let ys = match feasible.clone().count() {
+        0 => padded_range(points.iter().map(|p| p.1)),
+        _ => padded_range(feasible.map(|p| p.1)),
+    };
     let restarts: Vec<usize> = {
         let mut r: Vec<usize> = rows.iter().map(|r| r.restart).collect();
         r.dedup();
         r
     };
+    let range = ys.clone();
     render_png(path, (1000, 650), |root| {
         let goal = if minimize { "minimised" } else { "maximised" };
         let caption = format!("{objective} ({goal}) over {}", paths.join(", "));
-        let mut chart = labelled_chart(root, &caption, (xs, ys), ("evaluation", objective))?;
+        let mut chart = labelled_chart(root, &caption, (xs, range), ("evaluation", objective))?;
         let grey = RGBColor(170, 170, 170);
-        let infeasible = points.iter().filter(|p| !p.2.evaluation.feasible);
+        let infeasible = (points.iter()).filter(|p| !p.2.evaluation.feasible && ys.contains(&p.1));
         chart
             .draw_series(infeasible.map(|p| Cross::new((p.0, p.1), 3, grey.stroke_width(1))))
             .map_err(io_error)?;
@@ -65,6 +72,7 @@ pub fn convergence(
         }
         chart
             .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .draw()
