@@ -153,12 +153,9 @@ impl Problem {
     /// Evaluates `point` on every `--over` case and combines them.
     pub fn evaluate(&self, point: &[Setting]) -> Evaluation {
         let cases = combinations(&self.over).unwrap_or_default();
-        let all: Vec<Evaluation> = cases.iter().map(|c| self.evaluate_case(point, c)).collect();
+        let mut all: Vec<Evaluation> = cases.iter().map(|c| self.evaluate_case(point, c)).collect();
         if all.len() == 1 {
-            return all
-                .into_iter()
-                .next()
-                .unwrap_or_else(|| Evaluation::failed(String::new(), 0));
+            return all.remove(0);
         }
         self.combine(&cases, all)
     }
@@ -209,19 +206,12 @@ impl Problem {
         self.judge(&report, &scene)
     }
 
-    /// Objective and constraints from a run's report.
-    pub fn judge(&self, report: &Value, scene: &Scene) -> Evaluation {
-        let objective = self.objective.value(report, self.part());
-        let theory_objective = match self.model {
-            Model::Sim => self.objective.value(report, "theory").ok().flatten(),
-            Model::Theory => None,
-        };
-        let measured: Vec<Result<(f64, f64), String>> = (self.constraints.iter())
-            .map(|c| c.measure(report, self.model, scene))
-            .collect();
+    /// Why the measured constraints are not met, and by how much in all
+    /// (∞ where a value could not be measured).
+    fn violations(&self, measured: &[Result<(f64, f64), String>]) -> (Vec<String>, f64) {
         let mut reasons = Vec::new();
         let mut violation = 0.0;
-        for (c, m) in self.constraints.iter().zip(&measured) {
+        for (c, m) in self.constraints.iter().zip(measured) {
             match m {
                 Ok((value, _)) if value.is_nan() => {
                     reasons.push(format!("{} not measured", c.name()));
@@ -238,6 +228,20 @@ impl Problem {
                 }
             }
         }
+        (reasons, violation)
+    }
+
+    /// Objective and constraints from a run's report.
+    pub fn judge(&self, report: &Value, scene: &Scene) -> Evaluation {
+        let objective = self.objective.value(report, self.part());
+        let theory_objective = match self.model {
+            Model::Sim => self.objective.value(report, "theory").ok().flatten(),
+            Model::Theory => None,
+        };
+        let measured: Vec<Result<(f64, f64), String>> = (self.constraints.iter())
+            .map(|c| c.measure(report, self.model, scene))
+            .collect();
+        let (mut reasons, mut violation) = self.violations(&measured);
         let objective = match objective {
             Ok(Some(v)) if v.is_finite() => Some(v),
             Ok(_) if violation > 0.0 => None,

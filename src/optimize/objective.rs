@@ -16,7 +16,8 @@ pub enum Objective {
     /// transport (spec 01 §3.4); simulation only, the theory alone has no
     /// power balance.
     Efficiency,
-    /// Centre-of-mass displacement over the run.
+    /// Centre-of-mass displacement over the run (simulation only: the
+    /// theory report gives the mean speed over whole periods).
     Distance,
     /// −⟨P_a⟩: less actuator power is better.
     Power,
@@ -67,6 +68,9 @@ impl Objective {
                 "--objective {}: the theory alone has no power balance; use --model sim",
                 self.name()
             )),
+            (Self::Distance, Model::Theory) => Err(
+                "--objective distance: the theory gives the mean speed over whole periods, not a distance; use speed, or --model sim".into(),
+            ),
             _ => Ok(()),
         }
     }

@@ -243,6 +243,7 @@ fn hostile_arguments_end_in_a_located_error_not_a_panic() {
         optimize(AMPLITUDE, &["--objective", "worms[0].theory.model"]),
         optimize(AMPLITUDE, &["--objective", "worms[0].sim.nothing"]),
         optimize(AMPLITUDE, &["--objective", "efficiency"]),
+        optimize(AMPLITUDE, &["--objective", "distance"]),
         optimize(AMPLITUDE, &["--budget", "0"]),
         optimize(AMPLITUDE, &["--budget", "-1"]),
         optimize(AMPLITUDE, &["--require", "holds,fast"]),
