@@ -306,8 +306,9 @@ fn json(path: &Path) -> serde_json::Value {
 /// (skids are judged by force, `sim.unloaded_fraction`), so the best
 /// amplitude is ε* of (2.49) again. Four simulated seconds (three periods
 /// averaged, 28 minima of σ sampled at dt = 1e-3) resolve it: with this
-/// seed the best point is within 1e-3 after 109 evaluations and ends
-/// 1.5e-4 above ε* (a skid that short escapes the sampling).
+/// seed the best point is within 1e-3 after 109 evaluations and ends at
+/// 0.149987, 8.5e-5 below ε* (at 200 evaluations 1.5e-4 above it: a skid
+/// that short, ~1 ms at 1e-6 l0/T, can fall between the sampled steps).
 #[test]
 fn optimize_finds_the_no_skid_threshold_on_the_simulation_and_best_ron_reproduces_it() {
     let amplitude = "worms[0].gait.amplitude=0.02..0.45";
