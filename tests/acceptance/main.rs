@@ -17,6 +17,7 @@ mod hills;
 mod hilly;
 mod hilly_2;
 mod hostile;
+mod optimize;
 mod payload;
 mod physics;
 mod plugin;
