@@ -9,6 +9,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
 
 use vermis::optimize;
 use vermis::plugin::headless::run_headless;
@@ -274,11 +275,17 @@ fn run(path: &Path, duration: Option<f64>, out: Option<PathBuf>) -> Result<(), F
         )
     } else {
         let csv_path = out.join("trajectory.csv");
-        write_trajectory(recorder, &csv_path).map_err(write_error(&csv_path))?;
-        for (w, name) in recorder.names.iter().enumerate().take(MAX_PLOTS) {
+        // The plots are drawn while the table is written.
+        let plot = |(w, name): (usize, &String)| {
             let png = out.join(format!("trajectory-{}.png", slug(name)));
-            plot_worm(recorder, w, &png).map_err(write_error(&png))?;
-        }
+            plot_worm(recorder, w, &png).map_err(write_error(&png))
+        };
+        let plots = recorder.names.iter().enumerate().take(MAX_PLOTS);
+        let (csv, plotted) = rayon::join(
+            || write_trajectory(recorder, &csv_path).map_err(write_error(&csv_path)),
+            || plots.par_bridge().try_for_each(plot),
+        );
+        csv.and(plotted)?;
         format!("{} and {}", report_path.display(), csv_path.display())
     };
     emit(&report.table());

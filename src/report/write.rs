@@ -1,6 +1,5 @@
 //! `report.json` and `trajectory.csv` (DESIGN.md contracts).
 
-use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::Path;
 
@@ -65,14 +64,33 @@ pub fn write_trajectory(recorder: &Recorder, path: &Path) -> std::io::Result<()>
     // Formatting the numbers is most of the cost (a 1000-worm herd writes
     // 360 MB): rows are formatted in parallel, a block at a time, and
     // written in order.
+    // The next block is formatted while the last one is written.
     let rows: Vec<usize> = (0..recorder.len()).collect();
-    for block in rows.chunks(ROWS_PER_BLOCK) {
-        let lines: Vec<String> = block.par_iter().map(|&k| csv_line(recorder, k)).collect();
-        for line in lines {
-            writeln!(file, "{line}")?;
+    let format = |block: &[usize]| -> Vec<String> {
+        block.par_iter().map(|&k| csv_line(recorder, k)).collect()
+    };
+    let mut blocks = rows.chunks(ROWS_PER_BLOCK);
+    let mut formatted = blocks.next().map(format).unwrap_or_default();
+    loop {
+        let next = blocks.next();
+        let (written, following) =
+            rayon::join(|| write_lines(&mut file, &formatted), || next.map(format));
+        written?;
+        match following {
+            Some(lines) => formatted = lines,
+            None => break,
         }
     }
     file.flush()
+}
+
+/// Writes `lines`, each ended by a newline.
+fn write_lines(file: &mut impl std::io::Write, lines: &[String]) -> std::io::Result<()> {
+    for line in lines {
+        file.write_all(line.as_bytes())?;
+        file.write_all(b"\n")?;
+    }
+    Ok(())
 }
 
 /// Rows formatted together: enough to keep both cores busy, few enough
@@ -82,13 +100,16 @@ const ROWS_PER_BLOCK: usize = 16;
 /// CSV row `k`: t, then every worm's x_i, then per worm its velocities,
 /// forces, theory positions, σ and w.
 fn csv_line(recorder: &Recorder, k: usize) -> String {
-    let mut line = format!("{}", recorder.times()[k]);
+    // Shortest round-trip digits by zmij (serde_json's formatter): a
+    // herd's 20 million numbers took std's formatting 1.9 s with its plots.
+    let mut digits = zmij::Buffer::new();
+    let mut line = String::from(digits.format(recorder.times()[k]));
     // Empty where a value is undefined (σ and w under dynamic drives).
     let mut put = |v: Option<f64>| {
-        let _ = match v {
-            Some(v) => write!(line, ",{v}"),
-            None => write!(line, ","),
-        };
+        line.push(',');
+        if let Some(v) = v {
+            line.push_str(digits.format(v));
+        }
     };
     let row = || (0..recorder.names.len()).map(|w| recorder.sample(k, w));
     for s in row() {
