@@ -253,10 +253,9 @@ pub fn write_all(
     }
     if plot {
         let path = dir.join(PLOT_FILE);
-        let paths: Vec<&str> = problem.params.iter().map(|p| p.path.as_str()).collect();
         super::plot::convergence(
             rows,
-            &paths,
+            &problem.params,
             problem.objective.name(),
             problem.minimize,
             &path,

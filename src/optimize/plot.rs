@@ -1,19 +1,23 @@
-//! `convergence.png`: every evaluation's objective in evaluation order
-//! (feasible points coloured by restart, infeasible ones grey) and each
-//! restart's best feasible objective so far as a line; the title names the
-//! searched paths. Drawn like `sweep.png`, with the report's plot helpers.
+//! `convergence.png`: above, every evaluation's objective in evaluation
+//! order (feasible points coloured by restart, infeasible ones grey) and
+//! each restart's best feasible objective so far as a line; below, the
+//! parameters' paths, each as its share of its range (a list's values by
+//! their place in it), so that a search that settles on a bound shows. The
+//! title names the searched paths. Drawn like `sweep.png`, with the
+//! report's plot helpers.
 
 use std::path::Path;
 
 use plotters::prelude::*;
 
+use super::params::{Domain, Param, Setting};
 use super::search::Row;
 use crate::report::plot::{ensure_font, io_error, labelled_chart, padded_range, render_png};
 
 /// Writes the plot of `rows` (in file order) to `path`.
 pub fn convergence(
     rows: &[Row],
-    paths: &[&str],
+    params: &[Param],
     objective: &str,
     minimize: bool,
     path: &Path,
@@ -36,10 +40,19 @@ pub fn convergence(
         r
     };
     let range = ys.clone();
-    render_png(path, (1000, 650), |root| {
+    render_png(path, (1000, 900), |root| {
+        let (above, below) = root.split_vertically(600);
+        parameter_paths(&below, rows, params)?;
+        let root = &above;
         let goal = if minimize { "minimised" } else { "maximised" };
+        let paths: Vec<&str> = params.iter().map(|p| p.path.as_str()).collect();
         let caption = format!("{objective} ({goal}) over {}", paths.join(", "));
-        let mut chart = labelled_chart(root, &caption, (xs, range), ("evaluation", objective))?;
+        let mut chart = labelled_chart(
+            root,
+            &caption,
+            (xs.clone(), range),
+            ("evaluation", objective),
+        )?;
         let grey = RGBColor(170, 170, 170);
         let infeasible = (points.iter()).filter(|p| !p.2.evaluation.feasible && ys.contains(&p.1));
         chart
@@ -78,4 +91,46 @@ pub fn convergence(
             .draw()
             .map_err(io_error)
     })
+}
+
+/// Every evaluation's parameters as shares of their ranges, one colour a
+/// parameter, in evaluation order.
+fn parameter_paths(
+    area: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
+    rows: &[Row],
+    params: &[Param],
+) -> std::io::Result<()> {
+    let xs = 0.0..(rows.len().max(1) as f64 + 1.0);
+    let labels = ("evaluation", "share of its range");
+    let mut chart = labelled_chart(area, "the parameters' paths", (xs, -0.05..1.05), labels)?;
+    for (i, param) in params.iter().enumerate() {
+        let color = Palette99::pick(i + 3).to_rgba();
+        let path = (rows.iter().enumerate())
+            .filter_map(|(k, row)| share(param, &row.point[i]).map(|v| ((k + 1) as f64, v)));
+        chart
+            .draw_series(path.map(|p| Circle::new(p, 2, color.filled())))
+            .map_err(io_error)?
+            .label(param.path.clone())
+            .legend(move |(x, y)| Circle::new((x + 9, y), 3, color.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(io_error)
+}
+
+/// Where `value` lies in `param`'s range: (v − lo)/(hi − lo), or a listed
+/// value's place in the list from 0 to 1.
+fn share(param: &Param, value: &Setting) -> Option<f64> {
+    match (&param.domain, value) {
+        (Domain::Continuous { lo, hi }, Setting::Number(v)) => Some((v - lo) / (hi - lo)),
+        (Domain::Enumerated(values), value) => {
+            let place = values.iter().position(|v| v == value)?;
+            Some(place as f64 / (values.len() - 1).max(1) as f64)
+        }
+        _ => None,
+    }
 }

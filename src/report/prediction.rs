@@ -11,7 +11,7 @@ use crate::scene::control::WormControl;
 use crate::scene::{Scene, limits};
 use crate::theory::continuum::{Continuum, Medium, RunPrediction, SpikeSet};
 use crate::theory::thresholds::{Bump, MaximalSpeed, PeriodScan, maximal_speed, scan_period};
-use crate::theory::{LinkProgram, WormTheory, stoky};
+use crate::theory::{CentralEquation, LinkProgram, WormTheory, stoky};
 
 /// The theory of one worm of a scene.
 #[derive(Clone, Debug, PartialEq)]
@@ -123,7 +123,7 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
             let (mean_speed, window, dynamic, control) = match WormControl::of(scene, w) {
                 Some((control, gait)) => controlled_motion(scene, w, control.theory, gait),
                 None => {
-                    let (speed, window, dynamic) = theory_motion(scene, w, &gait);
+                    let (speed, window, dynamic) = theory_motion(scene, w, &gait, Some(&scan));
                     (speed, window, dynamic, None)
                 }
             };
@@ -149,7 +149,7 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
 /// The theory's mean speed of worm `w` over whole periods after the first,
 /// alone: what a sweep's theory curve needs of [`predict`].
 pub fn theory_mean_speed(scene: &Scene, w: usize) -> f64 {
-    theory_motion(scene, w, &Arc::new(scene.worms[w].gait())).0
+    theory_motion(scene, w, &Arc::new(scene.worms[w].gait()), None).0
 }
 
 /// Runs worm `w`'s theory over whole periods after the first: its mean
@@ -159,26 +159,52 @@ fn theory_motion(
     scene: &Scene,
     w: usize,
     gait: &Arc<Gait>,
+    scan: Option<&PeriodScan>,
 ) -> (f64, (f64, f64), Option<DynamicPrediction>) {
     let period = gait.period();
     let settle = scene.worms[w].gait_settle_time();
     let periods = limits::whole_periods(scene.duration - settle, period).max(1.0);
     let span = periods * period;
     let window = (settle, settle + span);
-    match scene.worm_theory(w, gait) {
+    match scene.worm_theory_scanned(w, gait, scan) {
         WormTheory::Kinematic(mut theory) => {
             theory.advance(settle);
-            let start = theory.centre_of_mass();
-            for _ in 0..periods as usize {
-                theory.advance(period);
-            }
-            ((theory.centre_of_mass() - start) / span, window, None)
+            let moved = periodic_distance(&mut theory, period, periods as usize);
+            (moved / span, window, None)
         }
         theory => {
             let (speed, prediction) = predict_per_point(theory, settle, span, period);
             (speed, window, Some(prediction))
         }
     }
+}
+
+/// How far the centre moves over `periods` periods of the central
+/// equation from its state now. On straight ground its state at a
+/// period's start is w alone (the gait is T-periodic and the head does not
+/// enter it; on a curve the loads depend on where the worm is), so once w comes back to what it was a period before, every
+/// later period repeats that one's move: a skidding worm whose w returns
+/// to 0 in every period repeats from its second, a worm that
+/// skids throughout once w has converged (to rounding). The rest is
+/// counted, not integrated, which agrees with integrating every period to
+/// the sub-steps' own error (7.5e-8 on the skidding N = 7 worm): `vermis theory` and the optimiser's theory
+/// then cost a few periods whatever the duration.
+fn periodic_distance(theory: &mut CentralEquation, period: f64, periods: usize) -> f64 {
+    let start = theory.centre_of_mass();
+    let straight = theory.worm().terrain.is_none();
+    let mut before = theory.state().w;
+    for done in 1..=periods {
+        let from = theory.centre_of_mass();
+        theory.advance(period);
+        let w = theory.state().w;
+        let repeats_itself = (w - before).abs() <= 1e-15 * w.abs().max(before.abs());
+        if repeats_itself && straight && done < periods {
+            let repeats = (periods - done) as f64;
+            return theory.centre_of_mass() - start + repeats * (theory.centre_of_mass() - from);
+        }
+        before = w;
+    }
+    theory.centre_of_mass() - start
 }
 
 /// Runs a controlled worm's theory with its controller, step by step at

@@ -387,3 +387,32 @@ fn a_worm_that_never_skids_moves_in_closed_form_as_the_sub_steps_converge_to() {
         }
     }
 }
+
+#[test]
+fn the_prediction_counts_the_periods_that_repeat_instead_of_integrating_them() {
+    // Skidding (Γ* = 5 < Γ0 = 13.19): the prediction integrates until w
+    // comes back at a period's start and counts the rest; integrating every
+    // period gives the same mean speed to the sub-steps' own error (the
+    // later periods' grids fall a little differently on the breaks): 7.5e-8
+    // measured.
+    for path in ["scenes/gait_n7_a4_skidding.ron", "scenes/gait_n3_a1.ron"] {
+        let scene = vermis::scene::Scene::load(std::path::Path::new(path))
+            .unwrap_or_else(|e| panic!("{e}"))
+            .into_scene();
+        let counted = vermis::report::prediction::theory_mean_speed(&scene, 0);
+        let gait = std::sync::Arc::new(scene.worms[0].gait());
+        let vermis::theory::WormTheory::Kinematic(mut theory) = scene.worm_theory(0, &gait) else {
+            panic!("{path}: the central equation");
+        };
+        let period = vermis::theory::LinkProgram::period(gait.as_ref());
+        let settle = scene.worms[0].gait_settle_time();
+        let periods = vermis::scene::limits::whole_periods(scene.duration - settle, period);
+        theory.advance(settle);
+        let start = theory.centre_of_mass();
+        for _ in 0..periods as usize {
+            theory.advance(period);
+        }
+        let integrated = (theory.centre_of_mass() - start) / (periods * period);
+        assert_rel(counted, integrated, 5e-7, path);
+    }
+}
