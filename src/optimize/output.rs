@@ -1,4 +1,4 @@
-//! What an optimisation writes (DESIGN.md, CLI): `optimize.csv` with every
+//! What an optimisation writes (the CLI's contract): `optimize.csv` with every
 //! evaluation, `optimize.json` with the best point, `best.ron` (the scene
 //! with the best values written in) and `convergence.png` ([`super::plot`]).
 //! The CSV reads back exactly ([`parse_csv`]): numbers are printed as the

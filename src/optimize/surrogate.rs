@@ -21,7 +21,9 @@
 use serde_json::Value;
 
 use crate::gait::Gait;
-use crate::report::prediction::{PredictedTheory, TheoryReport, TheoryWorm, predict};
+use crate::report::prediction::{
+    PredictedTheory, TheoryReport, TheoryWorm, predict, theory_mean_speed_scanned,
+};
 use crate::scene::{Drive, GaitSpec, Load, Scene, Spikes, WormSpec};
 use crate::theory::kinematics::WormModel;
 use crate::theory::thresholds::{PeriodScan, scan_period};
@@ -45,10 +47,19 @@ pub fn theory_report(scene: &Scene, required: Required) -> Result<Value, serde_j
     let breaks = |s: &PeriodScan| s.spike_strength_bound > strength;
     let refused = |s: &PeriodScan| (required.no_skid && skids(s)) || (required.holds && breaks(s));
     if scans.iter().any(|(s, _)| refused(s)) {
-        return serde_json::to_value(from_scans(scene, &scans, |_| f64::NAN));
+        return serde_json::to_value(from_scans(scene, &scans, |_, _| f64::NAN));
     }
     if scans.iter().all(|(s, _)| !skids(s) && !breaks(s)) {
-        return serde_json::to_value(from_scans(scene, &scans, |s| s.kinematic_mean_speed));
+        return serde_json::to_value(from_scans(scene, &scans, |_, s| s.kinematic_mean_speed));
+    }
+    if scene.terrain.all_spikes() {
+        // Ideal spikes: a skidding worm's central equation, with the
+        // thresholds above instead of a second scan.
+        let speed = |w: usize, s: &PeriodScan| match skids(s) {
+            true => theory_mean_speed_scanned(scene, w, s),
+            false => s.kinematic_mean_speed,
+        };
+        return serde_json::to_value(from_scans(scene, &scans, speed));
     }
     serde_json::to_value(TheoryReport::new(scene, &predict(scene)))
 }
@@ -108,11 +119,11 @@ fn thresholds(w: &WormSpec, model: &WormModel) -> PeriodScan {
 }
 
 /// The report `predict` would give, with the mean speeds `speed` gives
-/// (NaN, written as null, where it is not computed).
+/// each worm (NaN, written as null, where it is not computed).
 fn from_scans(
     scene: &Scene,
     scans: &[(PeriodScan, f64)],
-    speed: impl Fn(&PeriodScan) -> f64,
+    speed: impl Fn(usize, &PeriodScan) -> f64,
 ) -> TheoryReport {
     let worms = (scene.worms.iter().zip(scans).enumerate())
         .map(|(w, (spec, (scan, mean_load)))| TheoryWorm {
@@ -120,7 +131,7 @@ fn from_scans(
             points: spec.points,
             theory: PredictedTheory {
                 model: scene.theory_model(w, scan.sigma_min),
-                mean_speed: speed(scan),
+                mean_speed: speed(w, scan),
                 point_speeds: None,
                 kinematic_mean_speed: scan.kinematic_mean_speed,
                 mean_load: *mean_load,

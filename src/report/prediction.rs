@@ -152,6 +152,12 @@ pub fn theory_mean_speed(scene: &Scene, w: usize) -> f64 {
     theory_motion(scene, w, &Arc::new(scene.worms[w].gait()), None).0
 }
 
+/// [`theory_mean_speed`] with the gait's thresholds at hand (the period
+/// scan, or closed forms of its values): the theory does not scan again.
+pub fn theory_mean_speed_scanned(scene: &Scene, w: usize, scan: &PeriodScan) -> f64 {
+    theory_motion(scene, w, &Arc::new(scene.worms[w].gait()), Some(scan)).0
+}
+
 /// Runs worm `w`'s theory over whole periods after the first: its mean
 /// speed, the averaging window, and the per-point results where the theory
 /// resolves every point.
