@@ -4,11 +4,12 @@
 //!
 //! Layers (DESIGN.md "Layers"), each depending only on those before it:
 //! [`time`], [`terrain`] → [`theory`] → [`gait`] → [`control`] → [`scene`]
-//! → [`physics`] → [`report`] → [`session`] → [`plugin`], [`sweep`],
-//! [`optimize`] → the
-//! `app` (feature `gui`) and the `vermis` command. The layers up to
-//! [`control`] are plain f64 and never see Bevy or rapier; [`buffers`] is a
-//! helper any layer may use.
+//! → [`physics`] → [`report`] → [`session`] → [`run`], `plugin` (feature
+//! `plugin`), [`sweep`], [`optimize`] → the `app` (feature `gui`) and the
+//! `vermis` command. The layers up to [`control`] are plain f64 and never
+//! see Bevy or rapier; nothing below the plugin sees Bevy, so without the
+//! `plugin` feature the library builds without it. [`buffers`] is a helper
+//! any layer may use.
 
 // Every public item is documented; an undocumented one fails the build.
 #![deny(missing_docs)]
@@ -20,8 +21,10 @@ pub mod control;
 pub mod gait;
 pub mod optimize;
 pub mod physics;
+#[cfg(feature = "plugin")]
 pub mod plugin;
 pub mod report;
+pub mod run;
 pub mod scene;
 pub mod session;
 pub mod sweep;
@@ -38,13 +41,16 @@ pub use rapier2d;
 /// What an app embedding Vermis needs most: `use vermis::prelude::*;`.
 pub mod prelude {
     pub use crate::physics::PhysicsError;
+    #[cfg(feature = "plugin")]
     pub use crate::plugin::headless::{headless_app, run_headless};
+    #[cfg(feature = "plugin")]
     pub use crate::plugin::{
         AlongGround, BlowUp, BrakeChanged, Gear, GearShifted, Point, PointForce, PointMode,
         PointPosition, PointVelocity, RunFinished, Simulation, SpikeFailed, SpikeFailure,
         TheoryMotion, TheoryPoint, VermisPlugin, VermisSystems, Worm, WormMode, WormMotion,
         single_threaded_fixed_schedules,
     };
+    pub use crate::run::{FinishedRun, run_scene};
     pub use crate::scene::{Scene, SceneError};
     pub use crate::session::{Session, Status};
 }

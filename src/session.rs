@@ -10,6 +10,7 @@ use std::sync::Arc;
 pub use crate::scene::control::WormControl;
 
 use crate::control::{Command, Controller, CycleLog, Feedback};
+use crate::gait::Gait;
 use crate::physics::measure::WormMeasurement;
 use crate::physics::{PhysicsError, PhysicsWorld};
 use crate::report::feedback::{FeedbackStats, TrackedLoops, steady_window};
@@ -179,6 +180,19 @@ impl Session {
     /// `VermisSystems::Control`).
     pub fn add_controller(&mut self, w: usize, controller: Box<dyn Controller>) {
         self.controls[w].sim.push(controller);
+    }
+
+    /// Worm `w` (and its theory) follow `gait` from the coming step on, as
+    /// when a controller commands a new gait; its controllers are told. A
+    /// [`crate::gait::CommandedLinks`] gait moves the links at rates an
+    /// outer loop chooses step by step.
+    pub fn set_gait(&mut self, w: usize, gait: Arc<Gait>) {
+        self.world.worms[w].set_gait(Arc::clone(&gait));
+        self.theories[w].set_program(gait.clone());
+        let controls = &mut self.controls[w];
+        for controller in controls.sim.iter_mut().chain(controls.theory.iter_mut()) {
+            controller.gait_changed(&gait);
+        }
     }
 
     /// Phase 0: every controller reads the last step's state (the

@@ -9,15 +9,19 @@
 //!   worm of §4.5).
 //! - [`soliton`]: a travelling strain wave through the cells of the
 //!   earthworm model (spec 02 §1.4–§1.7).
+//! - [`commanded`]: link rates an outer loop (a learning agent) commands
+//!   step by step.
 //!
 //! Both implement [`LinkProgram`], which is all the theory and the drives read.
 
+pub mod commanded;
 pub mod constructed;
 pub mod drive;
 pub mod harmonic;
 pub mod shifting;
 pub mod soliton;
 
+pub use commanded::CommandedLinks;
 pub use constructed::{ConstructedGait, Wave};
 pub use drive::{Drive, MimicInput, SineForces};
 pub use harmonic::{HarmonicGait, Sine};
@@ -39,6 +43,9 @@ pub enum Gait {
     /// A constructed gait whose gear and stroke a controller changes at
     /// cycle ends.
     Shifting(ShiftingGait),
+    /// Link rates commanded step by step (never in a scene file: set on a
+    /// running session, see `Session::set_gait`).
+    Commanded(CommandedLinks),
 }
 
 impl Gait {
@@ -48,6 +55,7 @@ impl Gait {
             Gait::Harmonic(g) => g,
             Gait::Soliton(g) => g,
             Gait::Shifting(g) => g,
+            Gait::Commanded(g) => g,
         }
     }
 
@@ -58,6 +66,7 @@ impl Gait {
             Gait::Harmonic(g) => g.links[j].range(),
             Gait::Soliton(g) => g.length_range(),
             Gait::Shifting(g) => g.length_range(j),
+            Gait::Commanded(g) => g.stroke_of(j),
         }
     }
 
@@ -74,6 +83,7 @@ impl Gait {
                 .fold(0.0, f64::max),
             Gait::Soliton(s) => s.speed_scale() * s.run_time(),
             Gait::Shifting(g) => g.base().amplitude * g.base().rest_length,
+            Gait::Commanded(g) => g.largest_stroke(),
         }
     }
 }

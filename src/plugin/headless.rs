@@ -20,9 +20,9 @@ use rayon::prelude::*;
 
 use super::{Simulation, VermisPlugin, simulation_task_pools, single_threaded_fixed_schedules};
 use crate::physics::PhysicsError;
-use crate::report::{Recorder, Report};
+use crate::run::FinishedRun;
 use crate::scene::ValidScene;
-use crate::session::{Session, Status};
+use crate::session::Session;
 
 /// Fixed steps per app update: small enough for a smooth progress bar,
 /// large enough that Bevy's per-update cost is negligible.
@@ -32,32 +32,6 @@ const STEPS_PER_UPDATE: u32 = 100;
 /// simulations over the cores (groups of 10 ran 1000 worms fastest, against
 /// groups of 1 and 100).
 pub const WORMS_PER_SIMULATION: usize = crate::scene::limits::WORMS_PER_WORLD;
-
-/// A finished headless run.
-pub struct HeadlessRun {
-    /// The sessions at their end: one, or a herd's groups in scene order.
-    pub sessions: Vec<Session>,
-    /// Wall-clock time of the stepping loop.
-    pub wall_seconds: f64,
-}
-
-impl HeadlessRun {
-    /// The report of the whole scene: its groups' worms in scene order.
-    pub fn report(&self, scene_name: &str) -> Report {
-        let mut reports = self.sessions.iter().map(|s| s.report(self.wall_seconds));
-        let mut report = reports.next().expect("a run has a session");
-        report.scene = scene_name.to_string();
-        reports.for_each(|part| report.worms.extend(part.worms));
-        report
-    }
-
-    /// The whole scene's trajectory: the groups' recorders, taken out of
-    /// the sessions (no copy), side by side.
-    pub fn take_recorder(&mut self) -> Recorder {
-        let taken = self.sessions.iter_mut().map(|s| s.recorder.take());
-        Recorder::side_by_side(taken.collect())
-    }
-}
 
 /// An app with `MinimalPlugins` (every core stepping simulations, see
 /// [`simulation_task_pools`]) and [`VermisPlugin`] whose every update runs
@@ -127,7 +101,7 @@ pub fn single_session(app: &mut App) -> &Session {
 pub fn run_headless(
     scene: ValidScene,
     mut progress: impl FnMut(u64, u64),
-) -> Result<HeadlessRun, PhysicsError> {
+) -> Result<FinishedRun, PhysicsError> {
     let mut app = headless_app_with_dt(scene.physics.dt, STEPS_PER_UPDATE);
     // Built on every core: a world's setup (its worms' bodies, theories and
     // period scans) is independent of the others', and 1000 worms took
@@ -157,15 +131,5 @@ pub fn run_headless(
         let taken = world.entity_mut(entity).take::<Simulation>();
         sessions.extend(taken.map(Simulation::into_session));
     }
-    if let Some(Status::Failed(error)) = sessions
-        .iter()
-        .map(|s| &s.status)
-        .find(|s| matches!(s, Status::Failed(_)))
-    {
-        return Err(error.clone());
-    }
-    Ok(HeadlessRun {
-        sessions,
-        wall_seconds,
-    })
+    FinishedRun::checked(sessions, wall_seconds)
 }

@@ -118,7 +118,9 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
                         ),
                     })
                 }
-                Gait::Harmonic(_) | Gait::Soliton(_) | Gait::Shifting(_) => None,
+                Gait::Harmonic(_) | Gait::Soliton(_) | Gait::Shifting(_) | Gait::Commanded(_) => {
+                    None
+                }
             };
             let (mean_speed, window, dynamic, control) = match WormControl::of(scene, w) {
                 Some((control, gait)) => controlled_motion(scene, w, control.theory, gait),

@@ -70,7 +70,7 @@ impl TrackSetup {
         let gait_step = match gait {
             Gait::Constructed(g) => Some(period / g.data().points as f64),
             Gait::Shifting(g) => Some(period / g.base().points as f64),
-            Gait::Harmonic(_) | Gait::Soliton(_) => None,
+            Gait::Harmonic(_) | Gait::Soliton(_) | Gait::Commanded(_) => None,
         };
         // Links held at l0 (prescribed forces): a tenth of l0 per period.
         let stroke = if stroke > 0.0 {

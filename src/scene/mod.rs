@@ -26,7 +26,7 @@ pub use schema::*;
 use std::path::Path;
 
 /// A scene that passed validation: what a [`crate::session::Session`] and
-/// a [`crate::plugin::Simulation`] take, so that nothing unvalidated (a
+/// the plugin's `Simulation` take, so that nothing unvalidated (a
 /// short `Loads` list, an impossible gait) reaches the engine. Only
 /// validation makes one: [`Scene::load`], [`Scene::parse`], the builder
 /// and [`Scene::validated`]. It reads as the scene it holds; to change

@@ -86,6 +86,9 @@ pub struct CentralEquation {
     piece_end: KinematicState,
     /// Whether w stays 0 for good ([`Self::closed_form_without_skidding`]).
     never_skids: bool,
+    /// The spikes' impulse of a program change's rate jump, counted in the
+    /// next advance.
+    pending_impulse: f64,
 }
 
 impl CentralEquation {
@@ -110,6 +113,7 @@ impl CentralEquation {
             scratch: KinematicState::default(),
             piece_end: KinematicState::default(),
             never_skids: false,
+            pending_impulse: 0.0,
         }
     }
 
@@ -178,11 +182,23 @@ impl CentralEquation {
     }
 
     /// Replaces the link program from now on (a controller changed the
-    /// gait; the lengths it prescribes must be continuous at the change).
-    /// The new program is sub-stepped: nothing has proved it never skids.
+    /// gait, an agent commanded new rates; the lengths it prescribes must
+    /// be continuous at the change). The rates may jump there: the worm
+    /// crosses the change as it crosses a break of one program (the spikes
+    /// take the jump's impulse, or the worm skids on). The new program is
+    /// sub-stepped: nothing has proved it never skids.
     pub fn set_program(&mut self, program: Arc<dyn LinkProgram>) {
+        let t = self.state.t;
+        let before = self.state.kinematics.w0;
         self.program = program;
         self.never_skids = false;
+        let kinematics = &mut self.state.kinematics;
+        kinematics.fill(self.program.as_ref(), &self.worm.spiked, t);
+        let after = kinematics.w0;
+        let w = (self.state.w + before - after).max(0.0);
+        self.pending_impulse += self.worm.mass * (after - before + w - self.state.w);
+        self.state.w = w;
+        self.state.sigma = self.state.kinematics.sigma(&self.worm, self.state.head);
     }
 
     /// The worm the theory describes.
@@ -204,8 +220,11 @@ impl CentralEquation {
             return;
         }
         let end = start + dt;
+        let pending = std::mem::take(&mut self.pending_impulse);
         let mut acc = Accumulator {
             middle: start + 0.5 * dt,
+            impulse: pending,
+            first_half_impulse: pending,
             ..Accumulator::default()
         };
         let mut t = start;
