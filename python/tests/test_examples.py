@@ -1,0 +1,35 @@
+"""Both examples run (small budgets), and say what they found."""
+
+import subprocess
+import sys
+
+import pytest
+
+from conftest import ROOT
+
+EXAMPLES = ROOT / "python" / "examples"
+
+
+def test_against_theory_plots(tmp_path):
+    pytest.importorskip("matplotlib")
+    out = tmp_path / "plot.png"
+    done = subprocess.run(
+        [sys.executable, str(EXAMPLES / "against_theory.py"), "--out", str(out)],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+    assert out.stat().st_size > 10_000
+    assert "theory 0.300000 m/s" in done.stdout
+
+
+def test_search_reports_against_the_constructed_gait():
+    pytest.importorskip("gymnasium")
+    done = subprocess.run(
+        [sys.executable, str(EXAMPLES / "search_gait.py"), "--budget", "6", "--duration", "2.5"],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+    assert "constructed gait (a = 4):  0.3" in done.stdout
+    assert ("beats" in done.stdout) != ("does not beat" in done.stdout)

@@ -1,0 +1,44 @@
+"""vermis.run gives what `vermis run` gives, on every shipped scene."""
+
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+import vermis
+from conftest import ROOT, shipped_scenes
+
+# Fields that measure the machine, not the motion.
+WALL_CLOCK = ("wall_seconds", "real_time_factor")
+
+
+def without_wall_clock(report):
+    return {k: v for k, v in report.items() if k not in WALL_CLOCK and k != "trajectory"}
+
+
+@pytest.mark.parametrize("path", shipped_scenes(), ids=lambda p: str(p.relative_to(ROOT / "scenes")))
+def test_run_matches_the_command_line(path, cli, tmp_path):
+    subprocess.run([cli, "run", str(path), "--out", str(tmp_path)], check=True, capture_output=True)
+    expected = json.loads((tmp_path / "report.json").read_text())
+    report = vermis.run(vermis.Scene.load(path))
+    for ours, theirs in zip(report["worms"], expected["worms"], strict=True):
+        for side in ("sim", "theory"):
+            assert ours[side]["mean_speed"] == pytest.approx(theirs[side]["mean_speed"], rel=1e-12, abs=1e-12)
+    # The same run step for step: everything but the wall clock is equal.
+    assert without_wall_clock(report) == without_wall_clock(expected)
+
+
+def test_trajectory_arrays_are_the_samples():
+    scene = vermis.Scene.load(ROOT / "scenes" / "gait_n7_a4.ron")
+    scene.set("duration", 3.0)
+    trajectory = vermis.run(scene)["trajectory"]
+    t = trajectory["t"]
+    worm = trajectory["worms"]["spiky"]
+    # sample_every 0.01 over 3 s, both ends included.
+    assert t.shape == (301,)
+    assert np.allclose(np.diff(t), 0.01)
+    for column in ("x", "v", "lambda", "theory_x"):
+        assert worm[column].shape == (301, 7)
+    # The book's worm does not skid: the simulation stays on its theory.
+    assert np.max(np.abs(worm["x"] - worm["theory_x"])) < 1e-3
