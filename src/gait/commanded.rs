@@ -110,4 +110,8 @@ impl LinkProgram for CommandedLinks {
     fn time_scale(&self) -> f64 {
         self.time_scale
     }
+
+    fn rates_constant_between_breaks(&self) -> bool {
+        true
+    }
 }

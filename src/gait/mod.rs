@@ -113,4 +113,7 @@ impl LinkProgram for Gait {
     fn resting_fixed_between_breaks(&self) -> bool {
         self.program().resting_fixed_between_breaks()
     }
+    fn rates_constant_between_breaks(&self) -> bool {
+        self.program().rates_constant_between_breaks()
+    }
 }

@@ -201,6 +201,16 @@ impl CentralEquation {
         self.state.sigma = self.state.kinematics.sigma(&self.worm, self.state.head);
     }
 
+    /// Whether a sub-step solves a piece between the program's breaks
+    /// exactly: σ is constant there (constant rates on a straight terrain)
+    /// and, without drag, w is linear in time, which the head's trapezoid
+    /// integrates exactly.
+    fn exact_pieces(&self) -> bool {
+        self.program.rates_constant_between_breaks()
+            && self.worm.terrain.is_none()
+            && self.worm.drag == 0.0
+    }
+
     /// The worm the theory describes.
     pub fn worm(&self) -> &WormModel {
         &self.worm
@@ -232,7 +242,10 @@ impl CentralEquation {
             let brk = self.program.next_break(t);
             let segment_end = brk.min(end);
             // At least two, so that each half of the interval has its own λ*.
-            let substeps = ((segment_end - t) / self.max_substep).ceil().max(2.0);
+            let substeps = match self.exact_pieces() {
+                true => 2.0,
+                false => ((segment_end - t) / self.max_substep).ceil().max(2.0),
+            };
             let h = (segment_end - t) / substeps;
             for k in 0..substeps as usize {
                 self.substep(t + k as f64 * h, h, &mut acc);

@@ -63,4 +63,12 @@ pub trait LinkProgram: Send + Sync {
     fn resting_fixed_between_breaks(&self) -> bool {
         false
     }
+
+    /// Whether every l̇_j is constant between [`Self::next_break`]s
+    /// (lengths piecewise linear, commanded rates): on a straight terrain σ
+    /// is then constant over a piece, and without drag the central equation
+    /// solves it in one step per half-piece, exactly.
+    fn rates_constant_between_breaks(&self) -> bool {
+        false
+    }
 }

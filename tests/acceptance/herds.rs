@@ -77,3 +77,34 @@ fn a_herd_runs_in_groups_and_reports_as_one_world() {
         }
     }
 }
+
+/// Everything of a report but the wall clock.
+fn without_wall_clock(report: &vermis::report::Report) -> String {
+    let mut value = serde_json::to_value(report).expect("a report serialises");
+    for field in ["wall_seconds", "real_time_factor"] {
+        value.as_object_mut().map(|o| o.remove(field));
+    }
+    value.to_string()
+}
+
+#[test]
+fn a_herd_run_without_bevy_is_the_plugins_run() {
+    let worms = 2 * WORMS_PER_SIMULATION + 3;
+    let scene = crate::support::valid(herd(worms, false));
+    let mut plugin = run_headless(scene.clone(), |_, _| {}).expect("no blow-up");
+    let mut plain = vermis::run::run_scene(scene).expect("no blow-up");
+    assert_eq!(plain.sessions.len(), 3, "the same worlds");
+    // The same steps in the same order: equal bit for bit.
+    assert_eq!(
+        without_wall_clock(&plain.report("herd")),
+        without_wall_clock(&plugin.report("herd"))
+    );
+    let (a, b) = (plain.take_recorder(), plugin.take_recorder());
+    assert_eq!(a.times(), b.times());
+    for w in 0..worms {
+        let rows = |r: &vermis::report::Recorder| {
+            r.worm(w).flat_map(|(_, s)| s.positions().to_vec()).collect::<Vec<f64>>()
+        };
+        assert_eq!(rows(&a), rows(&b), "worm {w}");
+    }
+}

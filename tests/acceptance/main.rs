@@ -7,6 +7,7 @@ mod app;
 mod book_hills;
 #[cfg(feature = "cli")]
 mod cli;
+mod commanded;
 mod controllers;
 mod dynamic;
 mod exact_ground;
