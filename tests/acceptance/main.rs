@@ -8,6 +8,7 @@ mod book_hills;
 #[cfg(feature = "cli")]
 mod cli;
 mod controllers;
+mod docs;
 mod dynamic;
 mod exact_ground;
 mod friction;
