@@ -163,7 +163,8 @@ fn serde_value<'a>(attrs: &[&'a str], key: &str) -> Option<&'a str> {
         .flat_map(|a| a.split(','))
         .find_map(|part| {
             let (k, v) = part.split_once('=')?;
-            (k.trim().trim_start_matches('(') == key).then(|| v.trim().trim_matches(|c| c == '"' || c == ')'))
+            (k.trim().trim_start_matches('(') == key)
+                .then(|| v.trim().trim_matches(|c| c == '"' || c == ')'))
         })
 }
 
@@ -271,7 +272,9 @@ fn schema_names(source: &str) -> BTreeSet<String> {
         };
         let start = k + keyword.len() + (rest.len() - after.len()) + open;
         if code.as_bytes()[start] != b'{' {
-            panic!("{SCHEMA}: `{name}` is a tuple or unit struct; this test reads named fields only");
+            panic!(
+                "{SCHEMA}: `{name}` is a tuple or unit struct; this test reads named fields only"
+            );
         }
         types += 1;
         let (body, _) = bracketed(&code, start);
