@@ -9,6 +9,7 @@ mod book_hills;
 mod cli;
 mod commanded;
 mod controllers;
+mod docs;
 mod dynamic;
 mod exact_ground;
 mod friction;
