@@ -20,7 +20,8 @@ enum Action {
 }
 
 /// n simulations of one-worm scenes with the same number of points,
-/// stepped together on every core. Arrays have shape (n, points) or
+/// stepped together on every core; they keep no samples (as under
+/// `record: Summary`), so that memory stays flat however long they run. Arrays have shape (n, points) or
 /// (n, points − 1), row e being simulation e; the frames are
 /// `Simulation`'s.
 #[pyclass(module = "vermis")]
@@ -81,7 +82,7 @@ impl Batch {
         drop(scenes);
         let steppers = py.detach(|| {
             (valid.par_iter())
-                .map(|s| Stepper::new(s.valid.clone()))
+                .map(|s| Stepper::new(s.valid.clone()).without_samples())
                 .collect::<Vec<_>>()
         });
         Ok(Self {
@@ -102,7 +103,7 @@ impl Batch {
         Self::check(&scene, Some(self.points))?;
         let valid = scene.valid.clone();
         drop(scene);
-        self.steppers[e] = py.detach(|| Stepper::new(valid));
+        self.steppers[e] = py.detach(|| Stepper::new(valid).without_samples());
         self.errors[e] = None;
         Ok(())
     }

@@ -8,7 +8,7 @@ use std::time::Instant;
 use vermis::gait::{CommandedLinks, Drive, Gait};
 use vermis::physics::PhysicsError;
 use vermis::physics::drive::input_forces;
-use vermis::scene::ValidScene;
+use vermis::scene::{Recording, ValidScene};
 use vermis::session::{Session, Status};
 use vermis::theory::LinkProgram;
 
@@ -110,6 +110,12 @@ impl Stepper {
             work: vec![0.0; worms],
             wall_seconds: 0.0,
         }
+    }
+
+    /// Keeps the report's statistics only, no samples (`record: Summary`).
+    pub fn without_samples(mut self) -> Self {
+        self.session.recorder.set_recording(Recording::Summary);
+        self
     }
 
     /// Steps `n` times or to the run's end; the blow-up if there was one

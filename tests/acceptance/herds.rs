@@ -103,7 +103,9 @@ fn a_herd_run_without_bevy_is_the_plugins_run() {
     assert_eq!(a.times(), b.times());
     for w in 0..worms {
         let rows = |r: &vermis::report::Recorder| {
-            r.worm(w).flat_map(|(_, s)| s.positions().to_vec()).collect::<Vec<f64>>()
+            r.worm(w)
+                .flat_map(|(_, s)| s.positions().to_vec())
+                .collect::<Vec<f64>>()
         };
         assert_eq!(rows(&a), rows(&b), "worm {w}");
     }
