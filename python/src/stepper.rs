@@ -29,6 +29,9 @@ pub struct Stepper {
     inputs: Vec<f64>,
     /// ∫ −Σ μ_j l̇_j dt of every worm since it was last taken.
     work: Vec<f64>,
+    /// Every worm's velocities before the step (the work takes the step's
+    /// mean velocity, as the report's power balance does).
+    before: Vec<Vec<f64>>,
     /// Wall-clock seconds spent stepping.
     pub wall_seconds: f64,
     /// What every worm's own drive does, as bounds for actions.
@@ -108,6 +111,7 @@ impl Stepper {
             forces: Vec::new(),
             inputs: Vec::new(),
             work: vec![0.0; worms],
+            before: vec![Vec::new(); worms],
             wall_seconds: 0.0,
         }
     }
@@ -143,12 +147,16 @@ impl Stepper {
             self.push_forces();
         }
         let session = &mut self.session;
+        for (before, m) in self.before.iter_mut().zip(&session.latest) {
+            before.clear();
+            before.extend_from_slice(&m.velocities);
+        }
         session.step();
         session.measure();
         if session.is_running() || session.status == Status::Finished {
             let dt = session.world.dt();
             for (w, work) in self.work.iter_mut().enumerate() {
-                *work += dt * actuator_power(&session.latest[w]);
+                *work += dt * actuator_power(&session.latest[w], &self.before[w]);
             }
         }
     }
@@ -252,11 +260,13 @@ impl Stepper {
     }
 }
 
-/// −Σ μ_j l̇_j of a worm's latest measurement (tension positive, l_j =
-/// x_j − x_{j+1} 0-based).
-fn actuator_power(m: &vermis::physics::measure::WormMeasurement) -> f64 {
-    let rates = m.velocities.windows(2).map(|v| v[0] - v[1]);
-    -(m.link_forces.iter().zip(rates))
-        .map(|(mu, rate)| mu * rate)
+/// −Σ μ_j l̇_j over a step of a worm's latest measurement, with l̇_j from
+/// the step's mean velocities (v_k + v_{k+1})/2: with impulses constant
+/// over a step that is exactly their share of the kinetic energy's change
+/// (tension positive, l_j = x_j − x_{j+1} 0-based).
+fn actuator_power(m: &vermis::physics::measure::WormMeasurement, before: &[f64]) -> f64 {
+    let mid = |i: usize| 0.5 * (before[i] + m.velocities[i]);
+    -(m.link_forces.iter().enumerate())
+        .map(|(j, mu)| mu * (mid(j) - mid(j + 1)))
         .sum::<f64>()
 }

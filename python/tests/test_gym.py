@@ -122,3 +122,4 @@ def test_a_blow_up_terminates():
     _, reward, terminated, truncated, info = env.step(np.zeros(1))
     assert terminated and not truncated and reward == 0.0
     assert "collapsed" in info["error"]
+

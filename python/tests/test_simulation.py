@@ -103,3 +103,17 @@ def test_link_inputs_add_to_a_dynamic_drive():
     plain = vermis.Simulation(vermis.Scene.load(path))
     plain.step(2000)
     assert np.max(np.abs(by_python.positions - plain.positions)) > 0.1
+
+
+def test_actuator_work_is_the_reports_power():
+    """take_work integrates −Σ μ_j l̇_j step by step; the report tallies the
+    power balance over whole periods after the first. In the periodic
+    steady state both give the same mean actuator power."""
+    sim = vermis.Simulation(book(duration=5.0))
+    sim.step(1000)
+    sim.take_work()  # the first period: the report leaves it out too
+    sim.step(4000)
+    mean_power = sim.take_work()[0] / 4.0
+    reported = sim.report()["worms"][0]["sim"]["power"]["actuator"]
+    assert mean_power == pytest.approx(reported, rel=1e-9)
+    assert mean_power > 0

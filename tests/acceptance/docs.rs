@@ -306,16 +306,24 @@ fn schema_names(source: &str) -> BTreeSet<String> {
     names
 }
 
+/// The lines of `markdown` other than fences, each with whether it lies
+/// inside a fenced code block.
+fn fence_lines(markdown: &str) -> impl Iterator<Item = (&str, bool)> {
+    let mut fenced = false;
+    markdown.lines().filter_map(move |line| {
+        if line.trim_start().starts_with("```") {
+            fenced = !fenced;
+            return None;
+        }
+        Some((line, fenced))
+    })
+}
+
 /// The identifiers inside code in `markdown`: inline code spans and fenced
 /// code blocks. A name in prose does not count as documented.
 fn code_words(markdown: &str) -> BTreeSet<String> {
     let mut code = String::new();
-    let mut fenced = false;
-    for line in markdown.lines() {
-        if line.trim_start().starts_with("```") {
-            fenced = !fenced;
-            continue;
-        }
+    for (line, fenced) in fence_lines(markdown) {
         if fenced {
             code.push_str(line);
             code.push('\n');
@@ -383,12 +391,7 @@ fn scene_reference_names_every_field() {
 /// `[..](target)` and reference definitions `[label]: target`, outside code.
 fn relative_links(markdown: &str) -> Vec<String> {
     let mut targets = Vec::new();
-    let mut fenced = false;
-    for line in markdown.lines() {
-        if line.trim_start().starts_with("```") {
-            fenced = !fenced;
-            continue;
-        }
+    for (line, fenced) in fence_lines(markdown) {
         if fenced {
             continue;
         }
