@@ -2,6 +2,7 @@
 //! `Session::set_gait`): the simulation and its theory follow them, rate
 //! jumps included.
 
+use crate::support::Edit;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -14,9 +15,8 @@ use vermis::theory::LinkProgram;
 fn book_worm(duration: f64, dt: f64) -> Session {
     let text = std::fs::read_to_string("scenes/gait_n7_a4.ron").expect("the shipped scene");
     let edited = text
-        .replace("duration: 20.0", &format!("duration: {duration}"))
-        .replace("physics: (dt: 0.001)", &format!("physics: (dt: {dt})"));
-    assert_ne!(edited, text, "the edits found their patterns");
+        .edit("duration: 20.0", &format!("duration: {duration}"))
+        .edit("physics: (dt: 0.001)", &format!("physics: (dt: {dt})"));
     let scene = Scene::parse(&edited, Path::new("book.ron")).unwrap_or_else(|e| panic!("{e}"));
     Session::new(scene)
 }

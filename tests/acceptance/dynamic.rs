@@ -3,6 +3,7 @@
 //! forms (tight, it is the theory), and the rapier simulation against the
 //! spec at the 2 % (measured: ≤ 0.3 %, see the closing note).
 
+use crate::support::Edit;
 use std::f64::consts::PI;
 use std::sync::Arc;
 
@@ -312,7 +313,7 @@ fn spikes_slightly_above_the_strength_bound_hold_and_clearly_below_give_way() {
     let ideal = run(scene(
         &std::fs::read_to_string("scenes/finite_spikes_n3_a1.ron")
             .expect("scene file")
-            .replace("FiniteSpikes(strength: 50.3)", "Spikes"),
+            .edit("FiniteSpikes(strength: 50.3)", "Spikes"),
     ));
     assert_rel(
         strong.worms[0].sim.mean_speed,
@@ -368,10 +369,10 @@ fn breakable_spikes_share_a_load_at_any_number_of_solver_iterations() {
     // iterations and ran away backwards at −26.7 with 16).
     let text = std::fs::read_to_string("scenes/finite_spikes_n3_a1.ron")
         .expect("scene file")
-        .replace("strength: 50.3", "strength: 25.0")
-        .replace("duration: 10.0", "duration: 6.0");
+        .edit("strength: 50.3", "strength: 25.0")
+        .edit("duration: 10.0", "duration: 6.0");
     for physics in ["", "physics: (solver_iterations: 1),"] {
-        let edited = text.replace("duration: 6.0,", &format!("duration: 6.0, {physics}"));
+        let edited = text.edit("duration: 6.0,", &format!("duration: 6.0, {physics}"));
         assert!(edited.contains("strength: 25.0") && edited.contains(physics));
         let w = &run(scene(&edited)).worms[0];
         assert_rel(w.theory.mean_speed, -0.2, 1e-6, "theory");

@@ -2,6 +2,7 @@
 //! kinematic worm (`physics::chain`) on its own, and the worms it lets
 //! walk at the default solver settings.
 
+use crate::support::Edit;
 use std::path::Path;
 
 use vermis::physics::chain::{ChainPoint, ChainSolver};
@@ -137,11 +138,11 @@ fn viscous_ground_and_drag_act_on_the_velocity_at_the_steps_end() {
 fn finite_spike_worm(strength: f64, physics: &str) -> Report {
     let text = std::fs::read_to_string("scenes/gait_n7_a4.ron")
         .expect("scene")
-        .replace(
+        .edit(
             "physics: (dt: 0.001)",
             &format!("physics: (dt: 0.001{physics})"),
         )
-        .replace(
+        .edit(
             "ground: Spikes",
             &format!("ground: FiniteSpikes(strength: {strength})"),
         );

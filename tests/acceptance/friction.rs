@@ -3,6 +3,7 @@
 //! sticking), the friction inch-worms (C3–C6), STOKY (C10, C11), the ideal
 //! spike as a Coulomb limit, and friction patches.
 
+use crate::support::Edit;
 use std::f64::consts::PI;
 
 use rapier2d::prelude::*;
@@ -339,7 +340,7 @@ fn too_little_stiction_makes_the_inchworm_run_backwards_c4() {
 fn the_ideal_spike_is_the_limit_of_coulomb_friction() {
     let text = std::fs::read_to_string("scenes/gait_n7_a4.ron").expect("scene file");
     let with = |ground: &str| {
-        let s = text.replace("ground: Spikes", &format!("ground: {ground}"));
+        let s = text.edit("ground: Spikes", &format!("ground: {ground}"));
         run(scene(&s)).worms[0].sim.mean_speed
     };
     let spikes = with("Spikes");
@@ -375,15 +376,17 @@ fn window_speed(session: &Session, from: f64, to: f64) -> f64 {
 
 #[test]
 fn stoky_worms_reach_the_speeds_of_c10() {
-    let run_file = |file: &str, replace: (&str, &str)| {
-        let text = std::fs::read_to_string(file)
-            .expect("scene file")
-            .replace(replace.0, replace.1);
+    let run_file = |file: &str, replace: Option<(&str, &str)>| {
+        let text = std::fs::read_to_string(file).expect("scene file");
+        let text = match replace {
+            Some((from, to)) => text.edit(from, to),
+            None => text,
+        };
         let mut session = Session::new(crate::support::valid(scene(&text)));
         session.run_to_end().unwrap_or_else(|e| panic!("{e}"));
         session
     };
-    let n1 = run_file("scenes/stoky_n1.ron", ("", ""));
+    let n1 = run_file("scenes/stoky_n1.ron", None);
     assert_rel(
         window_speed(&n1, 39.0, 40.0),
         0.4924,
@@ -395,7 +398,7 @@ fn stoky_worms_reach_the_speeds_of_c10() {
     let v_star = |t| sample_at(&n1, t).velocities().iter().sum::<f64>() / 2.0;
     assert_rel(v_star(1.0), 0.282, 1.8e-3, "v*(1)");
     assert_rel(v_star(5.0), 0.481, 3.2e-4, "v*(5)");
-    let n2 = run_file("scenes/stoky_n2.ron", ("", ""));
+    let n2 = run_file("scenes/stoky_n2.ron", None);
     assert_rel(
         window_speed(&n2, 39.0, 40.0),
         0.8674,
@@ -403,7 +406,10 @@ fn stoky_worms_reach_the_speeds_of_c10() {
         "n = 2 steady speed",
     );
     // Isotropic viscosity, k+ = k−: no net motion at all.
-    let iso = run_file("scenes/stoky_n1.ron", ("forward: 0.2", "forward: 2.0"));
+    let iso = run_file(
+        "scenes/stoky_n1.ron",
+        Some(("forward: 0.2", "forward: 2.0")),
+    );
     let speed = window_speed(&iso, 1.0, 40.0);
     assert!(speed.abs() < 1e-4, "k+ = k−: net speed {speed}");
 }
@@ -550,7 +556,7 @@ fn a_thousand_seconds_of_stoky_keep_the_accuracy_of_forty() {
     // the motion; the last period's speed is the steady 0.4924 as at t = 40.
     let text = std::fs::read_to_string("scenes/stoky_n1.ron")
         .expect("scene file")
-        .replace("duration: 40.0", "duration: 1000.0");
+        .edit("duration: 40.0", "duration: 1000.0");
     let mut session = Session::new(crate::support::valid(scene(&text)));
     session.run_to_end().unwrap_or_else(|e| panic!("{e}"));
     assert!(sample_at(&session, 1000.0).centre_of_mass() > 480.0);

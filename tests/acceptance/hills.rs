@@ -3,6 +3,7 @@
 //! against the same worm on a tilted flat ground and against HILLY's
 //! theory with Γ_i = m g sin β(s_i) per point (spec 02 §2.1).
 
+use crate::support::Edit;
 use std::path::Path;
 
 use crate::physics::{run, scene};
@@ -13,7 +14,7 @@ use vermis::terrain::Profile;
 fn worm_of(file: &str, load: Option<f64>) -> WormReport {
     let text = std::fs::read_to_string(file).expect("scene");
     let text = match load {
-        Some(load) => text.replace("load: 15.0", &format!("load: {load:.1}")),
+        Some(load) => text.edit("load: 15.0", &format!("load: {load:.1}")),
         None => text,
     };
     run(scene(&text)).worms.remove(0)
@@ -64,7 +65,7 @@ fn a_worm_bends_over_a_gentle_hill_as_hillys_theory_says() {
     for resting in [6, 4] {
         let text = std::fs::read_to_string("scenes/hill_2_36_gentle.ron")
             .expect("scene")
-            .replace("resting: 6", &format!("resting: {resting}"));
+            .edit("resting: 6", &format!("resting: {resting}"));
         let w = &run(scene(&text)).worms[0];
         let nominal = 0.35 * (7 - resting) as f64 / 8.0;
         assert!(
@@ -170,8 +171,8 @@ fn patches_on_a_curve_act_where_their_x_positions_are() {
 fn a_worm_that_runs_off_the_terrain_stops_and_says_where() {
     let text = std::fs::read_to_string("scenes/hill_2_36_gentle.ron")
         .expect("scene")
-        .replace("to: 120.0", "to: 21.5")
-        .replace("resting: 6", "resting: 2");
+        .edit("to: 120.0", "to: 21.5")
+        .edit("resting: 6", "resting: 2");
     let mut session = vermis::session::Session::new(crate::support::valid(scene(&text)));
     let error = session
         .run_to_end()
@@ -191,8 +192,8 @@ fn finite_spikes_on_a_hill_act_along_its_tangent() {
     // speed 8e-10 relative, Σλ 0.01 % RMS.
     let text = std::fs::read_to_string("scenes/hill_2_36_gentle.ron")
         .expect("scene")
-        .replace("ground: Spikes", "ground: FiniteSpikes(strength: 30.0)")
-        .replace("duration: 80.0", "duration: 32.0");
+        .edit("ground: Spikes", "ground: FiniteSpikes(strength: 30.0)")
+        .edit("duration: 80.0", "duration: 32.0");
     assert!(text.contains("strength: 30.0") && text.contains("duration: 32.0"));
     let w = &run(scene(&text)).worms[0];
     assert_eq!(w.theory.model, "finite-spikes-kinematic");
@@ -274,11 +275,11 @@ fn hillys_gear_shift_chooses_the_same_gears_in_the_simulation_and_the_theory() {
 fn a_gear_schedule_changes_gears_at_the_first_cycle_end_after_its_times() {
     let text = std::fs::read_to_string("scenes/hill_2_36_gentle.ron")
         .expect("scene")
-        .replace(
+        .edit(
             "period: 8.0),",
             "period: 8.0),\n        control: GearSchedule([(at: 12.0, resting: 4), (at: 40.0, resting: 5)]),",
         )
-        .replace("duration: 80.0", "duration: 64.0");
+        .edit("duration: 80.0", "duration: 64.0");
     let w = &run(scene(&text)).worms[0];
     let sim = w.sim.control.as_ref().unwrap();
     assert_eq!(sim.gears(), "66444555");

@@ -9,6 +9,7 @@
 //! optimiser's model and its reference must not share the code that decides
 //! the physics.
 
+use crate::support::Edit;
 use std::f64::consts::TAU;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -53,9 +54,9 @@ fn bisect(mut lo: f64, mut hi: f64, ok: impl Fn(f64) -> bool) -> f64 {
 fn scene(load: f64, strength: f64, resting: usize) -> String {
     std::fs::read_to_string(SCENE)
         .expect("scene")
-        .replace("load: 19.792", &format!("load: {load}"))
-        .replace("strength: 100.0", &format!("strength: {strength:?}"))
-        .replace("resting: 4", &format!("resting: {resting}"))
+        .edit("load: 19.792", &format!("load: {load}"))
+        .edit("strength: 100.0", &format!("strength: {strength:?}"))
+        .edit("resting: 4", &format!("resting: {resting}"))
 }
 
 /// An optimisation of the speed of `text` over `params` on `model`.

@@ -5,6 +5,7 @@
 //! closing note / README table), so a regression in the contact law, the
 //! motor model or the solver set-up fails these tests long before users see it.
 
+use crate::support::Edit;
 use std::path::Path;
 
 use crate::support::{assert_abs, assert_rel};
@@ -393,7 +394,7 @@ fn a_slope_adds_m_g_sin_beta_to_the_load() {
     // Without the payload gravity alone (4.9) is below Γ0 = 13.19: the worm skids.
     let text = std::fs::read_to_string("scenes/slope_n7_a4.ron")
         .expect("scene")
-        .replace("load: 15.0", "load: 0.0");
+        .edit("load: 15.0", "load: 0.0");
     let w = &run(scene(&text)).worms[0];
     assert_eq!(w.theory.model, "spiky-skidding");
     assert!(w.relative_error <= 5e-3);
@@ -484,9 +485,7 @@ fn drag_reaches_the_terminal_speed_for_any_k0_dt_over_m() {
 /// The shipped N = 7 scene with its head started at `start`.
 fn n7_started_at(start: f64) -> Report {
     let text = std::fs::read_to_string("scenes/gait_n7_a4.ron").expect("scene file");
-    run(scene(
-        &text.replace("start: 0.0", &format!("start: {start}")),
-    ))
+    run(scene(&text.edit("start: 0.0", &format!("start: {start}"))))
 }
 
 #[test]

@@ -165,3 +165,23 @@ impl IntoValid for vermis::scene::ValidScene {
 pub fn valid(scene: impl IntoValid) -> vermis::scene::ValidScene {
     scene.into_valid()
 }
+
+/// Edits of a scene's text that fail loudly: a test whose pattern has gone
+/// from the scene file would otherwise run the unedited scene.
+pub trait Edit {
+    /// The text with every `from` replaced by `to`.
+    ///
+    /// # Panics
+    /// If the text holds no `from`.
+    fn edit(&self, from: &str, to: &str) -> String;
+}
+
+impl Edit for str {
+    fn edit(&self, from: &str, to: &str) -> String {
+        assert!(
+            self.contains(from),
+            "the scene text holds no `{from}` to edit"
+        );
+        self.replace(from, to)
+    }
+}
