@@ -456,12 +456,13 @@ fn the_reference_reproduces_v8_the_failing_actuator() {
 
 #[test]
 fn every_adaptive_scene_simulates_its_reference() {
-    // The part 4: speeds within 2 %, gain ranges within 3 %, error
-    // maxima within ±0.005; measured (the closing note) up to 8e-4, 1.9 %
-    // (the failing actuator; 0.75 % elsewhere) and 3e-4, so the limits are
-    // 2e-3, the 3 % and 1e-3. Speeds are compared against the
-    // larger of the reference's and the gait's kinematic speed: SLIDY's is
-    // near zero (−0.0052), where a relative error means nothing.
+    // Measured over the 26 scenes: speeds within 7.7e-4; gain ranges within
+    // 1.9 % (the failing actuator, whose gain climbs steeply) and 0.76 %
+    // elsewhere; max ‖e‖ within 1.5e-4 and its peak within 7.5e-4. The
+    // limits are at most 3× those: 2e-3, 3 % and 2.2 %, 4.5e-4 and 1e-3.
+    // Speeds are compared against the larger of the reference's and the
+    // gait's kinematic speed: SLIDY's is near zero (−0.0052), where a
+    // relative error means nothing.
     assert!(runs().len() >= 26, "scenes/adaptive lost files");
     for run in runs() {
         let (name, w) = (&run.name, &run.report);
@@ -476,14 +477,23 @@ fn every_adaptive_scene_simulates_its_reference() {
             w.sim.adaptive.as_ref().expect("sim loop"),
             w.theory.adaptive.as_ref().expect("reference loop"),
         );
+        let gain_tolerance = match name.as_str() {
+            "inchworm_failing_actuator" => 3e-2,
+            _ => 2.2e-2,
+        };
         for (k, end) in ["min", "max"].iter().enumerate() {
             let what = format!("{name}: {end} k over {:?}", sim.window);
-            assert_rel(sim.gain_range[k], reference.gain_range[k], 3e-2, &what);
+            assert_rel(
+                sim.gain_range[k],
+                reference.gain_range[k],
+                gain_tolerance,
+                &what,
+            );
         }
         assert_abs(
             sim.max_error,
             reference.max_error,
-            1e-3,
+            4.5e-4,
             &format!("{name}: max ‖e‖"),
         );
         assert_abs(
