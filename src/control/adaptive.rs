@@ -51,7 +51,7 @@ pub struct AdaptiveLaw {
     pub tolerance: f64,
     /// ε ∈ (0, λ], the strip the adaptor works with (Remark 4.2's ε < λ
     /// trick; ε = λ without it). It replaces λ everywhere in the adaptor,
-    /// the 1 − ‖e‖/ε factor of Adaptor 5 included (spec 03 §3, [inferred]).
+    /// the 1 − ‖e‖/ε factor of Adaptor 5 included (spec 03 §3, inferred).
     pub inner: f64,
     /// κ, the weight of ė in the feedback.
     pub kappa: f64,

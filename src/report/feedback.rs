@@ -20,8 +20,8 @@ const STEADY_SHARE: f64 = 0.2;
 /// jumps by 2Γ where l̇ changes sign (spec 03 §10 V7: |l̇| > 0.05).
 const MIMIC_RATE_FLOOR: f64 = 0.05;
 
-/// The judged window of a run of `duration`: its last [`STEADY_SHARE`] in
-/// whole periods of `period`, at least one.
+/// The judged window of a run of `duration`: its last fifth
+/// (`STEADY_SHARE`) in whole periods of `period`, at least one.
 pub fn steady_window(duration: f64, period: f64) -> (f64, f64) {
     let periods = (STEADY_SHARE * duration / period + 1e-9).floor().max(1.0);
     ((duration - periods * period).max(0.0), duration)

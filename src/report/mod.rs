@@ -7,7 +7,7 @@
 //! - [`feedback`]: a λ-tracking loop's history and its judgement.
 //! - [`recorder`]: samples every `output.sample_every` for the CSV.
 //! - [`summary`]: the report types (serde) built from the tracks.
-//! - [`write`]: the files.
+//! - [`mod@write`]: the files.
 
 pub mod feedback;
 pub mod plot;
