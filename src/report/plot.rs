@@ -1,6 +1,8 @@
 //! PNG plots of a run, in the manner of the book's Fig. 2.14: every point's
 //! position over time, simulated (solid) and predicted (dashed), and below it
-//! the ground force (spike) resultant Σλ against the theory's (N λ* on spikes).
+//! the ground force (spike) resultant Σλ against the theory's (N λ* on spikes);
+//! under λ-tracking also the gain k(t) and the error ‖e(t)‖ against the
+//! reference's (the book's Figs. 4.2–4.4).
 
 use std::path::Path;
 use std::sync::Once;
@@ -100,7 +102,11 @@ pub fn padded_range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     (lo - pad)..(hi + pad)
 }
 
-/// Writes the plot of worm `w` of `recorder` to `path` (PNG, 1200 × 800).
+/// Points beyond which the legend names only the head and the tail.
+const LEGEND_POINTS: usize = 12;
+
+/// Writes the plot of worm `w` of `recorder` to `path` (PNG, 1200 × 800;
+/// 1200 × 1100 with the λ-tracking loop's panels).
 pub fn plot_worm(recorder: &Recorder, w: usize, path: &Path) -> std::io::Result<()> {
     ensure_font();
     let times = recorder.times();
@@ -118,9 +124,15 @@ pub fn plot_worm(recorder: &Recorder, w: usize, path: &Path) -> std::io::Result<
         samples().flat_map(|(_, s)| [s.spike_forces().iter().sum::<f64>(), s.theory_spike_sum()]),
     );
 
-    render_png(path, (1200, 800), |root| {
+    let tracked = recorder.sample(0, w).feedback().is_some();
+    let height = if tracked { 1100 } else { 800 };
+    render_png(path, (1200, height), |root| {
         root.fill(&WHITE).map_err(io_error)?;
-        let (top, bottom) = root.split_vertically(520);
+        let (top, rest) = root.split_vertically(520);
+        let (bottom, loops) = rest.split_vertically(280);
+        if tracked {
+            plot_loops(&loops, recorder, w)?;
+        }
 
         let mut chart = ChartBuilder::on(&top)
             .caption(
@@ -142,13 +154,15 @@ pub fn plot_worm(recorder: &Recorder, w: usize, path: &Path) -> std::io::Result<
         for i in 0..points {
             let color = Palette99::pick(i).to_rgba();
             let sim = samples().map(|(t, s)| (t, s.positions()[i]));
-            chart
+            let series = chart
                 .draw_series(LineSeries::new(sim, color.stroke_width(2)))
-                .map_err(io_error)?
-                .label(format!("x{i}"))
-                .legend(move |(x, y)| {
+                .map_err(io_error)?;
+            // A worm of many cells names only its head and its tail.
+            if points <= LEGEND_POINTS || i == 0 || i + 1 == points {
+                series.label(format!("x{i}")).legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
                 });
+            }
             let theory = samples().map(|(t, s)| (t, s.theory_positions()[i]));
             chart
                 .draw_series(DashedLineSeries::new(theory, 5, 5, BLACK.stroke_width(1)))
@@ -188,4 +202,53 @@ pub fn plot_worm(recorder: &Recorder, w: usize, path: &Path) -> std::io::Result<
             .map_err(io_error)?;
         Ok(())
     })
+}
+
+/// The λ-tracking loop of worm `w` on `area`: the gain k(t) left, the
+/// error ‖e(t)‖ right; the simulation solid, the reference dashed.
+fn plot_loops(
+    area: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
+    recorder: &Recorder,
+    w: usize,
+) -> std::io::Result<()> {
+    let (left, right) = area.split_horizontally(600);
+    let time = recorder.times()[0]..recorder.times()[recorder.len() - 1];
+    type Pick = fn(&super::recorder::FeedbackView<'_>) -> f64;
+    let gain: Pick = |f| f.gain;
+    let error: Pick = |f| f.errors.iter().map(|x| x * x).sum::<f64>().sqrt();
+    for (area, pick, caption, y) in [
+        (&left, gain, "gain k(t)", "k"),
+        (&right, error, "error ‖e(t)‖", "‖e‖"),
+    ] {
+        let sim =
+            |(t, s): (f64, super::recorder::WormSample<'_>)| s.feedback().map(|f| (t, pick(&f)));
+        let reference = |(t, s): (f64, super::recorder::WormSample<'_>)| {
+            s.theory_feedback().map(|f| (t, pick(&f)))
+        };
+        let values = (recorder.worm(w).filter_map(sim))
+            .chain(recorder.worm(w).filter_map(reference))
+            .map(|(_, v)| v);
+        let caption = format!("{caption}: simulation (solid), reference (dashed)");
+        let mut chart = labelled_chart(
+            area,
+            &caption,
+            (time.clone(), padded_range(values)),
+            ("t", y),
+        )?;
+        chart
+            .draw_series(LineSeries::new(
+                recorder.worm(w).filter_map(sim),
+                BLUE.stroke_width(2),
+            ))
+            .map_err(io_error)?;
+        chart
+            .draw_series(DashedLineSeries::new(
+                recorder.worm(w).filter_map(reference),
+                5,
+                5,
+                BLACK.stroke_width(1),
+            ))
+            .map_err(io_error)?;
+    }
+    Ok(())
 }
