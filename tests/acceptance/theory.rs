@@ -135,12 +135,28 @@ fn v4_just_below_the_threshold_the_two_point_worm_skids() {
         std::sync::Arc::new(two_point(0.25)),
         0.0,
     );
-    let mut skidded = false;
-    for _ in 0..2000 {
-        theory.advance(1e-3);
-        skidded |= theory.state().w > 0.0;
+    // The resting point's spike force 2Γ + m ε l0 ω² cos ωt (V4) would turn
+    // negative from t* = (π − acos(2Γ / m ε l0 ω²)) / ω = 0.4811 on: the worm
+    // skids from there to the mode change at T/2 (and likewise before T),
+    // in every period, and at no other time.
+    let swing = 0.25 * TAU * TAU;
+    let onset = (std::f64::consts::PI - (2.0 * 4.9 / swing).acos()) / TAU;
+    let dt = 1e-3;
+    for k in 1..=2000 {
+        theory.advance(dt);
+        let t = k as f64 * dt;
+        let in_half = t % 0.5;
+        let in_half = if in_half < 1e-9 { 0.5 } else { in_half };
+        let expected = in_half > onset + dt;
+        let clear = in_half < onset - dt || expected;
+        if clear {
+            let skids = theory.state().w > 0.0;
+            assert_eq!(
+                skids, expected,
+                "skidding at t = {t} (onset {onset:.4} in each half)"
+            );
+        }
     }
-    assert!(skidded, "Γ = 4.9 < Γ0 must produce a skidding phase");
 }
 
 #[test]
