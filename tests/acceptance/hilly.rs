@@ -135,7 +135,9 @@ fn the_mean_speed_of_a_cycle_sequence_is_the_sum_of_its_strokes() {
             .collect(),
         stopped: None,
     };
-    assert!((log.mean_speed(10, 1.0, 4.0) - 0.35 * 56.0 / (27.0 * 4.0)).abs() < 1e-15);
+    // The book prints 0.1815 (four digits: ±5e-5).
+    let speed = log.mean_speed(10, 1.0, 4.0);
+    assert!((speed - 0.1815).abs() < 5e-5, "{speed}");
     // And a forecast's chain moves its centre by exactly that.
     let run = example_2_36(19, -0.15, GEAR_SHIFT);
     let (first, last) = (run.cycles[0], run.cycles[18]);
