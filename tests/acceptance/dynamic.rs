@@ -327,8 +327,11 @@ fn spikes_slightly_above_the_strength_bound_hold_and_clearly_below_give_way() {
 #[test]
 fn the_power_balance_closes_over_whole_periods_v16() {
     // ⟨P_a⟩ = ⟨k0 Σẋ²⟩ + ⟨Σ Γ ẋ⟩ + ⟨ground⟩ + ΔE/T in every shipped scene.
-    // With the drag inside the solve the discrete balance is exact: the
-    // imbalance is round-off (≤ 1.2e-12 measured).
+    // Over the solver's own impulses the discrete balance is an identity,
+    // so its imbalance (≤ 1.2e-12 measured) checks the bookkeeping: that no
+    // force is left out of the tally. The physics is checked below, where
+    // the actuators' power meets the theory's, which knows nothing of
+    // rapier's impulses.
     for file in crate::support::shipped_scenes() {
         let name = file.display().to_string();
         let scene = vermis::scene::Scene::load(&file).expect("a shipped scene");
