@@ -86,7 +86,7 @@ def test_commanded_rates_follow_their_theory():
     assert fine < 2.5e-3
     assert fine < coarse / 5
     # The wave crawls: faster, as it happens, than the scene's own gait (0.3).
-    assert speed == pytest.approx(0.48, rel=0.05)
+    assert speed == pytest.approx(0.4801, rel=1e-3)
 
 
 def test_the_vector_env_equals_single_envs():

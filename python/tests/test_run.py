@@ -40,5 +40,6 @@ def test_trajectory_arrays_are_the_samples():
     assert np.allclose(np.diff(t), 0.01)
     for column in ("x", "v", "lambda", "theory_x"):
         assert worm[column].shape == (301, 7)
-    # The book's worm does not skid: the simulation stays on its theory.
-    assert np.max(np.abs(worm["x"] - worm["theory_x"])) < 1e-3
+    # The book's worm does not skid: the simulation stays on its theory
+    # (measured 7.5e-10).
+    assert np.max(np.abs(worm["x"] - worm["theory_x"])) < 2.5e-9

@@ -33,11 +33,11 @@ def test_stepping_follows_the_theory():
     assert not sim.step(10_000)
     assert sim.steps == sim.total_steps == 2000
     # The book's worm never skids: simulation and theory agree to the chain
-    # solve's precision (the CLI's relative error on this worm is 8e-10).
-    assert np.max(np.abs(sim.positions - sim.theory_positions)) < 1e-6
+    # solve's precision (measured 4.8e-10 in position, 8e-10 in speed).
+    assert np.max(np.abs(sim.positions - sim.theory_positions)) < 1.5e-9
     assert np.all(sim.modes[0] >= 1)
     report = sim.report()
-    assert report["worms"][0]["sim"]["mean_speed"] == pytest.approx(0.3, rel=1e-6)
+    assert report["worms"][0]["sim"]["mean_speed"] == pytest.approx(0.3, rel=2.5e-9)
 
 
 def test_a_backward_push_is_held_by_the_spikes():
@@ -52,8 +52,9 @@ def test_a_backward_push_is_held_by_the_spikes():
             sim.step()
             total[id(sim)] += sim.ground_forces.sum()
     extra = (total[id(pushed)] - total[id(free)]) / 2000
-    assert extra == pytest.approx(7 * push, rel=1e-3)
-    assert np.allclose(pushed.positions, free.positions, atol=1e-6)
+    # Measured: 1e-14 relative, and the same positions bit for bit.
+    assert extra == pytest.approx(7 * push, rel=1e-12)
+    assert np.allclose(pushed.positions, free.positions, rtol=0, atol=1e-12)
 
 
 def test_commanded_rates_move_the_links_and_stop_at_their_stroke():
@@ -67,10 +68,11 @@ def test_commanded_rates_move_the_links_and_stop_at_their_stroke():
     head_link = sim.positions[0, 0] - sim.positions[0, 1]
     theory_link = sim.theory_positions[0, 0] - sim.theory_positions[0, 1]
     # 1 s at −0.05 m/s would take it to 0.95; its stroke ends at `low`.
-    assert head_link == pytest.approx(max(1.0 - 0.05, low), abs=1e-6)
-    assert theory_link == pytest.approx(head_link, abs=1e-6)
+    # The motors hold the commanded lengths exactly (measured to rounding).
+    assert head_link == pytest.approx(max(1.0 - 0.05, low), abs=1e-12)
+    assert theory_link == pytest.approx(head_link, abs=1e-12)
     others = -np.diff(sim.positions[0])[1:]
-    assert np.allclose(others, 1.0, atol=1e-6)
+    assert np.allclose(others, 1.0, rtol=0, atol=1e-12)
 
 
 def test_inputs_and_rates_are_refused_where_they_do_not_drive():
@@ -98,7 +100,8 @@ def test_link_inputs_add_to_a_dynamic_drive():
     by_python.set_link_inputs(np.array([[3.0, 0.0]]))
     by_scene.step(2000)
     by_python.step(2000)
-    assert np.allclose(by_python.positions, by_scene.positions, rtol=0, atol=1e-9)
+    # Measured: the same positions bit for bit.
+    assert np.allclose(by_python.positions, by_scene.positions, rtol=0, atol=1e-12)
     # And the input did move it: 2 s of a 3 N tension on unit masses.
     plain = vermis.Simulation(vermis.Scene.load(path))
     plain.step(2000)

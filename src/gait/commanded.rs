@@ -16,7 +16,7 @@ pub struct CommandedLinks {
     since: f64,
     /// l_j(t0).
     start: Vec<f64>,
-    /// r_j, clamped so the link does not start outside its stroke.
+    /// r_j.
     rates: Vec<f64>,
     /// [min_j, max_j] of every link.
     strokes: Vec<(f64, f64)>,
@@ -25,8 +25,8 @@ pub struct CommandedLinks {
 }
 
 impl CommandedLinks {
-    /// Links that stand at `start` at `since` and move at `rates` within
-    /// `strokes`; `time_scale` is that of the motion they replace (the
+    /// Links that stand at `start` (clamped into `strokes`) at `since` and
+    /// move at `rates` within `strokes`; `time_scale` is that of the motion they replace (the
     /// theory integrates 500 sub-steps per scale).
     ///
     /// # Panics
@@ -83,8 +83,9 @@ impl LinkProgram for CommandedLinks {
     }
 
     fn link(&self, j: usize, t: f64) -> LinkState {
-        let elapsed = (t.min(self.stop_time(j)) - self.since).max(0.0);
-        let moving = t >= self.since && t < self.stop_time(j);
+        let stop = self.stop_time(j);
+        let elapsed = (t.min(stop) - self.since).max(0.0);
+        let moving = t >= self.since && t < stop;
         LinkState {
             length: self.start[j] + self.rates[j] * elapsed,
             rate: if moving { self.rates[j] } else { 0.0 },

@@ -105,114 +105,103 @@ pub fn padded_range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
 /// Points beyond which the legend names only the head and the tail.
 const LEGEND_POINTS: usize = 12;
 
+/// A drawing area of a plot.
+type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+
 /// Writes the plot of worm `w` of `recorder` to `path` (PNG, 1200 × 800;
 /// 1200 × 1100 with the λ-tracking loop's panels).
 pub fn plot_worm(recorder: &Recorder, w: usize, path: &Path) -> std::io::Result<()> {
     ensure_font();
-    let times = recorder.times();
-    let (Some(first), Some(last)) = (times.first(), times.last()) else {
+    if recorder.is_empty() {
         return Err(io_error("no samples to plot"));
-    };
-    let samples = || recorder.worm(w);
-    let name = &recorder.names[w];
-    let time = *first..*last;
-    let positions = padded_range(samples().flat_map(|(_, s)| {
-        let (x, theory) = (s.positions(), s.theory_positions());
-        x.iter().chain(theory).copied()
-    }));
-    let forces = padded_range(
-        samples().flat_map(|(_, s)| [s.spike_forces().iter().sum::<f64>(), s.theory_spike_sum()]),
-    );
-
+    }
     let tracked = recorder.sample(0, w).feedback().is_some();
     let height = if tracked { 1100 } else { 800 };
     render_png(path, (1200, height), |root| {
         root.fill(&WHITE).map_err(io_error)?;
         let (top, rest) = root.split_vertically(520);
         let (bottom, loops) = rest.split_vertically(280);
+        plot_positions(&top, recorder, w)?;
+        plot_forces(&bottom, recorder, w)?;
         if tracked {
             plot_loops(&loops, recorder, w)?;
         }
-
-        let mut chart = ChartBuilder::on(&top)
-            .caption(
-                format!("worm `{name}`: positions x_i(t), simulation (solid) and theory (dashed)"),
-                ("sans-serif", 22),
-            )
-            .margin(12)
-            .x_label_area_size(36)
-            .y_label_area_size(60)
-            .build_cartesian_2d(time.clone(), positions)
-            .map_err(io_error)?;
-        chart
-            .configure_mesh()
-            .x_desc("t")
-            .y_desc("x_i")
-            .draw()
-            .map_err(io_error)?;
-        let points = recorder.sample(0, w).positions().len();
-        for i in 0..points {
-            let color = Palette99::pick(i).to_rgba();
-            let sim = samples().map(|(t, s)| (t, s.positions()[i]));
-            let series = chart
-                .draw_series(LineSeries::new(sim, color.stroke_width(2)))
-                .map_err(io_error)?;
-            // A worm of many cells names only its head and its tail.
-            if points <= LEGEND_POINTS || i == 0 || i + 1 == points {
-                series.label(format!("x{i}")).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
-                });
-            }
-            let theory = samples().map(|(t, s)| (t, s.theory_positions()[i]));
-            chart
-                .draw_series(DashedLineSeries::new(theory, 5, 5, BLACK.stroke_width(1)))
-                .map_err(io_error)?;
-        }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(io_error)?;
-
-        let mut chart = ChartBuilder::on(&bottom)
-            .caption(
-                "ground force resultant Σλ: simulated (solid), theory (dashed; N λ* on spikes)",
-                ("sans-serif", 18),
-            )
-            .margin(12)
-            .x_label_area_size(36)
-            .y_label_area_size(60)
-            .build_cartesian_2d(time, forces)
-            .map_err(io_error)?;
-        chart
-            .configure_mesh()
-            .x_desc("t")
-            .y_desc("force")
-            .draw()
-            .map_err(io_error)?;
-        let sim = samples().map(|(t, s)| (t, s.spike_forces().iter().sum::<f64>()));
-        chart
-            .draw_series(LineSeries::new(sim, BLUE.stroke_width(2)))
-            .map_err(io_error)?;
-        let theory = samples().map(|(t, s)| (t, s.theory_spike_sum()));
-        chart
-            .draw_series(DashedLineSeries::new(theory, 5, 5, BLACK.stroke_width(1)))
-            .map_err(io_error)?;
         Ok(())
     })
 }
 
+/// The run's time span.
+fn time_span(recorder: &Recorder) -> std::ops::Range<f64> {
+    recorder.times()[0]..recorder.times()[recorder.len() - 1]
+}
+
+/// Every point's x_i(t), simulated (solid, coloured) and predicted (dashed).
+fn plot_positions(area: &Area<'_>, recorder: &Recorder, w: usize) -> std::io::Result<()> {
+    let samples = || recorder.worm(w);
+    let positions = padded_range(samples().flat_map(|(_, s)| {
+        let (x, theory) = (s.positions(), s.theory_positions());
+        x.iter().chain(theory).copied()
+    }));
+    let caption = format!(
+        "worm `{}`: positions x_i(t), simulation (solid) and theory (dashed)",
+        recorder.names[w]
+    );
+    let ranges = (time_span(recorder), positions);
+    let mut chart = labelled_chart(area, &caption, ranges, ("t", "x_i"))?;
+    let points = recorder.sample(0, w).positions().len();
+    for i in 0..points {
+        let color = Palette99::pick(i).to_rgba();
+        let sim = samples().map(|(t, s)| (t, s.positions()[i]));
+        let series = chart
+            .draw_series(LineSeries::new(sim, color.stroke_width(2)))
+            .map_err(io_error)?;
+        // A worm of many cells names only its head and its tail.
+        if points <= LEGEND_POINTS || i == 0 || i + 1 == points {
+            series.label(format!("x{i}")).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+            });
+        }
+        let theory = samples().map(|(t, s)| (t, s.theory_positions()[i]));
+        chart
+            .draw_series(DashedLineSeries::new(theory, 5, 5, BLACK.stroke_width(1)))
+            .map_err(io_error)?;
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(io_error)
+}
+
+/// The ground force resultant Σλ(t), simulated (solid) and predicted
+/// (dashed).
+fn plot_forces(area: &Area<'_>, recorder: &Recorder, w: usize) -> std::io::Result<()> {
+    let sim = || {
+        recorder
+            .worm(w)
+            .map(|(t, s)| (t, s.spike_forces().iter().sum::<f64>()))
+    };
+    let theory = || recorder.worm(w).map(|(t, s)| (t, s.theory_spike_sum()));
+    let forces = padded_range(sim().chain(theory()).map(|(_, f)| f));
+    let caption = "ground force resultant Σλ: simulated (solid), theory (dashed; N λ* on spikes)";
+    let ranges = (time_span(recorder), forces);
+    let mut chart = labelled_chart(area, caption, ranges, ("t", "force"))?;
+    chart
+        .draw_series(LineSeries::new(sim(), BLUE.stroke_width(2)))
+        .map_err(io_error)?;
+    chart
+        .draw_series(DashedLineSeries::new(theory(), 5, 5, BLACK.stroke_width(1)))
+        .map_err(io_error)?;
+    Ok(())
+}
+
 /// The λ-tracking loop of worm `w` on `area`: the gain k(t) left, the
 /// error ‖e(t)‖ right; the simulation solid, the reference dashed.
-fn plot_loops(
-    area: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
-    recorder: &Recorder,
-    w: usize,
-) -> std::io::Result<()> {
+fn plot_loops(area: &Area<'_>, recorder: &Recorder, w: usize) -> std::io::Result<()> {
     let (left, right) = area.split_horizontally(600);
-    let time = recorder.times()[0]..recorder.times()[recorder.len() - 1];
+    let time = time_span(recorder);
     type Pick = fn(&super::recorder::FeedbackView<'_>) -> f64;
     let gain: Pick = |f| f.gain;
     let error: Pick = |f| f.errors.iter().map(|x| x * x).sum::<f64>().sqrt();

@@ -195,9 +195,7 @@ impl CentralEquation {
         let kinematics = &mut self.state.kinematics;
         kinematics.fill(self.program.as_ref(), &self.worm.spiked, t);
         let after = kinematics.w0;
-        let w = (self.state.w + before - after).max(0.0);
-        self.pending_impulse += self.worm.mass * (after - before + w - self.state.w);
-        self.state.w = w;
+        self.pending_impulse += self.jump(before, after);
         self.state.sigma = self.state.kinematics.sigma(&self.worm, self.state.head);
     }
 
@@ -409,12 +407,20 @@ impl CentralEquation {
         self.scratch
             .fill(self.program.as_ref(), &self.worm.spiked, t);
         let after = self.scratch.w0;
-        let w = (self.state.w + before - after).max(0.0);
-        acc.impulse += self.worm.mass * (after - before + w - self.state.w);
+        acc.impulse += self.jump(before, after);
         if t < acc.middle {
             acc.first_half_impulse = acc.impulse;
         }
+    }
+
+    /// W_0 jumps from `before` to `after`: the worm keeps its velocity
+    /// where it can (w takes the fall, w ≥ 0) and the spikes take the
+    /// rest, impulsively. Returns that impulse.
+    fn jump(&mut self, before: f64, after: f64) -> f64 {
+        let w = (self.state.w + before - after).max(0.0);
+        let impulse = self.worm.mass * (after - before + w - self.state.w);
         self.state.w = w;
+        impulse
     }
 
     /// Positions x_i = x_0 − S_i of all points.

@@ -58,9 +58,10 @@ fn contracting_and_extending_in_phase_moves_the_head_by_the_extensions() {
     let mut session = book_worm(3.0, 1e-3);
     let worst = command(&mut session, &[-0.2, 0.2], 0.2);
     let head = session.latest[0].positions[0];
-    assert!((head - 1.68).abs() < 1e-9, "x_0(3) = {head}");
-    // No skidding here: the theory's head at the same place (measured 3e-13).
-    assert!(worst < 1e-9, "{worst}");
+    // Measured 7e-15 off; no skidding here, so the theory's points sit at
+    // the same places (measured 3e-13 apart).
+    assert!((head - 1.68).abs() < 1e-12, "x_0(3) = {head}");
+    assert!(worst < 1e-12, "{worst}");
 }
 
 #[test]
