@@ -4,9 +4,10 @@
 //!
 //! Layers (DESIGN.md "Layers"), each depending only on those before it:
 //! [`time`], [`terrain`] → [`theory`] → [`gait`] → [`control`] → [`scene`]
-//! → [`physics`] → [`report`] → [`session`] → [`run`], `plugin` (feature
-//! `plugin`), [`sweep`], [`optimize`] → the `app` (feature `gui`) and the
-//! `vermis` command. The layers up to [`control`] are plain f64 and never
+//! → [`picture`] → [`physics`] → [`report`] → [`session`] → [`run`],
+//! [`animate`], `plugin` (feature `plugin`), [`sweep`], [`optimize`] → the
+//! `app` (feature `gui`) and the `vermis` command. [`picture`] is what a
+//! worm looks like (the app's view and the animations draw it). The layers up to [`control`] are plain f64 and never
 //! see Bevy or rapier; nothing below the plugin sees Bevy, so without the
 //! `plugin` feature the library builds without it. [`buffers`] is a helper
 //! any layer may use.
@@ -14,6 +15,7 @@
 // Every public item is documented; an undocumented one fails the build.
 #![deny(missing_docs)]
 
+pub mod animate;
 #[cfg(feature = "gui")]
 pub mod app;
 pub mod buffers;
@@ -21,6 +23,7 @@ pub mod control;
 pub mod gait;
 pub mod optimize;
 pub mod physics;
+pub mod picture;
 #[cfg(feature = "plugin")]
 pub mod plugin;
 pub mod report;

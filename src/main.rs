@@ -11,8 +11,10 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
+use vermis::animate::{self, Cast};
 use vermis::optimize;
 use vermis::plugin::headless::run_headless;
+use vermis::report::Recorder;
 use vermis::report::plot::plot_worm;
 use vermis::report::prediction::{TheoryReport, predict};
 use vermis::report::write::{slug, write_report, write_trajectory};
@@ -40,6 +42,46 @@ const MAX_PLOTS: usize = 16;
 /// The scene the app opens when none is given.
 const DEFAULT_SCENE: &str = "scenes/gait_n7_a4.ron";
 
+/// `run --animate` and the animation's options.
+#[derive(clap::Args)]
+struct AnimateArgs {
+    /// Also write an animation of the run: the worm on its terrain, the
+    /// theory's ghost, the modes coloured (.gif, or .apng / .png).
+    #[arg(long, value_name = "FILE.gif|FILE.apng")]
+    animate: Option<PathBuf>,
+    /// Frames per second of the animation (1 to 100).
+    #[arg(long, requires = "animate", default_value_t = 25)]
+    fps: u32,
+    /// Width and height of the animation, pixels.
+    #[arg(long, requires = "animate", value_name = "WxH", default_value = "640x360", value_parser = parse_size)]
+    size: (u32, u32),
+    /// Simulated seconds per second of the animation (1: real time).
+    #[arg(long, requires = "animate", default_value_t = 1.0)]
+    speed: f64,
+}
+
+impl AnimateArgs {
+    /// The animation to write, checked against the scene before it runs.
+    fn plan(&self, scene: &Scene) -> Result<Option<(PathBuf, animate::Options)>, Failure> {
+        let Some(path) = &self.animate else {
+            return Ok(None);
+        };
+        let bad = |e: animate::AnimateError| Failure::BadInput(e.to_string());
+        animate::Format::of(path).map_err(bad)?;
+        let options = animate::Options::new(self.fps, self.size, self.speed).map_err(bad)?;
+        options.check_scene(scene).map_err(bad)?;
+        Ok(Some((path.clone(), options)))
+    }
+}
+
+/// `WxH` in pixels.
+fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let size = text
+        .split_once(['x', 'X'])
+        .and_then(|(w, h)| Some((w.trim().parse().ok()?, h.trim().parse().ok()?)));
+    size.ok_or_else(|| format!("`{text}` is not WIDTHxHEIGHT in pixels, as 640x360"))
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// The desktop app: watch, steer and compare a worm live.
@@ -52,6 +94,10 @@ enum Command {
         /// Simulated seconds before `--screenshot`.
         #[arg(long, requires = "screenshot", default_value_t = 2.0)]
         after: f64,
+        /// Where export (E) writes (default: out/<scene name>); with
+        /// --screenshot, the export is written there too.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Run a scene headless: summary table, report.json and trajectory.csv.
     Run {
@@ -62,6 +108,8 @@ enum Command {
         /// Output directory (default: out/<scene name>).
         #[arg(long)]
         out: Option<PathBuf>,
+        #[command(flatten)]
+        animate: AnimateArgs,
     },
     /// Validate scene files; exit 1 with the errors.
     Check {
@@ -192,18 +240,21 @@ fn main() -> ExitCode {
         scene: None,
         screenshot: None,
         after: 2.0,
+        out: None,
     });
     let result = match command {
         Command::App {
             scene,
             screenshot,
             after,
-        } => app(scene, screenshot, after),
+            out,
+        } => app(scene, screenshot.map(|file| (file, after)), out),
         Command::Run {
             scene,
             duration,
             out,
-        } => run(&scene, duration, out),
+            animate,
+        } => run(&scene, duration, out, &animate),
         Command::Check { scenes } => check(&scenes),
         Command::Sweep {
             scene,
@@ -251,8 +302,14 @@ fn load(path: &Path, duration: Option<f64>) -> Result<ValidScene, Failure> {
         .map_err(Failure::BadInput)
 }
 
-fn run(path: &Path, duration: Option<f64>, out: Option<PathBuf>) -> Result<(), Failure> {
+fn run(
+    path: &Path,
+    duration: Option<f64>,
+    out: Option<PathBuf>,
+    animate: &AnimateArgs,
+) -> Result<(), Failure> {
     let scene = load(path, duration)?;
+    let animation = animate.plan(&scene)?;
     let out = output_dir(&scene, out)?;
     let name = scene.name.clone();
     let bar = progress_bar(0, "{bar:40} {pos}/{len} steps {per_sec} ETA {eta}");
@@ -266,27 +323,20 @@ fn run(path: &Path, duration: Option<f64>, out: Option<PathBuf>) -> Result<(), F
     let report = run.report(&name);
     let report_path = out.join("report.json");
     write_report(&report, &report_path).map_err(write_error(&report_path))?;
+    let cast = Cast::of(&run.sessions);
     let recorder = &run.take_recorder();
-    let written = if recorder.is_empty() {
+    // The animation is drawn while the table and the plots are written.
+    let (written, animated) = rayon::join(
+        || write_samples(recorder, &out),
+        || animation.map(|(path, options)| write_animation(&path, (&cast, recorder), &options)),
+    );
+    let written = match written? {
+        Some(csv) => format!("{} and {}", report_path.display(), csv.display()),
         // `record: Summary`: the report is all there is.
-        format!(
+        None => format!(
             "{} (no trajectory: `record: Summary`)",
             report_path.display()
-        )
-    } else {
-        let csv_path = out.join("trajectory.csv");
-        // The plots are drawn while the table is written.
-        let plot = |(w, name): (usize, &String)| {
-            let png = out.join(format!("trajectory-{}.png", slug(name)));
-            plot_worm(recorder, w, &png).map_err(write_error(&png))
-        };
-        let plots = recorder.names.iter().enumerate().take(MAX_PLOTS);
-        let (csv, plotted) = rayon::join(
-            || write_trajectory(recorder, &csv_path).map_err(write_error(&csv_path)),
-            || plots.par_bridge().try_for_each(plot),
-        );
-        csv.and(plotted)?;
-        format!("{} and {}", report_path.display(), csv_path.display())
+        ),
     };
     emit(&report.table());
     let worms = recorder.names.len();
@@ -300,19 +350,71 @@ fn run(path: &Path, duration: Option<f64>, out: Option<PathBuf>) -> Result<(), F
         writing.elapsed().as_secs_f64(),
         run.wall_seconds
     ));
+    if let Some(animated) = animated {
+        emit(&animated?);
+    }
     Ok(())
 }
 
+/// Writes trajectory.csv and the plots into `out`, drawn while the table
+/// is written; the table's path, or `None` for a run without samples.
+fn write_samples(recorder: &Recorder, out: &Path) -> Result<Option<PathBuf>, Failure> {
+    if recorder.is_empty() {
+        return Ok(None);
+    }
+    let csv_path = out.join("trajectory.csv");
+    let plot = |(w, name): (usize, &String)| {
+        let png = out.join(format!("trajectory-{}.png", slug(name)));
+        plot_worm(recorder, w, &png).map_err(write_error(&png))
+    };
+    let plots = recorder.names.iter().enumerate().take(MAX_PLOTS);
+    let (csv, plotted) = rayon::join(
+        || write_trajectory(recorder, &csv_path).map_err(write_error(&csv_path)),
+        || plots.par_bridge().try_for_each(plot),
+    );
+    csv.and(plotted)?;
+    Ok(Some(csv_path))
+}
+
+/// Writes the run's animation; what to say of it.
+fn write_animation(
+    path: &Path,
+    (cast, recorder): (&Cast, &Recorder),
+    options: &animate::Options,
+) -> Result<String, Failure> {
+    let started = std::time::Instant::now();
+    let written = animate::write(path, cast, recorder, options)
+        .map_err(|e| Failure::BadInput(e.to_string()))?;
+    let shown = match cast.worms {
+        n if n > cast.actors().len() => format!(", the first {} of {n} worms", cast.actors().len()),
+        _ => String::new(),
+    };
+    Ok(format!(
+        "wrote {} ({} frames, {:.0} kB{shown}) in {:.2} s\n",
+        path.display(),
+        written.frames,
+        written.bytes as f64 / 1e3,
+        started.elapsed().as_secs_f64()
+    ))
+}
+
 #[cfg(feature = "gui")]
-fn app(scene: Option<PathBuf>, screenshot: Option<PathBuf>, after: f64) -> Result<(), Failure> {
-    if !(after.is_finite() && after >= 0.0) {
+fn app(
+    scene: Option<PathBuf>,
+    screenshot: Option<(PathBuf, f64)>,
+    out: Option<PathBuf>,
+) -> Result<(), Failure> {
+    if let Some((_, after)) = screenshot
+        && !(after.is_finite() && after >= 0.0)
+    {
         return Err(Failure::BadInput(format!(
             "--after {after}: must be a time ≥ 0"
         )));
     }
     let options = vermis::app::AppOptions {
         scene: scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE)),
-        screenshot: screenshot.map(|file| (file, after)),
+        screenshot,
+        out,
     };
     // The scene is loaded (and any error reported) before a window opens.
     Scene::load(&options.scene).map_err(|e| Failure::BadInput(e.to_string()))?;
@@ -320,7 +422,7 @@ fn app(scene: Option<PathBuf>, screenshot: Option<PathBuf>, after: f64) -> Resul
 }
 
 #[cfg(not(feature = "gui"))]
-fn app(_: Option<PathBuf>, _: Option<PathBuf>, _: f64) -> Result<(), Failure> {
+fn app(_: Option<PathBuf>, _: Option<(PathBuf, f64)>, _: Option<PathBuf>) -> Result<(), Failure> {
     Err(Failure::BadInput(format!(
         "this vermis was built without the `gui` feature; use `vermis run {DEFAULT_SCENE}` or rebuild with the default features"
     )))

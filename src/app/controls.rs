@@ -1,4 +1,4 @@
-//! Keyboard, restarts, pause and time scale, export, and the `--screenshot` mode.
+//! Keyboard, restarts, pause and time scale, and the `--screenshot` mode.
 
 use std::path::PathBuf;
 
@@ -8,18 +8,14 @@ use bevy::time::TimeUpdateStrategy;
 use bevy_egui::input::egui_wants_any_keyboard_input;
 
 use super::AppState;
+use super::export::{Export, ExportFolder, export_now};
 use super::panel::EditForm;
 use crate::plugin::{BlowUp, Simulation};
-use crate::report::write::write_trajectory;
 use crate::scene::ValidScene;
 
 /// Restart the run with this scene (reset, an applied edit, a reloaded file).
 #[derive(Message, Clone, Debug)]
 pub struct Restart(pub ValidScene);
-
-/// Save a screenshot and the trajectory under `out/<scene name>/`.
-#[derive(Message, Clone, Debug)]
-pub struct Export;
 
 /// Advance the paused run by one step.
 #[derive(Message, Clone, Debug)]
@@ -31,7 +27,7 @@ pub const SHORTCUTS: [(&str, &str); 5] = [
     ("S", "single step (paused)"),
     ("R", "reset"),
     ("F", "follow camera"),
-    ("E", "export PNG + CSV"),
+    ("E", "export PNG, CSV and GIF"),
 ];
 
 /// `--screenshot FILE --after SECONDS`.
@@ -61,7 +57,6 @@ impl ControlsPlugin {
 impl Plugin for ControlsPlugin {
     fn build(&self, app: &mut App) {
         app.add_message::<Restart>()
-            .add_message::<Export>()
             .add_message::<StepOnce>()
             .add_systems(Startup, |mut commands: Commands, state: Res<AppState>| {
                 commands.spawn(Simulation::new(state.scene.clone()));
@@ -74,7 +69,6 @@ impl Plugin for ControlsPlugin {
                     step_once,
                     apply_clock,
                     report_failure,
-                    export,
                 )
                     .chain(),
             );
@@ -85,8 +79,7 @@ impl Plugin for ControlsPlugin {
                 frames: 0,
                 requested: false,
             })
-            .add_systems(Startup, fast_forward)
-            .add_systems(Update, take_screenshot);
+            .add_systems(Update, (take_screenshot, fast_forward).chain());
         }
     }
 }
@@ -162,34 +155,22 @@ fn report_failure(mut blow_ups: MessageReader<BlowUp>, mut state: ResMut<AppStat
     }
 }
 
-fn export(
-    mut requests: MessageReader<Export>,
-    mut commands: Commands,
-    sim: Single<&Simulation>,
-    mut state: ResMut<AppState>,
-) {
-    if requests.read().last().is_none() {
-        return;
-    }
-    let dir = PathBuf::from("out").join(crate::report::write::slug(&sim.session().scene.name));
-    let result = std::fs::create_dir_all(&dir)
-        .and_then(|_| write_trajectory(&sim.session().recorder, &dir.join("app-trajectory.csv")));
-    match result {
-        Ok(()) => {
-            commands
-                .spawn(Screenshot::primary_window())
-                .observe(save_to_disk(dir.join("app-screenshot.png")));
-            state.error = None;
-        }
-        Err(e) => state.error = Some(format!("{}: {e}", dir.display())),
-    }
-}
-
 /// In screenshot mode the simulation runs as fast as frames allow: a fixed
 /// number of steps per frame (~90 frames to reach the time), independent of
-/// the wall clock, so the picture is the same on every machine.
-fn fast_forward(mut commands: Commands, plan: Res<ScreenshotPlan>, state: Res<AppState>) {
-    let steps = (plan.after / state.scene.physics.dt / 90.0).ceil().max(1.0) as u32;
+/// the wall clock, and no more than are left, so that it stops exactly at
+/// the time and the picture is the same on every machine.
+fn fast_forward(
+    mut commands: Commands,
+    plan: Res<ScreenshotPlan>,
+    state: Res<AppState>,
+    sim: Single<&Simulation>,
+) {
+    let dt = state.scene.physics.dt;
+    let per_frame = (plan.after / dt / 90.0).ceil().max(1.0);
+    let left = ((plan.after - sim.session().world.time()) / dt)
+        .round()
+        .max(0.0);
+    let steps = per_frame.min(left) as u32;
     commands.insert_resource(TimeUpdateStrategy::FixedTimesteps(steps));
 }
 
@@ -197,6 +178,7 @@ fn take_screenshot(
     mut commands: Commands,
     mut plan: ResMut<ScreenshotPlan>,
     sim: Single<&Simulation>,
+    folder: Res<ExportFolder>,
     mut state: ResMut<AppState>,
 ) {
     plan.frames += 1;
@@ -208,6 +190,15 @@ fn take_screenshot(
     }
     if reached && plan.frames >= SCREENSHOT_MIN_FRAMES && !plan.requested {
         plan.requested = true;
+        // With `--out`, the export is written too (and waited for).
+        if folder.0.is_some() {
+            let dir = folder.of(&session.scene.name);
+            if let Err(e) = export_now(session, &dir) {
+                error!("{e}");
+                commands.write_message(AppExit::error());
+                return;
+            }
+        }
         commands
             .spawn(Screenshot::primary_window())
             .observe(save_to_disk(plan.path.clone()))

@@ -15,12 +15,14 @@
 //! - [`panel`]: the side panel: scene picker, editor (with [`controller_form`]
 //!   for an adaptive input), play controls, status.
 //! - [`plots`]: the live plots; [`tracking_plots`] those of a λ-tracking worm.
-//! - [`controls`]: keyboard, restarts, export, and the `--screenshot` mode.
+//! - [`controls`]: keyboard, restarts, and the `--screenshot` mode.
+//! - [`export`]: the window, the trajectory and the animation of the run so far.
 //!
 //! [`Session`]: crate::session::Session
 
 pub mod controller_form;
 pub mod controls;
+pub mod export;
 pub mod panel;
 pub mod plots;
 pub mod scene_asset;
@@ -45,6 +47,9 @@ pub struct AppOptions {
     pub scene: PathBuf,
     /// `--screenshot FILE --after SECONDS`: run that long (simulated), save the window, exit.
     pub screenshot: Option<(PathBuf, f64)>,
+    /// `--out DIR`: where the export goes (default `out/<scene name>/`);
+    /// with `--screenshot`, the export is written too.
+    pub out: Option<PathBuf>,
 }
 
 /// The app's state of the run (shared by the panels, the view and the controls).
@@ -96,7 +101,7 @@ pub fn run(options: AppOptions) -> Result<(), String> {
     .add_plugins((EguiPlugin::default(), VermisPlugin::default()))
     // The app owns its clock: one fixed step per scene dt is real time.
     .insert_resource(Time::<Fixed>::from_seconds(scene.physics.dt))
-    .insert_resource(ClearColor(Color::srgb(0.09, 0.10, 0.12)))
+    .insert_resource(ClearColor(view::to_color(crate::picture::BACKGROUND)))
     .insert_resource(AppState {
         edit: panel::EditForm::from_scene(&scene),
         scene_path,
@@ -110,7 +115,9 @@ pub fn run(options: AppOptions) -> Result<(), String> {
         scene_asset::SceneAssetPlugin,
         view::ViewPlugin,
         controls::ControlsPlugin::new(options.screenshot),
+        export::ExportPlugin,
     ))
+    .insert_resource(export::ExportFolder(options.out))
     .add_systems(EguiPrimaryContextPass, panel::panels);
     single_threaded_fixed_schedules(&mut app);
     match app.run() {

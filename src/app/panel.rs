@@ -9,7 +9,8 @@ use bevy_egui::{EguiContexts, egui};
 
 use super::AppState;
 use super::controller_form;
-use super::controls::{Export, Restart, SHORTCUTS, StepOnce};
+use super::controls::{Restart, SHORTCUTS, StepOnce};
+use super::export::Export;
 use super::scene_asset::WatchedScene;
 use crate::control::AdaptiveLaw;
 use crate::plugin::Simulation;

@@ -25,6 +25,7 @@ use rapier2d::prelude::Vector;
 
 use super::Simulation;
 use crate::gait::Gait;
+use crate::picture::Foot;
 use crate::session::{Session, Status};
 
 /// The schedule the plugin runs in, for the time-step check at spawn.
@@ -182,6 +183,26 @@ pub enum PointMode {
     Sliding,
 }
 
+impl From<Foot> for PointMode {
+    fn from(foot: Foot) -> Self {
+        match foot {
+            Foot::Free => PointMode::Free,
+            Foot::Resting => PointMode::Resting,
+            Foot::Sliding => PointMode::Sliding,
+        }
+    }
+}
+
+impl From<PointMode> for Foot {
+    fn from(mode: PointMode) -> Self {
+        match mode {
+            PointMode::Free => Foot::Free,
+            PointMode::Resting => Foot::Resting,
+            PointMode::Sliding => Foot::Sliding,
+        }
+    }
+}
+
 /// The theory's x and ẋ of the same point, along the ground.
 #[derive(Component, Clone, Copy, Debug, Default, PartialEq, Reflect)]
 #[reflect(Component, Debug, Default)]
@@ -319,11 +340,7 @@ fn point_state(session: &Session, theory: &TheoryBuffers, point: &Point) -> Poin
     let i = point.index;
     let (centre, velocity) = session.world.point_in_plane(point.worm, i);
     let setup = session.tracks[point.worm].setup();
-    let mode = match (setup.spiked[i], setup.rests(i, m.velocities[i])) {
-        (false, _) => PointMode::Free,
-        (true, true) => PointMode::Resting,
-        (true, false) => PointMode::Sliding,
-    };
+    let mode = PointMode::from(setup.foot(i, m.velocities[i]));
     (
         Transform::from_xyz(centre.x as f32, centre.y as f32, 0.0),
         PointPosition(DVec2::new(centre.x, centre.y)),

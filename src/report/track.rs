@@ -4,6 +4,7 @@ use super::feedback::TrackedLoops;
 use crate::buffers::refill;
 use crate::gait::Gait;
 use crate::physics::WormMeasurement;
+use crate::picture::Foot;
 use crate::theory::{LinkProgram, WormTheory};
 
 /// Relative velocity threshold under which a point counts as resting:
@@ -56,6 +57,16 @@ impl TrackSetup {
     /// app's one rule).
     pub fn rests(&self, i: usize, velocity: f64) -> bool {
         self.spiked[i] && velocity.abs() < self.rest_speed
+    }
+
+    /// How point `i`, moving at `velocity`, meets the ground: free without
+    /// a spike, else resting or sliding by [`Self::rests`].
+    pub fn foot(&self, i: usize, velocity: f64) -> Foot {
+        match (self.spiked[i], self.rests(i, velocity)) {
+            (false, _) => Foot::Free,
+            (true, true) => Foot::Resting,
+            (true, false) => Foot::Sliding,
+        }
     }
 
     /// The setup for a gait on a worm with spike set `spiked` and rest length l0.

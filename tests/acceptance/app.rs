@@ -50,17 +50,68 @@ impl Picture {
 fn screenshot(scene: &str, after: &str) -> Picture {
     let out = tempfile::tempdir().expect("temp dir");
     let shot = out.path().join("app.png");
+    run_app(scene, after, &shot, &[]);
+    Picture::load(&shot)
+}
+
+/// Runs the app on `scene` until `after`, saves its window to `shot`, with
+/// more arguments `more`.
+fn run_app(scene: &str, after: &str, shot: &Path, more: &[&str]) {
     let runtime = tempfile::tempdir().expect("runtime dir");
     let result = Command::new("xvfb-run")
         .args(["-a", "-s", "-screen 0 1280x720x24", env!("CARGO_BIN_EXE_vermis"), "app", scene])
         .args(["--screenshot", shot.to_str().expect("utf-8"), "--after", after])
+        .args(more)
         .env("XDG_RUNTIME_DIR", runtime.path())
         .env("WGPU_BACKEND", "vulkan")
         .output()
         .expect("xvfb-run must be installed (apt-get install xvfb xauth mesa-vulkan-drivers libvulkan1, as .ci/run does)");
     let log = String::from_utf8_lossy(&result.stderr);
     assert!(result.status.success(), "the app failed:\n{log}");
-    Picture::load(&shot)
+}
+
+#[test]
+fn the_apps_export_writes_the_animation_vermis_run_writes() {
+    let out = tempfile::tempdir().expect("temp dir");
+    let (app, run) = (out.path().join("app"), out.path().join("run"));
+    let folder = app.to_str().expect("utf-8");
+    run_app(
+        "scenes/gait_n7_a4.ron",
+        "2.5",
+        &out.path().join("shot.png"),
+        &["--out", folder],
+    );
+    let gif = run.join("worm.gif");
+    let result = Command::new(env!("CARGO_BIN_EXE_vermis"))
+        .args(["run", "scenes/gait_n7_a4.ron", "--duration", "2.5"])
+        .args(["--out", run.to_str().expect("utf-8")])
+        .args(["--animate", gif.to_str().expect("utf-8")])
+        .output()
+        .expect("vermis runs");
+    assert!(
+        result.status.success(),
+        "{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    let exported = std::fs::read(app.join("app-animation.gif")).expect("the app's export");
+    assert!(
+        exported == std::fs::read(&gif).expect("the run's"),
+        "the same file"
+    );
+    // The app stopped at 2.5 s exactly: its trajectory is the run's but
+    // for the sample at 2.5, which a session records before its next step
+    // (with the controllers' reading) or when the run ends.
+    let csv = |dir: &Path, name: &str| std::fs::read_to_string(dir.join(name)).expect("csv");
+    let (exported, ran) = (csv(&app, "app-trajectory.csv"), csv(&run, "trajectory.csv"));
+    assert!(
+        ran.starts_with(&exported),
+        "the app's samples are the run's"
+    );
+    let last = &ran[exported.len()..];
+    assert!(
+        last.starts_with("2.5,") && last.lines().count() == 1,
+        "{last}"
+    );
 }
 
 #[test]

@@ -2,6 +2,8 @@
 
 mod adaptive;
 mod allocations;
+#[cfg(feature = "cli")]
+mod animate;
 #[cfg(all(feature = "gui", feature = "cli"))]
 mod app;
 mod book_hills;
