@@ -2,7 +2,7 @@
 //! ([`crate::picture`]), with the theory's ghost and the points' modes,
 //! frame by frame from the run's samples, written as GIF or APNG without
 //! a window. `vermis run --animate` and the app's export both write one
-//! through [`write`], so they are the same file for the same run.
+//! through [`write()`], so they are the same file for the same run.
 //!
 //! - [`cast`]: the worms of a run, what the samples do not say;
 //! - [`camera`]: where each frame looks;

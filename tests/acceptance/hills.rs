@@ -220,10 +220,60 @@ fn hilly_runs_on_the_books_spikes_with_the_theorys_gears_and_speed() {
     assert!(w.sim.max_backslip < 1e-5, "{w:?}");
 }
 
+/// The hill y = x + 9.5 sin(x/10) of the gear-shift scenes, worked out
+/// here on its own: Γ = G sin β at arc length s from x = 0, the arc length
+/// integrated by Simpson's rule and inverted by bisection.
+fn stretched_hill_load(s: f64) -> f64 {
+    let slope = |x: f64| 1.0 + 0.95 * (x / 10.0).cos();
+    let speed = |x: f64| (1.0 + slope(x).powi(2)).sqrt();
+    let arc = |x: f64| {
+        let n = 2000;
+        let h = x / n as f64;
+        let inner: f64 = (1..n)
+            .map(|k| speed(k as f64 * h) * if k % 2 == 1 { 4.0 } else { 2.0 })
+            .sum();
+        h / 3.0 * (speed(0.0) + inner + speed(x))
+    };
+    let (mut low, mut high) = (-20.0, 120.0);
+    for _ in 0..60 {
+        let mid = 0.5 * (low + high);
+        if arc(mid) < s { low = mid } else { high = mid }
+    }
+    let x = 0.5 * (low + high);
+    6.0 * slope(x) / speed(x)
+}
+
+/// HILLY 1's rule (2.93) from the spec's formulas, for N = 7, m = l0 = 1,
+/// ε = 0.35, ω = π/4 and spikes of strength `strength`: the smallest gear
+/// a whose coming cycle from `s0` keeps (N − a) F ≤ min(N Γ, a λ̂ − N Γ) at
+/// its N step ends, and the least margin any gear's decision had.
+fn hilly_1_gear(s0: f64, strength: f64) -> (Option<usize>, f64) {
+    let (n, epsilon, omega) = (7.0, 0.35, std::f64::consts::FRAC_PI_4);
+    let f = epsilon * (n * omega).powi(2) / (2.0 * std::f64::consts::PI);
+    let mut closest = f64::INFINITY;
+    let mut chosen = None;
+    for a in 1..7 {
+        let a_f = a as f64;
+        let margins = (1..=7).map(|k| {
+            let s = s0 + k as f64 * epsilon * (n - a_f) / n;
+            let load = n * stretched_hill_load(s);
+            load.min(a_f * strength - load) - (n - a_f) * f
+        });
+        let worst = margins.fold(f64::INFINITY, f64::min);
+        closest = closest.min(worst.abs());
+        if worst >= 0.0 && chosen.is_none() {
+            chosen = Some(a);
+        }
+    }
+    (chosen, closest)
+}
+
 #[test]
-fn hillys_gear_shift_chooses_the_same_gears_in_the_simulation_and_the_theory() {
-    // Each runs its own controller on its own centre of mass. Measured: gears
-    // 1111111111134555 in both, speed 1.2e-8 relative, Σλ 0.45 % RMS.
+fn hillys_gear_shift_chooses_the_gears_its_rule_gives_on_the_hill() {
+    // Each of the simulation and the theory runs its own controller on its
+    // own centre of mass; every gear is checked against (2.93) computed
+    // here from the hill's formula. Measured: gears 1111111111134555, speed
+    // 1.2e-8 relative, Σλ 0.45 % RMS.
     let file = "scenes/hilly_gear_shift_strong_spikes.ron";
     let report = run(Scene::load(Path::new(file)).expect("scene"));
     let w = &report.worms[0];
@@ -231,16 +281,21 @@ fn hillys_gear_shift_chooses_the_same_gears_in_the_simulation_and_the_theory() {
         w.sim.control.as_ref().unwrap(),
         w.theory.control.as_ref().unwrap(),
     );
-    assert_eq!(sim.gears(), theory.gears());
     assert_eq!(sim.cycles.len(), 16);
+    for (a, b) in sim.cycles.iter().zip(&theory.cycles) {
+        assert!((a.s - b.s).abs() < 1e-3 && a.t == b.t, "{a:?} vs {b:?}");
+        let (gear, margin) = hilly_1_gear(a.s, 1000.0);
+        // A decision within 1e-3 of its bound could go either way on the
+        // profile's chords; none is that close (measured: 0.018 at least).
+        assert!(margin > 1e-3, "{a:?}: a tie");
+        assert_eq!(Some(a.resting), gear, "{a:?}");
+        assert_eq!(b.resting, a.resting, "{b:?}");
+    }
     let gears = sim.gears();
     assert!(
         gears.starts_with("111") && gears.ends_with('5'),
         "{gears}: the hill flattens ahead"
     );
-    for (a, b) in sim.cycles.iter().zip(&theory.cycles) {
-        assert!((a.s - b.s).abs() < 1e-3 && a.t == b.t, "{a:?} vs {b:?}");
-    }
     assert!(w.relative_error < 1e-7, "{w:?}");
     assert!(w.sim.spike_force_rms_error.expect("kinematic") < 0.01);
     // The mean speed is ε l0 Σ (N − a)/(L T) over the cycles it averages (all but the first).
@@ -257,18 +312,13 @@ fn hillys_gear_shift_chooses_the_same_gears_in_the_simulation_and_the_theory() {
     assert!(
         report
             .table()
-            .contains("gears (a per cycle) sim 1111111111134555")
+            .contains(&format!("gears (a per cycle) sim {gears}"))
     );
     // `vermis theory` runs the same controller on the same theory.
     let scene = Scene::load(Path::new(file)).expect("scene");
     let prediction = &vermis::report::prediction::predict(&scene)[0];
     assert_eq!(prediction.control.as_ref().unwrap().gears(), theory.gears());
     assert!((prediction.mean_speed - w.theory.mean_speed).abs() < 1e-9 * w.theory.mean_speed);
-    assert!(
-        prediction
-            .to_string()
-            .contains("gears (a per cycle)           1111111111134555")
-    );
 }
 
 #[test]
