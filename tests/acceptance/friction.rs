@@ -478,8 +478,9 @@ fn friction_patches_switch_the_law_along_the_path() {
     let report = run(scene(&text));
     let w = &report.worms[0];
     assert_eq!(w.theory.model, "patches-kinematic-drive");
+    // Measured: 1.9e-10 (0.197436 both).
     assert!(
-        w.relative_error < 5e-3,
+        w.relative_error < 6e-10,
         "sim {} vs theory {}",
         w.sim.mean_speed,
         w.theory.mean_speed

@@ -491,26 +491,28 @@ fn n7_started_at(start: f64) -> Report {
 #[test]
 fn far_from_the_origin_the_worm_is_as_exact_as_at_it() {
     // f32 rapier lost the motion here (start 1e3: speed 2 %, Σλ 32 %); the
-    // f64 build keeps every statistic of start 0 (README "Precision").
+    // f64 build keeps every statistic of start 0. Measured: speed error
+    // 8.0e-10 at 0, 8.0e-10, 8.2e-10 and 4.1e-9 at 1e3 … 1e5 (ulp(1e5)
+    // = 1.5e-11); rest set 100 %; Σλ RMS below 5e-5 throughout.
     let at_origin = n7_started_at(0.0).worms[0].clone();
     for start in [1e2, 1e3, 1e4, 1e5] {
         let w = &n7_started_at(start).worms[0];
         let case = format!("start {start}");
         assert!(
-            w.relative_error <= 1e-4,
+            w.relative_error <= 1.2e-8,
             "{case}: speed error {:.2e}",
             w.relative_error
         );
         assert!(
-            w.sim.resting_set_agreement >= 0.95,
+            w.sim.resting_set_agreement >= 0.999,
             "{case}: rest set {}",
             w.sim.resting_set_agreement
         );
         let force = w.sim.spike_force_rms_error.expect("kinematic regime");
-        assert!(force <= 0.02, "{case}: Σλ RMS {force}");
+        assert!(force <= 1.5e-4, "{case}: Σλ RMS {force}");
         let drift = (w.sim.mean_speed - at_origin.sim.mean_speed).abs();
         assert!(
-            drift <= 1e-6,
+            drift <= 1.2e-8 * at_origin.sim.mean_speed,
             "{case}: speed differs from start 0 by {drift:.2e}"
         );
     }
