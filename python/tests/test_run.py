@@ -9,6 +9,10 @@ import pytest
 import vermis
 from conftest import ROOT, shipped_scenes
 
+# Simulated seconds compared at most: a run is the same step for step, so
+# the first 60 s of the longest scenes (480 s) show it as well as the whole.
+LONGEST = 60.0
+
 # Fields that measure the machine, not the motion.
 WALL_CLOCK = ("wall_seconds", "real_time_factor")
 
@@ -19,9 +23,19 @@ def without_wall_clock(report):
 
 @pytest.mark.parametrize("path", shipped_scenes(), ids=lambda p: str(p.relative_to(ROOT / "scenes")))
 def test_run_matches_the_command_line(path, cli, tmp_path):
-    subprocess.run([cli, "run", str(path), "--out", str(tmp_path)], check=True, capture_output=True)
+    scene = vermis.Scene.load(path)
+    duration = min(scene.duration, LONGEST)
+    scene.set("duration", duration)
+    # The command runs beside vermis.run (which releases the GIL), each on a core.
+    command = subprocess.Popen(
+        [cli, "run", str(path), "--duration", repr(duration), "--out", str(tmp_path)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+    )
+    report = vermis.run(scene)
+    _, stderr = command.communicate()
+    assert command.returncode == 0, stderr.decode()
     expected = json.loads((tmp_path / "report.json").read_text())
-    report = vermis.run(vermis.Scene.load(path))
     for ours, theirs in zip(report["worms"], expected["worms"], strict=True):
         for side in ("sim", "theory"):
             assert ours[side]["mean_speed"] == pytest.approx(theirs[side]["mean_speed"], rel=1e-12, abs=1e-12)

@@ -226,14 +226,7 @@ fn hilly_runs_on_the_books_spikes_with_the_theorys_gears_and_speed() {
 fn stretched_hill_load(s: f64) -> f64 {
     let slope = |x: f64| 1.0 + 0.95 * (x / 10.0).cos();
     let speed = |x: f64| (1.0 + slope(x).powi(2)).sqrt();
-    let arc = |x: f64| {
-        let n = 2000;
-        let h = x / n as f64;
-        let inner: f64 = (1..n)
-            .map(|k| speed(k as f64 * h) * if k % 2 == 1 { 4.0 } else { 2.0 })
-            .sum();
-        h / 3.0 * (speed(0.0) + inner + speed(x))
-    };
+    let arc = |x: f64| crate::support::simpson(speed, x, 2000);
     let (mut low, mut high) = (-20.0, 120.0);
     for _ in 0..60 {
         let mid = 0.5 * (low + high);

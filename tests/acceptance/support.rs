@@ -185,3 +185,13 @@ impl Edit for str {
         self.replace(from, to)
     }
 }
+
+/// ∫ f from 0 to `x` by composite Simpson on `n` (even) intervals: the
+/// tests' own arc lengths, independent of the profiles' chords.
+pub fn simpson(f: impl Fn(f64) -> f64, x: f64, n: usize) -> f64 {
+    let h = x / n as f64;
+    let inner: f64 = (1..n)
+        .map(|k| f(k as f64 * h) * if k % 2 == 1 { 4.0 } else { 2.0 })
+        .sum();
+    h / 3.0 * (f(0.0) + inner + f(x))
+}

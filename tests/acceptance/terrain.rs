@@ -11,12 +11,7 @@ use vermis::terrain::{Formula, Profile};
 /// √(1 + y'²) with the exact derivative: independent of the profile's chords.
 fn example_2_36_arc(x: f64) -> f64 {
     let f = |u: f64| (1.0 + (1.0 + 0.95 * u.cos()).powi(2)).sqrt();
-    let n = 20_000;
-    let h = x / n as f64;
-    let inner: f64 = (1..n)
-        .map(|k| f(k as f64 * h) * if k % 2 == 1 { 4.0 } else { 2.0 })
-        .sum();
-    h / 3.0 * (f(0.0) + inner + f(x))
+    crate::support::simpson(f, x, 20_000)
 }
 
 #[test]
