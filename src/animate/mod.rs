@@ -140,7 +140,7 @@ pub enum AnimateError {
     Speed(f64),
     /// A run that kept no samples.
     #[error(
-        "the run kept no samples (`output: (record: Summary)`), and an animation is drawn from them"
+        "the run kept no samples (`output: (record: Summary)`, or it has not started), and an animation is drawn from them"
     )]
     NoSamples,
     /// Frames closer than the samples.

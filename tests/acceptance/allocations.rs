@@ -75,19 +75,33 @@ fn allocations(f: impl FnOnce()) -> BTreeMap<String, usize> {
 
 const ENGINE: &str = "engine";
 
-/// Who made an allocation, from its backtrace's source locations.
+/// Who made an allocation, from its backtrace: the innermost frame that is
+/// Vermis's (a source line under `./src/`) or an engine's (rapier, parry
+/// or Bevy, by its file or, since the dependencies are built without line
+/// tables, by its symbol).
 fn owner(trace: &str) -> String {
-    let files: Vec<&str> = trace
-        .lines()
-        .map(str::trim)
-        .filter_map(|line| line.strip_prefix("at "))
-        .collect();
-    let ours = |file: &&str| file.starts_with("./src/");
-    let engines = ["/rapier2d-f64-", "/parry2d-f64-", "/bevy_"];
-    let engine = |file: &&str| engines.iter().any(|e| file.contains(e));
-    match files.iter().position(|f| ours(f) || engine(f)) {
-        Some(i) if ours(&files[i]) => {
-            let lines: Vec<&str> = files[i..].iter().copied().filter(ours).take(3).collect();
+    // Each frame is its symbol, then with line tables `at file:line`.
+    let mut frames: Vec<(&str, Option<&str>)> = Vec::new();
+    for line in trace.lines().map(str::trim) {
+        match (line.strip_prefix("at "), frames.last_mut()) {
+            (Some(file), Some(frame)) => frame.1 = Some(file),
+            (Some(_), None) => {}
+            (None, _) => frames.push((line, None)),
+        }
+    }
+    let ours = |&(_, file): &(&str, Option<&str>)| file.is_some_and(|f| f.starts_with("./src/"));
+    let engine = |&(symbol, file): &(&str, Option<&str>)| {
+        let by_file = ["/rapier2d-f64-", "/parry2d-f64-", "/bevy_"];
+        let by_symbol = ["rapier2d_f64::", "parry2d_f64::", "bevy_"];
+        let name = symbol.split_once(": ").map_or(symbol, |(_, name)| name);
+        let name = name.trim_start_matches('<');
+        file.is_some_and(|f| by_file.iter().any(|e| f.contains(e)))
+            || (file.is_none() && by_symbol.iter().any(|e| name.starts_with(e)))
+    };
+    match frames.iter().position(|f| ours(f) || engine(f)) {
+        Some(i) if ours(&frames[i]) => {
+            let lines = frames[i..].iter().filter(|f| ours(f)).take(3);
+            let lines: Vec<&str> = lines.filter_map(|&(_, file)| file).collect();
             lines.join(" < ")
         }
         Some(_) => ENGINE.to_string(),
