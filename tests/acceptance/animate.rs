@@ -4,7 +4,9 @@
 //! bad options are refused before the run.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
+
+use crate::support::vermis;
 
 use crate::support::Edit;
 
@@ -13,13 +15,6 @@ use crate::support::Edit;
 const RESTING: [u8; 3] = [77, 217, 115];
 const SLIDING: [u8; 3] = [255, 153, 38];
 const GHOST: [u8; 3] = [110, 112, 126];
-
-fn vermis(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vermis"))
-        .args(args)
-        .output()
-        .expect("vermis runs")
-}
 
 /// Runs the N = 7 worm for `duration` into `dir` with an animation `file`.
 fn animate(dir: &Path, file: &str, duration: &str, options: &[&str]) -> Output {

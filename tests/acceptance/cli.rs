@@ -1,14 +1,9 @@
 //! The `vermis` command end to end: the CLI contract of DESIGN.md.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn vermis(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vermis"))
-        .args(args)
-        .output()
-        .expect("vermis runs")
-}
+use crate::support::vermis;
 
 fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()

@@ -195,3 +195,12 @@ pub fn simpson(f: impl Fn(f64) -> f64, x: f64, n: usize) -> f64 {
         .sum();
     h / 3.0 * (f(0.0) + inner + f(x))
 }
+
+/// The `vermis` command run with `args`, its output kept.
+#[cfg(feature = "cli")]
+pub fn vermis(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_vermis"))
+        .args(args)
+        .output()
+        .expect("vermis runs")
+}
