@@ -16,6 +16,10 @@ MALFORMED = {
     "resting": BOOK.replace("resting: 4", "resting: 7", 1),
     # A misspelt field.
     "unknown_field": BOOK.replace("mass: 1.0", "mas: 1.0", 1),
+    # The typographic minus of a document, where RON needs the ASCII one.
+    "unicode_minus": BOOK.replace("mass: 1.0", "mass: \u22121.0", 1),
+    # A misspelt field inside an enum variant.
+    "misspelt_in_variant": BOOK.replace("period: ", "perod: ", 1),
 }
 
 
@@ -61,3 +65,13 @@ def test_set_validates_and_loses_nothing():
     assert "wave: TailToHead" in scene.text
     with pytest.raises(TypeError):
         scene.set("duration", [1.0])
+
+
+@pytest.mark.parametrize("character", ["\u2212", "\u00a0", "\u201c", "\u03b5", "\ufeff\u200b"])
+def test_non_ascii_text_raises_scene_error_not_a_panic(character):
+    text = BOOK.replace("mass: 1.0", f"mass: {character}1.0", 1)
+    with pytest.raises(vermis.SceneError) as raised:
+        vermis.Scene.from_str(text, "typed.ron")
+    line = next(i for i, l in enumerate(text.splitlines(), 1) if f"mass: {character}" in l)
+    assert (raised.value.line, raised.value.field) == (line, "worms[0].mass")
+    assert "U+" in raised.value.reason

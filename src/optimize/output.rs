@@ -5,13 +5,15 @@
 //! shortest text that parses to the same f64, so a merge of shards rewrites
 //! the rows byte for byte.
 
+use std::path::Path;
+
 use serde_json::{Map, Value, json};
 
 use super::constraints::Constraint;
 use super::evaluate::{Evaluation, Problem};
 use super::params::{Param, Setting, write_point};
 use super::search::Row;
-use crate::scene::overrides::set_number;
+use crate::scene::overrides::{set_number, set_string};
 use crate::sweep::shard::{quote_csv, split_csv};
 
 /// The columns before the parameters.
@@ -181,6 +183,32 @@ pub fn best_scene(problem: &Problem, row: &Row) -> Result<String, String> {
     }
 }
 
+/// `best.ron` runs where it is written: the CSV profile its scene reads
+/// (`File(path: ..)`) is copied into `dir/`[`PROFILE_DIR`], and `best.ron`
+/// names the copy.
+fn with_profile_beside(dir: &Path, problem: &Problem, text: String) -> Result<String, String> {
+    let source_text = crate::scene::input::without_bom(&problem.text);
+    let Ok(scene) = ron::from_str::<crate::scene::Scene>(source_text) else {
+        return Ok(text);
+    };
+    let crate::scene::Shape::File { path, .. } = &scene.terrain.shape else {
+        return Ok(text);
+    };
+    let name = (path.file_name())
+        .ok_or_else(|| format!("the profile {} has no file name", path.display()))?;
+    let source = problem.file.parent().unwrap_or(Path::new("")).join(path);
+    let copy = Path::new(PROFILE_DIR).join(name);
+    let target = dir.join(&copy);
+    std::fs::create_dir_all(dir.join(PROFILE_DIR))
+        .and_then(|()| std::fs::copy(&source, &target))
+        .map_err(|e| format!("{}: {e}", target.display()))?;
+    set_string(&text, "terrain.shape.path", &copy.to_string_lossy())
+}
+
+/// The folder inside an optimisation's directory that holds the copy of a
+/// CSV profile that `best.ron` reads.
+pub const PROFILE_DIR: &str = "profile";
+
 /// The file names inside an optimisation's directory.
 pub const CSV_FILE: &str = "optimize.csv";
 /// `optimize.json`.
@@ -249,7 +277,8 @@ pub fn write_all(
         write(JSON_FILE, (json + "\n").as_bytes())?,
     ];
     if let Some(row) = best(rows, problem.minimize) {
-        written.push(write(BEST_FILE, best_scene(problem, row)?.as_bytes())?);
+        let best = with_profile_beside(dir, problem, best_scene(problem, row)?)?;
+        written.push(write(BEST_FILE, best.as_bytes())?);
     }
     if plot {
         let path = dir.join(PLOT_FILE);

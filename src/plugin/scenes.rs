@@ -9,18 +9,23 @@
 //! files of your app keep their own loaders; load any scene file by type
 //! with `asset_server.load::<SceneFile>("my_scene.ron")`.
 
+use std::path::{Path, PathBuf};
+
 use bevy::asset::io::Reader;
 use bevy::asset::{AssetLoader, LoadContext};
 use bevy::prelude::*;
 
 use super::Simulation;
-use crate::scene::{Scene, ValidScene};
+use crate::scene::{Scene, SceneError, ValidScene, input, profile_file};
 
 /// A scene file: its validated scene, or the error that locates the fault.
 #[derive(Asset, TypePath, Debug)]
-pub struct SceneFile(pub Result<ValidScene, String>);
+pub struct SceneFile(pub Result<ValidScene, SceneError>);
 
-/// Parses scene files with the validation of `vermis check`.
+/// Parses scene files with the validation of `vermis check`. A CSV
+/// terrain profile (`File(path: ..)`) is read through the asset server,
+/// relative to the scene and inside its folder, as a dependency of the
+/// scene: editing the CSV reloads the scene.
 #[derive(Default, TypePath)]
 pub struct SceneLoader;
 
@@ -37,16 +42,73 @@ impl AssetLoader for SceneLoader {
     ) -> Result<SceneFile, Self::Error> {
         let mut bytes = Vec::new();
         reader.read_to_end(&mut bytes).await?;
-        let text = String::from_utf8_lossy(&bytes);
-        let path = context.path().path().to_path_buf();
-        Ok(SceneFile(
-            Scene::parse(&text, &path).map_err(|e| e.to_string()),
-        ))
+        let file = context.path().path().to_path_buf();
+        if bytes.len() as u64 > input::MAX_SCENE_BYTES {
+            let limit = input::MAX_SCENE_BYTES;
+            let error = input::ReadError::TooLarge { limit };
+            return Ok(SceneFile(Err(crate::scene::error::unreadable(
+                &file, &error,
+            ))));
+        }
+        let text = match input::text_of(bytes) {
+            Ok(text) => text,
+            Err(error) => {
+                return Ok(SceneFile(Err(crate::scene::error::unreadable(
+                    &file, &error,
+                ))));
+            }
+        };
+        Ok(SceneFile(parse_with_assets(&text, &file, context).await))
     }
 
     fn extensions(&self) -> &[&str] {
         &["vermis.ron"]
     }
+}
+
+/// Parses `text`, reading its profile (if it names one) through `context`:
+/// a first parse finds the profile's path, the asset server reads it, and
+/// the second parse takes its rows.
+async fn parse_with_assets(
+    text: &str,
+    file: &Path,
+    context: &mut LoadContext<'_>,
+) -> Result<ValidScene, SceneError> {
+    let mut wanted: Option<PathBuf> = None;
+    let first = Scene::parse_with(text, file, &mut |path, _| {
+        wanted = Some(path.to_path_buf());
+        Err(String::new())
+    });
+    let Some(profile) = wanted else {
+        return first;
+    };
+    let rows = read_profile(&profile, file, context).await;
+    Scene::parse_with(text, file, &mut |_, _| rows.clone())
+}
+
+/// The rows of the profile `path` named by the scene asset `file`.
+async fn read_profile(
+    path: &Path,
+    file: &Path,
+    context: &mut LoadContext<'_>,
+) -> Result<profile_file::ProfileRows, String> {
+    profile_file::inside_folder(path)?;
+    let shown = file.parent().unwrap_or(Path::new("")).join(path);
+    let cannot =
+        |e: &dyn std::fmt::Display| format!("cannot read the profile {}: {e}", shown.display());
+    let asset = (path.to_str())
+        .ok_or_else(|| cannot(&"not a UTF-8 path"))
+        .and_then(|p| context.path().resolve_embed_str(p).map_err(|e| cannot(&e)))?;
+    let bytes = context
+        .read_asset_bytes(asset)
+        .await
+        .map_err(|e| cannot(&e))?;
+    if bytes.len() as u64 > profile_file::MAX_BYTES {
+        let limit = profile_file::MAX_BYTES;
+        return Err(cannot(&input::ReadError::TooLarge { limit }));
+    }
+    let text = input::text_of(bytes).map_err(|e| cannot(&e))?;
+    profile_file::parse(&text, shown)
 }
 
 /// The scene file an entity simulates: the plugin (re)starts its

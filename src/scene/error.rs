@@ -74,6 +74,46 @@ pub fn from_issue(issue: Issue, text: &str, index: &FieldIndex, file: &Path) -> 
     }
 }
 
+/// An issue at byte `offset` of the text, in the field that holds it.
+pub fn at_offset(
+    reason: String,
+    text: &str,
+    index: &FieldIndex,
+    offset: usize,
+    file: &Path,
+) -> SceneError {
+    let (line, column) = line_column(text, offset);
+    SceneError::Invalid {
+        file: file.to_path_buf(),
+        line,
+        column,
+        field: field_at(index, offset),
+        reason,
+    }
+}
+
+/// The path of the field that holds byte `offset`, or `(scene)`.
+fn field_at(index: &FieldIndex, offset: usize) -> String {
+    index
+        .at(offset)
+        .map_or_else(|| "(scene)".to_string(), |(p, _)| p.to_string())
+}
+
+/// A scene file that is too large or not UTF-8: where it stops being text.
+pub fn unreadable(file: &Path, error: &super::input::ReadError) -> SceneError {
+    let (line, column) = match *error {
+        super::input::ReadError::NotUtf8 { line, column } => (line, column),
+        _ => (1, 1),
+    };
+    SceneError::Invalid {
+        file: file.to_path_buf(),
+        line,
+        column,
+        field: "(scene)".to_string(),
+        reason: format!("cannot read the scene file: {error}"),
+    }
+}
+
 /// A syntax or type error from ron, with the field it sits in.
 pub fn from_ron(
     error: ron::error::SpannedError,
@@ -86,9 +126,7 @@ pub fn from_ron(
     let field = match &error.code {
         // ron reports a missing field at the end of its struct; name the field itself.
         ron::Error::MissingStructField { field, .. } => field.to_string(),
-        _ => index
-            .at(offset)
-            .map_or_else(|| "(scene)".to_string(), |(p, _)| p.to_string()),
+        _ => field_at(index, offset),
     };
     SceneError::Invalid {
         file: file.to_path_buf(),
@@ -108,8 +146,9 @@ fn arguments_to_a_unit_variant(text: &str, offset: usize) -> Option<String> {
         return None;
     }
     let name_start = before
-        .rfind(|c: char| !(c.is_alphanumeric() || c == '_'))
-        .map_or(0, |i| i + 1);
+        .char_indices()
+        .rfind(|&(_, c)| !(c.is_alphanumeric() || c == '_'))
+        .map_or(0, |(i, c)| i + c.len_utf8());
     let name = &before[name_start..];
     let variant = name.chars().next().is_some_and(char::is_uppercase);
     variant.then(|| match name {

@@ -104,6 +104,81 @@ pub fn check(scene: &Scene) -> Result<(), Issue> {
     check_run_length(scene, total)
 }
 
+/// Patches of a terrain: every point looks through them every step (the
+/// first that holds wins), so each costs about as much as a point's own
+/// step; a terrain that changes more often is a profile of its own.
+pub const MAX_PATCHES: usize = 1000;
+
+/// Characters of a `Function`'s formula: it is evaluated seven times at
+/// each of up to 262 144 nodes when the scene is loaded (height, slope,
+/// curvature), so its length is its load time: 256 characters, about 20
+/// terms, take under 2 s; the book's hills need under 50.
+pub const MAX_FORMULA_CHARS: usize = 256;
+
+/// Wall time of one run, in seconds, beyond which a scene is refused: an
+/// hour, estimated before anything is built (see [`estimated_seconds`]).
+pub const MAX_RUN_SECONDS: f64 = 3600.0;
+
+/// Seconds of one point's fixed step, simulation and theory together,
+/// on one core of the 2-core reference machine (the step benchmark's 7-point
+/// worm, rounded up).
+const SECONDS_PER_POINT_STEP: f64 = 2e-6;
+
+/// Seconds of one point looking through one patch in one step (measured
+/// with 100 000 patches, rounded up).
+const SECONDS_PER_PATCH_LOOKUP: f64 = 4e-8;
+
+/// The wall time a run of `scene` with `points` points in all is expected
+/// to take on one core: every point pays its step and its patch look-ups.
+pub fn estimated_seconds(scene: &Scene, points: usize) -> f64 {
+    let steps = scene.duration / scene.physics.dt;
+    let per_point =
+        SECONDS_PER_POINT_STEP + SECONDS_PER_PATCH_LOOKUP * scene.terrain.patches.len() as f64;
+    steps * points as f64 * per_point
+}
+
+/// The patch count, the formula's length and the run's estimated cost.
+fn check_cost(scene: &Scene, points: usize) -> Result<(), Issue> {
+    let patches = scene.terrain.patches.len();
+    if patches > MAX_PATCHES {
+        return Err(Issue::new(
+            "terrain.patches",
+            format!(
+                "at most {MAX_PATCHES} patches (every point looks through them every step), got {patches}"
+            ),
+        ));
+    }
+    if let Shape::Function { expr, .. } = &scene.terrain.shape
+        && expr.chars().count() > MAX_FORMULA_CHARS
+    {
+        return Err(Issue::new(
+            "terrain.shape.expr",
+            format!(
+                "at most {MAX_FORMULA_CHARS} characters (the formula is evaluated seven times at each of up to 262 144 nodes when the scene loads), got {}",
+                expr.chars().count()
+            ),
+        ));
+    }
+    let seconds = estimated_seconds(scene, points);
+    if seconds > MAX_RUN_SECONDS {
+        return Err(Issue::new(
+            "duration",
+            format!(
+                "this run would take about {:.1} hours ({points} points × {:.3e} steps{}, at ~{SECONDS_PER_POINT_STEP:.0e} s a point and step), more than the {:.0} hour a run may take; shorten the run, raise dt, or use fewer points or patches",
+                seconds / 3600.0,
+                scene.duration / scene.physics.dt,
+                if patches > 0 {
+                    format!(" over {patches} patches")
+                } else {
+                    String::new()
+                },
+                MAX_RUN_SECONDS / 3600.0
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Steps and recorded values of a run of `scene` with `points` points in all.
 fn check_run_length(scene: &Scene, points: usize) -> Result<(), Issue> {
     let dt = scene.physics.dt;
@@ -127,7 +202,7 @@ fn check_run_length(scene: &Scene, points: usize) -> Result<(), Issue> {
             ),
         ));
     }
-    Ok(())
+    check_cost(scene, points)
 }
 
 /// A program's time scale `scale` (its period, or a gait step) against dt:

@@ -2,7 +2,11 @@
 //! found after parsing can still point at a line and column.
 //!
 //! A small scanner that understands just enough RON: strings, char literals,
-//! comments, `key:` inside parentheses, list elements inside brackets.
+//! comments (the lexis of [`super::input`]), `key:` inside parentheses, list
+//! elements inside brackets. It walks the text by characters, so any text
+//! is scanned (the scene's characters are checked before, to name them).
+
+use super::input::{comment_end, literal_end};
 
 /// Every field and list element of a RON text with the byte offsets where
 /// it starts (its key, for a field) and where its value starts.
@@ -76,8 +80,11 @@ impl FieldIndex {
                     value: i,
                 });
             }
+            if let Some(end) = literal_end(text, i) {
+                i = end;
+                continue;
+            }
             match c {
-                b'"' | b'\'' => i = skip_quoted(bytes, i),
                 b'(' | b'[' => {
                     let prefix = stack.last().map_or(String::new(), Frame::slot_path);
                     let kind = if c == b'(' {
@@ -134,7 +141,7 @@ impl FieldIndex {
                         i = j + 1;
                     }
                 }
-                _ => i += 1,
+                _ => i += text[i..].chars().next().map_or(1, char::len_utf8),
             }
         }
         Self { entries }
@@ -165,17 +172,6 @@ impl FieldIndex {
     }
 }
 
-/// Where the comment starting at byte `i` ends, if one starts there.
-fn comment_end(text: &str, i: usize) -> Option<usize> {
-    let rest = &text[i..];
-    if rest.starts_with("//") {
-        Some(rest.find('\n').map_or(text.len(), |n| i + n))
-    } else {
-        let body = rest.strip_prefix("/*")?;
-        Some(body.find("*/").map_or(text.len(), |n| i + n + 4))
-    }
-}
-
 /// The first offset at or after `from` that is neither white space nor inside a comment.
 fn skip_blank(text: &str, from: usize) -> usize {
     let mut i = from.min(text.len());
@@ -188,18 +184,13 @@ fn skip_blank(text: &str, from: usize) -> usize {
     }
 }
 
-fn skip_quoted(bytes: &[u8], start: usize) -> usize {
-    let quote = bytes[start];
-    let mut i = start + 1;
-    while i < bytes.len() && bytes[i] != quote {
-        i += if bytes[i] == b'\\' { 2 } else { 1 };
-    }
-    i + 1
-}
-
 /// 1-based line and column (in characters) of a byte offset.
 pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset.min(text.len())];
+    let mut end = offset.min(text.len());
+    while !text.is_char_boundary(end) {
+        end -= 1;
+    }
+    let before = &text[..end];
     let line = before.matches('\n').count() + 1;
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
     (line, column)

@@ -12,6 +12,7 @@ pub mod builder;
 pub mod control;
 pub mod error;
 pub mod events;
+pub mod input;
 pub mod limits;
 pub mod locate;
 pub mod model;
@@ -80,21 +81,42 @@ impl Scene {
         Ok(ValidScene(self))
     }
 
-    /// Reads, parses and validates a scene file.
+    /// Reads, parses and validates a scene file (at most
+    /// [`input::MAX_SCENE_BYTES`], read as UTF-8).
     pub fn load(path: &Path) -> Result<ValidScene, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
-            file: path.to_path_buf(),
-            source,
+        let text = input::read_bounded(path, input::MAX_SCENE_BYTES).map_err(|e| match e {
+            input::ReadError::Io(source) => SceneError::Io {
+                file: path.to_path_buf(),
+                source,
+            },
+            other => error::unreadable(path, &other),
         })?;
         Scene::parse(&text, path)
     }
 
-    /// Parses and validates scene `text`; `file` names it in errors.
+    /// Parses and validates scene `text`; `file` names it in errors, and a
+    /// terrain profile (`File`) is read relative to its folder.
     pub fn parse(text: &str, file: &Path) -> Result<ValidScene, SceneError> {
+        Scene::parse_with(text, file, &mut profile_file::read)
+    }
+
+    /// [`Scene::parse`] with the terrain profile read by `read_profile`
+    /// (path in the scene, scene file), as the plugin's asset loader reads
+    /// it through the asset server.
+    pub fn parse_with(
+        text: &str,
+        file: &Path,
+        read_profile: &mut profile_file::Reader<'_>,
+    ) -> Result<ValidScene, SceneError> {
+        let text = input::without_bom(text);
+        input::check(text).map_err(|refusal| {
+            let before = locate::FieldIndex::new(&text[..refusal.offset]);
+            error::at_offset(refusal.reason, text, &before, refusal.offset, file)
+        })?;
         let index = locate::FieldIndex::new(text);
         let mut scene: Scene =
             ron::from_str(text).map_err(|e| error::from_ron(e, text, &index, file))?;
-        (scene.terrain.shape.read_file(file))
+        (scene.terrain.shape.read_file_with(file, read_profile))
             .map_err(|reason| error::Issue::new("terrain.shape.path", reason))
             .map_err(|issue| error::from_issue(issue, text, &index, file))?;
         scene.fill_defaults();

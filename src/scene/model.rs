@@ -219,8 +219,18 @@ impl Shape {
     /// folder (other shapes have nothing to read): [`crate::scene::Scene::load`]
     /// does it, a scene built in code calls it itself.
     pub fn read_file(&mut self, scene_file: &Path) -> Result<(), String> {
+        self.read_file_with(scene_file, &mut super::profile_file::read)
+    }
+
+    /// [`Shape::read_file`] with the rows read by `read` (the path in the
+    /// scene, the scene file).
+    pub fn read_file_with(
+        &mut self,
+        scene_file: &Path,
+        read: &mut super::profile_file::Reader<'_>,
+    ) -> Result<(), String> {
         if let Shape::File { path, rows } = self {
-            *rows = super::profile_file::read(path, scene_file)?;
+            *rows = read(path, scene_file)?;
         }
         Ok(())
     }

@@ -39,6 +39,25 @@ pub fn set_word(text: &str, path: &str, word: &str) -> Result<String, String> {
     Ok(format!("{}{word}{}", &text[..start], &text[start + len..]))
 }
 
+/// `text` with the string at `path` replaced by `value` (written as a RON
+/// string, quotes and backslashes escaped).
+pub fn set_string(text: &str, path: &str, value: &str) -> Result<String, String> {
+    let start = FieldIndex::new(text)
+        .value(path)
+        .ok_or_else(|| format!("`{path}` is not written out in the scene file"))?;
+    let end = (text[start..].starts_with('"'))
+        .then(|| super::input::literal_end(text, start))
+        .flatten()
+        .ok_or_else(|| {
+            format!(
+                "`{path}` holds `{}…`, not a string",
+                preview(&text[start..])
+            )
+        })?;
+    let quoted = format!("\"{}\"", value.replace('\\', "\\\\").replace('"', "\\\""));
+    Ok(format!("{}{quoted}{}", &text[..start], &text[end..]))
+}
+
 /// Where the value at `path` starts and how many characters of `part` it has.
 fn literal(text: &str, path: &str, part: impl Fn(char) -> bool) -> Result<(usize, usize), String> {
     let index = FieldIndex::new(text);

@@ -3,13 +3,31 @@
 //! comments and blank lines. The rows become a `Polyline`'s points, bit for
 //! bit what the same numbers written in the scene give; every refusal names
 //! the file and the line.
+//!
+//! Scenes are shared between people, so a scene reads only files in its own
+//! folder or below it, and only regular files: a path that leaves the folder
+//! (`..`, absolute, a symbolic link out) is refused unless the user sets
+//! [`ALLOW_OUTSIDE`]`=1`, and devices, pipes and `/proc` files never
+//! are read. No refusal quotes more of the file than a short, escaped excerpt
+//! of the offending field.
 
-use std::path::{Path, PathBuf};
+use std::path::{Component, Path, PathBuf};
 
-/// A CSV profile larger than this is refused before it is read: 64 MB is
-/// millions of rows, far more than a profile needs (a formula is sampled at
-/// most 262 144 times).
-const MAX_BYTES: u64 = 64 << 20;
+/// A CSV profile larger than this is refused while it is read (streams
+/// too): 64 MB is millions of rows, far more than a profile needs (a formula
+/// is sampled at most 262 144 times).
+pub const MAX_BYTES: u64 = 64 << 20;
+
+/// The environment variable that lets a scene read a profile outside its
+/// own folder (`VERMIS_ALLOW_FILES_OUTSIDE_SCENE=1`).
+pub const ALLOW_OUTSIDE: &str = "VERMIS_ALLOW_FILES_OUTSIDE_SCENE";
+
+/// Characters of a refused field shown in an error.
+const EXCERPT_CHARS: usize = 24;
+
+/// What reads a `File` shape's rows: the path in the scene and the scene
+/// file ([`read`] from the file system; the plugin's asset loader its own).
+pub type Reader<'a> = dyn FnMut(&Path, &Path) -> Result<ProfileRows, String> + 'a;
 
 /// The rows of a profile file, read when its scene is loaded.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -35,16 +53,71 @@ impl ProfileRows {
 /// Reads the profile `path`, relative to the folder of `scene_file`; the
 /// error says where and why.
 pub fn read(path: &Path, scene_file: &Path) -> Result<ProfileRows, String> {
-    let file = scene_file.parent().unwrap_or(Path::new("")).join(path);
-    let cannot = |e: std::io::Error| format!("cannot read the profile {}: {e}", file.display());
-    let size = std::fs::metadata(&file).map_err(cannot)?.len();
-    if size > MAX_BYTES {
-        return Err(format!(
-            "the profile {} has {size} bytes; at most {MAX_BYTES} are read",
-            file.display()
+    let folder = scene_file.parent().unwrap_or(Path::new(""));
+    let allowed = std::env::var_os(ALLOW_OUTSIDE).is_some_and(|v| v == "1");
+    if !allowed {
+        inside_folder(path)?;
+    }
+    let file = folder.join(path);
+    let cannot =
+        |e: &dyn std::fmt::Display| format!("cannot read the profile {}: {e}", file.display());
+    let metadata = std::fs::metadata(&file).map_err(|e| cannot(&e))?;
+    if !metadata.is_file() {
+        return Err(cannot(
+            &"not a regular file (devices, pipes and folders are never read)",
         ));
     }
-    let text = std::fs::read_to_string(&file).map_err(cannot)?;
+    if !allowed {
+        stays_inside(folder, &file).map_err(|e| cannot(&e))?;
+    }
+    let text = super::input::read_bounded(&file, MAX_BYTES).map_err(|e| cannot(&e))?;
+    parse(&text, file)
+}
+
+/// Refuses a path that is absolute or climbs out of the scene's folder
+/// (`..` beyond where it came down), before anything is opened.
+pub fn inside_folder(path: &Path) -> Result<(), String> {
+    let mut depth = 0usize;
+    for component in path.components() {
+        match component {
+            Component::Normal(_) => depth += 1,
+            Component::CurDir => {}
+            Component::ParentDir if depth > 0 => depth -= 1,
+            _ => {
+                return Err(format!(
+                    "the profile {} is outside the scene's folder: a scene reads files in its folder or below it (set {ALLOW_OUTSIDE}=1 to allow others)",
+                    path.display()
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Refuses a file whose real path (symbolic links resolved) is not in `folder`.
+fn stays_inside(folder: &Path, file: &Path) -> Result<(), String> {
+    let real = |p: &Path| {
+        std::fs::canonicalize(if p.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            p
+        })
+    };
+    let (folder, file) = (
+        real(folder).map_err(|e| e.to_string())?,
+        real(file).map_err(|e| e.to_string())?,
+    );
+    if file.starts_with(&folder) {
+        Ok(())
+    } else {
+        Err(format!(
+            "a symbolic link out of the scene's folder (set {ALLOW_OUTSIDE}=1 to allow it)"
+        ))
+    }
+}
+
+/// The rows of the CSV `text` of the profile `file`.
+pub fn parse(text: &str, file: PathBuf) -> Result<ProfileRows, String> {
     let mut rows = ProfileRows {
         file,
         ..ProfileRows::default()
@@ -74,14 +147,14 @@ fn parse_row(content: &str) -> Result<(f64, f64), String> {
     let fields: Vec<&str> = content.split(',').map(str::trim).collect();
     let [x, y] = fields[..] else {
         return Err(format!(
-            "a row is `x,y`, two numbers; got {} fields in `{content}`",
+            "a row is `x,y`, two numbers; got {} fields",
             fields.len()
         ));
     };
     let number = |field: &str| {
         field
             .parse::<f64>()
-            .map_err(|_| format!("`{field}` is not a number"))
+            .map_err(|_| format!("`{}` is not a number", excerpt(field)))
     };
     Ok((number(x)?, number(y)?))
 }
@@ -93,4 +166,19 @@ fn looks_numeric(content: &str) -> bool {
         .chars()
         .next()
         .is_some_and(|c| c.is_ascii_digit() || matches!(c, '-' | '+' | '.'))
+}
+
+/// At most [`EXCERPT_CHARS`] characters of `field`, escaped, so that an
+/// error shows what was refused without printing the file.
+fn excerpt(field: &str) -> String {
+    let mut shown: String = field
+        .chars()
+        .take(EXCERPT_CHARS)
+        .collect::<String>()
+        .escape_debug()
+        .to_string();
+    if field.chars().count() > EXCERPT_CHARS {
+        shown.push('…');
+    }
+    shown
 }

@@ -1,5 +1,6 @@
 //! Serde types of the scene file. Field names and variants are the public
-//! contract (DESIGN.md "Scene file"); every struct refuses unknown fields.
+//! contract (the guide's scene reference); every struct and every struct
+//! variant of an enum refuses unknown fields.
 
 use std::sync::{Arc, Mutex};
 
@@ -170,6 +171,7 @@ impl PartialEq for BuiltProfile {
 
 /// The contact law between spiked points and the ground.
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub enum GroundLaw {
     /// Ideal spikes: one-way ratchets, ẋ ≥ 0 with a reaction λ ≥ 0 (spec 01 (2.2), (2.12)).
     #[default]
@@ -292,7 +294,7 @@ pub struct WormSpec {
 
 /// A controller of a constructed gait.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(rename = "Control")]
+#[serde(deny_unknown_fields, rename = "Control")]
 pub enum ControlSpec {
     /// HILLY: gear shift (2.93), brake and throttle (2.94) from a forecast
     /// of the terrain ahead; λ̂ is the ground's spike strength.
@@ -555,6 +557,7 @@ pub enum Drive {
 
 /// The input force u_j(t) of a visco-elastic drive.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub enum Input {
     /// The gait-mimicking input of spec 01 §6.2 for the worm's gait (N = 2).
     Mimic,

@@ -1,6 +1,8 @@
-//! Hostile input: every shipped scene with its numbers and variants mutated
-//! ends in a run, a located error or a reported blow-up — never a panic, an
-//! abort or a hang (issue "Correct under stress", part 3).
+//! Hostile input: every shipped scene with its numbers and variants mutated,
+//! or its text cut, doubled and sprinkled with characters from outside
+//! ASCII, ends in a run, a located error or a reported blow-up — never a
+//! panic, an abort or a hang. The text mutations are the fuzz target's
+//! inputs driven as a plain test, so CI runs them on the stable toolchain.
 
 use std::path::Path;
 
@@ -213,6 +215,101 @@ fn mutated_shipped_scenes_never_panic() {
             .collect();
         let text = replace(text, &number_literals(text), &numbers);
         let text = replace(&text, &variant_words(&text), &variants);
+        let outcome = std::panic::catch_unwind(|| parse_and_step(&text, file))
+            .unwrap_or_else(|_| Err("panicked".to_string()));
+        if let Err(e) = outcome {
+            panic!("seed {seed}, {}: {e}\n{text}", file.display());
+        }
+    }
+}
+
+/// What the text mutations insert: typography copied from documents, RON's
+/// brackets, quotes and comment marks, and characters of 2, 3 and 4 bytes.
+const INSERTS: &[&str] = &[
+    "\u{2212}",
+    "\u{2013}",
+    "\u{a0}",
+    "\u{201c}",
+    "\u{201d}",
+    "\u{2019}",
+    "\u{3b5}",
+    "\u{feff}",
+    "\u{200b}",
+    "\u{e9}",
+    "\u{2603}",
+    "\u{1f41b}",
+    "(",
+    ")",
+    "[",
+    "]",
+    ",",
+    ":",
+    "\"",
+    "'",
+    "/*",
+    "*/",
+    "//",
+    "\\",
+    "r#\"",
+    "\n",
+    "-",
+    "1e308",
+    "Some(",
+];
+
+/// The byte offset of a random character boundary of `text`.
+fn boundary(rng: &mut Rng, text: &str) -> usize {
+    let count = text.chars().count();
+    let k = rng.below(count + 1);
+    text.char_indices().nth(k).map_or(text.len(), |(i, _)| i)
+}
+
+/// `text` with one to four edits: an insertion, a deleted or doubled run
+/// of up to 16 characters, or a character replaced.
+fn mutate_text(rng: &mut Rng, text: &str) -> String {
+    let mut out = text.to_string();
+    for _ in 0..1 + rng.below(4) {
+        let at = boundary(rng, &out);
+        let run: usize = out[at..]
+            .chars()
+            .take(1 + rng.below(16))
+            .map(char::len_utf8)
+            .sum();
+        let insert = INSERTS[rng.below(INSERTS.len())];
+        match rng.below(4) {
+            0 => out.insert_str(at, insert),
+            1 => out.replace_range(at..at + run, ""),
+            2 => {
+                let doubled = out[at..at + run].to_owned();
+                out.insert_str(at, &doubled);
+            }
+            _ => {
+                let one = out[at..].chars().next().map_or(0, char::len_utf8);
+                out.replace_range(at..at + one, insert);
+            }
+        }
+    }
+    out
+}
+
+/// Cases of the text mutations: ~5 s on two cores.
+const TEXT_CASES: u64 = 5_000;
+
+#[test]
+fn mutated_scene_text_never_panics() {
+    let mut files = shipped();
+    for entry in std::fs::read_dir("tests/scenes/malformed").expect("malformed dir") {
+        let path = entry.expect("entry").path();
+        if !path.is_file() {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).expect("malformed text");
+        files.push((path, text));
+    }
+    for seed in 0..TEXT_CASES {
+        let mut rng = Rng(seed ^ 0x5EED);
+        let (file, text) = &files[rng.below(files.len())];
+        let text = mutate_text(&mut rng, text);
         let outcome = std::panic::catch_unwind(|| parse_and_step(&text, file))
             .unwrap_or_else(|_| Err("panicked".to_string()));
         if let Err(e) = outcome {

@@ -26,6 +26,9 @@ mod payload;
 mod physics;
 mod plugin;
 mod plugin_components;
+#[cfg(feature = "assets")]
+mod scene_assets;
+mod scene_text;
 mod scenes;
 mod soliton;
 mod support;

@@ -447,3 +447,46 @@ fn each_wave_direction_is_searched_and_written_back_as_a_name() {
     let wave = row.point[0].to_string();
     assert!(ron.contains(&format!("wave: {wave},")), "{ron}");
 }
+
+#[test]
+fn best_ron_on_a_csv_profile_runs_where_it_is_written() {
+    let out = tempfile::tempdir().expect("dir");
+    let dir = out.path().join("search");
+    let result = vermis(&[
+        "optimize",
+        "scenes/surveyed_bump.ron",
+        "--param",
+        "worms[0].gait.amplitude=0.2..0.3",
+        "--objective",
+        "speed",
+        "--model",
+        "theory",
+        "--budget",
+        "4",
+        "--duration",
+        "20",
+        "--out",
+        dir.to_str().expect("utf-8"),
+    ]);
+    assert!(
+        result.status.success(),
+        "{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    let copy = dir.join("profile/surveyed_bump.csv");
+    assert_eq!(
+        std::fs::read(&copy).expect("the profile beside best.ron"),
+        std::fs::read("scenes/profiles/surveyed_bump.csv").expect("the shipped profile")
+    );
+    let best = std::fs::read_to_string(dir.join("best.ron")).expect("best.ron");
+    assert!(
+        best.contains("File(path: \"profile/surveyed_bump.csv\")"),
+        "{best}"
+    );
+    let check = vermis(&["check", dir.join("best.ron").to_str().expect("utf-8")]);
+    assert!(
+        check.status.success(),
+        "{}",
+        String::from_utf8_lossy(&check.stderr)
+    );
+}

@@ -635,7 +635,9 @@ const MALFORMED: [(&str, usize, usize, &str, &str); 93] = [
 #[test]
 fn malformed_scenes_name_file_line_column_field_and_reason() {
     let dir = Path::new("tests/scenes/malformed");
-    let on_disk = std::fs::read_dir(dir).expect("malformed dir").count();
+    let on_disk = (std::fs::read_dir(dir).expect("malformed dir"))
+        .filter(|entry| entry.as_ref().is_ok_and(|e| e.path().is_file()))
+        .count();
     assert_eq!(
         on_disk,
         MALFORMED.len(),
