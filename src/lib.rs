@@ -19,6 +19,7 @@ pub mod animate;
 #[cfg(feature = "gui")]
 pub mod app;
 pub mod buffers;
+pub mod checksum;
 pub mod control;
 pub mod gait;
 pub mod optimize;

@@ -21,7 +21,7 @@ use vermis::report::write::{slug, write_report, write_trajectory};
 use vermis::scene::overrides::set_number;
 use vermis::scene::{Scene, ValidScene};
 use vermis::sweep::shard::{self, Manifest};
-use vermis::sweep::{Shard, SweepParam, csv as sweep_csv, grid, plot as plot_sweep, run_sweep};
+use vermis::sweep::{Shard, csv as sweep_csv, grid, plot as plot_sweep, run_sweep};
 
 #[derive(Parser)]
 #[command(
@@ -438,11 +438,7 @@ fn sweep(
     let scene = load(path, duration)?;
     let text = std::fs::read_to_string(path)
         .map_err(|e| Failure::BadInput(format!("{}: {e}", path.display())))?;
-    let params = specs
-        .iter()
-        .map(|s| SweepParam::parse(s))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(Failure::BadInput)?;
+    let params = vermis::sweep::parse_params(specs).map_err(Failure::BadInput)?;
     let shard = shard
         .map_or(Ok(Shard::WHOLE), Shard::parse)
         .map_err(Failure::BadInput)?;
@@ -469,6 +465,7 @@ fn sweep(
 
 /// `vermis sweep-merge`: the shards' rows in grid order, and the plot.
 fn sweep_merge(out: &Path, shards: &[PathBuf]) -> Result<(), Failure> {
+    shard::check_output(out, shards).map_err(Failure::BadInput)?;
     let (manifest, rows) = vermis::sweep::shard::merge(shards).map_err(Failure::BadInput)?;
     std::fs::create_dir_all(out).map_err(write_error(out))?;
     let whole = Manifest {
@@ -494,9 +491,13 @@ fn write_sweep(
 ) -> Result<String, Failure> {
     let params = manifest.sweep_params();
     let csv_path = out.join(shard::ROWS_FILE);
-    std::fs::write(&csv_path, sweep_csv(&params, rows)).map_err(write_error(&csv_path))?;
+    let csv = sweep_csv(&params, rows);
+    std::fs::write(&csv_path, &csv).map_err(write_error(&csv_path))?;
+    // Written after the rows and sealed with them: a merge refuses rows
+    // that are not these.
     let json_path = out.join(shard::MANIFEST_FILE);
-    let json = shard::manifest_json(manifest).map_err(Failure::BadInput)?;
+    let sealed = manifest.clone().sealed(&csv, rows.len());
+    let json = shard::manifest_json(&sealed).map_err(Failure::BadInput)?;
     std::fs::write(&json_path, json).map_err(write_error(&json_path))?;
     let mut written = vec![
         csv_path.display().to_string(),
@@ -570,6 +571,7 @@ fn optimize_manifest(args: &OptimizeArgs) -> Result<optimize::Manifest, Failure>
 
 /// `vermis optimize-merge`: the shards' rows in restart order, the best of all.
 fn optimize_merge(out: &Path, shards: &[PathBuf]) -> Result<(), Failure> {
+    shard::check_output(out, shards).map_err(Failure::BadInput)?;
     let (manifest, rows, wall) = optimize::shard::merge(shards).map_err(Failure::BadInput)?;
     let problem = manifest.problem().map_err(Failure::BadInput)?;
     std::fs::create_dir_all(out).map_err(write_error(out))?;

@@ -5,6 +5,7 @@
 //! up becomes a row with its error; the sweep goes on. A sweep can be split
 //! into shards that run anywhere and are merged later ([`shard`]).
 
+pub mod seal;
 pub mod shard;
 
 pub use shard::Shard;
@@ -31,11 +32,7 @@ pub const MAX_TOTAL_STEPS: f64 = 2e9;
 /// Refuses a grid of more than [`MAX_RUNS`] points or more than
 /// [`MAX_TOTAL_STEPS`] steps of runs as long as `scene`'s.
 pub fn check_size(params: &[SweepParam], scene: &Scene) -> Result<(), String> {
-    let runs = params
-        .iter()
-        .try_fold(1usize, |n, p| n.checked_mul(p.values.len()))
-        .filter(|&n| n <= MAX_RUNS)
-        .ok_or_else(|| format!("the grid has more than {MAX_RUNS} points; sweep fewer values"))?;
+    let runs = grid_size(params)?;
     let per_run = (scene.duration / scene.physics.dt).round();
     let steps = runs as f64 * per_run;
     if steps > MAX_TOTAL_STEPS {
@@ -44,6 +41,33 @@ pub fn check_size(params: &[SweepParam], scene: &Scene) -> Result<(), String> {
         ));
     }
     Ok(())
+}
+
+/// The number of grid points of `params`, refused above [`MAX_RUNS`].
+pub fn grid_size(params: &[SweepParam]) -> Result<usize, String> {
+    params
+        .iter()
+        .try_fold(1usize, |n, p| n.checked_mul(p.values.len()))
+        .filter(|&n| n <= MAX_RUNS)
+        .ok_or_else(|| format!("the grid has more than {MAX_RUNS} points; sweep fewer values"))
+}
+
+/// Parses each `--param`, refusing a path given twice: its values would
+/// silently replace the first's at every grid point.
+pub fn parse_params(specs: &[String]) -> Result<Vec<SweepParam>, String> {
+    let params: Vec<SweepParam> = specs
+        .iter()
+        .map(|s| SweepParam::parse(s))
+        .collect::<Result<_, _>>()?;
+    for (k, p) in params.iter().enumerate() {
+        if params[..k].iter().any(|q| q.path == p.path) {
+            return Err(format!(
+                "--param `{}` is given twice; sweep each field once (give all its values in one FROM:TO:COUNT)",
+                p.path
+            ));
+        }
+    }
+    Ok(params)
 }
 
 /// One swept field: `PATH=FROM:TO:COUNT`.

@@ -12,6 +12,7 @@ use super::evaluate::{Evaluation, Problem};
 use super::params::{Param, Setting, write_point};
 use super::search::Row;
 use crate::scene::overrides::set_number;
+use crate::sweep::seal::Seal;
 use crate::sweep::shard::{quote_csv, split_csv};
 
 /// The columns before the parameters.
@@ -71,7 +72,6 @@ pub fn parse_csv(
         return Err(format!("line 1: expected the header `{header}`"));
     }
     lines
-        .filter(|(_, l)| !l.is_empty())
         .map(|(k, line)| {
             parse_row(&split_csv(line), params.len(), constraints.len())
                 .map_err(|e| format!("line {}: {e}", k + 1))
@@ -228,6 +228,8 @@ pub fn summary(
 
 /// Writes the four files into `dir`; returns their paths for the message.
 /// `plot` is false for a shard (the merge plots all restarts together).
+/// `optimize.json` is written after `optimize.csv`, with its [`Seal`]
+/// (`"rows"`), so that a merge refuses rows that are not these.
 pub fn write_all(
     dir: &std::path::Path,
     manifest: &super::Manifest,
@@ -241,11 +243,12 @@ pub fn write_all(
         std::fs::write(&path, bytes).map_err(|e| format!("{}: {e}", path.display()))?;
         Ok::<String, String>(path.display().to_string())
     };
-    let json =
-        serde_json::to_string_pretty(&summary(manifest, problem, rows, wall_seconds, verify))
-            .map_err(|e| format!("{JSON_FILE}: {e}"))?;
+    let table = csv(problem, rows);
+    let mut json = summary(manifest, problem, rows, wall_seconds, verify);
+    json["rows"] = json!(Seal::of(&table, rows.len()));
+    let json = serde_json::to_string_pretty(&json).map_err(|e| format!("{JSON_FILE}: {e}"))?;
     let mut written = vec![
-        write(CSV_FILE, csv(problem, rows).as_bytes())?,
+        write(CSV_FILE, table.as_bytes())?,
         write(JSON_FILE, (json + "\n").as_bytes())?,
     ];
     if let Some(row) = best(rows, problem.minimize) {

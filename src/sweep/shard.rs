@@ -3,14 +3,17 @@
 //! order. Each shard directory holds its `sweep.csv` and a `sweep.json`
 //! manifest naming the sweep (the scene's text, the parameters, the
 //! duration, N); shards merge only if their manifests name the same sweep
-//! and together cover every shard index once. So a cluster's job array runs
-//! a sweep with no scheduler of ours.
+//! and together cover every shard index once, and if each shard's rows are
+//! the ones it wrote: its grid points, in order, under the [`Seal`] its
+//! manifest holds. So a cluster's job array runs a sweep with no scheduler
+//! of ours, and a merge loses no row without a word.
 
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::{CSV_COLUMNS, RunSummary, SweepParam, SweepRow};
+use super::seal::{Seal, rerun, unsealed};
+use super::{CSV_COLUMNS, RunSummary, SweepParam, SweepRow, grid, grid_size};
 
 /// Shard `index` (1-based) of `count`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -53,6 +56,12 @@ impl Shard {
     pub fn owns(&self, run: usize) -> bool {
         (run - 1) % self.count == self.index - 1
     }
+
+    /// Whether 1 ≤ I ≤ N ≤ `max`: what a manifest read back must hold
+    /// before its shard is used.
+    pub fn is_valid(&self, max: usize) -> bool {
+        (1..=self.count).contains(&self.index) && self.count <= max
+    }
 }
 
 /// What names a sweep, written beside each shard's rows.
@@ -68,6 +77,10 @@ pub struct Manifest {
     pub duration: Option<f64>,
     /// Which shard these rows are (1/1 for a whole or merged sweep).
     pub shard: Shard,
+    /// The rows written beside it; `None` only in a manifest read back from
+    /// an older vermis, which a merge refuses.
+    #[serde(default)]
+    pub rows: Option<Seal>,
 }
 
 impl Manifest {
@@ -88,6 +101,15 @@ impl Manifest {
                 .collect(),
             duration,
             shard,
+            rows: None,
+        }
+    }
+
+    /// This manifest with the seal of `csv`, the `rows` rows written beside it.
+    pub fn sealed(self, csv: &str, rows: usize) -> Self {
+        Self {
+            rows: Some(Seal::of(csv, rows)),
+            ..self
         }
     }
 
@@ -121,8 +143,30 @@ pub fn manifest_json(manifest: &Manifest) -> Result<String, String> {
     serde_json::to_string_pretty(manifest).map_err(|e| format!("the sweep manifest: {e}"))
 }
 
+/// Refuses an output directory that is one of the inputs `dirs` (compared
+/// as canonical paths, so `shards/1/` and `./shards/1` are the same): the
+/// merge would overwrite the shard it reads.
+pub fn check_output(out: &Path, dirs: &[PathBuf]) -> Result<(), String> {
+    // An output directory that does not exist yet is none of the inputs.
+    let Ok(target) = out.canonicalize() else {
+        return Ok(());
+    };
+    match dirs
+        .iter()
+        .find(|d| d.canonicalize().is_ok_and(|d| d == target))
+    {
+        Some(dir) => Err(format!(
+            "--out {}: is the shard directory {} given as an input; the merge would overwrite it, so write it elsewhere",
+            out.display(),
+            dir.display()
+        )),
+        None => Ok(()),
+    }
+}
+
 /// Reads the shards in `dirs` and joins their rows in grid order, refusing
-/// shards of different sweeps, a shard given twice and missing shards.
+/// shards of different sweeps, a shard given twice, missing shards and a
+/// shard whose rows are not the ones it wrote.
 pub fn merge(dirs: &[PathBuf]) -> Result<(Manifest, Vec<SweepRow>), String> {
     let mut shards: Vec<(Manifest, Vec<SweepRow>)> = dirs
         .iter()
@@ -178,22 +222,93 @@ pub fn check_coverage(
     Ok(())
 }
 
-/// One shard directory's manifest and rows.
+/// One shard directory's manifest and rows, the rows checked against the
+/// manifest: its grid points, in order, under its seal.
 fn read_shard(dir: &Path) -> Result<(Manifest, Vec<SweepRow>), String> {
-    let read = |name: &str| {
-        let path = dir.join(name);
-        std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))
-    };
-    let manifest: Manifest = serde_json::from_str(&read(MANIFEST_FILE)?).map_err(|e| {
-        format!(
-            "{}: not a sweep manifest: {e}",
-            dir.join(MANIFEST_FILE).display()
-        )
-    })?;
-    let csv_path = dir.join(ROWS_FILE);
-    let rows = parse_rows(&read(ROWS_FILE)?, manifest.params.len())
-        .map_err(|(line, why)| format!("{}:{line}: {why}", csv_path.display()))?;
+    let read =
+        |path: &Path| std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()));
+    let (json_path, csv_path) = (dir.join(MANIFEST_FILE), dir.join(ROWS_FILE));
+    let not_ours = |e: String| format!("{}: not a sweep manifest: {e}", json_path.display());
+    let manifest: Manifest =
+        serde_json::from_str(&read(&json_path)?).map_err(|e| not_ours(e.to_string()))?;
+    let shard = manifest.shard;
+    if !shard.is_valid(super::MAX_RUNS) {
+        return Err(not_ours(format!("shard {}/{}", shard.index, shard.count)));
+    }
+    let points = grid_size(&manifest.sweep_params()).map_err(not_ours)?;
+    let again = rerun(shard, "sweep");
+    let seal = (manifest.rows.clone())
+        .ok_or_else(|| format!("{}: {}", json_path.display(), unsealed(&again)))?;
+    let in_csv = |why: String| format!("{}: {why}", csv_path.display());
+    let text = read(&csv_path)?;
+    let rows = parse_rows(&text, manifest.params.len())
+        .map_err(|(line, why)| in_csv(format!("line {line}: {why}")))?;
+    check_owned(shard, points, rows.iter().map(|r| r.run), "grid point").map_err(in_csv)?;
+    check_values(&manifest, &rows).map_err(in_csv)?;
+    seal.check(&text, rows.len(), &again).map_err(in_csv)?;
     Ok((manifest, rows))
+}
+
+/// Refuses rows whose ids (grid points or restarts, from 1, of `total`) are
+/// not the ones `shard` owns, in order, each in one block of rows, none
+/// missing: a CSV cut short, copied from another shard or reordered.
+/// Row k (from 0) is on line k + 2, below the header.
+pub fn check_owned(
+    shard: Shard,
+    total: usize,
+    ids: impl IntoIterator<Item = usize>,
+    what: &str,
+) -> Result<(), String> {
+    let (i, n) = (shard.index, shard.count);
+    let mut owned = (1..=total).filter(|id| shard.owns(*id));
+    let mut last = 0;
+    for (k, id) in ids.into_iter().enumerate() {
+        if id == last {
+            continue;
+        }
+        let line = k + 2;
+        let expected = owned.next();
+        if Some(id) == expected {
+            last = id;
+            continue;
+        }
+        return Err(match expected {
+            _ if id == 0 || id > total => {
+                format!("line {line}: {what} {id} is not one of the {total}")
+            }
+            _ if !shard.owns(id) => format!(
+                "line {line}: {what} {id} belongs to shard {}/{n}, not to this shard {i}/{n} (a file copied from another shard?)",
+                (id - 1) % n + 1
+            ),
+            Some(e) if id > e => {
+                format!("line {line}: {what} {e} has no rows ({what} {id} follows {what} {last})")
+            }
+            _ => {
+                format!("line {line}: {what} {id} follows {what} {last}: the rows are out of order")
+            }
+        });
+    }
+    match owned.next() {
+        Some(missing) => Err(format!(
+            "{what} {missing} has no rows (the file ends after {what} {last}): cut short?"
+        )),
+        None => Ok(()),
+    }
+}
+
+/// Refuses a row whose parameter values are not its grid point's.
+fn check_values(manifest: &Manifest, rows: &[SweepRow]) -> Result<(), String> {
+    let points = grid(&manifest.sweep_params());
+    match (rows.iter().enumerate()).find(|(_, r)| r.values != points[r.run - 1]) {
+        Some((k, row)) => Err(format!(
+            "line {}: the values {:?} are not those of grid point {} ({:?})",
+            k + 2,
+            row.values,
+            row.run,
+            points[row.run - 1]
+        )),
+        None => Ok(()),
+    }
 }
 
 /// The rows of a `sweep.csv` with `params` parameter columns; errors carry
@@ -203,7 +318,6 @@ fn parse_rows(text: &str, params: usize) -> Result<Vec<SweepRow>, (usize, String
     text.lines()
         .enumerate()
         .skip(1)
-        .filter(|(_, line)| !line.is_empty())
         .map(|(k, line)| {
             let fields = split_csv(line);
             if fields.len() != width {

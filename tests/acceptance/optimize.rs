@@ -447,3 +447,133 @@ fn each_wave_direction_is_searched_and_written_back_as_a_name() {
     let wave = row.point[0].to_string();
     assert!(ron.contains(&format!("wave: {wave},")), "{ron}");
 }
+
+/// [`restarts_problem`] run as shards 1/2 (restarts 1 and 3) and 2/2
+/// (restart 2), written into `root/o1` and `root/o2`.
+fn restart_shards(root: &Path) -> [PathBuf; 2] {
+    use vermis::optimize::output::write_all;
+    let m = restarts_problem();
+    let problem = m.problem().expect("problem");
+    [1, 2].map(|index| {
+        let dir = root.join(format!("o{index}"));
+        std::fs::create_dir_all(&dir).expect("dir");
+        let sm = Manifest {
+            shard: Shard { index, count: 2 },
+            ..m.clone()
+        };
+        let rows = optimize(&problem, &sm.settings().expect("settings"), &|_| {});
+        write_all(&dir, &sm, &problem, &rows, (0.0, None), false).expect("written");
+        dir
+    })
+}
+
+/// A copy of shard directory `from` as `to`, its optimize.csv passed
+/// through `change`.
+fn changed_shard(from: &Path, to: &Path, change: impl Fn(&str) -> String) -> PathBuf {
+    std::fs::create_dir_all(to).expect("dir");
+    for file in ["optimize.json", "optimize.csv"] {
+        std::fs::copy(from.join(file), to.join(file)).expect("copy");
+    }
+    let csv = std::fs::read_to_string(to.join("optimize.csv")).expect("csv");
+    std::fs::write(to.join("optimize.csv"), change(&csv)).expect("write");
+    to.to_path_buf()
+}
+
+/// `csv` without its line `k` (from 0, the header being 0).
+fn without_line(csv: &str, k: usize) -> String {
+    (csv.lines().enumerate())
+        .filter(|(i, _)| *i != k)
+        .map(|(_, l)| format!("{l}\n"))
+        .collect()
+}
+
+#[test]
+fn optimize_merge_refuses_truncated_swapped_edited_and_unsealed_shards() {
+    let root = tempfile::tempdir().expect("dir");
+    let [o1, o2] = restart_shards(root.path());
+    let refused = |shard: &Path, expected: &[&str]| {
+        let error = vermis::optimize::shard::merge(&[shard.to_path_buf(), o2.clone()])
+            .expect_err("refused");
+        for part in expected {
+            assert!(error.contains(part), "`{error}` lacks `{part}`");
+        }
+    };
+    let csv = std::fs::read_to_string(o1.join("optimize.csv")).expect("csv");
+    let rows = csv.lines().count() - 1;
+    assert_eq!(rows, 100, "restarts 1 and 3, 50 evaluations each");
+    // The last evaluation lost: only the count tells.
+    let cut = changed_shard(&o1, &root.path().join("cut"), |csv| without_line(csv, rows));
+    refused(
+        &cut,
+        &[
+            "cut/optimize.csv",
+            "holds 99 rows, but its manifest says the shard wrote 100",
+        ],
+    );
+    // An evaluation lost in the middle.
+    let gap = changed_shard(&o1, &root.path().join("gap"), |csv| without_line(csv, 10));
+    refused(
+        &gap,
+        &[
+            "gap/optimize.csv",
+            "line 11: evaluation 11 of restart 1, expected 10",
+        ],
+    );
+    // Shard 2's rows in shard 1's directory.
+    let theirs = std::fs::read_to_string(o2.join("optimize.csv")).expect("csv");
+    let swapped = changed_shard(&o1, &root.path().join("swapped"), |_| theirs.clone());
+    refused(
+        &swapped,
+        &[
+            "swapped/optimize.csv",
+            "line 2: restart 2 belongs to shard 2/2, not to this shard 1/2",
+        ],
+    );
+    // A point's objective edited.
+    let edited = changed_shard(&o1, &root.path().join("edited"), |csv| {
+        let row: Vec<&str> = csv.lines().nth(5).expect("a row").split(',').collect();
+        let objective = 3 + 2;
+        let better = row[objective].parse::<f64>().unwrap_or(0.0) + 1.0;
+        let line = [
+            &row[..objective],
+            &[better.to_string().as_str()],
+            &row[objective + 1..],
+        ]
+        .concat()
+        .join(",");
+        csv.replacen(&row.join(","), &line, 1)
+    });
+    refused(
+        &edited,
+        &["edited/optimize.csv", "not the ones the shard wrote"],
+    );
+    // An older vermis's shard, without the seal.
+    let old = changed_shard(&o1, &root.path().join("old"), str::to_string);
+    let mut json = json(&old.join("optimize.json"));
+    json.as_object_mut().expect("object").remove("rows");
+    std::fs::write(old.join("optimize.json"), json.to_string()).expect("write");
+    refused(
+        &old,
+        &[
+            "old/optimize.json",
+            "older vermis",
+            "run shard 1/2 of the optimisation again",
+        ],
+    );
+    // The shards as written merge.
+    assert!(vermis::optimize::shard::merge(&[o1, o2]).is_ok());
+}
+
+#[test]
+fn optimize_merge_refuses_to_overwrite_one_of_its_shards() {
+    let root = tempfile::tempdir().expect("dir");
+    let [o1, o2] = restart_shards(root.path());
+    let before = std::fs::read(o1.join("optimize.csv")).expect("csv");
+    let path = |p: &Path| p.to_str().expect("utf-8").to_string();
+    let spelt = path(&o2.join("../o1"));
+    let done = vermis(&["optimize-merge", "--out", &spelt, &path(&o1), &path(&o2)]);
+    let stderr = String::from_utf8_lossy(&done.stderr);
+    assert_eq!(done.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("would overwrite"), "{stderr}");
+    assert_eq!(std::fs::read(o1.join("optimize.csv")).expect("csv"), before);
+}

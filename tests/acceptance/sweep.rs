@@ -362,3 +362,160 @@ fn a_shard_is_i_of_n_with_one_at_least_and_n_at_most() {
         assert!(Shard::parse(bad).is_err(), "{bad} accepted");
     }
 }
+
+/// `vermis sweep-merge --out OUT SHARDS...`.
+#[cfg(feature = "cli")]
+fn sweep_merge(out: &Path, shards: &[&Path]) -> std::process::Output {
+    let mut args = vec!["sweep-merge", "--out", out.to_str().expect("utf-8")];
+    args.extend(shards.iter().map(|s| s.to_str().expect("utf-8")));
+    crate::support::vermis(&args)
+}
+
+/// Two shards of a 4-point sweep of the two-point worm, in `root/s1` and `root/s2`.
+#[cfg(feature = "cli")]
+fn two_shards(root: &Path) -> [std::path::PathBuf; 2] {
+    [1, 2].map(|i| {
+        let dir = root.join(format!("s{i}"));
+        let shard = format!("{i}/2");
+        let args = [
+            "sweep",
+            SCENE,
+            "--param",
+            "worms[0].load=3:6:4",
+            "--duration",
+            "2",
+        ];
+        let out = dir.to_str().expect("utf-8");
+        let done =
+            crate::support::vermis(&[&args[..], &["--shard", &shard, "--out", out]].concat());
+        assert!(
+            done.status.success(),
+            "{}",
+            String::from_utf8_lossy(&done.stderr)
+        );
+        dir
+    })
+}
+
+/// A copy of shard directory `from` as `to`, its sweep.csv passed through `change`.
+#[cfg(feature = "cli")]
+fn changed_copy(from: &Path, to: &Path, change: impl Fn(String) -> String) -> std::path::PathBuf {
+    std::fs::create_dir_all(to).expect("dir");
+    for file in ["sweep.json", "sweep.csv"] {
+        std::fs::copy(from.join(file), to.join(file)).expect("copy");
+    }
+    let csv = std::fs::read_to_string(to.join("sweep.csv")).expect("csv");
+    std::fs::write(to.join("sweep.csv"), change(csv)).expect("write");
+    to.to_path_buf()
+}
+
+#[cfg(feature = "cli")]
+#[test]
+fn a_merge_refuses_to_overwrite_an_input_and_truncated_swapped_or_edited_shards() {
+    let root = tempfile::tempdir().expect("temp dir");
+    let [s1, s2] = two_shards(root.path());
+    let refused = |out: &Path, shards: &[&Path], expected: &[&str]| {
+        let merged = sweep_merge(out, shards);
+        let stderr = String::from_utf8_lossy(&merged.stderr);
+        assert_eq!(merged.status.code(), Some(1), "{expected:?}: {stderr}");
+        for part in expected {
+            assert!(stderr.contains(part), "`{stderr}` lacks `{part}`");
+        }
+    };
+    // The output may not be an input, however it is spelt.
+    let before = std::fs::read(s1.join("sweep.csv")).expect("csv");
+    refused(&s1, &[&s1, &s2], &["would overwrite"]);
+    refused(&s2.join("../s1/."), &[&s1, &s2], &["would overwrite"]);
+    assert_eq!(std::fs::read(s1.join("sweep.csv")).expect("csv"), before);
+    // A job killed before its last row: grid point 3 is missing.
+    let cut = changed_copy(&s1, &root.path().join("cut"), |csv| {
+        let keep = csv.lines().count() - 1;
+        csv.lines()
+            .take(keep)
+            .map(|l| l.to_string() + "\n")
+            .collect()
+    });
+    refused(
+        root.path().join("m").as_path(),
+        &[&cut, &s2],
+        &["cut/sweep.csv", "grid point 3 has no rows"],
+    );
+    // Shard 2's rows copied into shard 1's directory.
+    let s2_rows = std::fs::read_to_string(s2.join("sweep.csv")).expect("csv");
+    let swapped = changed_copy(&s1, &root.path().join("swapped"), |_| s2_rows.clone());
+    refused(
+        &root.path().join("m"),
+        &[&swapped, &s2],
+        &[
+            "swapped/sweep.csv",
+            "line 2: grid point 2 belongs to shard 2/2, not to this shard 1/2",
+        ],
+    );
+    // One number edited: caught by the checksum alone.
+    let edited = changed_copy(&s1, &root.path().join("edited"), |csv| {
+        let line = csv.lines().nth(1).expect("a row").to_string();
+        let fields: Vec<&str> = line.split(',').collect();
+        let faster = format!("{}", fields[2].parse::<f64>().expect("speed") * 1.01);
+        let changed = [&fields[..2], &[faster.as_str()], &fields[3..]]
+            .concat()
+            .join(",");
+        csv.replacen(&line, &changed, 1)
+    });
+    refused(
+        &root.path().join("m"),
+        &[&edited, &s2],
+        &["edited/sweep.csv", "not the ones the shard wrote"],
+    );
+    // A shard of an older vermis, without the seal, cannot be checked.
+    let old = changed_copy(&s1, &root.path().join("old"), |csv| csv);
+    let json = std::fs::read_to_string(old.join("sweep.json")).expect("json");
+    let mut manifest: serde_json::Value = serde_json::from_str(&json).expect("json");
+    manifest.as_object_mut().expect("object").remove("rows");
+    std::fs::write(old.join("sweep.json"), manifest.to_string()).expect("write");
+    refused(
+        &root.path().join("m"),
+        &[&old, &s2],
+        &[
+            "old/sweep.json",
+            "older vermis",
+            "run shard 1/2 of the sweep again",
+        ],
+    );
+    // The untouched shards still merge, and the merge is sealed in turn.
+    let merged = sweep_merge(&root.path().join("m"), &[&s2, &s1]);
+    assert!(
+        merged.status.success(),
+        "{}",
+        String::from_utf8_lossy(&merged.stderr)
+    );
+    let again = sweep_merge(&root.path().join("m2"), &[&root.path().join("m")]);
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
+}
+
+#[cfg(feature = "cli")]
+#[test]
+fn the_same_param_path_twice_is_refused() {
+    let out = tempfile::tempdir().expect("temp dir");
+    let args = ["sweep", SCENE, "--param", "worms[0].load=3:6:2", "--param"];
+    let twice = [
+        &args[..],
+        &[
+            "worms[0].load=1:2:2",
+            "--out",
+            out.path().to_str().expect("utf-8"),
+        ],
+    ]
+    .concat();
+    let done = crate::support::vermis(&twice);
+    assert_eq!(done.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&done.stderr);
+    assert!(
+        stderr.contains("`worms[0].load` is given twice"),
+        "{stderr}"
+    );
+    assert!(!out.path().join("sweep.csv").exists(), "nothing run");
+}
