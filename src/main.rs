@@ -364,7 +364,7 @@ fn write_samples(recorder: &Recorder, out: &Path) -> Result<Option<PathBuf>, Fai
     }
     let csv_path = out.join("trajectory.csv");
     let plot = |(w, name): (usize, &String)| {
-        let png = out.join(format!("trajectory-{}.png", slug(name)));
+        let png = out.join(vermis::scene::names::plot_file(name));
         plot_worm(recorder, w, &png).map_err(write_error(&png))
     };
     let plots = recorder.names.iter().enumerate().take(MAX_PLOTS);

@@ -156,18 +156,6 @@ fn csv_line(recorder: &Recorder, k: usize) -> String {
     line
 }
 
-/// A directory name from a scene name: lowercase letters, digits and dashes.
-pub fn slug(name: &str) -> String {
-    let mut slug = String::new();
-    for c in name.chars().flat_map(char::to_lowercase) {
-        if c.is_ascii_alphanumeric() {
-            slug.push(c);
-        } else if !slug.ends_with('-') && !slug.is_empty() {
-            slug.push('-');
-        }
-    }
-    match slug.trim_end_matches('-') {
-        "" => "scene".to_string(),
-        s => s.to_string(),
-    }
-}
+/// The file-name form of a scene's or a worm's name (moved beside the
+/// names' rules, which keep it collision-free within a run).
+pub use crate::scene::names::slug;

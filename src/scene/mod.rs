@@ -15,6 +15,7 @@ pub mod events;
 pub mod limits;
 pub mod locate;
 pub mod model;
+pub mod names;
 pub mod overrides;
 pub mod profile_file;
 pub mod schema;

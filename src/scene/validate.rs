@@ -3,6 +3,7 @@
 
 use super::error::Issue;
 use super::limits::{self, MAX_MAGNITUDE, MAX_POWER, MIN_POSITIVE};
+use super::names;
 use super::schema::*;
 use crate::control::AdaptiveLaw;
 use crate::theory::LinkProgram;
@@ -45,17 +46,9 @@ pub fn validate(scene: &Scene) -> Result<(), Issue> {
     if scene.worms.is_empty() {
         return Err(Issue::new("worms", "a scene needs at least one worm"));
     }
+    names::check(scene)?;
     for (w, worm) in scene.worms.iter().enumerate() {
         validate_worm(&format!("worms[{w}]"), worm, scene)?;
-        if scene.worms[..w].iter().any(|other| other.name == worm.name) {
-            return Err(Issue::new(
-                format!("worms[{w}].name"),
-                format!(
-                    "`{}` is used by another worm; names must be unique",
-                    worm.name
-                ),
-            ));
-        }
     }
     Ok(())
 }
@@ -220,12 +213,6 @@ fn validate_worm(at: &str, worm: &WormSpec, scene: &Scene) -> Result<(), Issue> 
     let duration = scene.duration;
     let dt = scene.physics.dt;
     let field = |name: &str| format!("{at}.{name}");
-    if worm.name.is_empty() || worm.name.contains([',', '"', '\n', '\r']) {
-        return Err(Issue::new(
-            field("name"),
-            "must be non-empty and free of commas, quotes and line breaks (it heads CSV columns)",
-        ));
-    }
     if worm.points < 2 {
         return Err(Issue::new(
             field("points"),

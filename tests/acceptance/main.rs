@@ -21,6 +21,7 @@ mod hills;
 mod hilly;
 mod hilly_2;
 mod hostile;
+mod names;
 mod optimize;
 mod payload;
 mod physics;
