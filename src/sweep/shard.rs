@@ -274,7 +274,7 @@ pub fn check_owned(
         }
         return Err(match expected {
             _ if id == 0 || id > total => {
-                format!("line {line}: {what} {id} is not one of the {total}")
+                format!("line {line}: there is no {what} {id}, the run has {total}")
             }
             _ if !shard.owns(id) => format!(
                 "line {line}: {what} {id} belongs to shard {}/{n}, not to this shard {i}/{n} (a file copied from another shard?)",
@@ -288,11 +288,12 @@ pub fn check_owned(
             }
         });
     }
-    match owned.next() {
-        Some(missing) => Err(format!(
+    match (owned.next(), last) {
+        (None, _) => Ok(()),
+        (Some(_), 0) => Err("holds no rows: cut short?".into()),
+        (Some(missing), _) => Err(format!(
             "{what} {missing} has no rows (the file ends after {what} {last}): cut short?"
         )),
-        None => Ok(()),
     }
 }
 

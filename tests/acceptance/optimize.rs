@@ -577,3 +577,30 @@ fn optimize_merge_refuses_to_overwrite_one_of_its_shards() {
     assert!(stderr.contains("would overwrite"), "{stderr}");
     assert_eq!(std::fs::read(o1.join("optimize.csv")).expect("csv"), before);
 }
+
+#[test]
+fn the_same_path_twice_in_param_or_over_is_refused() {
+    let text = scene(19.792, 100.0, 4);
+    let amplitude = "worms[0].gait.amplitude=0.02..0.45";
+    let twice = manifest(
+        &text,
+        &[amplitude, "worms[0].gait.amplitude=0.1..0.2"],
+        &[],
+        Model::Theory,
+        10,
+    );
+    let over = Manifest {
+        over: vec![
+            "worms[0].load=30,19.792".into(),
+            "worms[0].load=10,20".into(),
+        ],
+        ..manifest(&text, &[amplitude], &[], Model::Theory, 10)
+    };
+    for (m, path) in [(twice, "worms[0].gait.amplitude"), (over, "worms[0].load")] {
+        let error = m.problem().expect_err("refused");
+        assert!(
+            error.contains(&format!("`{path}` is given twice")),
+            "{error}"
+        );
+    }
+}

@@ -481,6 +481,26 @@ fn a_merge_refuses_to_overwrite_an_input_and_truncated_swapped_or_edited_shards(
             "run shard 1/2 of the sweep again",
         ],
     );
+    // A header alone, and a manifest naming a shard that cannot be.
+    let empty = changed_copy(&s1, &root.path().join("empty"), |csv| {
+        csv.lines().next().expect("header").to_string() + "\n"
+    });
+    refused(
+        &root.path().join("m"),
+        &[&empty, &s2],
+        &["empty/sweep.csv", "holds no rows"],
+    );
+    let zero = changed_copy(&s1, &root.path().join("zero"), |csv| csv);
+    let mut manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(zero.join("sweep.json")).expect("json"))
+            .expect("json");
+    manifest["shard"]["index"] = 0.into();
+    std::fs::write(zero.join("sweep.json"), manifest.to_string()).expect("write");
+    refused(
+        &root.path().join("m"),
+        &[&zero, &s2],
+        &["zero/sweep.json", "not a sweep manifest: shard 0/2"],
+    );
     // The untouched shards still merge, and the merge is sealed in turn.
     let merged = sweep_merge(&root.path().join("m"), &[&s2, &s1]);
     assert!(
