@@ -16,6 +16,7 @@ pub mod input;
 pub mod limits;
 pub mod locate;
 pub mod model;
+pub mod names;
 pub mod overrides;
 pub mod profile_file;
 pub mod schema;
