@@ -5,6 +5,7 @@
 //! up becomes a row with its error; the sweep goes on. A sweep can be split
 //! into shards that run anywhere and are merged later ([`shard`]).
 
+pub mod command;
 pub mod seal;
 pub mod shard;
 

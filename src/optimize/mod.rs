@@ -18,6 +18,7 @@
 
 pub mod bounds;
 pub mod cmaes;
+pub mod command;
 pub mod constraints;
 pub mod evaluate;
 pub mod objective;
