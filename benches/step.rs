@@ -32,11 +32,41 @@ use vermis::physics::PhysicsWorld;
 use vermis::plugin::headless::headless_app;
 use vermis::scene::{Scene, ValidScene};
 
-/// A benchmark's scene, validated (it was changed in code).
-fn valid(scene: Scene) -> ValidScene {
-    scene.validated().unwrap_or_else(|issue| panic!("{issue}"))
-}
 use vermis::session::Session;
+
+/// A benchmark's scene (changed in code) made to run as long as the scene
+/// limits allow, validated: from half the steps one run may take, its
+/// duration halved while the limits on steps, gait periods or recorded
+/// samples refuse it. Criterion's iterations must stay inside the run
+/// ([`assert_running`]), or they would time steps of a finished run.
+fn valid(mut scene: Scene) -> ValidScene {
+    scene.duration = 0.5 * vermis::scene::limits::MAX_STEPS * scene.physics.dt;
+    loop {
+        match scene.clone().validated() {
+            Ok(valid) => return valid,
+            Err(issue) if ["duration", "output.sample_every"].contains(&issue.field.as_str()) => {
+                scene.duration *= 0.5
+            }
+            Err(issue) => panic!("{issue}"),
+        }
+    }
+}
+
+/// A bench that outran its run would have timed steps that do nothing.
+fn assert_running(session: &Session) {
+    assert!(
+        session.is_running(),
+        "the run ended inside the bench: lengthen it, or shorten the bench"
+    );
+}
+
+/// [`assert_running`] for every simulation of a headless app.
+fn assert_app_running(app: &mut bevy::app::App) {
+    let world = app.world_mut();
+    let mut sims = world.query::<&vermis::plugin::Simulation>();
+    sims.iter(world)
+        .for_each(|sim| assert_running(sim.session()));
+}
 
 /// `worms` constructed worms of `points` points (a = points/2 or 1), kinematic
 /// load, period `period`.
@@ -97,6 +127,7 @@ fn overhead(c: &mut Criterion) {
     let mut group = c.benchmark_group("overhead_n7_dt1e-3");
     let mut full = session(1, 7, 1e-3);
     group.bench_function("vermis_session_step", |b| b.iter(|| full.advance()));
+    assert_running(&full);
     let mut bare = without_hooks(session(1, 7, 1e-3).world, 0.0);
     group.bench_function("bare_rapier_step", |b| b.iter(|| bare.step_with(&())));
     group.finish();
@@ -177,13 +208,17 @@ fn real_time(c: &mut Criterion) {
     ] {
         let mut scene = base.clone();
         scene.physics.dt = dt;
-        // The real-time runs record as the shipped scene does; criterion's
-        // few thousand updates stay far inside this duration.
-        scene.duration = 1e6 * dt * STEPS as f64;
+        // The real-time runs record as the shipped scene does, so the
+        // herd's run is the shortest (1e7 recorded values): 20 samples of
+        // criterion's keep its updates inside it.
         let mut app = headless_app(valid(scene), STEPS);
         app.update();
         group.throughput(Throughput::Elements(STEPS as u64));
+        if base.worms.len() > 1 {
+            group.sample_size(20);
+        }
         group.bench_function(name, |b| b.iter(|| app.update()));
+        assert_app_running(&mut app);
     }
     group.finish();
 }
@@ -198,21 +233,21 @@ fn plugin_step(c: &mut Criterion) {
     let shipped = Scene::load(Path::new("scenes/gait_n7_a4.ron"))
         .unwrap_or_else(|e| panic!("{e}"))
         .into_scene();
-    let mut scene = shipped.clone();
-    scene.duration = 1e6 * 1e-3 * STEPS as f64;
     group.throughput(Throughput::Elements(STEPS as u64));
-    let mut plain = warmed_up(scene.clone());
+    let mut plain = warmed_up(shipped.clone());
     group.bench_function("plain_session", |b| {
         b.iter(|| (0..STEPS).for_each(|_| plain.advance()))
     });
+    assert_running(&plain);
     drop(plain);
     let mut empty = vermis::plugin::headless::headless_app_with_dt(1e-3, STEPS);
     empty.update();
     group.bench_function("empty_app", |b| b.iter(|| empty.update()));
     drop(empty);
-    let mut app = headless_app(valid(scene), STEPS);
+    let mut app = headless_app(valid(shipped), STEPS);
     app.update();
     group.bench_function("plugin", |b| b.iter(|| app.update()));
+    assert_app_running(&mut app);
     group.finish();
 }
 
@@ -236,6 +271,7 @@ fn scaling(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::from_parameter(worms), &worms, |b, _| {
             b.iter(|| s.advance())
         });
+        assert_running(&s);
     }
     group.finish();
     let mut group = c.benchmark_group("scaling_points_of_one_worm");
@@ -250,6 +286,7 @@ fn scaling(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::from_parameter(points), &points, |b, _| {
             b.iter(|| black_box(&mut s).advance())
         });
+        assert_running(&s);
     }
     group.finish();
 }
@@ -280,6 +317,7 @@ fn soliton_cells(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("session_step", cells), &cells, |b, _| {
             b.iter(|| black_box(&mut s).advance())
         });
+        assert_running(&s);
         let mut world = warmed_up(earthworm(cells)).world;
         group.bench_with_input(
             BenchmarkId::new("drive_and_rapier_step", cells),
@@ -310,7 +348,7 @@ fn herd(c: &mut Criterion) {
     let herd_of = |worms: usize| {
         let mut scene = shipped.clone();
         scene.physics.dt = 1.0 / 60.0;
-        scene.duration = 1e5;
+        scene.output.record = vermis::scene::Recording::Summary;
         scene.worms = (0..worms)
             .map(|i| renamed_copy(&shipped.worms[0], i))
             .collect();
@@ -324,6 +362,7 @@ fn herd(c: &mut Criterion) {
             &worms,
             |b, _| b.iter(|| plain.iter_mut().for_each(Session::advance)),
         );
+        plain.iter().for_each(assert_running);
         drop(plain);
         let groups = [(worms, 1), (worms / 10, 10)];
         for (name, (simulations, each)) in ["plugin_parallel", "plugin_groups_of_10"]
@@ -343,11 +382,13 @@ fn herd(c: &mut Criterion) {
             group.bench_with_input(BenchmarkId::new(name, worms), &worms, |b, _| {
                 b.iter(|| app.update())
             });
+            assert_app_running(&mut app);
         }
         let mut world = warmed_up(herd_of(worms));
         group.bench_with_input(BenchmarkId::new("one_world", worms), &worms, |b, _| {
             b.iter(|| world.advance())
         });
+        assert_running(&world);
     }
     group.finish();
 }
@@ -381,6 +422,7 @@ fn adaptive(c: &mut Criterion) {
     for (name, input) in [("mimic", mimic), ("adaptive", tracking)] {
         let mut session = warmed_up(inchworm(input));
         group.bench_function(name, |b| b.iter(|| session.advance()));
+        assert_running(&session);
     }
     group.finish();
     let mut group = c.benchmark_group("adaptive_inchworm_world");
@@ -414,10 +456,9 @@ fn hill_vs_flat(c: &mut Criterion) {
         .replace("rest_length: 1.0,", "rest_length: 1.0, load: 3.0,");
     assert!(flat.contains("Flat") && flat.contains("load: 3.0"));
     for (name, text) in [("hill", hill), ("flat", flat)] {
-        let mut scene = Scene::parse(&text, Path::new("bench.ron"))
+        let scene = Scene::parse(&text, Path::new("bench.ron"))
             .unwrap_or_else(|e| panic!("{e}"))
             .into_scene();
-        scene.duration = 0.5 * vermis::scene::limits::MAX_STEPS * scene.physics.dt;
         let mut world = warmed_up(scene).world;
         group.bench_function(name, |b| {
             b.iter(|| {

@@ -9,7 +9,13 @@
 //!
 //! With `VERMIS_SCREENSHOT=FILE.png` it runs 2.5 simulated seconds as fast
 //! as frames allow, saves the window and exits (the windowed test does).
+//!
+//! The scene is an asset under `scenes/` of Bevy's asset root: the crate's
+//! folder under `cargo run`, `BEVY_ASSET_ROOT` if set, otherwise the
+//! executable's folder. Without it there, the example says where it looked
+//! and exits with an error, as it does when the file fails to load.
 
+use bevy::asset::io::file::FileAssetReader;
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured, save_to_disk};
 use bevy::time::TimeUpdateStrategy;
@@ -20,10 +26,25 @@ use vermis::prelude::*;
 /// The scene's dt: one fixed step per dt is real time.
 const DT: f64 = 1e-3;
 
-fn main() {
+/// The scene file, under the asset folder.
+const SCENE: &str = "gait_n7_a4.ron";
+
+/// The asset folder, under Bevy's asset root.
+const SCENES: &str = "scenes";
+
+fn main() -> AppExit {
+    let scene = FileAssetReader::get_base_path().join(SCENES).join(SCENE);
+    if !scene.is_file() {
+        eprintln!(
+            "error: {} not found: run the example from the repository \
+             (`cargo run --release --example debug_draw`) or set BEVY_ASSET_ROOT to it",
+            scene.display()
+        );
+        return AppExit::error();
+    }
     let mut app = App::new();
     app.add_plugins(DefaultPlugins.set(AssetPlugin {
-        file_path: "scenes".into(),
+        file_path: SCENES.into(),
         watch_for_changes_override: Some(true),
         ..default()
     }))
@@ -34,14 +55,14 @@ fn main() {
     ))
     .insert_resource(Time::<Fixed>::from_seconds(DT))
     .add_systems(Startup, setup)
-    .add_systems(Update, follow_the_worm);
+    .add_systems(Update, (exit_if_the_scene_failed, follow_the_worm));
     single_threaded_fixed_schedules(&mut app);
     if let Ok(file) = std::env::var("VERMIS_SCREENSHOT") {
         app.insert_resource(TimeUpdateStrategy::FixedTimesteps(25))
             .insert_resource(ScreenshotAt(file))
             .add_systems(Update, screenshot_at_2_5_s);
     }
-    app.run();
+    app.run()
 }
 
 fn setup(mut commands: Commands, assets: Res<AssetServer>) {
@@ -52,7 +73,20 @@ fn setup(mut commands: Commands, assets: Res<AssetServer>) {
             ..OrthographicProjection::default_2d()
         }),
     ));
-    commands.spawn(SceneSource(assets.load::<SceneFile>("gait_n7_a4.ron")));
+    commands.spawn(SceneSource(assets.load::<SceneFile>(SCENE)));
+}
+
+/// A scene file that cannot be read ends the app with an error (a file
+/// that reads but is invalid is logged, and the last good scene runs on).
+fn exit_if_the_scene_failed(
+    sources: Query<&SceneSource>,
+    assets: Res<AssetServer>,
+    mut exit: MessageWriter<AppExit>,
+) {
+    if sources.iter().any(|s| assets.load_state(&s.0).is_failed()) {
+        error!("the scene {SCENE} did not load");
+        exit.write(AppExit::error());
+    }
 }
 
 fn follow_the_worm(
@@ -75,16 +109,8 @@ fn screenshot_at_2_5_s(
     mut commands: Commands,
     file: Res<ScreenshotAt>,
     sims: Query<&Simulation>,
-    sources: Query<&SceneSource>,
-    assets: Res<AssetServer>,
-    mut exit: MessageWriter<AppExit>,
     mut taken: Local<bool>,
 ) {
-    if sources.iter().any(|s| assets.load_state(&s.0).is_failed()) {
-        error!("the scene did not load; nothing to take a picture of");
-        exit.write(AppExit::error());
-        return;
-    }
     let reached = sims
         .iter()
         .any(|s| s.session().world.time() >= 2.5 - 0.5 * DT);

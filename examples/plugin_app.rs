@@ -47,7 +47,10 @@ fn report(time: Res<Time>, worms: Query<(&Worm, &WormMotion, &TheoryMotion)>) {
     for (worm, sim, theory) in &worms {
         println!(
             "t = {t:5.2}  {}: x* = {:9.5} ({:?})  theory {:9.5}",
-            worm.name, sim.centre_of_mass, sim.mode, theory.centre_of_mass
+            worm.name(),
+            sim.centre_of_mass,
+            sim.mode,
+            theory.centre_of_mass
         );
     }
 }

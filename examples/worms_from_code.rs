@@ -92,16 +92,21 @@ fn add_payload_and_obstacle(mut sims: Query<&mut Simulation>, mut own: ResMut<Ow
     let Ok(mut sim) = sims.single_mut() else {
         return;
     };
-    let world = &mut sim.session_mut().world;
-    // The payload: a rod from the tug's tail (point 6) to a sled 0.5 behind it.
-    let tail = world.point_body(0, 6);
+    let session = sim.session_mut();
+    // The tug's tail (point 6) and the dozer's head (point 0).
+    let (Ok(tail), Ok(head)) = (session.point_body(0, 6), session.point_body(1, 0)) else {
+        error!("the scene has no tug of 7 points and dozer");
+        return;
+    };
+    let world = &mut session.world;
+    // The payload: a rod from the tug's tail to a sled 0.5 behind it.
     let x = world.bodies[tail].translation().x - 0.5;
     let (payload, friction) = sled(world, x, 10.0);
     let rod = FixedJointBuilder::new().local_anchor1(Vector::new(-0.5, 0.1 - 0.05));
     world.joints.insert(tail, payload, rod, true);
     own.0.push(friction);
     // The obstacle: a sled lying 0.5 ahead of the dozer's head (0.3 of free ground).
-    let head = world.bodies[world.point_body(1, 0)].translation().x;
+    let head = world.bodies[head].translation().x;
     let (_, friction) = sled(world, head + 0.5, 10.0);
     own.0.push(friction);
 }
@@ -145,7 +150,9 @@ fn report_at_the_end(
         for (worm, sim, theory) in &worms {
             println!(
                 "{:>5}: mean speed {:.4} simulated, {:.4} by the theory without your bodies",
-                worm.name, sim.average_speed, theory.average_speed
+                worm.name(),
+                sim.average_speed,
+                theory.average_speed
             );
         }
         println!("finished at t = {}", run.time);

@@ -55,5 +55,5 @@ pub mod prelude {
     };
     pub use crate::run::{FinishedRun, run_scene};
     pub use crate::scene::{Scene, SceneError};
-    pub use crate::session::{Session, Status};
+    pub use crate::session::{Session, SessionError, Status};
 }

@@ -17,7 +17,7 @@ use vermis::plugin::headless::run_headless;
 use vermis::report::Recorder;
 use vermis::report::plot::plot_worm;
 use vermis::report::prediction::{TheoryReport, predict};
-use vermis::report::write::{slug, write_report, write_trajectory};
+use vermis::report::write::{check_writable, slug, write_report, write_trajectory};
 use vermis::scene::overrides::set_number;
 use vermis::scene::{Scene, ValidScene};
 use vermis::sweep::shard::{self, Manifest};
@@ -68,6 +68,7 @@ impl AnimateArgs {
         };
         let bad = |e: animate::AnimateError| Failure::BadInput(e.to_string());
         animate::Format::of(path).map_err(bad)?;
+        check_writable(path).map_err(write_error(path))?;
         let options = animate::Options::new(self.fps, self.size, self.speed).map_err(bad)?;
         options.check_scene(scene).map_err(bad)?;
         Ok(Some((path.clone(), options)))
@@ -416,9 +417,9 @@ fn app(
         screenshot,
         out,
     };
-    // The scene is loaded (and any error reported) before a window opens.
-    Scene::load(&options.scene).map_err(|e| Failure::BadInput(e.to_string()))?;
-    vermis::app::run(options).map_err(Failure::Simulation)
+    // The scene, the screenshot's file and the display are checked before
+    // a window opens; whatever fails is the input's or the machine's.
+    vermis::app::run(options).map_err(|e| Failure::BadInput(e.to_string()))
 }
 
 #[cfg(not(feature = "gui"))]

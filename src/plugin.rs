@@ -69,13 +69,17 @@ use crate::session::Session;
 /// A scene being simulated: put it on an entity to run it. The plugin adds
 /// its worm and point entities as children.
 #[derive(Component)]
-#[require(messages::Announced, Transform)]
+#[require(Transform)]
 pub struct Simulation {
     session: Session,
     /// The step the components were last written for.
     written: Option<u64>,
     /// Whether the plugin gives it worm and point entities.
     entities: bool,
+    /// Whether its end was announced ([`RunFinished`] or [`BlowUp`]): kept
+    /// here, not on the entity, so that a simulation that replaces another
+    /// on the same entity (a reloaded scene file) announces its own end.
+    announced: bool,
 }
 
 impl Simulation {
@@ -85,6 +89,7 @@ impl Simulation {
             session: Session::new(scene),
             written: None,
             entities: true,
+            announced: false,
         }
     }
 

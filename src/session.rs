@@ -7,6 +7,8 @@
 
 use std::sync::Arc;
 
+use rapier2d::prelude::RigidBodyHandle;
+
 pub use crate::scene::control::WormControl;
 
 use crate::control::{Command, Controller, CycleLog, Feedback};
@@ -31,6 +33,40 @@ pub enum Status {
     Finished,
     /// The simulation blew up.
     Failed(PhysicsError),
+}
+
+/// A worm or point the session does not have, or a gait that does not fit
+/// its worm: a call with such input changes nothing.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum SessionError {
+    /// A worm index past the scene's worms.
+    #[error("worm {worm}: the scene has {worms} worm(s), indices from 0")]
+    NoWorm {
+        /// The index asked for.
+        worm: usize,
+        /// The worms the scene has.
+        worms: usize,
+    },
+    /// A point index past the worm's points.
+    #[error("point {point} of worm {worm}: the worm has {points} points, indices from 0 (head)")]
+    NoPoint {
+        /// The worm.
+        worm: usize,
+        /// The index asked for.
+        point: usize,
+        /// The points the worm has.
+        points: usize,
+    },
+    /// A gait with another number of links than the worm.
+    #[error("a gait of {links} link(s) for worm {worm}, which has {expected}")]
+    GaitLinks {
+        /// The worm.
+        worm: usize,
+        /// The gait's links.
+        links: usize,
+        /// The worm's links (its points less one).
+        expected: usize,
+    },
 }
 
 /// A scene being simulated and compared with its theory.
@@ -175,24 +211,61 @@ impl Session {
         self.total_steps
     }
 
+    /// Worm `w`'s index checked against the scene.
+    fn check_worm(&self, w: usize) -> Result<(), SessionError> {
+        match self.world.worms.len() {
+            worms if w >= worms => Err(SessionError::NoWorm { worm: w, worms }),
+            _ => Ok(()),
+        }
+    }
+
+    /// The rapier body of point `i` (head 0) of worm `w`: the handle to
+    /// joint your own bodies to, or an error naming the index out of range.
+    pub fn point_body(&self, w: usize, i: usize) -> Result<RigidBodyHandle, SessionError> {
+        self.check_worm(w)?;
+        let points = &self.world.worms[w].bodies.points;
+        points.get(i).copied().ok_or(SessionError::NoPoint {
+            worm: w,
+            point: i,
+            points: points.len(),
+        })
+    }
+
     /// Adds a controller of worm `w` on the simulation's feedback: it runs
     /// before every step, after the scene's own (in the plugin's
-    /// `VermisSystems::Control`).
-    pub fn add_controller(&mut self, w: usize, controller: Box<dyn Controller>) {
+    /// `VermisSystems::Control`). An error if the scene has no worm `w`.
+    pub fn add_controller(
+        &mut self,
+        w: usize,
+        controller: Box<dyn Controller>,
+    ) -> Result<(), SessionError> {
+        self.check_worm(w)?;
         self.controls[w].sim.push(controller);
+        Ok(())
     }
 
     /// Worm `w` (and its theory) follow `gait` from the coming step on, as
     /// when a controller commands a new gait; its controllers are told. A
     /// [`crate::gait::CommandedLinks`] gait moves the links at rates an
-    /// outer loop chooses step by step.
-    pub fn set_gait(&mut self, w: usize, gait: Arc<Gait>) {
+    /// outer loop chooses step by step. An error, and the worm unchanged,
+    /// if the scene has no worm `w` or the gait has another number of links.
+    pub fn set_gait(&mut self, w: usize, gait: Arc<Gait>) -> Result<(), SessionError> {
+        self.check_worm(w)?;
+        let expected = self.world.worms[w].bodies.points.len().saturating_sub(1);
+        if gait.link_count() != expected {
+            return Err(SessionError::GaitLinks {
+                worm: w,
+                links: gait.link_count(),
+                expected,
+            });
+        }
         self.world.worms[w].set_gait(Arc::clone(&gait));
         self.theories[w].set_program(gait.clone());
         let controls = &mut self.controls[w];
         for controller in controls.sim.iter_mut().chain(controls.theory.iter_mut()) {
             controller.gait_changed(&gait);
         }
+        Ok(())
     }
 
     /// Phase 0: every controller reads the last step's state (the

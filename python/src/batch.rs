@@ -150,11 +150,16 @@ impl Batch {
                     if skip || !stepper.session.is_running() {
                         return;
                     }
-                    match kind {
+                    let set = match kind {
                         Action::Rates => stepper.set_link_rates(0, action),
-                        Action::Inputs => stepper.set_link_inputs(action),
-                    }
-                    if let Err(e) = stepper.advance(k) {
+                        Action::Inputs => {
+                            stepper.set_link_inputs(action);
+                            Ok(())
+                        }
+                    };
+                    if let Err(e) = set {
+                        *error = Some(e.to_string());
+                    } else if let Err(e) = stepper.advance(k) {
                         *error = Some(e.to_string());
                     }
                 })

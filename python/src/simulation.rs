@@ -213,7 +213,8 @@ impl Simulation {
         let width = self.stepper.width - 1;
         for w in 0..self.stepper.points.len() {
             self.stepper
-                .set_link_rates(w, &rates[w * width..(w + 1) * width]);
+                .set_link_rates(w, &rates[w * width..(w + 1) * width])
+                .map_err(|e| PyValueError::new_err(format!("set_link_rates: {e}")))?;
         }
         Ok(())
     }

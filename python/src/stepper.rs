@@ -9,7 +9,7 @@ use vermis::gait::{CommandedLinks, Drive, Gait};
 use vermis::physics::PhysicsError;
 use vermis::physics::drive::input_forces;
 use vermis::scene::{Recording, ValidScene};
-use vermis::session::{Session, Status};
+use vermis::session::{Session, SessionError, Status};
 use vermis::theory::LinkProgram;
 
 /// Samples per period when the scene's drive is scanned for action bounds.
@@ -195,8 +195,9 @@ impl Stepper {
     }
 
     /// Worm `w`'s links move at `rates` from now on, within the strokes of
-    /// the scene's gait (kinematic drive).
-    pub fn set_link_rates(&mut self, w: usize, rates: &[f64]) {
+    /// the scene's gait (kinematic drive); an error for a worm the scene
+    /// does not have.
+    pub fn set_link_rates(&mut self, w: usize, rates: &[f64]) -> Result<(), SessionError> {
         let now = self.session.world.time();
         let gait = Arc::clone(&self.session.world.worms[w].gait);
         let links = gait.link_count();
@@ -205,7 +206,7 @@ impl Stepper {
         let commanded =
             CommandedLinks::new(now, start, &rates[..links], strokes, gait.time_scale());
         self.session
-            .set_gait(w, Arc::new(Gait::Commanded(commanded)));
+            .set_gait(w, Arc::new(Gait::Commanded(commanded)))
     }
 
     /// Whether worm `w`'s links follow a gait (kinematic drive).

@@ -1,16 +1,18 @@
 //! Keyboard, restarts, pause and time scale, and the `--screenshot` mode.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use bevy::prelude::*;
-use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured, save_to_disk};
+use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
 use bevy::time::TimeUpdateStrategy;
 use bevy_egui::input::egui_wants_any_keyboard_input;
 
-use super::AppState;
 use super::export::{Export, ExportFolder, export_now};
 use super::panel::EditForm;
+use super::{AppError, AppState};
 use crate::plugin::{BlowUp, Simulation};
+use crate::report::plot::write_rgb_png;
+use crate::report::write::check_writable;
 use crate::scene::ValidScene;
 
 /// Restart the run with this scene (reset, an applied edit, a reloaded file).
@@ -199,13 +201,40 @@ fn take_screenshot(
                 return;
             }
         }
-        commands
-            .spawn(Screenshot::primary_window())
-            .observe(save_to_disk(plan.path.clone()))
-            .observe(
-                |_: On<ScreenshotCaptured>, mut exit: MessageWriter<AppExit>| {
-                    exit.write(AppExit::Success);
-                },
-            );
+        let path = plan.path.clone();
+        commands.spawn(Screenshot::primary_window()).observe(
+            move |shot: On<ScreenshotCaptured>, mut exit: MessageWriter<AppExit>| {
+                match save_png(&shot.image, &path) {
+                    Ok(()) => exit.write(AppExit::Success),
+                    Err(e) => {
+                        error!("{}: the screenshot was not written: {e}", path.display());
+                        exit.write(AppExit::error())
+                    }
+                };
+            },
+        );
     }
+}
+
+/// The `--screenshot` file, checked before the window opens: a PNG that
+/// can be written.
+pub fn check_screenshot(path: &Path) -> Result<(), AppError> {
+    let extension = path.extension().and_then(|e| e.to_str());
+    if !extension.is_some_and(|e| e.eq_ignore_ascii_case("png")) {
+        return Err(AppError::BadInput(format!(
+            "--screenshot {}: the window is saved as a .png",
+            path.display()
+        )));
+    }
+    check_writable(path)
+        .map_err(|e| AppError::BadInput(format!("--screenshot {}: {e}", path.display())))
+}
+
+/// Writes the captured window to `path` as an RGB PNG (the alpha channel
+/// dropped, as Bevy's own `save_to_disk` does).
+fn save_png(image: &Image, path: &Path) -> Result<(), String> {
+    let rgb = (image.clone().try_into_dynamic())
+        .map_err(|e| e.to_string())?
+        .to_rgb8();
+    write_rgb_png(path, rgb.dimensions(), rgb.as_raw()).map_err(|e| e.to_string())
 }

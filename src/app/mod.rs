@@ -16,12 +16,14 @@
 //!   for an adaptive input), play controls, status.
 //! - [`plots`]: the live plots; [`tracking_plots`] those of a λ-tracking worm.
 //! - [`controls`]: keyboard, restarts, and the `--screenshot` mode.
+//! - [`display`]: whether a window can open here, asked before Bevy starts.
 //! - [`export`]: the window, the trajectory and the animation of the run so far.
 //!
 //! [`Session`]: crate::session::Session
 
 pub mod controller_form;
 pub mod controls;
+pub mod display;
 pub mod export;
 pub mod panel;
 pub mod plots;
@@ -71,18 +73,39 @@ pub struct AppState {
     pub edit: panel::EditForm,
 }
 
+/// Why the app did not run, or ended badly.
+#[derive(Debug, thiserror::Error)]
+pub enum AppError {
+    /// No window can open here (a server, a container).
+    #[error(
+        "{0}: for a headless run use `vermis run SCENE`, or give the app a virtual display: `xvfb-run -a vermis app`"
+    )]
+    NoDisplay(String),
+    /// The scene file, or an argument, is refused before a window opens.
+    #[error("{0}")]
+    BadInput(String),
+    /// The app stopped with an error (a failed export in `--screenshot` mode).
+    #[error("the app exited with code {0}")]
+    Exited(std::num::NonZeroU8),
+}
+
 /// Opens the app; returns when its window closes.
-pub fn run(options: AppOptions) -> Result<(), String> {
-    let scene = Scene::load(&options.scene).map_err(|e| e.to_string())?;
+pub fn run(options: AppOptions) -> Result<(), AppError> {
+    let scene = Scene::load(&options.scene).map_err(|e| AppError::BadInput(e.to_string()))?;
+    if let Some((shot, _)) = &options.screenshot {
+        controls::check_screenshot(shot)?;
+    }
+    display::check_display()?;
     // Bevy resolves a relative asset root against the executable's directory.
     let scene_path = std::fs::canonicalize(&options.scene)
-        .map_err(|e| format!("{}: {e}", options.scene.display()))?;
+        .map_err(|e| AppError::BadInput(format!("{}: {e}", options.scene.display())))?;
     let scene_dir = scene_path
         .parent()
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from("/"));
     let mut app = App::new();
-    app.add_plugins(
+    display::add_window_plugins(
+        &mut app,
         DefaultPlugins
             .set(WindowPlugin {
                 primary_window: Some(Window {
@@ -97,31 +120,31 @@ pub fn run(options: AppOptions) -> Result<(), String> {
                 watch_for_changes_override: Some(true),
                 ..default()
             }),
-    )
-    .add_plugins((EguiPlugin::default(), VermisPlugin::default()))
-    // The app owns its clock: one fixed step per scene dt is real time.
-    .insert_resource(Time::<Fixed>::from_seconds(scene.physics.dt))
-    .insert_resource(ClearColor(view::to_color(crate::picture::BACKGROUND)))
-    .insert_resource(AppState {
-        edit: panel::EditForm::from_scene(&scene),
-        scene_path,
-        scene,
-        error: None,
-        paused: false,
-        follow: true,
-        time_scale: 1.0,
-    })
-    .add_plugins((
-        scene_asset::SceneAssetPlugin,
-        view::ViewPlugin,
-        controls::ControlsPlugin::new(options.screenshot),
-        export::ExportPlugin,
-    ))
-    .insert_resource(export::ExportFolder(options.out))
-    .add_systems(EguiPrimaryContextPass, panel::panels);
+    )?;
+    app.add_plugins((EguiPlugin::default(), VermisPlugin::default()))
+        // The app owns its clock: one fixed step per scene dt is real time.
+        .insert_resource(Time::<Fixed>::from_seconds(scene.physics.dt))
+        .insert_resource(ClearColor(view::to_color(crate::picture::BACKGROUND)))
+        .insert_resource(AppState {
+            edit: panel::EditForm::from_scene(&scene),
+            scene_path,
+            scene,
+            error: None,
+            paused: false,
+            follow: true,
+            time_scale: 1.0,
+        })
+        .add_plugins((
+            scene_asset::SceneAssetPlugin,
+            view::ViewPlugin,
+            controls::ControlsPlugin::new(options.screenshot),
+            export::ExportPlugin,
+        ))
+        .insert_resource(export::ExportFolder(options.out))
+        .add_systems(EguiPrimaryContextPass, panel::panels);
     single_threaded_fixed_schedules(&mut app);
     match app.run() {
         AppExit::Success => Ok(()),
-        AppExit::Error(code) => Err(format!("the app exited with code {code}")),
+        AppExit::Error(code) => Err(AppError::Exited(code)),
     }
 }

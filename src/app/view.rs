@@ -99,7 +99,7 @@ fn follow(
     mut camera: Single<(&mut Transform, &Projection), With<WorldCamera>>,
     window: Single<&Window>,
 ) {
-    let Some((worm, motion)) = worms.iter().find(|(worm, _)| worm.index == 0) else {
+    let Some((worm, motion)) = worms.iter().find(|(worm, _)| worm.index() == 0) else {
         return;
     };
     if !state.follow {
@@ -110,7 +110,7 @@ fn follow(
         return;
     };
     let per_pixel = world_per_pixel(ortho, window.width());
-    let l0 = view_unit(&worm.gait, worm.rest_length);
+    let l0 = view_unit(worm.gait(), worm.rest_length());
     let target =
         to_vec2(ViewGround::of(&state.scene.terrain).at(motion.centre_of_mass as f32, 0.3 * l0))
             + Vec2::new(0.5 * SIDE_PANEL, -0.5 * BOTTOM_PANEL) * per_pixel;
@@ -133,7 +133,7 @@ fn draw(
     let centre = ground.along(to_v2(camera.translation.truncate()));
     for (worm, children) in &worms {
         let mut worm_points: Vec<_> = points.iter_many(children).collect();
-        worm_points.sort_by_key(|(p, ..)| p.index);
+        worm_points.sort_by_key(|(p, ..)| p.index());
         let positions: Vec<f64> = worm_points.iter().map(|(_, p, ..)| p.s).collect();
         let theory: Vec<f64> = worm_points.iter().map(|(.., t)| t.x).collect();
         let feet: Vec<Foot> = worm_points
@@ -143,12 +143,12 @@ fn draw(
         let log = sim
             .session()
             .controls
-            .get(worm.index)
+            .get(worm.index())
             .and_then(|c| c.cycles());
         let look = WormLook {
-            index: worm.index,
-            gait: &worm.gait,
-            rest_length: worm.rest_length,
+            index: worm.index(),
+            gait: worm.gait(),
+            rest_length: worm.rest_length(),
             positions: &positions,
             feet: &feet,
             height: worm_points.first().map_or(0.0, |(_, p, ..)| p.height),

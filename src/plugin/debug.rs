@@ -77,12 +77,12 @@ fn draw_simulations(
     mut gizmos: Gizmos,
 ) {
     for (worm, children) in &worms {
-        let Ok((sim, origin)) = sims.get(worm.simulation) else {
+        let Ok((sim, origin)) = sims.get(worm.simulation()) else {
             continue;
         };
         let mut drawn: Vec<DrawnPoint> = points.iter_many(children).collect();
-        drawn.sort_by_key(|(p, ..)| p.index);
-        let l0 = worm.rest_length;
+        drawn.sort_by_key(|(p, ..)| p.index());
+        let l0 = worm.rest_length();
         let radius = (0.08 * l0) as f32;
         let centres: Vec<Vec2> = drawn
             .iter()

@@ -37,21 +37,49 @@ pub(crate) struct PluginSchedule(pub Interned<dyn ScheduleLabel>);
 #[reflect(Component, Debug, from_reflect = false)]
 #[require(Transform, WormMotion, TheoryMotion)]
 pub struct Worm {
+    simulation: Entity,
+    index: usize,
+    name: String,
+    rest_length: f64,
+    #[reflect(ignore)]
+    gait: Arc<Gait>,
+    gear: Option<Gear>,
+}
+
+/// Only the plugin makes a worm, so that its simulation and index always
+/// name a worm that simulation has.
+impl Worm {
     /// The simulation entity.
-    pub simulation: Entity,
+    pub fn simulation(&self) -> Entity {
+        self.simulation
+    }
+
     /// Index in the scene's `worms`.
-    pub index: usize,
+    pub fn index(&self) -> usize {
+        self.index
+    }
+
     /// The scene's name for it.
-    pub name: String,
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
     /// Rest length l0 of a link.
-    pub rest_length: f64,
+    pub fn rest_length(&self) -> f64 {
+        self.rest_length
+    }
+
     /// The link program the worm follows now: its gait, or a controller's
     /// current cycle (l0 held for prescribed forces).
-    #[reflect(ignore)]
-    pub gait: Arc<Gait>,
+    pub fn gait(&self) -> &Arc<Gait> {
+        &self.gait
+    }
+
     /// A controller's current gear (`None` without a controller, or before
     /// its first cycle).
-    pub gear: Option<Gear>,
+    pub fn gear(&self) -> Option<Gear> {
+        self.gear
+    }
 }
 
 /// The gear of a controller's current cycle (HILLY, a gear schedule).
@@ -137,12 +165,29 @@ pub struct TheoryMotion {
     TheoryPoint
 )]
 pub struct Point {
+    simulation: Entity,
+    worm: usize,
+    index: usize,
+}
+
+/// Only the plugin makes a point, so that its indices name a point of its
+/// simulation (a copy edited through reflection is refused where it is
+/// used, see [`apply_point_forces`]).
+impl Point {
     /// The simulation entity.
-    pub simulation: Entity,
+    pub fn simulation(&self) -> Entity {
+        self.simulation
+    }
+
     /// The worm's index in the scene.
-    pub worm: usize,
+    pub fn worm(&self) -> usize {
+        self.worm
+    }
+
     /// The point's index, head 0.
-    pub index: usize,
+    pub fn index(&self) -> usize {
+        self.index
+    }
 }
 
 /// The point's centre in the plane (x right, y up), where it is drawn.
@@ -359,26 +404,42 @@ fn point_state(session: &Session, theory: &TheoryBuffers, point: &Point) -> Poin
     )
 }
 
-/// Adds every [`PointForce`] to its body for the coming step.
+/// Adds every [`PointForce`] to its body for the coming step. A force on
+/// a point its simulation does not have (a [`Point`] edited through
+/// reflection, or whose simulation is gone) is removed, with a warning.
 pub(crate) fn apply_point_forces(
-    points: Query<(&Point, &PointForce)>,
+    points: Query<(Entity, &Point, &PointForce)>,
     mut sims: Query<&mut Simulation>,
+    mut commands: Commands,
 ) {
-    for (point, force) in &points {
+    for (entity, point, force) in &points {
+        let (w, i) = (point.worm, point.index);
         let Ok(mut sim) = sims.get_mut(point.simulation) else {
+            let gone = format!("its simulation {} is gone", point.simulation);
+            refuse_force(&mut commands, entity, gone);
             continue;
         };
+        if let Err(e) = sim.session().point_body(w, i) {
+            refuse_force(&mut commands, entity, e.to_string());
+            continue;
+        }
         if !sim.session().is_running() {
             continue;
         }
         let world = &mut sim.session_mut().world;
-        let (w, i) = (point.worm, point.index);
         match *force {
             PointForce::None => {}
             PointForce::Plane(f) => world.add_point_force_in_plane(w, i, Vector::new(f.x, f.y)),
             PointForce::AlongGround(f) => world.add_point_force_along_ground(w, i, (f.x, f.y)),
         }
     }
+}
+
+/// Removes the force of a point entity that names no point of a
+/// simulation, and says why.
+fn refuse_force(commands: &mut Commands, entity: Entity, why: String) {
+    warn!("the PointForce of {entity} is removed: {why}");
+    commands.entity(entity).remove::<PointForce>();
 }
 
 type PointComponents<'a> = (

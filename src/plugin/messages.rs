@@ -107,7 +107,7 @@ pub(crate) fn watch_worms(
     mut spikes: MessageWriter<SpikeFailed>,
 ) {
     for (entity, worm, mut watch) in &mut worms {
-        let Ok(sim) = sims.get(worm.simulation) else {
+        let Ok(sim) = sims.get(worm.simulation()) else {
             continue;
         };
         if !sim.stepped_since_writeback() {
@@ -116,11 +116,11 @@ pub(crate) fn watch_worms(
         let session = sim.session();
         watch_cycles(
             session,
-            (entity, worm.index),
+            (entity, worm.index()),
             &mut watch,
             (&mut gears, &mut brakes),
         );
-        watch_spikes(session, (entity, worm.index), &mut watch, &mut spikes);
+        watch_spikes(session, (entity, worm.index()), &mut watch, &mut spikes);
     }
 }
 
@@ -193,22 +193,18 @@ fn watch_spikes(
     }
 }
 
-/// Whether a simulation's end was already announced.
-#[derive(Component, Default)]
-pub(crate) struct Announced(bool);
-
 /// Sends the message of every simulation that ended in this step.
 pub(crate) fn announce(
-    mut sims: Query<(Entity, &Simulation, &mut Announced)>,
+    mut sims: Query<(Entity, &mut Simulation)>,
     mut finished: MessageWriter<RunFinished>,
     mut blow_ups: MessageWriter<BlowUp>,
 ) {
-    for (simulation, sim, mut announced) in &mut sims {
-        let session = sim.session();
-        if announced.0 || session.is_running() {
+    for (simulation, mut sim) in &mut sims {
+        if sim.announced || sim.session().is_running() {
             continue;
         }
-        announced.0 = true;
+        sim.announced = true;
+        let session = sim.session();
         match &session.status {
             Status::Failed(error) => {
                 blow_ups.write(BlowUp {

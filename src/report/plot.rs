@@ -42,15 +42,18 @@ pub fn render_png(
         draw(&root)?;
         root.present().map_err(io_error)?;
     }
+    write_rgb_png(path, size, &pixels)
+}
+
+/// Writes 8-bit RGB `pixels` of `size` (rows top down) as a PNG to `path`.
+pub fn write_rgb_png(path: &Path, size: (u32, u32), pixels: &[u8]) -> std::io::Result<()> {
     let file = std::io::BufWriter::new(std::fs::File::create(path)?);
     let mut encoder = png::Encoder::new(file, size.0, size.1);
     encoder.set_color(png::ColorType::Rgb);
     encoder.set_depth(png::BitDepth::Eight);
-    encoder
-        .write_header()
-        .map_err(io_error)?
-        .write_image_data(&pixels)
-        .map_err(io_error)
+    let mut writer = encoder.write_header().map_err(io_error)?;
+    writer.write_image_data(pixels).map_err(io_error)?;
+    writer.finish().map_err(io_error)
 }
 
 /// A chart on `root`, white, with `caption`, the ranges and the axes'

@@ -8,6 +8,27 @@ use rayon::prelude::*;
 use super::recorder::{Recorder, TerrainColumns};
 use super::summary::Report;
 
+/// Whether the file `path` can be written, asked before the work that
+/// makes it: a missing folder or one without write permission is found at
+/// once, not after a whole run. A file that was not there is removed again.
+pub fn check_writable(path: &Path) -> std::io::Result<()> {
+    let folder = path.parent().filter(|p| !p.as_os_str().is_empty());
+    if let Some(folder) = folder.filter(|f| !f.is_dir()) {
+        let missing = format!("the folder {} does not exist", folder.display());
+        return Err(std::io::Error::new(std::io::ErrorKind::NotFound, missing));
+    }
+    let existed = path.exists();
+    std::fs::OpenOptions::new()
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .open(path)?;
+    if !existed {
+        std::fs::remove_file(path)?;
+    }
+    Ok(())
+}
+
 /// Writes `report.json`.
 pub fn write_report(report: &Report, path: &Path) -> std::io::Result<()> {
     let json = serde_json::to_string_pretty(report).map_err(std::io::Error::other)?;

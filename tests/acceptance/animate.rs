@@ -101,7 +101,7 @@ fn trajectory(dir: &Path) -> Vec<(f64, Vec<f64>, Vec<f64>)> {
 
 #[test]
 fn an_animation_has_a_frame_per_twenty_fifth_of_a_second_and_is_the_same_file_twice() {
-    let dir = tempfile::tempdir().expect("temp dir");
+    let dir = crate::support::tempdir().expect("temp dir");
     for file in ["a.gif", "b.gif"] {
         let result = animate(dir.path(), file, "2", &[]);
         assert!(
@@ -124,7 +124,7 @@ fn an_animation_has_a_frame_per_twenty_fifth_of_a_second_and_is_the_same_file_tw
 
 #[test]
 fn frames_colour_the_modes_the_trajectory_has_and_show_the_ghost() {
-    let dir = tempfile::tempdir().expect("temp dir");
+    let dir = crate::support::tempdir().expect("temp dir");
     let result = animate(dir.path(), "worm.gif", "2", &[]);
     assert!(
         result.status.success(),
@@ -166,7 +166,7 @@ fn frames_colour_the_modes_the_trajectory_has_and_show_the_ghost() {
 
 #[test]
 fn an_apng_has_the_same_frames_at_the_frame_rate() {
-    let dir = tempfile::tempdir().expect("temp dir");
+    let dir = crate::support::tempdir().expect("temp dir");
     let result = animate(
         dir.path(),
         "worm.apng",
@@ -196,7 +196,7 @@ fn an_apng_has_the_same_frames_at_the_frame_rate() {
 
 #[test]
 fn bad_animation_options_are_refused_before_the_run() {
-    let dir = tempfile::tempdir().expect("temp dir");
+    let dir = crate::support::tempdir().expect("temp dir");
     let cases: [(&str, &[&str], &str); 5] = [
         (
             "worm.mp4",
@@ -241,7 +241,7 @@ fn bad_animation_options_are_refused_before_the_run() {
 
 #[test]
 fn a_run_that_keeps_no_samples_cannot_be_animated() {
-    let dir = tempfile::tempdir().expect("temp dir");
+    let dir = crate::support::tempdir().expect("temp dir");
     let text = std::fs::read_to_string("scenes/gait_n7_a4.ron").expect("scene");
     let summary = text.edit(
         "output: (sample_every: 0.01)",

@@ -48,7 +48,7 @@ impl Picture {
 
 /// The app's window on `scene` after `after` simulated seconds.
 fn screenshot(scene: &str, after: &str) -> Picture {
-    let out = tempfile::tempdir().expect("temp dir");
+    let out = crate::support::tempdir().expect("temp dir");
     let shot = out.path().join("app.png");
     run_app(scene, after, &shot, &[]);
     Picture::load(&shot)
@@ -57,7 +57,7 @@ fn screenshot(scene: &str, after: &str) -> Picture {
 /// Runs the app on `scene` until `after`, saves its window to `shot`, with
 /// more arguments `more`.
 fn run_app(scene: &str, after: &str, shot: &Path, more: &[&str]) {
-    let runtime = tempfile::tempdir().expect("runtime dir");
+    let runtime = crate::support::tempdir().expect("runtime dir");
     let result = Command::new("xvfb-run")
         .args(["-a", "-s", "-screen 0 1280x720x24", env!("CARGO_BIN_EXE_vermis"), "app", scene])
         .args(["--screenshot", shot.to_str().expect("utf-8"), "--after", after])
@@ -72,7 +72,7 @@ fn run_app(scene: &str, after: &str, shot: &Path, more: &[&str]) {
 
 #[test]
 fn the_apps_export_writes_the_animation_vermis_run_writes() {
-    let out = tempfile::tempdir().expect("temp dir");
+    let out = crate::support::tempdir().expect("temp dir");
     let (app, run) = (out.path().join("app"), out.path().join("run"));
     let folder = app.to_str().expect("utf-8");
     run_app(
@@ -223,9 +223,9 @@ fn the_panel_and_the_ground_show_hillys_gear_and_brake_under_xvfb() {
 /// The windowed example of a user's own app (DefaultPlugins, the plugin,
 /// scene assets and the debug drawing) after 2.5 simulated seconds.
 fn debug_draw_screenshot() -> Picture {
-    let out = tempfile::tempdir().expect("temp dir");
+    let out = crate::support::tempdir().expect("temp dir");
     let shot = out.path().join("debug_draw.png");
-    let runtime = tempfile::tempdir().expect("runtime dir");
+    let runtime = crate::support::tempdir().expect("runtime dir");
     // `cargo test` builds the examples beside the test binary's directory.
     let exe = std::env::current_exe().expect("test binary");
     let example = exe

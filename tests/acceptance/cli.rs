@@ -11,7 +11,7 @@ fn text(bytes: &[u8]) -> String {
 
 #[test]
 fn run_writes_report_and_trajectory_per_the_contract() {
-    let out = tempfile::tempdir().expect("temp dir");
+    let out = crate::support::tempdir().expect("temp dir");
     let dir = out.path().to_str().expect("utf-8 path");
     let result = vermis(&[
         "run",
@@ -85,7 +85,7 @@ fn run_writes_report_and_trajectory_per_the_contract() {
 
 #[test]
 fn run_uses_out_scene_name_by_default() {
-    let work = tempfile::tempdir().expect("temp dir");
+    let work = crate::support::tempdir().expect("temp dir");
     let scene = std::fs::canonicalize("scenes/two_point.ron").expect("scene");
     let result = Command::new(env!("CARGO_BIN_EXE_vermis"))
         .args(["run", scene.to_str().expect("utf-8"), "--duration", "2"])
@@ -267,7 +267,7 @@ fn hostile_arguments_end_in_a_located_error_not_a_panic() {
 
 #[test]
 fn a_herd_gets_sixteen_plots_and_every_worm_in_the_csv() {
-    let out = tempfile::tempdir().expect("temp dir");
+    let out = crate::support::tempdir().expect("temp dir");
     let worm = |w: usize| {
         format!(
             "(name: \"w{w}\", points: 2, mass: 1.0, rest_length: 1.0, load: 5.0,
@@ -311,7 +311,7 @@ fn theory_json_is_report_json_with_only_the_theory() {
     // only `worms[].theory`; its fields equal the run's (the closed forms
     // exactly, the integrated mean speed to the theories' 1e-8 difference in
     // sub-step alignment).
-    let out = tempfile::tempdir().expect("temp dir");
+    let out = crate::support::tempdir().expect("temp dir");
     let dir = out.path().to_str().expect("utf-8 path");
     let scene = "scenes/gait_n7_a4.ron";
     let run = vermis(&["run", scene, "--duration", "3", "--out", dir]);

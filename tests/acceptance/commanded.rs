@@ -38,7 +38,9 @@ fn command(session: &mut Session, cycle: &[f64], hold: f64) -> f64 {
         let rates = [cycle[k % cycle.len()]; 6];
         let strokes = (0..6).map(|_| (0.9, 1.0)).collect();
         let commanded = CommandedLinks::new(now, start, &rates, strokes, 1.0 / 7.0);
-        session.set_gait(0, Arc::new(Gait::Commanded(commanded)));
+        session
+            .set_gait(0, Arc::new(Gait::Commanded(commanded)))
+            .expect("six links, as the worm");
         for _ in 0..steps {
             session.advance();
         }

@@ -35,7 +35,8 @@ impl Controller for Watcher {
 fn a_users_controller_reads_every_step_once_and_the_end_with_no_step_to_come() {
     let mut sim = session("scenes/gait_n3_a1.ron");
     let shown = Shown::default();
-    sim.add_controller(0, Box::new(Watcher(shown.clone())));
+    sim.add_controller(0, Box::new(Watcher(shown.clone())))
+        .expect("worm 0");
     let dt = sim.world.dt();
     let mut states = Vec::new();
     while sim.is_running() {
@@ -84,7 +85,7 @@ fn braked_run(friction: Option<f64>) -> vermis::report::WormReport {
                 friction,
             })
         };
-        sim.add_controller(0, brake());
+        sim.add_controller(0, brake()).expect("worm 0");
         sim.controls[0].theory.push(brake());
     }
     sim.run_to_end().expect("no blow-up");

@@ -14,6 +14,8 @@ mod controllers;
 mod docs;
 mod dynamic;
 mod exact_ground;
+#[cfg(all(feature = "gui", feature = "cli"))]
+mod exits;
 mod friction;
 mod gait;
 mod herds;
@@ -26,6 +28,7 @@ mod payload;
 mod physics;
 mod plugin;
 mod plugin_components;
+mod public_api;
 mod scenes;
 mod soliton;
 mod support;

@@ -237,7 +237,9 @@ fn a_seed_gives_the_same_csv_on_any_thread_count_and_shards_merge_to_the_whole()
     let whole = on(2);
     assert_eq!(whole, on(1), "one thread against two");
     assert_eq!(whole.lines().count(), 151, "header and 150 evaluations");
-    let dirs: Vec<tempfile::TempDir> = (0..2).map(|_| tempfile::tempdir().expect("dir")).collect();
+    let dirs: Vec<crate::support::TempDir> = (0..2)
+        .map(|_| crate::support::tempdir().expect("dir"))
+        .collect();
     for (i, dir) in dirs.iter().enumerate() {
         let shard = Shard {
             index: i + 1,
@@ -278,8 +280,8 @@ fn vermis(args: &[&str]) -> Output {
 
 /// `vermis optimize SCENE --param PARAM --objective speed MORE --out DIR`,
 /// which must succeed: DIR and its optimize.json.
-fn optimize_cli(param: &str, more: &[&str]) -> (tempfile::TempDir, serde_json::Value) {
-    let out = tempfile::tempdir().expect("dir");
+fn optimize_cli(param: &str, more: &[&str]) -> (crate::support::TempDir, serde_json::Value) {
+    let out = crate::support::tempdir().expect("dir");
     let dir = out.path().to_str().expect("utf-8");
     let args = [
         "optimize",

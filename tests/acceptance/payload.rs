@@ -34,8 +34,8 @@ fn scene(tail_extra: f64) -> Scene {
 /// A box half a rest length behind the tail, on Coulomb friction F both
 /// ways, joined rigidly to the tail.
 fn attach_payload(session: &mut Session, friction: f64) -> GroundJoint {
+    let tail = session.point_body(0, POINTS - 1).expect("the tail");
     let world = &mut session.world;
-    let tail = world.point_body(0, POINTS - 1);
     let at = world.bodies[tail].translation() - Vector::new(0.5, 0.0);
     let payload = world.bodies.insert(
         RigidBodyBuilder::dynamic()

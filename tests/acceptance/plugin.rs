@@ -141,7 +141,7 @@ fn two_worms_from_code_and_one_from_a_scene_file_share_an_app_as_entities() {
     let mut worms: Vec<_> = world
         .query::<&Worm>()
         .iter(world)
-        .map(|w| (w.simulation, w.index, w.name.clone()))
+        .map(|w| (w.simulation(), w.index(), w.name().to_string()))
         .collect();
     worms.sort();
     let mut want = vec![
@@ -166,29 +166,32 @@ fn two_worms_from_code_and_one_from_a_scene_file_share_an_app_as_entities() {
         let mut points = world.query::<(&Point, &PointPosition, &Transform, &TheoryPoint)>();
         let mine: Vec<_> = points
             .iter(world)
-            .filter(|(p, ..)| p.simulation == entity)
+            .filter(|(p, ..)| p.simulation() == entity)
             .collect();
         let total: usize = plain.scene.worms.iter().map(|w| w.points).sum();
         assert_eq!(mine.len(), total, "a point entity per mass point");
         for (point, position, transform, theory) in mine {
-            let x = plain.latest[point.worm].positions[point.index];
+            let x = plain.latest[point.worm()].positions[point.index()];
             assert_eq!(position.0.x, x, "written back in f64");
             assert_eq!(transform.translation.x, x as f32, "and in the Transform");
             assert_eq!(
                 theory.x,
-                plain.theories[point.worm].positions()[point.index]
+                plain.theories[point.worm()].positions()[point.index()]
             );
         }
         let mut motions = world.query::<(&Worm, &WormMotion, &TheoryMotion)>();
-        for (worm, motion, theory) in motions.iter(world).filter(|(w, ..)| w.simulation == entity) {
+        for (worm, motion, theory) in motions
+            .iter(world)
+            .filter(|(w, ..)| w.simulation() == entity)
+        {
             assert_eq!(motion.mode, WormMode::Finished);
             assert_eq!(
                 motion.centre_of_mass,
-                plain.latest[worm.index].centre_of_mass()
+                plain.latest[worm.index()].centre_of_mass()
             );
             assert_eq!(
                 theory.centre_of_mass,
-                plain.theories[worm.index].centre_of_mass()
+                plain.theories[worm.index()].centre_of_mass()
             );
         }
     }
@@ -197,7 +200,7 @@ fn two_worms_from_code_and_one_from_a_scene_file_share_an_app_as_entities() {
     let left: Vec<_> = world
         .query::<&Point>()
         .iter(world)
-        .map(|p| p.simulation)
+        .map(|p| p.simulation())
         .collect();
     assert!(
         !left.is_empty() && left.iter().all(|&s| s == from_file),
@@ -231,7 +234,7 @@ fn a_blow_up_arrives_as_a_message_and_fails_the_worm() {
     let mut sims = world.query::<&mut Simulation>();
     let mut sim = sims.single_mut(world).expect("one simulation");
     let session = sim.session_mut();
-    let body = session.world.point_body(0, 1);
+    let body = session.point_body(0, 1).expect("point 1 of worm 0");
     session.world.bodies[body].set_linvel(rapier2d::prelude::Vector::new(f64::NAN, 0.0), true);
     for _ in 0..3 {
         app.update();

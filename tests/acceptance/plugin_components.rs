@@ -228,13 +228,13 @@ fn the_worm_shows_its_gear_and_a_message_marks_every_shift() {
     let last = log.cycles.last().expect("cycles");
     let mut worms = world.query::<&Worm>();
     let worm = worms.single(world).expect("one worm");
-    let gear = worm.gear.expect("a gear");
+    let gear = worm.gear().expect("a gear");
     assert_eq!(
         (gear.resting, gear.amplitude),
         (last.resting, last.amplitude)
     );
     assert_eq!(shifts.last().map(|s| s.to), Some(gear));
-    let shown = format!("{:?}", worm.gait);
+    let shown = format!("{:?}", worm.gait());
     assert!(
         shown.contains("Shifting"),
         "the current cycle's gait: {shown}"

@@ -204,3 +204,37 @@ pub fn vermis(args: &[&str]) -> std::process::Output {
         .output()
         .expect("vermis runs")
 }
+
+/// A fresh, empty folder under the system's temporary folder, removed with
+/// its content when dropped. (Not the `tempfile` crate: as a dev-dependency
+/// it turned on rustix's `default` feature, and `cargo run --release` after
+/// `cargo test --release` then rebuilt 14 Bevy crates.)
+pub struct TempDir(std::path::PathBuf);
+
+impl TempDir {
+    pub fn path(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// A new [`TempDir`], named by the process and a counter.
+pub fn tempdir() -> std::io::Result<TempDir> {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static NEXT: AtomicU64 = AtomicU64::new(0);
+    loop {
+        let n = NEXT.fetch_add(1, Ordering::Relaxed);
+        let name = format!("vermis-test-{}-{n}", std::process::id());
+        let path = std::env::temp_dir().join(name);
+        match std::fs::create_dir(&path) {
+            // A folder left by an earlier process of the same id.
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+            created => return created.map(|()| TempDir(path)),
+        }
+    }
+}

@@ -108,7 +108,7 @@ fn the_same_sweep_gives_the_same_rows_but_for_wall_time() {
 #[test]
 fn cli_sweep_writes_csv_and_png() {
     use std::process::Command;
-    let out = tempfile::tempdir().expect("temp dir");
+    let out = crate::support::tempdir().expect("temp dir");
     let dir = out.path().to_str().expect("utf-8");
     let run = |args: &[&str]| {
         Command::new(env!("CARGO_BIN_EXE_vermis"))
@@ -286,7 +286,7 @@ fn without_wall_time(csv: &str) -> Vec<String> {
 #[test]
 fn three_shards_merged_equal_the_unsharded_sweep_and_other_sweeps_are_refused() {
     use std::process::Command;
-    let root = tempfile::tempdir().expect("temp dir");
+    let root = crate::support::tempdir().expect("temp dir");
     let dir = |name: &str| root.path().join(name).to_str().expect("utf-8").to_string();
     let vermis = |args: &[&str]| {
         Command::new(env!("CARGO_BIN_EXE_vermis"))
