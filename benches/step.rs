@@ -348,7 +348,6 @@ fn herd(c: &mut Criterion) {
     let herd_of = |worms: usize| {
         let mut scene = shipped.clone();
         scene.physics.dt = 1.0 / 60.0;
-        scene.output.record = vermis::scene::Recording::Summary;
         scene.worms = (0..worms)
             .map(|i| renamed_copy(&shipped.worms[0], i))
             .collect();
