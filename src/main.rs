@@ -68,7 +68,6 @@ impl AnimateArgs {
         };
         let bad = |e: animate::AnimateError| Failure::BadInput(e.to_string());
         animate::Format::of(path).map_err(bad)?;
-        check_writable(path).map_err(write_error(path))?;
         let options = animate::Options::new(self.fps, self.size, self.speed).map_err(bad)?;
         options.check_scene(scene).map_err(bad)?;
         Ok(Some((path.clone(), options)))
@@ -312,6 +311,10 @@ fn run(
     let scene = load(path, duration)?;
     let animation = animate.plan(&scene)?;
     let out = output_dir(&scene, out)?;
+    // Its file may go into the output directory, which exists from here on.
+    if let Some((path, _)) = &animation {
+        check_writable(path).map_err(write_error(path))?;
+    }
     let name = scene.name.clone();
     let bar = progress_bar(0, "{bar:40} {pos}/{len} steps {per_sec} ETA {eta}");
     let run = run_headless(scene, |done, total| {
