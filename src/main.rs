@@ -17,7 +17,7 @@ use vermis::plugin::headless::run_headless;
 use vermis::report::Recorder;
 use vermis::report::plot::plot_worm;
 use vermis::report::prediction::{TheoryReport, predict};
-use vermis::report::write::{slug, write_report, write_trajectory};
+use vermis::report::write::{check_writable, slug, write_report, write_trajectory};
 use vermis::scene::overrides::set_number;
 use vermis::scene::{Scene, ValidScene};
 use vermis::sweep::shard::{self, Manifest};
@@ -311,6 +311,10 @@ fn run(
     let scene = load(path, duration)?;
     let animation = animate.plan(&scene)?;
     let out = output_dir(&scene, out)?;
+    // Its file may go into the output directory, which exists from here on.
+    if let Some((path, _)) = &animation {
+        check_writable(path).map_err(write_error(path))?;
+    }
     let name = scene.name.clone();
     let bar = progress_bar(0, "{bar:40} {pos}/{len} steps {per_sec} ETA {eta}");
     let run = run_headless(scene, |done, total| {
@@ -416,9 +420,9 @@ fn app(
         screenshot,
         out,
     };
-    // The scene is loaded (and any error reported) before a window opens.
-    Scene::load(&options.scene).map_err(|e| Failure::BadInput(e.to_string()))?;
-    vermis::app::run(options).map_err(Failure::Simulation)
+    // The scene, the screenshot's file and the display are checked before
+    // a window opens; whatever fails is the input's or the machine's.
+    vermis::app::run(options).map_err(|e| Failure::BadInput(e.to_string()))
 }
 
 #[cfg(not(feature = "gui"))]

@@ -42,7 +42,8 @@ impl Optimization {
     /// argument, the budget, and one probe evaluation's feasibility of form.
     pub fn new(manifest: Manifest) -> Result<Self, OptimizeError> {
         let bad = OptimizeError::BadInput;
-        let scene = crate::scene::Scene::load(&manifest.scene_file).map_err(|e| bad(e.to_string()))?;
+        let scene =
+            crate::scene::Scene::load(&manifest.scene_file).map_err(|e| bad(e.to_string()))?;
         scene.with_duration(manifest.duration).map_err(bad)?;
         let problem = manifest.problem().map_err(bad)?;
         let settings = manifest.settings().map_err(bad)?;
@@ -66,12 +67,19 @@ impl Optimization {
     /// Runs the restarts (calling `done` with each batch of evaluations),
     /// with `verify` the best point again on the simulation, and writes the
     /// files into `out`, which must exist.
-    pub fn run(self, out: &Path, verify_best: bool, done: &(dyn Fn(usize) + Sync)) -> Result<Written, OptimizeError> {
+    pub fn run(
+        self,
+        out: &Path,
+        verify_best: bool,
+        done: &(dyn Fn(usize) + Sync),
+    ) -> Result<Written, OptimizeError> {
         let started = std::time::Instant::now();
         let rows = super::optimize(&self.problem, &self.settings, done);
         let best = output::best(&rows, self.problem.minimize);
         let verified = match (verify_best, best) {
-            (true, Some(row)) => Some(verify(&self.problem, row).map_err(OptimizeError::Verification)?),
+            (true, Some(row)) => {
+                Some(verify(&self.problem, row).map_err(OptimizeError::Verification)?)
+            }
             _ => None,
         };
         let whole = self.settings.shard == Shard::WHOLE;
@@ -94,6 +102,11 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<Written, OptimizeError> {
     let (manifest, rows, wall_seconds) = super::shard::merge(shards).map_err(bad)?;
     std::fs::create_dir_all(out).map_err(|e| bad(format!("{}: {e}", out.display())))?;
     let problem = manifest.problem().map_err(bad)?;
-    let files = output::write_all(out, &manifest, &problem, &rows, (wall_seconds, None), true).map_err(bad)?;
-    Ok(Written { problem, rows, files })
+    let files = output::write_all(out, &manifest, &problem, &rows, (wall_seconds, None), true)
+        .map_err(bad)?;
+    Ok(Written {
+        problem,
+        rows,
+        files,
+    })
 }

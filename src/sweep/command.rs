@@ -45,7 +45,8 @@ impl Sweep {
         check_size(&params, &scene)?;
         // A path that names no number is an error of the command, not of one grid point.
         for p in &params {
-            set_number(&text, &p.path, p.values[0]).map_err(|e| format!("--param {}: {e}", p.path))?;
+            set_number(&text, &p.path, p.values[0])
+                .map_err(|e| format!("--param {}: {e}", p.path))?;
         }
         Ok(Self {
             file: file.to_path_buf(),
@@ -66,8 +67,21 @@ impl Sweep {
     /// Runs the grid points (calling `done` after each) and writes the
     /// files into `out`, which must exist.
     pub fn run(&self, out: &Path, done: &(dyn Fn() + Sync)) -> Result<Written, String> {
-        let rows = run_sweep(&self.text, &self.file, &self.params, self.duration, self.shard, done);
-        let manifest = Manifest::new(&self.file, &self.text, &self.params, self.duration, self.shard);
+        let rows = run_sweep(
+            &self.text,
+            &self.file,
+            &self.params,
+            self.duration,
+            self.shard,
+            done,
+        );
+        let manifest = Manifest::new(
+            &self.file,
+            &self.text,
+            &self.params,
+            self.duration,
+            self.shard,
+        );
         let files = write(out, &manifest, &rows, self.shard == Shard::WHOLE)?;
         Ok(Written { rows, files })
     }
@@ -89,7 +103,12 @@ pub fn merge(out: &Path, shards: &[PathBuf]) -> Result<Written, String> {
 
 /// Writes `sweep.csv` and `sweep.json` into `out`, and with `plot`
 /// `sweep.png`; the files written.
-fn write(out: &Path, manifest: &Manifest, rows: &[SweepRow], plot_it: bool) -> Result<Vec<PathBuf>, String> {
+fn write(
+    out: &Path,
+    manifest: &Manifest,
+    rows: &[SweepRow],
+    plot_it: bool,
+) -> Result<Vec<PathBuf>, String> {
     fn failed(path: &Path) -> impl FnOnce(std::io::Error) -> String + '_ {
         move |e| format!("{}: {e}", path.display())
     }

@@ -14,6 +14,8 @@ mod controllers;
 mod docs;
 mod dynamic;
 mod exact_ground;
+#[cfg(all(feature = "gui", feature = "cli"))]
+mod exits;
 mod friction;
 mod gait;
 mod herds;
@@ -27,6 +29,7 @@ mod payload;
 mod physics;
 mod plugin;
 mod plugin_components;
+mod public_api;
 #[cfg(feature = "assets")]
 mod scene_assets;
 mod scene_text;

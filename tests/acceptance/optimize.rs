@@ -237,7 +237,9 @@ fn a_seed_gives_the_same_csv_on_any_thread_count_and_shards_merge_to_the_whole()
     let whole = on(2);
     assert_eq!(whole, on(1), "one thread against two");
     assert_eq!(whole.lines().count(), 151, "header and 150 evaluations");
-    let dirs: Vec<tempfile::TempDir> = (0..2).map(|_| tempfile::tempdir().expect("dir")).collect();
+    let dirs: Vec<crate::support::TempDir> = (0..2)
+        .map(|_| crate::support::tempdir().expect("dir"))
+        .collect();
     for (i, dir) in dirs.iter().enumerate() {
         let shard = Shard {
             index: i + 1,
@@ -278,8 +280,8 @@ fn vermis(args: &[&str]) -> Output {
 
 /// `vermis optimize SCENE --param PARAM --objective speed MORE --out DIR`,
 /// which must succeed: DIR and its optimize.json.
-fn optimize_cli(param: &str, more: &[&str]) -> (tempfile::TempDir, serde_json::Value) {
-    let out = tempfile::tempdir().expect("dir");
+fn optimize_cli(param: &str, more: &[&str]) -> (crate::support::TempDir, serde_json::Value) {
+    let out = crate::support::tempdir().expect("dir");
     let dir = out.path().to_str().expect("utf-8");
     let args = [
         "optimize",
@@ -450,7 +452,7 @@ fn each_wave_direction_is_searched_and_written_back_as_a_name() {
 
 #[test]
 fn best_ron_on_a_csv_profile_runs_where_it_is_written() {
-    let out = tempfile::tempdir().expect("dir");
+    let out = crate::support::tempdir().expect("dir");
     let dir = out.path().join("search");
     let result = vermis(&[
         "optimize",
@@ -532,7 +534,7 @@ fn without_line(csv: &str, k: usize) -> String {
 
 #[test]
 fn optimize_merge_refuses_truncated_swapped_edited_and_unsealed_shards() {
-    let root = tempfile::tempdir().expect("dir");
+    let root = crate::support::tempdir().expect("dir");
     let [o1, o2] = restart_shards(root.path());
     let refused = |shard: &Path, expected: &[&str]| {
         let error = vermis::optimize::shard::merge(&[shard.to_path_buf(), o2.clone()])
@@ -609,7 +611,7 @@ fn optimize_merge_refuses_truncated_swapped_edited_and_unsealed_shards() {
 
 #[test]
 fn optimize_merge_refuses_to_overwrite_one_of_its_shards() {
-    let root = tempfile::tempdir().expect("dir");
+    let root = crate::support::tempdir().expect("dir");
     let [o1, o2] = restart_shards(root.path());
     let before = std::fs::read(o1.join("optimize.csv")).expect("csv");
     let path = |p: &Path| p.to_str().expect("utf-8").to_string();

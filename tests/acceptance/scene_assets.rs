@@ -126,7 +126,7 @@ fn second_height(app: &App, handle: &Handle<SceneFile>) -> Option<f64> {
 
 #[test]
 fn editing_a_scenes_csv_profile_reloads_the_scene() {
-    let dir = tempfile::tempdir().expect("temp dir");
+    let dir = crate::support::tempdir().expect("temp dir");
     write_scene_on_csv(dir.path(), 0.5);
     let mut app = scene_app(dir.path(), true);
     let handle: Handle<SceneFile> = app.world().resource::<AssetServer>().load("csv.vermis.ron");
@@ -169,7 +169,7 @@ fn watching_app(dir: &Path, text: &str) -> App {
 fn the_apps_hot_reload_shows_a_non_ascii_error_in_the_panel() {
     use vermis::app::AppState;
     use vermis::app::scene_asset::WatchedScene;
-    let dir = tempfile::tempdir().expect("temp dir");
+    let dir = crate::support::tempdir().expect("temp dir");
     let text = std::fs::read_to_string("scenes/gait_n7_a4.ron").expect("scene");
     let mut app = watching_app(dir.path(), &text);
     update_until(&mut app, |app| {

@@ -108,7 +108,7 @@ fn streams_and_huge_files_are_refused_while_read() {
             "{device}: {error}"
         );
     }
-    let dir = tempfile::tempdir().expect("temp dir");
+    let dir = crate::support::tempdir().expect("temp dir");
     let latin1 = dir.path().join("latin1.ron");
     std::fs::write(&latin1, b"(name: \"w\xf6rm\", duration: 3.0)").expect("write");
     let error = Scene::load(&latin1).expect_err("Latin-1 bytes");
@@ -168,7 +168,7 @@ fn scene_with_profile(dir: &Path, path: &str) -> PathBuf {
 
 #[test]
 fn a_profile_outside_the_scenes_folder_is_refused_without_quoting_it() {
-    let dir = tempfile::tempdir().expect("temp dir");
+    let dir = crate::support::tempdir().expect("temp dir");
     let inner = dir.path().join("scenes");
     std::fs::create_dir(&inner).expect("mkdir");
     let secret = dir.path().join("secret.csv");
@@ -207,7 +207,7 @@ fn a_profile_outside_the_scenes_folder_is_refused_without_quoting_it() {
 
 #[test]
 fn a_profile_error_shows_a_short_escaped_excerpt_only() {
-    let dir = tempfile::tempdir().expect("temp dir");
+    let dir = crate::support::tempdir().expect("temp dir");
     let long = "y".repeat(200);
     std::fs::write(dir.path().join("p.csv"), format!("x,y\n0,0\n1,{long}\n")).expect("write");
     let error = Scene::load(&scene_with_profile(dir.path(), "p.csv"))
@@ -514,7 +514,7 @@ fn the_issues_misspellings_are_refused() {
 #[cfg(feature = "cli")]
 #[test]
 fn the_user_may_allow_profiles_outside_but_never_devices() {
-    let dir = tempfile::tempdir().expect("temp dir");
+    let dir = crate::support::tempdir().expect("temp dir");
     let inner = dir.path().join("scenes");
     std::fs::create_dir(&inner).expect("mkdir");
     std::fs::write(dir.path().join("shared.csv"), "x,y\n-10,0\n10,0\n").expect("write");
