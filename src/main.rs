@@ -14,10 +14,10 @@ use rayon::prelude::*;
 use vermis::animate::{self, Cast};
 use vermis::optimize;
 use vermis::plugin::headless::run_headless;
-use vermis::report::Recorder;
 use vermis::report::plot::plot_worm;
 use vermis::report::prediction::{TheoryReport, predict};
 use vermis::report::write::{slug, write_report, write_trajectory};
+use vermis::report::{Recorder, Report};
 use vermis::scene::overrides::set_number;
 use vermis::scene::{Scene, ValidScene};
 use vermis::sweep::shard::{self, Manifest};
@@ -327,7 +327,7 @@ fn run(
     let recorder = &run.take_recorder();
     // The animation is drawn while the table and the plots are written.
     let (written, animated) = rayon::join(
-        || write_samples(recorder, &out),
+        || write_samples(recorder, &report, &out),
         || animation.map(|(path, options)| write_animation(&path, (&cast, recorder), &options)),
     );
     let written = match written? {
@@ -358,14 +358,20 @@ fn run(
 
 /// Writes trajectory.csv and the plots into `out`, drawn while the table
 /// is written; the table's path, or `None` for a run without samples.
-fn write_samples(recorder: &Recorder, out: &Path) -> Result<Option<PathBuf>, Failure> {
+fn write_samples(
+    recorder: &Recorder,
+    report: &Report,
+    out: &Path,
+) -> Result<Option<PathBuf>, Failure> {
     if recorder.is_empty() {
         return Ok(None);
     }
     let csv_path = out.join("trajectory.csv");
     let plot = |(w, name): (usize, &String)| {
         let png = out.join(format!("trajectory-{}.png", slug(name)));
-        plot_worm(recorder, w, &png).map_err(write_error(&png))
+        let peak = (report.worms.iter().find(|r| r.name == *name))
+            .map_or(f64::NEG_INFINITY, |r| r.sim.max_spike_force_sum);
+        plot_worm(recorder, w, peak, &png).map_err(write_error(&png))
     };
     let plots = recorder.names.iter().enumerate().take(MAX_PLOTS);
     let (csv, plotted) = rayon::join(

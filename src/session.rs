@@ -292,6 +292,10 @@ impl Session {
         }
         let t = self.world.time();
         let dt = self.world.dt();
+        if let Err(error) = self.world.check_bodies() {
+            self.status = Status::Failed(error);
+            return;
+        }
         for (w, m) in self.measured.iter_mut().enumerate() {
             self.world.measure_into(w, m);
             if let Err(error) = self.world.check_health(w, m) {

@@ -153,7 +153,27 @@ pub fn rest_tolerance(dt: f64, length: f64) -> f64 {
     REST_TOLERANCE * length / dt
 }
 
+/// The smallest cosine between a link and the ground under its front
+/// point that the solve divides by: the link's tension is the force it
+/// passes along the ground over this cosine, 20× that force at 0.05 (87°
+/// off the ground). A chain folded this far has left the bead-on-a-wire
+/// worm of spec 02 §2.1; the world stops the run instead of solving it
+/// ([`ChainSolver::skewed_link`]).
+pub const MIN_LINK_COSINE: f64 = 0.05;
+
 impl ChainSolver {
+    /// The first link j (0: the one behind the head) whose cosine to the
+    /// ground under its front point is below [`MIN_LINK_COSINE`], and that
+    /// cosine: [`Self::solve`] must not be asked to divide by it.
+    pub fn skewed_link(&self) -> Option<(usize, f64)> {
+        let links = self.points.len().saturating_sub(1);
+        (self.points[..links]
+            .iter()
+            .map(|p| p.link_behind)
+            .enumerate())
+        .find(|(_, cosine)| !(*cosine >= MIN_LINK_COSINE))
+    }
+
     /// Solves the chain in [`Self::points`] over a step of `dt` whose rest
     /// lengths are about `length` (the tolerance's scale).
     pub fn solve(&mut self, dt: f64, length: f64) -> &ChainSolution {

@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use rapier2d::prelude::*;
 
-use super::chain::{ChainPoint, ChainSolver, rest_tolerance};
+use super::chain::{ChainPoint, ChainSolver, MIN_LINK_COSINE, rest_tolerance};
 use super::drive::{Feedback, ImpressedForces, LinkDrive, drive_actuators, input_forces};
 use super::ground::GroundHooks;
 use super::measure::{MeasuredWorld, WormMeasurement};
@@ -42,17 +42,37 @@ const LOST_CONTACT: f64 = 0.02;
 /// before the run counts as blown up, relative to the rest length.
 const BLOW_UP_TOLERANCE: f64 = 0.5;
 
+/// The farthest a body may travel in one step, in units of the world's
+/// length scale (rapier's `length_unit`, the longest rest length): past it
+/// a step carries a point over a whole link, and neither the contacts
+/// (found at the step's start, no CCD) nor the ground's per-step
+/// resistance resolve the motion. Rapier's own answer, a silent clamp of
+/// every speed to 400 length units per second, is turned off; a body this
+/// fast stops the run as a blow-up instead ([`PhysicsWorld::speed_bound`]).
+pub const MAX_TRAVEL_PER_STEP: f64 = 1.0;
+
 /// Why a simulation stopped early.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PhysicsError {
     /// The world left the model: a point off the ground, a link off its
-    /// program, a non-finite value.
+    /// program, a point faster than the world resolves, a non-finite value.
     #[error("the simulation blew up at t = {t:.4}: worm `{worm}`: {what}")]
     BlowUp {
         /// Simulated time.
         t: f64,
         /// The worm's name.
         worm: String,
+        /// What happened.
+        what: String,
+    },
+    /// A body of your own in the world (not a worm's point) went
+    /// non-finite or faster than [`PhysicsWorld::speed_bound`].
+    #[error("the simulation blew up at t = {t:.4}: body {body:?}: {what}")]
+    BodyBlowUp {
+        /// Simulated time.
+        t: f64,
+        /// The body.
+        body: RigidBodyHandle,
         /// What happened.
         what: String,
     },
@@ -103,6 +123,9 @@ pub struct SimWorm {
     /// links are rigid, so its ground shares the load as the rigid model
     /// allows only if solved as a chain. `None` under dynamic drives.
     chain: Option<ChainSolver>,
+    /// A link too steep to the ground for the chain solve, and its cosine
+    /// ([`ChainSolver::skewed_link`]): the run stops at the next check.
+    skewed_link: Option<(usize, f64)>,
     /// Every point's ground law in the coming step.
     laws: Vec<GroundLaw>,
     /// The terrain's forward tangent under every point in the coming step.
@@ -149,6 +172,7 @@ pub struct PhysicsWorld {
     ccd: CCDSolver,
     hooks: GroundHooks,
     dt: f64,
+    speed_bound: f64,
     steps: u64,
 }
 
@@ -229,6 +253,7 @@ impl PhysicsWorld {
                     brake: 0.0,
                     link_drive: LinkDrive::default(),
                     chain: kinematic.then(ChainSolver::default),
+                    skewed_link: None,
                     laws: Vec::new(),
                     tangents: Vec::new(),
                     chords: Vec::new(),
@@ -250,6 +275,8 @@ impl PhysicsWorld {
                 GROUND_CONTACT_DAMPING,
             ),
             length_unit,
+            // Speeds are bounded by the blow-up check, not clamped.
+            normalized_max_linear_velocity: Real::MAX,
             // No CCD: points move a fraction of a rest length per step and
             // rest on a half-space, which cannot be tunnelled through, but
             // their spike balls are small enough that rapier counted a
@@ -276,8 +303,16 @@ impl PhysicsWorld {
             hooks: GroundHooks::on(ground_map, frame.clone()),
             frame,
             dt: scene.physics.dt,
+            speed_bound: MAX_TRAVEL_PER_STEP * length_unit / scene.physics.dt,
             steps: 0,
         }
+    }
+
+    /// The fastest any body may move: [`MAX_TRAVEL_PER_STEP`] length units
+    /// (the longest rest length) per step. A faster body, or a non-finite
+    /// one, stops the run ([`Self::check_bodies`]).
+    pub fn speed_bound(&self) -> f64 {
+        self.speed_bound
     }
 
     /// The fixed step.
@@ -366,14 +401,21 @@ impl PhysicsWorld {
 
     /// [`Self::add_point_force`] of a force `along` the ground's forward
     /// tangent under the point and along its `normal` (pointing away from
-    /// the ground), as the drive found them for the coming step.
+    /// the ground), as the drive found them for the coming step (found
+    /// here from the point's place if no drive has run yet).
     pub fn add_point_force_along_ground(
         &mut self,
         w: usize,
         i: usize,
         (along, normal): (f64, f64),
     ) {
-        let tangent = self.worms[w].tangents.get(i).copied().unwrap_or(Vector::X);
+        let found = self.worms[w].tangents.get(i).copied();
+        let Some(tangent) = found.or_else(|| {
+            let body = self.bodies.get(self.point_body(w, i))?;
+            Some(Vector::from(self.frame.foot(body.translation()).tangent))
+        }) else {
+            return;
+        };
         let outward = Vector::new(-tangent.y, tangent.x);
         self.add_point_force(w, i, along * tangent + normal * outward);
     }
@@ -517,11 +559,56 @@ impl PhysicsWorld {
         }
     }
 
-    /// Fails if any worm has left the ground, broken a link or gone non-finite.
+    /// Fails if any body, a worm's point or one of yours, went non-finite
+    /// or moves faster than [`Self::speed_bound`]:
+    /// a force too large for the world (1e300 N moves a body 1e297 l0 a
+    /// step) or a state it cannot represent. Checked once per step, before
+    /// the worms' own checks ([`Self::check_health`]).
     ///
-    /// Rapier contains non-finite state itself: it disables such a body, rolls
-    /// it back to its last valid pose and lists it in its quarantine report,
-    /// so a NaN shows up there, not in the measured positions.
+    /// Rapier contains non-finite state itself: it disables such a body,
+    /// rolls it back to its last valid pose and lists it in its quarantine
+    /// report, so a NaN shows up there, not in the measured positions.
+    pub fn check_bodies(&self) -> Result<(), PhysicsError> {
+        let t = self.time();
+        let quarantined = self.pipeline.quarantine().bodies();
+        let unresolved = |(h, b): (RigidBodyHandle, &RigidBody)| {
+            let speed = b.linvel().length();
+            if quarantined.contains(&h) {
+                Some((h, "went non-finite (rapier quarantined it)".to_string()))
+            } else if !(speed <= self.speed_bound) {
+                Some((
+                    h,
+                    format!(
+                        "moves at {speed:.4e}, faster than the bound {:.4e} (one length unit {:.4e} per step of dt = {}): the step cannot resolve its motion",
+                        self.speed_bound, self.params.length_unit, self.dt
+                    ),
+                ))
+            } else {
+                None
+            }
+        };
+        let Some((handle, what)) = self.bodies.iter().find_map(unresolved) else {
+            return Ok(());
+        };
+        for worm in &self.worms {
+            if let Some(i) = worm.bodies.points.iter().position(|&p| p == handle) {
+                return Err(PhysicsError::BlowUp {
+                    t,
+                    worm: worm.name.clone(),
+                    what: format!("point {i} {what}"),
+                });
+            }
+        }
+        Err(PhysicsError::BodyBlowUp {
+            t,
+            body: handle,
+            what,
+        })
+    }
+
+    /// Fails if worm `w` has left the ground, broken a link or gone
+    /// non-finite; its bodies' speeds and rapier's quarantine are
+    /// [`Self::check_bodies`]'s to check.
     pub fn check_health(&self, w: usize, m: &WormMeasurement) -> Result<(), PhysicsError> {
         let worm = &self.worms[w];
         let fail = |what: String| {
@@ -531,14 +618,12 @@ impl PhysicsWorld {
                 what,
             })
         };
-        let quarantined = self.pipeline.quarantine().bodies();
-        if let Some(i) = worm
-            .bodies
-            .points
-            .iter()
-            .position(|h| quarantined.contains(h))
-        {
-            return fail(format!("point {i} went non-finite (rapier quarantined it)"));
+        if let Some((j, cosine)) = worm.skewed_link {
+            return fail(format!(
+                "link {} stands {:.2}° off the ground under point {j} (cosine {cosine:.4} < {MIN_LINK_COSINE}): the rigid chain cannot pass its force along the ground",
+                j + 1,
+                cosine.clamp(-1.0, 1.0).acos().to_degrees()
+            ));
         }
         let all = m.positions.iter().chain(&m.velocities).chain(&m.heights);
         if all.clone().any(|v| !v.is_finite()) {
@@ -679,6 +764,10 @@ impl SimWorm {
                 drag: self.drag,
                 law: self.laws[i].step_law(slip),
             });
+        }
+        self.skewed_link = chain.skewed_link();
+        if self.skewed_link.is_some() {
+            return;
         }
         chain.solve(dt, self.rest_length);
         let (points, solution) = (&chain.points, &chain.solution);

@@ -109,8 +109,16 @@ const LEGEND_POINTS: usize = 12;
 type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
 
 /// Writes the plot of worm `w` of `recorder` to `path` (PNG, 1200 × 800;
-/// 1200 × 1100 with the λ-tracking loop's panels).
-pub fn plot_worm(recorder: &Recorder, w: usize, path: &Path) -> std::io::Result<()> {
+/// 1200 × 1100 with the λ-tracking loop's panels). `peak_force_sum` is the
+/// largest Σλ of any step (report.json's `max_spike_force_sum`): the force
+/// panel's axis reaches it and marks it, since a peak between samples (an
+/// impact of a long worm's skid) is in no sample.
+pub fn plot_worm(
+    recorder: &Recorder,
+    w: usize,
+    peak_force_sum: f64,
+    path: &Path,
+) -> std::io::Result<()> {
     ensure_font();
     if recorder.is_empty() {
         return Err(io_error("no samples to plot"));
@@ -122,7 +130,7 @@ pub fn plot_worm(recorder: &Recorder, w: usize, path: &Path) -> std::io::Result<
         let (top, rest) = root.split_vertically(520);
         let (bottom, loops) = rest.split_vertically(280);
         plot_positions(&top, recorder, w)?;
-        plot_forces(&bottom, recorder, w)?;
+        plot_forces(&bottom, recorder, w, peak_force_sum)?;
         if tracked {
             plot_loops(&loops, recorder, w)?;
         }
@@ -175,25 +183,62 @@ fn plot_positions(area: &Area<'_>, recorder: &Recorder, w: usize) -> std::io::Re
         .map_err(io_error)
 }
 
+/// The simulated Σλ of every sample of worm `w`.
+fn sampled_force_sums(recorder: &Recorder, w: usize) -> impl Iterator<Item = (f64, f64)> + '_ {
+    (recorder.worm(w)).map(|(t, s)| (t, s.spike_forces().iter().sum::<f64>()))
+}
+
+/// The force panel's axis: every sampled Σλ, the theory's, and the
+/// largest Σλ of any step, `peak_force_sum`.
+pub fn force_axis(recorder: &Recorder, w: usize, peak_force_sum: f64) -> std::ops::Range<f64> {
+    let theory = recorder.worm(w).map(|(_, s)| s.theory_spike_sum());
+    let sampled = sampled_force_sums(recorder, w).map(|(_, f)| f);
+    padded_range(sampled.chain(theory).chain([peak_force_sum]))
+}
+
 /// The ground force resultant Σλ(t), simulated (solid) and predicted
-/// (dashed).
-fn plot_forces(area: &Area<'_>, recorder: &Recorder, w: usize) -> std::io::Result<()> {
-    let sim = || {
-        recorder
-            .worm(w)
-            .map(|(t, s)| (t, s.spike_forces().iter().sum::<f64>()))
-    };
+/// (dashed), and the largest Σλ of any step (dotted) where no sample
+/// holds it.
+fn plot_forces(
+    area: &Area<'_>,
+    recorder: &Recorder,
+    w: usize,
+    peak_force_sum: f64,
+) -> std::io::Result<()> {
     let theory = || recorder.worm(w).map(|(t, s)| (t, s.theory_spike_sum()));
-    let forces = padded_range(sim().chain(theory()).map(|(_, f)| f));
     let caption = "ground force resultant Σλ: simulated (solid), theory (dashed; N λ* on spikes)";
-    let ranges = (time_span(recorder), forces);
+    let time = time_span(recorder);
+    let ranges = (time.clone(), force_axis(recorder, w, peak_force_sum));
     let mut chart = labelled_chart(area, caption, ranges, ("t", "force"))?;
     chart
-        .draw_series(LineSeries::new(sim(), BLUE.stroke_width(2)))
+        .draw_series(LineSeries::new(
+            sampled_force_sums(recorder, w),
+            BLUE.stroke_width(2),
+        ))
         .map_err(io_error)?;
     chart
         .draw_series(DashedLineSeries::new(theory(), 5, 5, BLACK.stroke_width(1)))
         .map_err(io_error)?;
+    let sampled = sampled_force_sums(recorder, w)
+        .map(|(_, f)| f)
+        .fold(f64::NEG_INFINITY, f64::max);
+    if peak_force_sum > sampled {
+        let line = [(time.start, peak_force_sum), (time.end, peak_force_sum)];
+        chart
+            .draw_series(DashedLineSeries::new(line, 2, 4, RED.stroke_width(1)))
+            .map_err(io_error)?
+            .label(format!(
+                "largest Σλ of any step, between samples: {peak_force_sum:.4e}"
+            ))
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], RED.stroke_width(1)));
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::MiddleRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(io_error)?;
+    }
     Ok(())
 }
 

@@ -36,7 +36,9 @@ pub struct WormReport {
     pub sim: SimSummary,
     /// What the theory says.
     pub theory: TheorySummary,
-    /// |sim.mean_speed − theory.mean_speed| / |theory.mean_speed|.
+    /// |sim.mean_speed − theory.mean_speed| / |theory.mean_speed|, or over
+    /// [`STILL_SPEED`] · l0/T where the theory's speed is smaller (a worm
+    /// the theory holds still): never inf or NaN for a finished run.
     pub relative_error: f64,
 }
 
@@ -241,6 +243,18 @@ pub struct TheorySummary {
     pub adaptive: Option<FeedbackSummary>,
 }
 
+/// Speeds below this share of a worm's speed scale l0/T count as still
+/// when dividing by the theory's speed: the theory's integrators resolve
+/// speeds to ~1e-9 l0/T, so a theory that holds the worm still has a speed
+/// of round-off, and its error is taken against this floor instead.
+pub const STILL_SPEED: f64 = 1e-6;
+
+/// |sim − theory| relative to |theory|, or to `floor` where |theory| is
+/// smaller.
+fn relative_error(sim: f64, theory: f64, floor: f64) -> f64 {
+    (sim - theory).abs() / theory.abs().max(floor)
+}
+
 /// What the report needs to know about a worm besides its track.
 pub struct WormContext<'a> {
     /// The worm's name.
@@ -311,7 +325,11 @@ impl WormReport {
                 control: None,
                 adaptive: None,
             },
-            relative_error: ((sim_speed - theory_speed) / theory_speed).abs(),
+            relative_error: relative_error(
+                sim_speed,
+                theory_speed,
+                STILL_SPEED * l0 / track.setup().period,
+            ),
         }
     }
 }

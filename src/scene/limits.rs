@@ -66,6 +66,17 @@ pub const MAX_SOLVER_ITERATIONS: usize = 256;
 /// length²) stay far from f64 overflow.
 pub const MAX_MAGNITUDE: f64 = 1e12;
 
+/// Largest distance from the origin, in rest lengths, of a worm's start
+/// and of a terrain's vertices and ends (in the scene's shortest rest
+/// length). Positions are f64 in the world's frame: at a distance |x| one
+/// position rounds by |x| · 1.1e-16, and a step's motion (1e-4 l0 and
+/// less) loses its digits to that round-off. Measured on Example 2.21
+/// started 10^k l0 away (docs/src/accuracy.md): up to 1e6 its speed error
+/// stays below 6e-9 (8e-10 at the origin), its rest set at 100 % and Σλ
+/// at 3.4e-5 RMS; at 1e7 the speed error is 8.6e-8, at 1e9 Σλ 2.7e-4, at
+/// 1e12 the speed 1.4 %, the rest set 7.8 % and Σλ 27 %.
+pub const MAX_DISTANCE: f64 = 1e6;
+
 /// Smallest positive mass, rest length, period or dt: below it the ratios
 /// the solver forms (k dt/m, length/dt) leave f64's comfortable range.
 pub const MIN_POSITIVE: f64 = 1e-9;
@@ -176,4 +187,23 @@ pub fn periods(field: &str, duration: f64, period: f64) -> Result<(), Issue> {
             ),
         ))
     }
+}
+
+/// A position `value` (a start, a vertex's coordinate, a profile's end)
+/// within [`MAX_DISTANCE`] rest lengths `length` of the origin.
+pub fn position(field: &str, value: f64, length: f64) -> Result<(), Issue> {
+    if value.abs() <= MAX_DISTANCE * length {
+        Ok(())
+    } else {
+        Err(Issue::new(field, far_away(value, length)))
+    }
+}
+
+/// Why a position `value` is refused in a scene of rest length `length`.
+pub fn far_away(value: f64, length: f64) -> String {
+    format!(
+        "{} is more than {MAX_DISTANCE:.0e} rest lengths ({}) from the origin, where f64 positions no longer resolve a step's motion to Vermis's accuracy; move the scene towards x = 0",
+        shown(value),
+        shown(length)
+    )
 }

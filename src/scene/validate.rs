@@ -57,7 +57,38 @@ pub fn validate(scene: &Scene) -> Result<(), Issue> {
             ));
         }
     }
-    Ok(())
+    let shortest = (scene.worms.iter().map(|w| w.rest_length)).fold(f64::INFINITY, f64::min);
+    validate_extent(&scene.terrain.shape, shortest)
+}
+
+/// A profile's vertices and ends within [`limits::MAX_DISTANCE`] rest
+/// lengths `length` of the origin.
+fn validate_extent(shape: &Shape, length: f64) -> Result<(), Issue> {
+    // The first vertex too far away, and its farther coordinate.
+    let vertex = |points: &[(f64, f64)]| {
+        points.iter().enumerate().find_map(|(k, &(x, y))| {
+            let value = if x.abs() >= y.abs() { x } else { y };
+            (value.abs() > limits::MAX_DISTANCE * length).then_some((k, value))
+        })
+    };
+    match shape {
+        Shape::Polyline { points } => match vertex(points) {
+            Some((k, value)) => {
+                limits::position(&format!("terrain.shape.points[{k}]"), value, length)
+            }
+            None => Ok(()),
+        },
+        Shape::File { rows, .. } => match vertex(&rows.points) {
+            Some((k, value)) => Err(Issue::new(
+                "terrain.shape.path",
+                format!("{}: {}", rows.locate(k), limits::far_away(value, length)),
+            )),
+            None => Ok(()),
+        },
+        Shape::Function { from, to, .. } => limits::position("terrain.shape.from", *from, length)
+            .and_then(|()| limits::position("terrain.shape.to", *to, length)),
+        Shape::Flat | Shape::Slope { .. } => Ok(()),
+    }
 }
 
 /// The terrain's shape: a Slope's angle, a profile the worm can live on
@@ -84,7 +115,7 @@ fn validate_shape(shape: &Shape) -> Result<(), Issue> {
             | E::TooSteep {
                 index: Some(index), ..
             } => format!("terrain.shape.points[{index}]"),
-            E::EmptyRange { .. } => "terrain.shape.to".to_string(),
+            E::EmptyRange { .. } | E::TooLong { .. } => "terrain.shape.to".to_string(),
             E::Formula(_) | E::FormulaNotFinite { .. } | E::TooSteep { index: None, .. } => {
                 "terrain.shape.expr".to_string()
             }
@@ -235,6 +266,7 @@ fn validate_worm(at: &str, worm: &WormSpec, scene: &Scene) -> Result<(), Issue> 
     positive(&field("mass"), worm.mass)?;
     positive(&field("rest_length"), worm.rest_length)?;
     finite(&field("start"), worm.start)?;
+    limits::position(&field("start"), worm.start, worm.rest_length)?;
     non_negative(&field("drag"), worm.drag)?;
     match &worm.load {
         Load::Uniform(load) => finite(&field("load"), *load)?,

@@ -15,9 +15,11 @@
 
 use super::expression::{Formula, FormulaError};
 
-/// Intervals a formula is sampled with per unit of x (and at least
-/// [`MIN_FORMULA_INTERVALS`], at most [`MAX_FORMULA_INTERVALS`]).
-const FORMULA_INTERVALS_PER_UNIT: f64 = 200.0;
+/// Intervals a formula is sampled with per unit of x, at least: a short
+/// interval gets [`MIN_FORMULA_INTERVALS`] (finer), and one that would
+/// need more than [`MAX_FORMULA_INTERVALS`] is refused
+/// ([`ProfileError::TooLong`]), never sampled more coarsely.
+pub const FORMULA_INTERVALS_PER_UNIT: f64 = 200.0;
 /// Fewest intervals a formula is sampled with.
 const MIN_FORMULA_INTERVALS: usize = 1024;
 /// Most intervals a formula is sampled with: the collider's segments and
@@ -99,6 +101,19 @@ pub enum ProfileError {
     /// An empty or reversed interval.
     #[error("`to` = {to} must be greater than `from` = {from}")]
     EmptyRange {
+        /// from.
+        from: f64,
+        /// to.
+        to: f64,
+    },
+    /// A formula's interval too long to sample at
+    /// [`FORMULA_INTERVALS_PER_UNIT`] within [`MAX_FORMULA_INTERVALS`].
+    #[error(
+        "[from, to] = [{from}, {to}] is {:.6} long; a formula is sampled {FORMULA_INTERVALS_PER_UNIT} times per unit of x in at most {MAX_FORMULA_INTERVALS} intervals, so [from, to] may be at most {:.2} long (a longer terrain can be a Polyline or a File)",
+        to - from,
+        MAX_FORMULA_INTERVALS as f64 / FORMULA_INTERVALS_PER_UNIT
+    )]
+    TooLong {
         /// from.
         from: f64,
         /// to.
@@ -222,8 +237,11 @@ impl Profile {
         if !(from.is_finite() && to.is_finite() && to > from) {
             return Err(ProfileError::EmptyRange { from, to });
         }
-        let intervals = (((to - from) * FORMULA_INTERVALS_PER_UNIT).ceil() as usize)
-            .clamp(MIN_FORMULA_INTERVALS, MAX_FORMULA_INTERVALS);
+        let needed = ((to - from) * FORMULA_INTERVALS_PER_UNIT).ceil();
+        if needed > MAX_FORMULA_INTERVALS as f64 {
+            return Err(ProfileError::TooLong { from, to });
+        }
+        let intervals = (needed as usize).max(MIN_FORMULA_INTERVALS);
         let spacing = (to - from) / intervals as f64;
         let mut nodes = Nodes::default();
         for k in 0..=intervals {

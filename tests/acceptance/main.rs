@@ -13,6 +13,7 @@ mod commanded;
 mod controllers;
 mod docs;
 mod dynamic;
+mod engine_limits;
 mod exact_ground;
 mod friction;
 mod gait;

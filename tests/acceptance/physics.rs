@@ -491,11 +491,12 @@ fn n7_started_at(start: f64) -> Report {
 #[test]
 fn far_from_the_origin_the_worm_is_as_exact_as_at_it() {
     // f32 rapier lost the motion here (start 1e3: speed 2 %, Σλ 32 %); the
-    // f64 build keeps every statistic of start 0. Measured: speed error
-    // 8.0e-10 at 0, 8.0e-10, 8.2e-10 and 4.1e-9 at 1e3 … 1e5 (ulp(1e5)
-    // = 1.5e-11); rest set 100 %; Σλ RMS below 5e-5 throughout.
+    // f64 build keeps every statistic of start 0 up to the limit on starts
+    // (1e6 l0). Measured: speed error 8.0e-10 at 0, 8.0e-10, 8.2e-10,
+    // 4.1e-9 and 5.8e-9 at 1e3 … 1e6 (ulp(1e6) = 1.2e-10); rest set 100 %;
+    // Σλ RMS below 5e-5 throughout.
     let at_origin = n7_started_at(0.0).worms[0].clone();
-    for start in [1e2, 1e3, 1e4, 1e5] {
+    for start in [1e2, 1e3, 1e4, 1e5, vermis::scene::limits::MAX_DISTANCE] {
         let w = &n7_started_at(start).worms[0];
         let case = format!("start {start}");
         assert!(

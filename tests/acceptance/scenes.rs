@@ -9,6 +9,53 @@ use vermis::session::Session;
 
 use crate::support::shipped_scenes;
 
+/// The relative speed error each curved or dynamic shipped scene is held
+/// to (straight kinematic ones: [`crate::support::KINEMATIC_TOLERANCE`]),
+/// at most 3× what it measured (the comment); a first-order error in dt
+/// under dynamic drives and skidding, round-off on the exact ones.
+const BOUNDS: [(&str, f64); 25] = [
+    ("example_2_35", 7.7e-6),                   // 2.66e-06
+    ("example_2_37", 1.9e-6),                   // 6.86e-07
+    ("example_2_39", 1.2e-7),                   // 4.27e-08
+    ("force_n3", 1.9e-5),                       // 6.58e-06
+    ("force_n3_drag", 5.7e-4),                  // 1.99e-04
+    ("gait_n7_a4_skidding", 2.3e-4),            // 7.95e-05
+    ("hill_2_36_gentle", 9.0e-7),               // 3.11e-07
+    ("hilly_2_descent", 1.5e-13),               // 5.30e-14
+    ("hilly_2_over_a_crest", 9.3e-9),           // 3.22e-09
+    ("hilly_2_throttle", 1.3e-8),               // 4.62e-09
+    ("hilly_gear_shift_gentle", 2.7e-8),        // 9.35e-09
+    ("hilly_gear_shift_strong_spikes", 2.6e-8), // 9.29e-09
+    ("inchworm_couly", 5e-3),                   // 1.81e-03
+    ("inchworm_mimic", 4.0e-3),                 // 1.38e-03
+    ("inchworm_mimic_skidding", 4.2e-3),        // 1.46e-03
+    ("inchworm_slidy", 1.2e-3),                 // 4.29e-04
+    ("inchworm_spikes_sliding", 5e-3),          // 1.78e-03
+    ("inchworm_sticky", 5e-3),                  // 3.37e-03
+    ("inchworm_sticky_catastrophe", 3.5e-3),    // 1.21e-03
+    ("incline_polyline_n7_a4", 3.4e-8),         // 1.18e-08
+    ("patches", 5.3e-10),                       // 1.86e-10
+    ("stoky_n1", 1.7e-4),                       // 5.94e-05
+    ("stoky_n2", 1.2e-4),                       // 4.23e-05
+    ("surveyed_bump", 1.2e-4),                  // 4.36e-05
+    ("two_point_skidding", 2.1e-5),             // 7.51e-06
+];
+
+/// The bound of scene `file` from [`BOUNDS`].
+fn bound(file: &Path) -> f64 {
+    let stem = file
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or_default();
+    match BOUNDS.iter().find(|(name, _)| *name == stem) {
+        Some(&(_, bound)) => bound,
+        None => panic!(
+            "{}: no bound; measure the scene and add it to BOUNDS",
+            file.display()
+        ),
+    }
+}
+
 #[test]
 fn every_shipped_scene_loads_and_matches_its_theory() {
     let files = shipped_scenes();
@@ -33,24 +80,23 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
                 assert!(w.sim.overload_fraction > 0.0, "{}", file.display());
                 continue;
             }
-            // 1e-4 in the kinematic regime, however long the worm; 0.5 %
-            // when the theory predicts skidding or under a dynamic drive
-            // (first order in dt), and on a curved terrain (measured 1.8e-3
-            // for ideal spikes on the gentle hill, 1e-7 for finite ones;
-            // see the `hills` tests).
-            let tolerance = if curved {
-                5e-3
-            } else if w.theory.model.ends_with("-kinematic") {
-                crate::support::KINEMATIC_TOLERANCE
+            let tolerance = if curved || !w.theory.model.ends_with("-kinematic") {
+                bound(&file)
             } else {
-                5e-3
+                crate::support::KINEMATIC_TOLERANCE
             };
+            eprintln!(
+                "{}: relative error {:.2e}",
+                file.display(),
+                w.relative_error
+            );
             assert!(
                 w.relative_error <= tolerance,
-                "{}: {} vs {}",
+                "{}: {} vs {} (relative error {:.2e} > {tolerance:.1e})",
                 file.display(),
                 w.sim.mean_speed,
-                w.theory.mean_speed
+                w.theory.mean_speed,
+                w.relative_error
             );
             let on_spikes =
                 w.theory.model.starts_with("spiky") || w.theory.model.starts_with("finite-spikes");
@@ -67,7 +113,7 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
 }
 
 /// (file, line, column, field, words the reason must contain).
-const MALFORMED: [(&str, usize, usize, &str, &str); 93] = [
+const MALFORMED: [(&str, usize, usize, &str, &str); 96] = [
     (
         "failure_of_missing_point",
         12,
@@ -622,6 +668,27 @@ const MALFORMED: [(&str, usize, usize, &str, &str); 93] = [
         21,
         "terrain.shape.path",
         "cannot read the profile",
+    ),
+    (
+        "start_too_far",
+        9,
+        9,
+        "worms[0].start",
+        "1e12 is more than 1e6 rest lengths (1) from the origin",
+    ),
+    (
+        "csv_too_wide",
+        5,
+        21,
+        "terrain.shape.path",
+        "too_wide.csv line 2: -1e12 is more than 1e6 rest lengths (1) from the origin",
+    ),
+    (
+        "function_too_long",
+        5,
+        52,
+        "terrain.shape.to",
+        "may be at most 1310.72 long",
     ),
     (
         "worm_tail_off_terrain",
