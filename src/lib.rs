@@ -38,7 +38,9 @@ pub mod time;
 /// The rapier build Vermis runs on (`rapier2d-f64`, f64 throughout): add
 /// your own bodies, colliders and joints with `vermis::rapier2d::prelude::*`
 /// and they are the world's types, whatever rapier version your own
-/// manifest would have picked.
+/// manifest would have picked. Rapier's speed cap is off in Vermis's
+/// world: a body faster than one length unit per step stops the run
+/// instead ([`physics::PhysicsWorld::speed_bound`]).
 pub use rapier2d;
 
 /// What an app embedding Vermis needs most: `use vermis::prelude::*;`.

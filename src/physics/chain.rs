@@ -171,7 +171,7 @@ impl ChainSolver {
             .iter()
             .map(|p| p.link_behind)
             .enumerate())
-        .find(|(_, cosine)| !(*cosine >= MIN_LINK_COSINE))
+        .find(|(_, cosine)| cosine.is_nan() || *cosine < MIN_LINK_COSINE)
     }
 
     /// Solves the chain in [`Self::points`] over a step of `dt` whose rest

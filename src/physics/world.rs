@@ -575,7 +575,7 @@ impl PhysicsWorld {
             let speed = b.linvel().length();
             if quarantined.contains(&h) {
                 Some((h, "went non-finite (rapier quarantined it)".to_string()))
-            } else if !(speed <= self.speed_bound) {
+            } else if speed.is_nan() || speed > self.speed_bound {
                 Some((
                     h,
                     format!(
