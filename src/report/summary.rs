@@ -244,9 +244,10 @@ pub struct TheorySummary {
 }
 
 /// Speeds below this share of a worm's speed scale l0/T count as still
-/// when dividing by the theory's speed: the theory's integrators resolve
-/// speeds to ~1e-9 l0/T, so a theory that holds the worm still has a speed
-/// of round-off, and its error is taken against this floor instead.
+/// when dividing by the theory's speed: a theory that holds the worm still
+/// has a speed of 0 or round-off, and dividing by it gave inf or NaN. The
+/// error is taken against this floor instead; the inch-worm held inside
+/// its band (|μ_1| ≤ Γ) drifts 2.5e-7 l0/T in the simulation, 0.25 of it.
 pub const STILL_SPEED: f64 = 1e-6;
 
 /// |sim − theory| relative to |theory|, or to `floor` where |theory| is
