@@ -12,7 +12,7 @@ pub use crate::scene::control::WormControl;
 use crate::control::{Command, Controller, CycleLog, Feedback};
 use crate::gait::Gait;
 use crate::physics::measure::WormMeasurement;
-use crate::physics::{PhysicsError, PhysicsWorld};
+use crate::physics::{BrakeError, PhysicsError, PhysicsWorld};
 use crate::report::feedback::{FeedbackStats, TrackedLoops, steady_window};
 use crate::report::recorder::TerrainColumns;
 use crate::report::summary::WormContext;
@@ -180,6 +180,22 @@ impl Session {
     /// `VermisSystems::Control`).
     pub fn add_controller(&mut self, w: usize, controller: Box<dyn Controller>) {
         self.controls[w].sim.push(controller);
+    }
+
+    /// Brakes every spike of worm `w` with the forward sliding friction
+    /// `friction` from the coming step on, in the simulation and in its
+    /// theory, each its own (what a scene's `Brake` does from the start;
+    /// 0 releases it). Refused, with nothing changed, where the worm's
+    /// ground or drive cannot take a brake.
+    pub fn set_brake(&mut self, w: usize, friction: f64) -> Result<(), BrakeError> {
+        self.world.check_brake(w, friction)?;
+        let command = Command {
+            brake_friction: Some(friction),
+            ..Command::default()
+        };
+        self.world.command(w, &command);
+        self.theories[w].set_brake(friction);
+        Ok(())
     }
 
     /// Worm `w` (and its theory) follow `gait` from the coming step on, as

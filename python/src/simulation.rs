@@ -218,6 +218,29 @@ impl Simulation {
         Ok(())
     }
 
+    /// Brakes every spike of every worm from the next step on: their
+    /// forward sliding friction F+ (and stiction F0+) grow by `friction`,
+    /// N, in the simulation and in its theory alike, as a scene's
+    /// `control: Brake(friction: F)` does from t = 0; 0 releases it.
+    /// ValueError, with nothing changed, for F < 0, a NaN or an infinity,
+    /// or a worm whose ground or drive cannot take a brake.
+    fn set_brake(&mut self, friction: f64) -> PyResult<()> {
+        let session = &mut self.stepper.session;
+        let worms = 0..session.world.worms.len();
+        for w in worms.clone() {
+            session
+                .world
+                .check_brake(w, friction)
+                .map_err(|e| PyValueError::new_err(format!("set_brake: {e}")))?;
+        }
+        for w in worms {
+            session
+                .set_brake(w, friction)
+                .map_err(|e| PyValueError::new_err(format!("set_brake: {e}")))?;
+        }
+        Ok(())
+    }
+
     /// Each worm's actuator work since the last call, J (∫ −Σ μ_j l̇_j dt
     /// over the steps), shape (worms,).
     fn take_work<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {

@@ -120,3 +120,22 @@ def test_actuator_work_is_the_reports_power():
     reported = sim.report()["worms"][0]["sim"]["power"]["actuator"]
     assert mean_power == pytest.approx(reported, rel=1e-9)
     assert mean_power > 0
+
+
+def test_set_brake_is_the_scenes_brake():
+    # finite_spikes_n3_a1.ron braked with F+ = 1.5: the resting spike gives
+    # way and the worm walks backwards, the same run as the scene's
+    # `control: Brake(friction: 1.5)`, simulation and theory.
+    path = ROOT / "scenes" / "finite_spikes_n3_a1.ron"
+    text = path.read_text().replace("load: 8.8827,", "load: 8.8827, control: Brake(friction: 1.5),")
+    by_scene = vermis.run(vermis.Scene.from_str(text))["worms"][0]
+    sim = vermis.Simulation(vermis.Scene.load(path))
+    sim.set_brake(1.5)
+    while sim.step(1000):
+        pass
+    by_call = sim.report()["worms"][0]
+    assert by_call["sim"]["mean_speed"] == by_scene["sim"]["mean_speed"] < -0.14
+    assert by_call["theory"]["mean_speed"] == by_scene["theory"]["mean_speed"]
+    for bad in (-1.0, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="finite force"):
+            sim.set_brake(bad)

@@ -110,6 +110,8 @@ class Simulation:
         """Link input forces u_j, N, (worms, points − 1); dynamic drives."""
     def set_link_rates(self, rates: F64) -> None:
         """Link rates l̇_j, m/s, (worms, points − 1); kinematic drive."""
+    def set_brake(self, friction: float) -> None:
+        """Forward sliding friction F+ ≥ 0 added to every spike, N, from the next step on."""
     def take_work(self) -> F64:
         """Actuator work since the last call, J, (worms,)."""
     def report(self) -> dict[str, Any]:

@@ -24,4 +24,4 @@ pub mod world;
 pub mod worm;
 
 pub use measure::WormMeasurement;
-pub use world::{PhysicsError, PhysicsWorld};
+pub use world::{BrakeError, PhysicsError, PhysicsWorld};

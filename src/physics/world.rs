@@ -58,6 +58,25 @@ pub enum PhysicsError {
     },
 }
 
+/// Why a brake cannot be set on a worm.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BrakeError {
+    /// The friction is negative or not a number.
+    #[error("a brake's friction F+ must be a finite force ≥ 0, got {0}")]
+    Friction(f64),
+    /// The worm's ground has no dry friction for the brake to add to.
+    #[error(
+        "worm `{0}`: a brake is forward sliding friction on spikes or dry-friction ground, and this ground is frictionless or viscous everywhere"
+    )]
+    NoDryFriction(String),
+    /// A dynamic drive's points on a straight terrain of ideal spikes have
+    /// no ground joint to carry a brake (only the scene's `Brake` builds one).
+    #[error(
+        "worm `{0}`: its dynamic drive's spikes have no friction joint for a brake; give the scene `control: Brake(friction: 0.0)` to build them"
+    )]
+    NoJoint(String),
+}
+
 /// One worm in the world: its bodies and what drives them.
 pub struct SimWorm {
     /// The scene's name for the worm.
@@ -202,6 +221,7 @@ impl PhysicsWorld {
                     ground: &ground_map,
                     links,
                     frame: &frame,
+                    braked: spec.brake_friction() > 0.0,
                 };
                 let worm_bodies = build(
                     &layout,
@@ -226,7 +246,7 @@ impl PhysicsWorld {
                     centre_height: centre_height(&frame, spec.rest_length),
                     mass: spec.mass,
                     drag: spec.drag,
-                    brake: 0.0,
+                    brake: spec.brake_friction(),
                     link_drive: LinkDrive::default(),
                     chain: kinematic.then(ChainSolver::default),
                     laws: Vec::new(),
@@ -501,6 +521,25 @@ impl PhysicsWorld {
             let errors = lengths.zip(&worm.program).map(|(l, p)| l - p.length);
             refill(&mut m.link_errors, errors);
         }
+    }
+
+    /// Whether worm `w`'s spikes can take a brake (its command's
+    /// `brake_friction`): a kinematic worm's chain solve impresses the
+    /// braked law's forces itself, a dynamic one needs friction joints.
+    pub fn check_brake(&self, w: usize, friction: f64) -> Result<(), BrakeError> {
+        let worm = &self.worms[w];
+        if !(friction.is_finite() && friction >= 0.0) {
+            return Err(BrakeError::Friction(friction));
+        }
+        if !self.hooks.ground.laws().any(|l| l.braked(1.0) != l) {
+            return Err(BrakeError::NoDryFriction(worm.name.clone()));
+        }
+        let contact = worm.contact.iter().zip(&worm.bodies.friction);
+        let jointed = contact.filter(|(k, _)| **k).all(|(_, g)| g.is_some());
+        if worm.chain.is_none() && !jointed {
+            return Err(BrakeError::NoJoint(worm.name.clone()));
+        }
+        Ok(())
     }
 
     /// Carries out worm `w`'s controllers' command for the coming step.

@@ -102,6 +102,9 @@ pub struct WormLayout<'a> {
     pub ground: &'a GroundMap,
     /// How the link joints are motorised.
     pub links: LinkMotor,
+    /// Whether a constant brake acts on the spikes (they then need a
+    /// ground friction joint for its forward friction, ideal ones too).
+    pub braked: bool,
 }
 
 /// What a link's joint does along its axis.
@@ -145,10 +148,12 @@ pub fn build(
     let mut friction = Vec::new();
     let mut drag = Vec::new();
     let ratchet_somewhere = layout.ground.laws().any(|l| l.needs_ratchet());
-    let joint_somewhere = layout
-        .ground
-        .laws()
-        .any(|l| matches!(l, GroundLaw::Coulomb(_) | GroundLaw::Viscous(_)));
+    // A brake turns every law with dry friction into a Coulomb law.
+    let joint_somewhere = layout.braked
+        || layout
+            .ground
+            .laws()
+            .any(|l| matches!(l, GroundLaw::Coulomb(_) | GroundLaw::Viscous(_)));
     let curved = layout.frame.is_curved();
     for (&s, &contact) in layout.positions.iter().zip(layout.contact) {
         let centre = layout.frame.centre_at(s, centre_height(layout.frame, l0));

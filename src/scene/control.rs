@@ -63,6 +63,9 @@ impl WormControl {
                 };
                 Rule::Hilly(Hilly::new(worm, tools, resting), load)
             }
+            // A constant brake is part of the worm's law from the start
+            // (world and theory), not a gear controller.
+            ControlSpec::Brake { .. } => return None,
             ControlSpec::GearSchedule(changes) => Rule::Schedule(GearSchedule::new(
                 changes.iter().map(|c| (c.at, c.first_mode())).collect(),
             )),

@@ -468,6 +468,14 @@ impl WormSpec {
         positions
     }
 
+    /// F+ of a constant `Brake` (0 without one).
+    pub fn brake_friction(&self) -> f64 {
+        match self.control {
+            Some(ControlSpec::Brake { friction }) => friction,
+            _ => 0.0,
+        }
+    }
+
     /// The spikes that are off for a while.
     pub fn failures(&self) -> SpikeFailures {
         SpikeFailures(
@@ -625,7 +633,8 @@ impl Scene {
         scan: Option<&PeriodScan>,
     ) -> WormTheory {
         let spec = &self.worms[w];
-        match spec.dynamic_model(self, gait) {
+        let brake = spec.brake_friction();
+        let mut theory = match spec.dynamic_model(self, gait) {
             Some(model) => WormTheory::Dynamic(DynamicTheory::new(
                 model,
                 spec.initial_positions(gait),
@@ -636,7 +645,7 @@ impl Scene {
             None => {
                 let model = spec.model(&self.physics, &self.terrain);
                 let program: Arc<dyn LinkProgram> = gait.clone();
-                if self.terrain.all_spikes() {
+                if self.terrain.all_spikes() && brake == 0.0 {
                     let scan = scan
                         .copied()
                         .unwrap_or_else(|| scan_period(gait.as_ref(), &model));
@@ -654,7 +663,9 @@ impl Scene {
                     ))
                 }
             }
-        }
+        };
+        theory.set_brake(brake);
+        theory
     }
 
     /// The name of the theory worm `w` is compared with (`report.json`'s
@@ -673,7 +684,9 @@ impl Scene {
             GroundLaw::Viscous { .. } => "stoky",
             GroundLaw::Frictionless => "frictionless",
         };
+        let braked = self.worms[w].brake_friction() > 0.0;
         let drive = match &self.worms[w].drive {
+            Drive::Kinematic if braked => "braked-kinematic-drive",
             Drive::Kinematic if !self.terrain.spiky() => "kinematic-drive",
             Drive::Kinematic if sigma_min >= 0.0 => "kinematic",
             Drive::Kinematic => "skidding",

@@ -314,6 +314,15 @@ pub enum ControlSpec {
     /// Gears changed at given times, each from the first cycle starting at
     /// or after it.
     GearSchedule(Vec<GearChange>),
+    /// A constant brake: the forward sliding friction F+ (and the stiction
+    /// F0+ with it) of every spike grows by `friction` for the whole run,
+    /// in the simulation and the theory alike (HILLY 2's brake held
+    /// fixed, spec 02 §2.5; on ideal spikes a ratchet with forward
+    /// friction, spec 02 M4).
+    Brake {
+        /// F+ added, in force units per point, ≥ 0.
+        friction: f64,
+    },
 }
 
 /// One entry of a `GearSchedule`.

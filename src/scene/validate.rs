@@ -121,6 +121,9 @@ fn validate_control(
     control: &ControlSpec,
     terrain: &Terrain,
 ) -> Result<(), Issue> {
+    if let ControlSpec::Brake { friction } = control {
+        return validate_brake(at, *friction, terrain);
+    }
     let Some(GaitSpec::Constructed { first_mode, .. }) = &worm.gait else {
         return Err(Issue::new(
             at,
@@ -165,6 +168,7 @@ fn validate_control(
                 ));
             }
         }
+        ControlSpec::Brake { .. } => {}
         ControlSpec::GearSchedule(changes) => {
             for (k, change) in changes.iter().enumerate() {
                 let here = format!("{at}[{k}]");
@@ -454,6 +458,22 @@ fn validate_schedule(
                 ),
             ));
         }
+    }
+    Ok(())
+}
+
+/// A constant brake: a force F+ ≥ 0 on ground that has spikes or dry
+/// friction somewhere (a brake is sliding friction; on frictionless or
+/// viscous ground it would act nowhere).
+fn validate_brake(at: &str, friction: f64, terrain: &Terrain) -> Result<(), Issue> {
+    non_negative(&format!("{at}.friction"), friction)?;
+    let laws = std::iter::once(terrain.ground).chain(terrain.patches.iter().map(|p| p.ground));
+    let dry = |law: GroundLaw| !matches!(law, GroundLaw::Frictionless | GroundLaw::Viscous { .. });
+    if !laws.into_iter().any(dry) {
+        return Err(Issue::new(
+            at,
+            "a brake is forward sliding friction on spikes or dry-friction ground: this terrain has neither (frictionless or viscous everywhere), so the brake would act nowhere",
+        ));
     }
     Ok(())
 }

@@ -209,6 +209,11 @@ impl CentralEquation {
             && self.worm.drag == 0.0
     }
 
+    /// The link program it follows.
+    pub fn program(&self) -> &Arc<dyn LinkProgram> {
+        &self.program
+    }
+
     /// The worm the theory describes.
     pub fn worm(&self) -> &WormModel {
         &self.worm

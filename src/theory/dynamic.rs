@@ -17,7 +17,7 @@ use std::sync::Arc;
 
 use super::LinkProgram;
 use super::closed_loop::ClosedLoop;
-use super::ground::{GroundMap, Slip, slip_of};
+use super::ground::{GroundLaw, GroundMap, Slip, slip_of};
 use super::kinematics::TerrainLoad;
 use super::substeps::{FineClock, FineStepper};
 use crate::buffers::refill;
@@ -169,6 +169,9 @@ pub struct DynamicTheory {
     /// The loop that sets u under a closed-loop input (a trait object: the
     /// controller lives in a layer above this one).
     closed_loop: Option<Box<dyn ClosedLoop>>,
+    /// A brake's forward sliding friction on every spike (see
+    /// [`GroundLaw::braked`](super::ground::GroundLaw::braked)).
+    brake: f64,
 }
 
 impl DynamicTheory {
@@ -196,9 +199,24 @@ impl DynamicTheory {
             before: Vec::with_capacity(n),
             now: 0.0,
             closed_loop,
+            brake: 0.0,
         };
         theory.observe(0.0);
         theory
+    }
+
+    /// Brakes every spike with the forward sliding friction `friction`
+    /// from now on (0 releases the brake).
+    pub fn set_brake(&mut self, friction: f64) {
+        self.brake = friction;
+    }
+
+    /// The law under point `i` at time `t`, braked.
+    fn law_at(&self, i: usize, t: f64) -> GroundLaw {
+        let contact = self.model.touches(i, t);
+        (self.model.ground)
+            .law_of(contact, self.x[i], t)
+            .braked(self.brake)
     }
 
     /// The closed loop reads the points at `t`, the state's time.
@@ -260,9 +278,7 @@ impl FineStepper for DynamicTheory {
 
     /// Point `i` is at rest on a ground law that can hold it.
     fn rests(&self, i: usize) -> bool {
-        let contact = self.model.touches(i, self.now);
-        let law = self.model.ground.law_of(contact, self.x[i], self.now);
-        self.slip[i] == Slip::Resting && law.touches()
+        self.slip[i] == Slip::Resting && self.law_at(i, self.now).touches()
     }
 
     /// One sub-step, cut where a datum changes inside it.
@@ -299,8 +315,7 @@ impl DynamicTheory {
         for i in 0..self.x.len() {
             let load = m.load(i, self.x[i]);
             let free = self.v[i] + h * self.forces[i] / m.mass;
-            let middle = t + 0.5 * h;
-            let law = m.ground.law_of(m.touches(i, middle), self.x[i], middle);
+            let law = self.law_at(i, t + 0.5 * h);
             let (v, g) = law.step_law(self.slip[i]).solve_single(m.mass, free, h);
             self.v[i] = v;
             self.slip[i] = slip_of(v);

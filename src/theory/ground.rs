@@ -117,14 +117,26 @@ pub struct StepLaw {
 impl GroundLaw {
     /// This law with a brake's forward sliding friction `friction` added
     /// to its dry friction (F+ and F0+ grow by it): HILLY 2's brake, which
-    /// acts on the sliding spikes of a cycle (spec 02 §2.5). Laws without
-    /// dry friction are left as they are.
+    /// acts on the sliding spikes of a cycle (spec 02 §2.5), and a scene's
+    /// constant `Brake`. The ideal spike becomes the ratchet with forward
+    /// friction, `Coulomb(∞, F, 0, F)` (spec 02 M4 with F0− = ∞). Laws
+    /// without dry friction (frictionless, viscous) are left as they are.
     pub fn braked(self, friction: f64) -> Self {
-        match self {
-            GroundLaw::Coulomb(c) if friction > 0.0 => GroundLaw::Coulomb(Coulomb {
+        let brake = |c: Coulomb| {
+            GroundLaw::Coulomb(Coulomb {
                 static_forward: c.static_forward + friction,
                 forward: c.forward + friction,
                 ..c
+            })
+        };
+        match self {
+            _ if friction <= 0.0 => self,
+            GroundLaw::Coulomb(c) => brake(c),
+            GroundLaw::Ratchet => brake(Coulomb {
+                static_backward: f64::INFINITY,
+                static_forward: 0.0,
+                backward: 0.0,
+                forward: 0.0,
             }),
             law => law,
         }

@@ -78,6 +78,30 @@ impl KinematicGroundTheory {
         }
     }
 
+    /// Takes over a worm at time `t` with its centre at `com` moving at
+    /// `speed` (the central equation's state when a brake comes on): the
+    /// points whose velocity is 0 rest, the others slide.
+    pub fn resumed(
+        worm: WormModel,
+        ground: GroundMap,
+        program: Arc<dyn LinkProgram>,
+        (t, com, speed): (f64, f64, f64),
+    ) -> Self {
+        let mut theory = Self::new(worm, ground, program, 0.0);
+        theory
+            .kinematics
+            .fill(theory.program.as_ref(), &theory.worm.spiked, t);
+        let s_mean = mean(&theory.kinematics.s);
+        let x = theory.kinematics.s.iter().map(|si| com + s_mean - si);
+        refill(&mut theory.x, x);
+        (theory.com, theory.speed, theory.now) = (com, speed, t);
+        theory.clock.t = t;
+        let mut v = Vec::new();
+        theory.velocities_into(&mut v);
+        refill(&mut theory.slip, v.iter().map(|&v| slip_of(v)));
+        theory
+    }
+
     /// The worm's mechanical data.
     pub fn worm(&self) -> &WormModel {
         &self.worm

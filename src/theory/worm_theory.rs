@@ -7,6 +7,7 @@
 use super::central::CentralEquation;
 use super::closed_loop::{ClosedLoop, FeedbackSample};
 use super::dynamic::{DynamicTheory, Work};
+use super::ground::{GroundLaw, GroundMap};
 use super::kinematic_ground::KinematicGroundTheory;
 use super::substeps::{FineClock, FineStepper};
 use crate::buffers::{mean, refill};
@@ -43,11 +44,24 @@ impl WormTheory {
     }
 
     /// Brakes every spike with the forward sliding friction `friction`
-    /// from now on (HILLY 2, spec 02 §2.5). Only HILLY brakes, and it runs
-    /// on finite spikes (the ground theory): the others have no brake.
+    /// from now on (HILLY 2, spec 02 §2.5; a scene's or a user's constant
+    /// brake). The central equation knows only the ideal spike, so a brake
+    /// on it hands its state over to the kinematic drive's ground theory,
+    /// whose law is then the ratchet with forward friction.
     pub fn set_brake(&mut self, friction: f64) {
-        if let WormTheory::Ground(g) = self {
-            g.set_brake(friction);
+        if let WormTheory::Kinematic(c) = self
+            && friction > 0.0
+        {
+            let state = (c.state().t, c.centre_of_mass(), c.centre_velocity());
+            let ground = GroundMap::uniform(GroundLaw::Ratchet);
+            let (worm, program) = (c.worm().clone(), c.program().clone());
+            *self =
+                WormTheory::Ground(KinematicGroundTheory::resumed(worm, ground, program, state));
+        }
+        match self {
+            WormTheory::Kinematic(_) => {}
+            WormTheory::Ground(g) => g.set_brake(friction),
+            WormTheory::Dynamic(d) => d.set_brake(friction),
         }
     }
 

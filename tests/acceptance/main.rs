@@ -7,6 +7,7 @@ mod animate;
 #[cfg(all(feature = "gui", feature = "cli"))]
 mod app;
 mod book_hills;
+mod brake;
 #[cfg(feature = "cli")]
 mod cli;
 mod commanded;
