@@ -21,9 +21,8 @@
 use serde_json::Value;
 
 use crate::gait::Gait;
-use crate::report::prediction::{
-    PredictedTheory, TheoryReport, TheoryWorm, predict, theory_mean_speed_scanned,
-};
+use crate::report::prediction::{TheoryReport, TheoryWorm, predict, theory_mean_speed_scanned};
+use crate::report::summary::TheorySummary;
 use crate::scene::{Drive, GaitSpec, Load, Scene, Spikes, WormSpec};
 use crate::theory::kinematics::WormModel;
 use crate::theory::thresholds::{PeriodScan, scan_period};
@@ -129,16 +128,24 @@ fn from_scans(
         .map(|(w, (spec, (scan, mean_load)))| TheoryWorm {
             name: spec.name.clone(),
             points: spec.points,
-            theory: PredictedTheory {
+            theory: TheorySummary {
                 model: scene.theory_model(w, scan.sigma_min),
                 mean_speed: speed(w, scan),
-                point_speeds: None,
+                point_speeds: vec![speed(w, scan); spec.points],
+                // Not computed by the scan: written as null.
+                distance: f64::NAN,
                 kinematic_mean_speed: scan.kinematic_mean_speed,
                 mean_load: *mean_load,
                 sigma_min: scan.sigma_min,
                 no_skid_load: scan.no_skid_load,
                 spike_strength_bound: scan.spike_strength_bound,
+                skid_fraction: f64::NAN,
+                spike_strength: scene.terrain.ground.strength(),
+                spikes_hold: (scene.terrain.ground.strength())
+                    .map(|s| s >= scan.spike_strength_bound),
+                actuator_power: f64::NAN,
                 control: None,
+                adaptive: None,
             },
         })
         .collect();

@@ -7,11 +7,13 @@ use std::sync::Arc;
 
 use crate::control::{CycleLog, GearController};
 use crate::gait::Gait;
+use crate::report::summary::TheorySummary;
+use crate::report::track::{PowerTally, TrackSetup, Work};
 use crate::scene::control::WormControl;
 use crate::scene::{Scene, limits};
 use crate::theory::continuum::{Continuum, Medium, RunPrediction, SpikeSet};
 use crate::theory::thresholds::{Bump, MaximalSpeed, PeriodScan, maximal_speed, scan_period};
-use crate::theory::{CentralEquation, LinkProgram, WormTheory, stoky};
+use crate::theory::{LinkProgram, WormTheory, stoky};
 
 /// The theory of one worm of a scene.
 #[derive(Clone, Debug, PartialEq)]
@@ -37,6 +39,14 @@ pub struct WormPrediction {
     /// STOKY two-point worms: the asymptotic mean speed (3.21) and mean
     /// actuator power of the periodic state.
     pub stoky: Option<(f64, f64)>,
+    /// λ̂ of spikes of finite strength.
+    pub spike_strength: Option<f64>,
+    /// The centre's displacement over the whole run.
+    pub distance: f64,
+    /// Fraction of the run with no point at rest.
+    pub skid_fraction: f64,
+    /// ⟨P_a⟩ over the window, from the theory's power balance.
+    pub actuator_power: f64,
     /// Per-point results, where the theory resolves every point (dynamic
     /// drives, and kinematic drive on ground other than ideal spikes).
     pub dynamic: Option<DynamicPrediction>,
@@ -122,25 +132,29 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
                     None
                 }
             };
-            let (mean_speed, window, dynamic, control) = match WormControl::of(scene, w) {
-                Some((control, gait)) => controlled_motion(scene, w, control.theory, gait),
-                None => {
-                    let (speed, window, dynamic) = theory_motion(scene, w, &gait, Some(&scan));
-                    (speed, window, dynamic, None)
+            let (motion, control) = match WormControl::of(scene, w) {
+                Some((control, gait)) => {
+                    let (motion, log) = controlled_motion(scene, w, control.theory, gait);
+                    (motion, Some(log))
                 }
+                None => (theory_motion(scene, w, &gait, Some(&scan)), None),
             };
             WormPrediction {
                 name: spec.name.clone(),
                 points: spec.points,
                 mean_load,
                 scan,
-                mean_speed,
-                window,
+                mean_speed: motion.mean_speed,
+                window: motion.window,
                 closed_form,
                 model: scene.theory_model(w, scan.sigma_min),
                 has_gait: spec.gait.is_some() && scene.terrain.spiky(),
                 stoky: stoky_asymptotics(scene, spec, &gait),
-                dynamic,
+                spike_strength: scene.terrain.ground.strength(),
+                distance: motion.distance,
+                skid_fraction: motion.skid_fraction,
+                actuator_power: motion.actuator_power,
+                dynamic: motion.dynamic,
                 continuum: continuum_prediction(spec, &gait, mean_load),
                 control,
             }
@@ -151,101 +165,254 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
 /// The theory's mean speed of worm `w` over whole periods after the first,
 /// alone: what a sweep's theory curve needs of [`predict`].
 pub fn theory_mean_speed(scene: &Scene, w: usize) -> f64 {
-    theory_motion(scene, w, &Arc::new(scene.worms[w].gait()), None).0
+    theory_motion(scene, w, &Arc::new(scene.worms[w].gait()), None).mean_speed
 }
 
 /// [`theory_mean_speed`] with the gait's thresholds at hand (the period
 /// scan, or closed forms of its values): the theory does not scan again.
 pub fn theory_mean_speed_scanned(scene: &Scene, w: usize, scan: &PeriodScan) -> f64 {
-    theory_motion(scene, w, &Arc::new(scene.worms[w].gait()), Some(scan)).0
+    theory_motion(scene, w, &Arc::new(scene.worms[w].gait()), Some(scan)).mean_speed
 }
 
-/// Runs worm `w`'s theory over whole periods after the first: its mean
-/// speed, the averaging window, and the per-point results where the theory
-/// resolves every point.
+/// What the theory of one worm did over the scene's duration, as
+/// report.json's `theory` part has it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TheoryMotion {
+    /// Mean speed of the centre over whole periods after the first.
+    pub mean_speed: f64,
+    /// The averaging window [from, to].
+    pub window: (f64, f64),
+    /// The centre's displacement over the whole run.
+    pub distance: f64,
+    /// Fraction of the run with no point at rest.
+    pub skid_fraction: f64,
+    /// ⟨P_a⟩ over the window, from the theory's power balance.
+    pub actuator_power: f64,
+    /// Per-point results, where the theory resolves every point.
+    pub dynamic: Option<DynamicPrediction>,
+}
+
+/// The theory of one worm advanced in chunks, tallied as a run's track
+/// tallies it: skidding time, peaks of the ground forces, and the power
+/// balance over the window (the theory's own work where it computes one,
+/// else what the loads, drag and kinetic energy leave for the actuators).
+struct Tally<'a> {
+    theory: WormTheory,
+    setup: &'a TrackSetup,
+    skidding: f64,
+    peaks: Vec<f64>,
+    power: PowerTally,
+    before: Vec<f64>,
+    after: Vec<f64>,
+    positions: Vec<f64>,
+}
+
+impl<'a> Tally<'a> {
+    fn new(theory: WormTheory, setup: &'a TrackSetup) -> Self {
+        let peaks = vec![0.0; theory.points()];
+        Self {
+            theory,
+            setup,
+            skidding: 0.0,
+            peaks,
+            power: PowerTally::default(),
+            before: Vec::new(),
+            after: Vec::new(),
+            positions: Vec::new(),
+        }
+    }
+
+    /// Advances by `span` in one go (no power tallied).
+    fn skip(&mut self, span: f64) {
+        if span > 0.0 {
+            self.theory.advance(span);
+            self.skidding += self.theory.skid_fraction() * span;
+        }
+    }
+
+    /// Advances by `chunks` chunks of `chunk`, tallying each.
+    fn sample(&mut self, t: f64, chunk: f64, chunks: usize) {
+        for k in 0..chunks {
+            self.theory.velocities_into(&mut self.before);
+            self.theory.advance(chunk);
+            self.skidding += self.theory.skid_fraction() * chunk;
+            for (peak, g) in
+                (self.peaks.iter_mut()).zip(self.theory.ground_forces().unwrap_or_default())
+            {
+                *peak = peak.max(g);
+            }
+            self.theory.velocities_into(&mut self.after);
+            self.theory.positions_into(&mut self.positions);
+            let end = t + (k + 1) as f64 * chunk;
+            let work = self.theory.last_work().unwrap_or_else(|| {
+                let velocities = (self.before.as_slice(), self.after.as_slice());
+                Work::of_step(
+                    self.setup,
+                    (end, chunk),
+                    &self.positions,
+                    velocities.0,
+                    velocities.1,
+                    None,
+                    &[],
+                )
+            });
+            self.power
+                .add(self.setup, chunk, work, &self.before, &self.after);
+        }
+    }
+}
+
+/// Runs worm `w`'s theory over the scene's duration: its mean speed over
+/// whole periods after the first, the window, the distance, the time
+/// skidding, ⟨P_a⟩ and the per-point results where the theory resolves
+/// every point.
 fn theory_motion(
     scene: &Scene,
     w: usize,
     gait: &Arc<Gait>,
     scan: Option<&PeriodScan>,
-) -> (f64, (f64, f64), Option<DynamicPrediction>) {
+) -> TheoryMotion {
+    let spec = &scene.worms[w];
     let period = gait.period();
-    let settle = scene.worms[w].gait_settle_time();
+    let settle = spec.gait_settle_time();
     let periods = limits::whole_periods(scene.duration - settle, period).max(1.0);
     let span = periods * period;
     let window = (settle, settle + span);
-    match scene.worm_theory_scanned(w, gait, scan) {
-        WormTheory::Kinematic(mut theory) => {
-            theory.advance(settle);
-            let moved = periodic_distance(&mut theory, period, periods as usize);
-            (moved / span, window, None)
-        }
-        theory => {
-            let (speed, prediction) = predict_per_point(theory, settle, span, period);
-            (speed, window, Some(prediction))
-        }
+    let model = spec.model(&scene.physics, &scene.terrain);
+    let setup = TrackSetup::new(gait, &model, spec.rest_length, settle);
+    let theory = scene.worm_theory_scanned(w, gait, scan);
+    let resolves_points = !matches!(theory, WormTheory::Kinematic(_));
+    let mut tally = Tally::new(theory, &setup);
+    let start = tally.theory.centre_of_mass();
+    tally.skip(settle);
+    let (from, skidded) = (tally.theory.positions(), tally.skidding);
+    let settled = tally.theory.centre_of_mass() - start;
+    let moved = periodic_distance(&mut tally, period, periods as usize, settle);
+    let points = tally.theory.positions();
+    let window_skid = (tally.skidding - skidded) / span;
+    // The tail after the window (after a repeated period the theory's
+    // state is that of the window's end, shifted).
+    let tail_from = tally.theory.centre_of_mass();
+    tally.skip(scene.duration - window.1);
+    let tail = tally.theory.centre_of_mass() - tail_from;
+    let dynamic = resolves_points.then(|| DynamicPrediction {
+        point_speeds: points
+            .iter()
+            .zip(&from)
+            .map(|(x, x0)| (x - x0) / span)
+            .collect(),
+        peak_ground_forces: tally.peaks.clone(),
+        actuator_power: tally.power.means()[0],
+        skid_fraction: window_skid,
+    });
+    TheoryMotion {
+        mean_speed: moved / span,
+        window,
+        distance: settled + moved + tail,
+        skid_fraction: tally.skidding / scene.duration,
+        actuator_power: tally.power.means()[0],
+        dynamic,
     }
 }
 
-/// How far the centre moves over `periods` periods of the central
-/// equation from its state now. On straight ground its state at a
-/// period's start is w alone (the gait is T-periodic and the head does not
-/// enter it; on a curve the loads depend on where the worm is), so once w comes back to what it was a period before, every
-/// later period repeats that one's move: a skidding worm whose w returns
-/// to 0 in every period repeats from its second, a worm that
-/// skids throughout once w has converged (to rounding). The rest is
-/// counted, not integrated, which agrees with integrating every period to
-/// the sub-steps' own error (7.5e-8 on the skidding N = 7 worm): `vermis theory` and the optimiser's theory
-/// then cost a few periods whatever the duration.
-fn periodic_distance(theory: &mut CentralEquation, period: f64, periods: usize) -> f64 {
-    let start = theory.centre_of_mass();
-    let straight = theory.worm().terrain.is_none();
-    let mut before = theory.state().w;
+/// How far the centre moves over `periods` periods of the theory from its
+/// state at `t`, tallied chunk by chunk. On straight ground the central
+/// equation's state at a period's start is w alone (the gait is
+/// T-periodic and the head does not enter it; on a curve the loads depend
+/// on where the worm is), so once w comes back to what it was a period
+/// before, every later period repeats that one's move, time skidding and
+/// work: a skidding worm whose w returns to 0 in every period repeats from
+/// its second, a worm that skids throughout once w has converged (to
+/// rounding). The rest is counted, not integrated, which agrees with
+/// integrating every period to the sub-steps' own error (7.5e-8 on the
+/// skidding N = 7 worm): `vermis theory` and the optimiser's theory then
+/// cost a few periods whatever the duration.
+fn periodic_distance(tally: &mut Tally<'_>, period: f64, periods: usize, t: f64) -> f64 {
+    let start = tally.theory.centre_of_mass();
+    let chunk = period / SAMPLES_PER_PERIOD;
+    let chunks = SAMPLES_PER_PERIOD as usize;
+    let repeatable = match &tally.theory {
+        WormTheory::Kinematic(c) => c.worm().terrain.is_none(),
+        _ => false,
+    };
+    let skid = |tally: &Tally<'_>| match &tally.theory {
+        WormTheory::Kinematic(c) => c.state().w,
+        _ => f64::NAN,
+    };
+    let mut before = skid(tally);
     for done in 1..=periods {
-        let from = theory.centre_of_mass();
-        theory.advance(period);
-        let w = theory.state().w;
+        let from = tally.theory.centre_of_mass();
+        let (work, skidding) = (tally.power.work, tally.skidding);
+        tally.sample(t + (done - 1) as f64 * period, chunk, chunks);
+        let w = skid(tally);
         let repeats_itself = (w - before).abs() <= 1e-15 * w.abs().max(before.abs());
-        if repeats_itself && straight && done < periods {
+        if repeats_itself && repeatable && done < periods {
             let repeats = (periods - done) as f64;
-            return theory.centre_of_mass() - start + repeats * (theory.centre_of_mass() - from);
+            let mut last = tally.power.work;
+            last.add(work.scaled(-1.0));
+            tally.power.work.add(last.scaled(repeats));
+            tally.power.time += repeats * period;
+            tally.skidding += repeats * (tally.skidding - skidding);
+            let now = tally.theory.centre_of_mass();
+            return now - start + repeats * (now - from);
         }
         before = w;
     }
-    theory.centre_of_mass() - start
+    tally.theory.centre_of_mass() - start
 }
 
 /// Runs a controlled worm's theory with its controller, step by step at
-/// the scene's dt as a run decides its cycles: the mean speed over whole
-/// periods after the first, the window, and the cycles.
+/// the scene's dt as a run decides its cycles, over the whole duration:
+/// its motion (tallied over whole periods after the first) and the cycles.
 fn controlled_motion(
     scene: &Scene,
     w: usize,
     mut control: GearController,
     gait: Gait,
-) -> (f64, (f64, f64), Option<DynamicPrediction>, Option<CycleLog>) {
+) -> (TheoryMotion, CycleLog) {
+    let spec = &scene.worms[w];
     let period = gait.period();
-    let settle = scene.worms[w].gait_settle_time();
+    let settle = spec.gait_settle_time();
     let periods = limits::whole_periods(scene.duration - settle, period).max(1.0);
     let window = (settle, settle + periods * period);
-    let mut theory = scene.worm_theory(w, &Arc::new(gait));
+    let model = spec.model(&scene.physics, &scene.terrain);
+    let gait = Arc::new(gait);
+    let setup = TrackSetup::new(&gait, &model, spec.rest_length, settle);
+    let mut tally = Tally::new(scene.worm_theory(w, &gait), &setup);
     let dt = scene.physics.dt;
     let steps = |t: f64| (t / dt).round() as u64;
-    let (settle_step, end_step) = (steps(window.0), steps(window.1));
-    let mut start = theory.centre_of_mass();
-    for step in 0..end_step {
+    let (settle_step, end_step, last) = (steps(window.0), steps(window.1), steps(scene.duration));
+    let first = tally.theory.centre_of_mass();
+    let mut start = first;
+    let mut end = first;
+    for step in 0..last {
         let t = step as f64 * dt;
-        if let Some(cycle) = control.before_step(t, dt, theory.centre_of_mass()) {
-            theory.set_program(Arc::new(Gait::Shifting(cycle.gait.clone())));
-            theory.set_brake(cycle.brake_friction);
+        if let Some(cycle) = control.before_step(t, dt, tally.theory.centre_of_mass()) {
+            tally
+                .theory
+                .set_program(Arc::new(Gait::Shifting(cycle.gait.clone())));
+            tally.theory.set_brake(cycle.brake_friction);
         }
-        theory.advance(dt);
+        match (settle_step..end_step).contains(&step) {
+            true => tally.sample(t, dt, 1),
+            false => tally.skip(dt),
+        }
         if step + 1 == settle_step {
-            start = theory.centre_of_mass();
+            start = tally.theory.centre_of_mass();
+        }
+        if step + 1 == end_step {
+            end = tally.theory.centre_of_mass();
         }
     }
-    let speed = (theory.centre_of_mass() - start) / (window.1 - window.0);
-    (speed, window, None, Some(control.log().clone()))
+    let motion = TheoryMotion {
+        mean_speed: (end - start) / (window.1 - window.0),
+        window,
+        distance: tally.theory.centre_of_mass() - first,
+        skid_fraction: tally.skidding / scene.duration,
+        actuator_power: tally.power.means()[0],
+        dynamic: None,
+    };
+    (motion, control.log().clone())
 }
 
 /// (3.21) for a two-point worm with one harmonic link on uniform viscous ground.
@@ -300,50 +467,6 @@ fn continuum_prediction(
         actual: on(SpikeSet::Points(centres)),
         dense: on(SpikeSet::Dense),
     })
-}
-
-/// Runs a theory that resolves every point's ground force over
-/// [settle, settle + span]: its c.o.m. mean speed and the per-point results.
-fn predict_per_point(
-    mut theory: WormTheory,
-    settle: f64,
-    span: f64,
-    period: f64,
-) -> (f64, DynamicPrediction) {
-    let chunk = period / SAMPLES_PER_PERIOD;
-    let settle_chunks = (settle / chunk).round() as usize;
-    for _ in 0..settle_chunks {
-        theory.advance(chunk);
-    }
-    let start = theory.positions();
-    let mut peaks = vec![0.0_f64; start.len()];
-    let (mut work, mut skidding) = (0.0, 0.0);
-    let chunks = (span / chunk).round() as usize;
-    for _ in 0..chunks {
-        theory.advance(chunk);
-        for (peak, g) in peaks
-            .iter_mut()
-            .zip(theory.ground_forces().unwrap_or_default())
-        {
-            *peak = peak.max(g);
-        }
-        work += theory.last_work().map_or(0.0, |w| w.actuator);
-        skidding += theory.skid_fraction() * chunk;
-    }
-    let point_speeds: Vec<f64> = theory
-        .positions()
-        .iter()
-        .zip(&start)
-        .map(|(x, x0)| (x - x0) / span)
-        .collect();
-    let mean_speed = point_speeds.iter().sum::<f64>() / point_speeds.len() as f64;
-    let prediction = DynamicPrediction {
-        point_speeds,
-        peak_ground_forces: peaks,
-        actuator_power: work / span,
-        skid_fraction: skidding / span,
-    };
-    (mean_speed, prediction)
 }
 
 impl fmt::Display for WormPrediction {
@@ -504,33 +627,38 @@ pub struct TheoryWorm {
     pub name: String,
     /// N.
     pub points: usize,
-    /// What the theory says.
-    pub theory: PredictedTheory,
+    /// What the theory says: report.json's `theory` part, the same type
+    /// and serializer.
+    pub theory: TheorySummary,
 }
 
-/// report.json's `theory` fields that need no simulation.
-#[derive(Clone, Debug, serde::Serialize, PartialEq)]
-pub struct PredictedTheory {
-    /// As `theory.model` in report.json.
-    pub model: String,
-    /// Mean speed of the centre of mass over whole periods after the first.
-    pub mean_speed: f64,
-    /// Every point's mean speed, where the theory resolves the points.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub point_speeds: Option<Vec<f64>>,
-    /// The kinematical theory's mean speed.
-    pub kinematic_mean_speed: f64,
-    /// Γ* including the slope.
-    pub mean_load: f64,
-    /// min σ over a period (2.34).
-    pub sigma_min: f64,
-    /// Γ* at which σ_min = 0 (2.49).
-    pub no_skid_load: f64,
-    /// The spike strength every mode needs (2.39)/(2.50).
-    pub spike_strength_bound: f64,
-    /// Under a controller: the cycles it chose on the theory's state.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub control: Option<crate::report::summary::ControlSummary>,
+impl WormPrediction {
+    /// report.json's `theory` part of this prediction.
+    pub fn summary(&self) -> TheorySummary {
+        let point_speeds = match &self.dynamic {
+            Some(d) => d.point_speeds.clone(),
+            // The central equation: over whole periods every point moves
+            // as the centre does (the shape is T-periodic).
+            None => vec![self.mean_speed; self.points],
+        };
+        TheorySummary {
+            model: self.model.clone(),
+            mean_speed: self.mean_speed,
+            point_speeds,
+            distance: self.distance,
+            kinematic_mean_speed: self.scan.kinematic_mean_speed,
+            mean_load: self.mean_load,
+            sigma_min: self.scan.sigma_min,
+            no_skid_load: self.scan.no_skid_load,
+            spike_strength_bound: self.scan.spike_strength_bound,
+            skid_fraction: self.skid_fraction,
+            spike_strength: self.spike_strength,
+            spikes_hold: (self.spike_strength).map(|s| s >= self.scan.spike_strength_bound),
+            actuator_power: self.actuator_power,
+            control: self.control.as_ref().map(Into::into),
+            adaptive: None,
+        }
+    }
 }
 
 impl TheoryReport {
@@ -541,17 +669,7 @@ impl TheoryReport {
             .map(|p| TheoryWorm {
                 name: p.name.clone(),
                 points: p.points,
-                theory: PredictedTheory {
-                    model: p.model.clone(),
-                    mean_speed: p.mean_speed,
-                    point_speeds: p.dynamic.as_ref().map(|d| d.point_speeds.clone()),
-                    kinematic_mean_speed: p.scan.kinematic_mean_speed,
-                    mean_load: p.mean_load,
-                    sigma_min: p.scan.sigma_min,
-                    no_skid_load: p.scan.no_skid_load,
-                    spike_strength_bound: p.scan.spike_strength_bound,
-                    control: p.control.as_ref().map(Into::into),
-                },
+                theory: p.summary(),
             })
             .collect();
         Self {

@@ -191,7 +191,7 @@ pub struct PowerTally {
 
 impl PowerTally {
     /// Adds a step of `dt` that did `work` and ended with velocities `v`.
-    fn add(&mut self, setup: &TrackSetup, dt: f64, work: Work, before: &[f64], after: &[f64]) {
+    pub fn add(&mut self, setup: &TrackSetup, dt: f64, work: Work, before: &[f64], after: &[f64]) {
         let (start, _) = self.kinetic.unwrap_or((kinetic_energy(setup, before), 0.0));
         self.kinetic = Some((start, kinetic_energy(setup, after)));
         self.actuator_magnitude += work.actuator.abs();

@@ -150,6 +150,16 @@ impl Work {
         self.load += other.load;
         self.ground += other.ground;
     }
+
+    /// Every term times `factor` (a period's work repeated, or taken away).
+    pub fn scaled(self, factor: f64) -> Work {
+        Work {
+            actuator: factor * self.actuator,
+            drag: factor * self.drag,
+            load: factor * self.load,
+            ground: factor * self.ground,
+        }
+    }
 }
 
 /// The reference integrator of a [`DynamicModel`].

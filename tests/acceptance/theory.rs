@@ -432,3 +432,52 @@ fn the_prediction_counts_the_periods_that_repeat_instead_of_integrating_them() {
         assert_rel(counted, integrated, 5e-7, path);
     }
 }
+
+#[test]
+fn the_theorys_json_has_exactly_the_reports_theory_fields_and_their_values() {
+    // `vermis theory --json` serializes report.json's own `theory` type:
+    // the same fields, and the prediction's values are the run's theory's
+    // (measured: distance and ⟨P_a⟩ to ≤ 5.2e-6, on the hill's ⟨P_a⟩; the
+    // prediction samples the theory at T/2000, a run at its dt).
+    use vermis::report::prediction::{TheoryReport, predict};
+    use vermis::session::Session;
+    for file in [
+        "scenes/gait_n7_a4.ron",
+        "scenes/finite_spikes_n3_a1.ron",
+        "scenes/inchworm_couly.ron",
+        "scenes/hill_2_36_gentle.ron",
+    ] {
+        let scene = vermis::scene::Scene::load(std::path::Path::new(file)).expect("valid");
+        let theory = |v: serde_json::Value| v["worms"][0]["theory"].clone();
+        let json = |report| serde_json::to_value(report).expect("serializes");
+        let predicted = theory(json(&TheoryReport::new(&scene, &predict(&scene))));
+        let mut session = Session::new(scene);
+        session.run_to_end().expect("no blow-up");
+        let run = theory(serde_json::to_value(session.report(1.0)).expect("serializes"));
+        let keys = |v: &serde_json::Value| {
+            let mut k: Vec<String> = v.as_object().expect("an object").keys().cloned().collect();
+            k.sort();
+            k
+        };
+        assert_eq!(keys(&predicted), keys(&run), "{file}");
+        for field in [
+            "mean_speed",
+            "distance",
+            "actuator_power",
+            "mean_load",
+            "sigma_min",
+        ] {
+            let (p, r) = (predicted[field].as_f64(), run[field].as_f64());
+            let (p, r) = (p.expect(field), r.expect(field));
+            assert!(
+                (p - r).abs() <= 2e-5 * r.abs().max(1e-9),
+                "{file}: {field} predicted {p}, run {r}"
+            );
+        }
+        let skid = |v: &serde_json::Value| v["skid_fraction"].as_f64().expect("skid");
+        assert!(
+            (skid(&predicted) - skid(&run)).abs() <= 1e-3,
+            "{file}: skid"
+        );
+    }
+}
