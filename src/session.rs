@@ -390,6 +390,7 @@ impl Session {
             wall_seconds,
             real_time_factor: simulated / wall_seconds.max(f64::MIN_POSITIVE),
             worms,
+            curved: self.scene.terrain.shape.straight_inclination().is_none(),
         }
     }
 }

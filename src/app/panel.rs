@@ -286,7 +286,7 @@ fn status(ui: &mut egui::Ui, sim: &Simulation) {
         if let Some((sigma, skid)) = session.theories[w].central() {
             ui.label(format!("σ(t) = {sigma:.4}   w = {skid:.4}"));
         }
-        terrain_under(ui, session, w);
+        let local_load = terrain_under(ui, session, w);
         if let Some(log) = session.controls[w].cycles() {
             // Its gait changes every cycle: the scene's gait's σ and
             // thresholds below would describe a gait it is not running.
@@ -297,8 +297,14 @@ fn status(ui: &mut egui::Ui, sim: &Simulation) {
             // σ and the spike thresholds are the theory of spikes only.
             continue;
         }
+        // On a curve the thresholds bound the local Γ* here (the scan is
+        // taken at the constant loads, Assumption 2.34): σ here is Γ* − Γ0.
+        let (sigma_min, on) = match local_load {
+            Some(load) => (load - scan.no_skid_load, "on the local Γ* here"),
+            None => (scan.sigma_min, "for the scene's constant loads"),
+        };
         ui.label(format!(
-            "no-skid threshold Γ0 = {:.4} (for the scene's constant loads)",
+            "no-skid threshold Γ0 = {:.4} ({on})",
             scan.no_skid_load
         ));
         ui.label(format!(
@@ -309,10 +315,10 @@ fn status(ui: &mut egui::Ui, sim: &Simulation) {
             "kinematic mean speed {:.5}",
             scan.kinematic_mean_speed
         ));
-        if scan.sigma_min < 0.0 {
+        if sigma_min < 0.0 {
             ui.colored_label(
                 egui::Color32::from_rgb(255, 190, 60),
-                format!("Infeasible: σ_min = {:.3} < 0: the gait is infeasible without skidding; raise Γ* above {:.3} or throttle down", scan.sigma_min, scan.no_skid_load),
+                format!("Infeasible: σ_min = {:.3} < 0: the gait is infeasible without skidding; raise Γ* above {:.3} or throttle down", sigma_min, scan.no_skid_load),
             );
         } else {
             ui.colored_label(
@@ -325,12 +331,13 @@ fn status(ui: &mut egui::Ui, sim: &Simulation) {
 
 /// The terrain under worm `w` now: the inclination under its centre and
 /// Γ*, the mean load on its points where they are (its constant loads
-/// plus, on a hill, m g sin β(s_i) of every point).
-fn terrain_under(ui: &mut egui::Ui, session: &crate::session::Session, w: usize) {
+/// plus, on a hill, m g sin β(s_i) of every point), which it returns on a
+/// curved terrain.
+fn terrain_under(ui: &mut egui::Ui, session: &crate::session::Session, w: usize) -> Option<f64> {
     let scene = &session.scene;
     let latest = &session.latest[w];
     if latest.positions.is_empty() {
-        return;
+        return None;
     }
     let model = scene.worms[w].model(&scene.physics, &scene.terrain);
     let loads = model.loads_at(&latest.positions);
@@ -340,6 +347,12 @@ fn terrain_under(ui: &mut egui::Ui, session: &crate::session::Session, w: usize)
     ui.label(format!(
         "at s* = {centre:.3}: inclination {beta:.2}°, Γ* = {mean_load:.4}"
     ));
+    scene
+        .terrain
+        .shape
+        .straight_inclination()
+        .is_none()
+        .then_some(mean_load)
 }
 
 /// The cycle a controller runs now: its gear, stroke (throttled or not)

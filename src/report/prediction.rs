@@ -39,6 +39,9 @@ pub struct WormPrediction {
     /// STOKY two-point worms: the asymptotic mean speed (3.21) and mean
     /// actuator power of the periodic state.
     pub stoky: Option<(f64, f64)>,
+    /// Whether the terrain is curved: Γ* is then the constant loads alone
+    /// and the thresholds bound the local load Γ(s*) at the centre.
+    pub curved: bool,
     /// λ̂ of spikes of finite strength.
     pub spike_strength: Option<f64>,
     /// The centre's displacement over the whole run.
@@ -150,6 +153,7 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
                 model: scene.theory_model(w, scan.sigma_min),
                 has_gait: spec.gait.is_some() && scene.terrain.spiky(),
                 stoky: stoky_asymptotics(scene, spec, &gait),
+                curved: scene.terrain.shape.straight_inclination().is_none(),
                 spike_strength: scene.terrain.ground.strength(),
                 distance: motion.distance,
                 skid_fraction: motion.skid_fraction,
@@ -487,11 +491,17 @@ impl fmt::Display for WormPrediction {
             "worm `{}` (N = {}), theory `{}`: {regime}",
             self.name, self.points, self.model
         )?;
-        writeln!(
-            f,
-            "  Γ* (loads + slope)            {:>12.6}",
-            self.mean_load
-        )?;
+        let label = match self.curved {
+            true => "Γ* (constant loads)",
+            false => "Γ* (loads + slope)",
+        };
+        writeln!(f, "  {label:<30}{:>12.6}", self.mean_load)?;
+        if self.curved {
+            writeln!(
+                f,
+                "  on this terrain each point adds m g sin β(s); the thresholds below bound the local load Γ(s*) at the centre (Assumption 2.34)"
+            )?;
+        }
         if self.has_gait {
             self.gait_thresholds(f)?;
         }
@@ -545,8 +555,15 @@ impl fmt::Display for WormPrediction {
         if let Some(c) = &self.closed_form {
             writeln!(
                 f,
-                "  closed forms: Γ0 = {:.6}, λ̂ ≥ {:.6}, v̄ = {:.6}",
-                c.no_skid_load, c.spike_strength_bound, c.mean_speed
+                "  closed forms{}: Γ0 = {:.6}, λ̂ ≥ {:.6}, v̄ = {:.6}",
+                if self.curved {
+                    " (on the local load Γ(s*); λ̂ at Γ(s*) = Γ*)"
+                } else {
+                    ""
+                },
+                c.no_skid_load,
+                c.spike_strength_bound,
+                c.mean_speed
             )?;
             if let Some(m) = &c.maximal {
                 writeln!(
@@ -589,9 +606,11 @@ impl WormPrediction {
             "  σ over a period               [{:.6}, {:.6}]",
             s.sigma_min, s.sigma_max
         )?;
+        let on = if self.curved { " on Γ(s*)" } else { "" };
         writeln!(
             f,
-            "  no-skid threshold Γ0 (2.49)   {:>12.6}",
+            "  {:<30}{:>12.6}",
+            format!("no-skid threshold Γ0 (2.49){on}"),
             s.no_skid_load
         )?;
         writeln!(

@@ -23,6 +23,10 @@ pub struct Report {
     pub real_time_factor: f64,
     /// One report per worm, in scene order.
     pub worms: Vec<WormReport>,
+    /// Whether the terrain is curved (the table then labels Γ* and the
+    /// thresholds as what they are there); not part of report.json.
+    #[serde(skip)]
+    pub curved: bool,
 }
 
 /// One worm: simulation, theory and their difference.
@@ -396,10 +400,11 @@ impl Report {
                     w.name,
                     w.theory.mean_load,
                     w.theory.no_skid_load,
-                    if w.theory.sigma_min >= 0.0 {
-                        "σ ≥ 0: no skidding"
-                    } else {
-                        "σ < 0: skids"
+                    match (self.curved, w.theory.sigma_min >= 0.0) {
+                        (true, _) =>
+                            "curved terrain: Γ* is the constant loads, Γ0 and λ̂ bound the local load Γ(s*) at the centre",
+                        (false, true) => "σ ≥ 0: no skidding",
+                        (false, false) => "σ < 0: skids",
                     },
                     w.theory.spike_strength_bound,
                     w.sim.max_spike_force_sum,

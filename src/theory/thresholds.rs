@@ -153,7 +153,24 @@ pub struct PeriodScan {
 const SCAN_SAMPLES: usize = 20_000;
 
 /// Scans σ(t) over one period starting at the program's periodic time.
+///
+/// On a curved terrain σ depends on where the worm is (spec 02 (2.90)):
+/// the scan is then taken at the constant loads alone, so that its
+/// thresholds are bounds on the local load Γ(s*) = Γ* + m g sin β(s*) at
+/// the centre (the book's centre approximation, Assumption 2.34), the same
+/// as on straight ground; `sigma_min` is σ's minimum at Γ(s*) = Γ*.
 pub fn scan_period(program: &dyn LinkProgram, worm: &WormModel) -> PeriodScan {
+    let straight;
+    let worm = match worm.terrain {
+        None => worm,
+        Some(_) => {
+            straight = WormModel {
+                terrain: None,
+                ..worm.clone()
+            };
+            &straight
+        }
+    };
     let start = program.periodic_from();
     let period = program.period();
     let n = worm.points() as f64;

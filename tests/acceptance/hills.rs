@@ -329,3 +329,44 @@ fn a_gear_schedule_changes_gears_at_the_first_cycle_end_after_its_times() {
     assert_eq!(w.theory.control.as_ref().unwrap().gears(), "66444555");
     assert!(w.relative_error < 5e-3, "{w:?}");
 }
+
+#[test]
+fn on_a_curve_the_printed_thresholds_bound_the_local_load_and_say_so() {
+    // Example 2.36 stretched, a = 6: (2.49) gives Γ0 = 0.240528 as a bound
+    // on the local load Γ(s*), which is ≥ 0.3 along the hill. The scan was
+    // taken with the head at s = 0 (−5.090062 on this hill, −0.8001 on
+    // Example 2.39) and printed beside Γ* = 0 of the constant loads.
+    use vermis::gait::Gait;
+    use vermis::theory::thresholds::scan_period;
+    for file in ["scenes/hill_2_36_gentle.ron", "scenes/example_2_39.ron"] {
+        let scene = Scene::load(Path::new(file)).expect("shipped scene loads");
+        let spec = &scene.worms[0];
+        let model = spec.model(&scene.physics, &scene.terrain);
+        let Gait::Constructed(gait) = spec.gait() else {
+            panic!("{file}: a constructed gait");
+        };
+        let closed = gait.data().no_skid_load(model.mass, model.drag);
+        let scanned = scan_period(&spec.gait(), &model).no_skid_load;
+        assert!(
+            (scanned - closed).abs() <= 1e-5,
+            "{file}: scanned Γ0 {scanned} vs (2.49) {closed}"
+        );
+    }
+    let scene = Scene::load(Path::new("scenes/hill_2_36_gentle.ron")).expect("loads");
+    let printed = vermis::report::prediction::predict(&scene)[0].to_string();
+    let line = |label: &str| {
+        printed
+            .lines()
+            .find(|l| l.contains(label))
+            .map(str::to_string)
+    };
+    for (label, value) in [
+        ("Γ* (constant loads)", "0.000000"),
+        ("no-skid threshold Γ0 (2.49) on Γ(s*)", "0.240528"),
+        ("closed forms (on the local load Γ(s*)", "Γ0 = 0.240528"),
+    ] {
+        let found = line(label).unwrap_or_else(|| panic!("no `{label}` in\n{printed}"));
+        assert!(found.contains(value), "{found}");
+    }
+    assert!(!printed.contains("(loads + slope)"), "{printed}");
+}

@@ -425,8 +425,11 @@ fn the_prediction_counts_the_periods_that_repeat_instead_of_integrating_them() {
         let periods = vermis::scene::limits::whole_periods(scene.duration - settle, period);
         theory.advance(settle);
         let start = theory.centre_of_mass();
-        for _ in 0..periods as usize {
-            theory.advance(period);
+        // On the prediction's grid: it advances in chunks of T/2000 (to
+        // tally ⟨P_a⟩); whole-period advances fall differently on the
+        // breaks (1.4e-6 apart on gait_n3_a1).
+        for _ in 0..periods as usize * 2000 {
+            theory.advance(period / 2000.0);
         }
         let integrated = (theory.centre_of_mass() - start) / (periods * period);
         assert_rel(counted, integrated, 5e-7, path);
