@@ -47,7 +47,10 @@ impl FinishedRun {
         let mut reports = self.sessions.iter().map(|s| s.report(self.wall_seconds));
         let mut report = reports.next().expect("a run has a session");
         report.scene = scene_name.to_string();
-        reports.for_each(|part| report.worms.extend(part.worms));
+        reports.for_each(|part| {
+            report.worms.extend(part.worms);
+            report.local_thresholds.extend(part.local_thresholds);
+        });
         report
     }
 

@@ -19,7 +19,7 @@ use crate::report::summary::WormContext;
 use crate::report::track::TrackSetup;
 use crate::report::{Recorder, Report, WormReport, WormTrack};
 use crate::scene::{Scene, ValidScene};
-use crate::theory::thresholds::{PeriodScan, scan_period};
+use crate::theory::thresholds::{PeriodScan, local_thresholds, scan_period};
 use crate::theory::{LinkProgram, WormTheory};
 
 /// Where a session stands.
@@ -47,6 +47,9 @@ pub struct Session {
     pub recorder: Recorder,
     /// σ over one period of each worm (thresholds of the theory).
     pub scans: Vec<PeriodScan>,
+    /// On a curved terrain, each worm's thresholds on the local load
+    /// Γ(s*) at its centre ([`local_thresholds`]).
+    pub local_scans: Vec<Option<PeriodScan>>,
     /// Each worm's measurement after the last step (at t = 0 before the first).
     pub latest: Vec<WormMeasurement>,
     /// The buffers the coming step is measured into.
@@ -117,10 +120,12 @@ impl Session {
         let mut theories = Vec::new();
         let mut tracks = Vec::new();
         let mut scans = Vec::new();
+        let mut local_scans = Vec::new();
         for (w, spec) in scene.worms.iter().enumerate() {
             let model = spec.model(&scene.physics, &scene.terrain);
             let gait = Arc::clone(&world.worms[w].gait);
             scans.push(scan_period(gait.as_ref(), &model));
+            local_scans.push(local_thresholds(gait.as_ref(), &model));
             let theory = scene.worm_theory_scanned(w, &gait, Some(&scans[w]));
             let mut setup =
                 TrackSetup::new(&gait, &model, spec.rest_length, spec.gait_settle_time());
@@ -155,6 +160,7 @@ impl Session {
             tracks,
             recorder,
             scans,
+            local_scans,
             measured: latest.clone(),
             latest,
             status: Status::Running,
@@ -390,7 +396,7 @@ impl Session {
             wall_seconds,
             real_time_factor: simulated / wall_seconds.max(f64::MIN_POSITIVE),
             worms,
-            curved: self.scene.terrain.shape.straight_inclination().is_none(),
+            local_thresholds: self.local_scans.clone(),
         }
     }
 }

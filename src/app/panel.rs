@@ -277,11 +277,13 @@ fn run_controls(
 fn status(ui: &mut egui::Ui, sim: &Simulation) {
     let session = sim.session();
     for (w, worm) in session.scene.worms.iter().enumerate() {
-        let scan = &session.scans[w];
+        // On a curve the thresholds are on the local Γ* (the constant
+        // loads' scan, Assumption 2.34), compared with the Γ* here.
+        let scan = session.local_scans[w].as_ref().unwrap_or(&session.scans[w]);
         ui.label(egui::RichText::new(format!("worm `{}`", worm.name)).strong());
         ui.label(format!(
             "theory: {}",
-            session.scene.theory_model(w, scan.sigma_min)
+            session.scene.theory_model(w, session.scans[w].sigma_min)
         ));
         if let Some((sigma, skid)) = session.theories[w].central() {
             ui.label(format!("σ(t) = {sigma:.4}   w = {skid:.4}"));
@@ -297,8 +299,7 @@ fn status(ui: &mut egui::Ui, sim: &Simulation) {
             // σ and the spike thresholds are the theory of spikes only.
             continue;
         }
-        // On a curve the thresholds bound the local Γ* here (the scan is
-        // taken at the constant loads, Assumption 2.34): σ here is Γ* − Γ0.
+        // σ here is Γ* − Γ0 on a curve.
         let (sigma_min, on) = match local_load {
             Some(load) => (load - scan.no_skid_load, "on the local Γ* here"),
             None => (scan.sigma_min, "for the scene's constant loads"),

@@ -12,7 +12,9 @@ use crate::report::track::{PowerTally, TrackSetup, Work};
 use crate::scene::control::WormControl;
 use crate::scene::{Scene, limits};
 use crate::theory::continuum::{Continuum, Medium, RunPrediction, SpikeSet};
-use crate::theory::thresholds::{Bump, MaximalSpeed, PeriodScan, maximal_speed, scan_period};
+use crate::theory::thresholds::{
+    Bump, MaximalSpeed, PeriodScan, local_thresholds, maximal_speed, scan_period,
+};
 use crate::theory::{LinkProgram, WormTheory, stoky};
 
 /// The theory of one worm of a scene.
@@ -39,9 +41,9 @@ pub struct WormPrediction {
     /// STOKY two-point worms: the asymptotic mean speed (3.21) and mean
     /// actuator power of the periodic state.
     pub stoky: Option<(f64, f64)>,
-    /// Whether the terrain is curved: Γ* is then the constant loads alone
-    /// and the thresholds bound the local load Γ(s*) at the centre.
-    pub curved: bool,
+    /// On a curved terrain, σ's thresholds on the local load Γ(s*) at the
+    /// centre ([`local_thresholds`]); Γ* is then the constant loads alone.
+    pub local: Option<PeriodScan>,
     /// λ̂ of spikes of finite strength.
     pub spike_strength: Option<f64>,
     /// The centre's displacement over the whole run.
@@ -153,7 +155,7 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
                 model: scene.theory_model(w, scan.sigma_min),
                 has_gait: spec.gait.is_some() && scene.terrain.spiky(),
                 stoky: stoky_asymptotics(scene, spec, &gait),
-                curved: scene.terrain.shape.straight_inclination().is_none(),
+                local: local_thresholds(gait.as_ref(), &model),
                 spike_strength: scene.terrain.ground.strength(),
                 distance: motion.distance,
                 skid_fraction: motion.skid_fraction,
@@ -491,12 +493,12 @@ impl fmt::Display for WormPrediction {
             "worm `{}` (N = {}), theory `{}`: {regime}",
             self.name, self.points, self.model
         )?;
-        let label = match self.curved {
+        let label = match self.local.is_some() {
             true => "Γ* (constant loads)",
             false => "Γ* (loads + slope)",
         };
         writeln!(f, "  {label:<30}{:>12.6}", self.mean_load)?;
-        if self.curved {
+        if self.local.is_some() {
             writeln!(
                 f,
                 "  on this terrain each point adds m g sin β(s); the thresholds below bound the local load Γ(s*) at the centre (Assumption 2.34)"
@@ -556,7 +558,7 @@ impl fmt::Display for WormPrediction {
             writeln!(
                 f,
                 "  closed forms{}: Γ0 = {:.6}, λ̂ ≥ {:.6}, v̄ = {:.6}",
-                if self.curved {
+                if self.local.is_some() {
                     " (on the local load Γ(s*); λ̂ at Γ(s*) = Γ*)"
                 } else {
                     ""
@@ -600,13 +602,18 @@ fn continuum_lines(f: &mut fmt::Formatter<'_>, title: &str, p: &RunPrediction) -
 impl WormPrediction {
     /// σ and the thresholds of the gait's kinematical theory (2.34), (2.49), (2.50), (2.53).
     fn gait_thresholds(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let s = &self.scan;
+        let s = self.local.as_ref().unwrap_or(&self.scan);
+        let (on, at) = match self.local {
+            Some(_) => (" on Γ(s*)", " at Γ(s*) = Γ*"),
+            None => ("", ""),
+        };
         writeln!(
             f,
-            "  σ over a period               [{:.6}, {:.6}]",
-            s.sigma_min, s.sigma_max
+            "  {:<30}[{:.6}, {:.6}]",
+            format!("σ over a period{at}"),
+            s.sigma_min,
+            s.sigma_max
         )?;
-        let on = if self.curved { " on Γ(s*)" } else { "" };
         writeln!(
             f,
             "  {:<30}{:>12.6}",
@@ -615,7 +622,8 @@ impl WormPrediction {
         )?;
         writeln!(
             f,
-            "  spike strength needed (2.50)  {:>12.6}",
+            "  {:<30}{:>12.6}",
+            format!("spike strength needed (2.50){at}"),
             s.spike_strength_bound
         )?;
         writeln!(

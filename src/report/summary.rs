@@ -23,10 +23,10 @@ pub struct Report {
     pub real_time_factor: f64,
     /// One report per worm, in scene order.
     pub worms: Vec<WormReport>,
-    /// Whether the terrain is curved (the table then labels Γ* and the
-    /// thresholds as what they are there); not part of report.json.
+    /// On a curved terrain, every worm's σ thresholds on the local load
+    /// Γ(s*) at the centre, which the table prints; not part of report.json.
     #[serde(skip)]
-    pub curved: bool,
+    pub local_thresholds: Vec<Option<PeriodScan>>,
 }
 
 /// One worm: simulation, theory and their difference.
@@ -391,20 +391,29 @@ impl Report {
                 );
             }
         }
-        for w in &self.worms {
+        for (k, w) in self.worms.iter().enumerate() {
             let spiky =
                 w.theory.model.starts_with("spiky") || w.theory.model.starts_with("finite-spikes");
-            if spiky {
+            let local = self.local_thresholds.get(k).copied().flatten();
+            if spiky && let Some(local) = local {
+                out += &format!(
+                    "{}: Γ* = {:.4} (constant loads; the terrain adds m g sin β(s)), on the local load Γ(s*): no-skid threshold Γ0 = {:.4}, spike strength needed λ̂ ≥ {:.4} at Γ(s*) = Γ*, max Σλ = {:.4}\n",
+                    w.name,
+                    w.theory.mean_load,
+                    local.no_skid_load,
+                    local.spike_strength_bound,
+                    w.sim.max_spike_force_sum,
+                );
+            } else if spiky {
                 out += &format!(
                     "{}: Γ* = {:.4}, no-skid threshold Γ0 = {:.4} ({}), spike strength needed λ̂ ≥ {:.4}, max Σλ = {:.4}\n",
                     w.name,
                     w.theory.mean_load,
                     w.theory.no_skid_load,
-                    match (self.curved, w.theory.sigma_min >= 0.0) {
-                        (true, _) =>
-                            "curved terrain: Γ* is the constant loads, Γ0 and λ̂ bound the local load Γ(s*) at the centre",
-                        (false, true) => "σ ≥ 0: no skidding",
-                        (false, false) => "σ < 0: skids",
+                    if w.theory.sigma_min >= 0.0 {
+                        "σ ≥ 0: no skidding"
+                    } else {
+                        "σ < 0: skids"
                     },
                     w.theory.spike_strength_bound,
                     w.sim.max_spike_force_sum,

@@ -152,25 +152,23 @@ pub struct PeriodScan {
 /// Samples per period for [`scan_period`]: resolves the extremes of σ to ~1e-6 relative.
 const SCAN_SAMPLES: usize = 20_000;
 
-/// Scans σ(t) over one period starting at the program's periodic time.
-///
-/// On a curved terrain σ depends on where the worm is (spec 02 (2.90)):
-/// the scan is then taken at the constant loads alone, so that its
-/// thresholds are bounds on the local load Γ(s*) = Γ* + m g sin β(s*) at
-/// the centre (the book's centre approximation, Assumption 2.34), the same
-/// as on straight ground; `sigma_min` is σ's minimum at Γ(s*) = Γ*.
-pub fn scan_period(program: &dyn LinkProgram, worm: &WormModel) -> PeriodScan {
-    let straight;
-    let worm = match worm.terrain {
-        None => worm,
-        Some(_) => {
-            straight = WormModel {
-                terrain: None,
-                ..worm.clone()
-            };
-            &straight
-        }
+/// On a curved terrain, σ's thresholds as bounds on the local load
+/// Γ(s*) = Γ* + m g sin β(s*) at the centre (the book's centre
+/// approximation, Assumption 2.34): the scan at the constant loads alone,
+/// where [`scan_period`] puts the worm's head at s = 0. `None` on straight
+/// terrains, where the two are the same.
+pub fn local_thresholds(program: &dyn LinkProgram, worm: &WormModel) -> Option<PeriodScan> {
+    worm.terrain.as_ref()?;
+    let straight = WormModel {
+        terrain: None,
+        ..worm.clone()
     };
+    Some(scan_period(program, &straight))
+}
+
+/// Scans σ(t) over one period starting at the program's periodic time
+/// (on a curved terrain with the head at s = 0).
+pub fn scan_period(program: &dyn LinkProgram, worm: &WormModel) -> PeriodScan {
     let start = program.periodic_from();
     let period = program.period();
     let n = worm.points() as f64;

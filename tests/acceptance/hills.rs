@@ -333,11 +333,11 @@ fn a_gear_schedule_changes_gears_at_the_first_cycle_end_after_its_times() {
 #[test]
 fn on_a_curve_the_printed_thresholds_bound_the_local_load_and_say_so() {
     // Example 2.36 stretched, a = 6: (2.49) gives Γ0 = 0.240528 as a bound
-    // on the local load Γ(s*), which is ≥ 0.3 along the hill. The scan was
-    // taken with the head at s = 0 (−5.090062 on this hill, −0.8001 on
-    // Example 2.39) and printed beside Γ* = 0 of the constant loads.
+    // on the local load Γ(s*), which is ≥ 0.3 along the hill. The period
+    // scan puts the head at s = 0 (−5.090062 on this hill, −0.8001 on
+    // Example 2.39), which was printed beside Γ* = 0 of the constant loads.
     use vermis::gait::Gait;
-    use vermis::theory::thresholds::scan_period;
+    use vermis::theory::thresholds::local_thresholds;
     for file in ["scenes/hill_2_36_gentle.ron", "scenes/example_2_39.ron"] {
         let scene = Scene::load(Path::new(file)).expect("shipped scene loads");
         let spec = &scene.worms[0];
@@ -346,7 +346,9 @@ fn on_a_curve_the_printed_thresholds_bound_the_local_load_and_say_so() {
             panic!("{file}: a constructed gait");
         };
         let closed = gait.data().no_skid_load(model.mass, model.drag);
-        let scanned = scan_period(&spec.gait(), &model).no_skid_load;
+        let scanned = local_thresholds(&spec.gait(), &model)
+            .expect("a curved terrain")
+            .no_skid_load;
         assert!(
             (scanned - closed).abs() <= 1e-5,
             "{file}: scanned Γ0 {scanned} vs (2.49) {closed}"
