@@ -14,14 +14,14 @@ pub use crate::scene::control::WormControl;
 use crate::control::{Command, Controller, CycleLog, Feedback};
 use crate::gait::Gait;
 use crate::physics::measure::WormMeasurement;
-use crate::physics::{PhysicsError, PhysicsWorld};
+use crate::physics::{BrakeError, PhysicsError, PhysicsWorld};
 use crate::report::feedback::{FeedbackStats, TrackedLoops, steady_window};
 use crate::report::recorder::TerrainColumns;
 use crate::report::summary::WormContext;
 use crate::report::track::TrackSetup;
 use crate::report::{Recorder, Report, WormReport, WormTrack};
 use crate::scene::{Scene, ValidScene};
-use crate::theory::thresholds::{PeriodScan, scan_period};
+use crate::theory::thresholds::{PeriodScan, local_thresholds, scan_period};
 use crate::theory::{LinkProgram, WormTheory};
 
 /// Where a session stands.
@@ -83,6 +83,9 @@ pub struct Session {
     pub recorder: Recorder,
     /// σ over one period of each worm (thresholds of the theory).
     pub scans: Vec<PeriodScan>,
+    /// On a curved terrain, each worm's thresholds on the local load
+    /// Γ(s*) at its centre ([`local_thresholds`]).
+    pub local_scans: Vec<Option<PeriodScan>>,
     /// Each worm's measurement after the last step (at t = 0 before the first).
     pub latest: Vec<WormMeasurement>,
     /// The buffers the coming step is measured into.
@@ -153,10 +156,12 @@ impl Session {
         let mut theories = Vec::new();
         let mut tracks = Vec::new();
         let mut scans = Vec::new();
+        let mut local_scans = Vec::new();
         for (w, spec) in scene.worms.iter().enumerate() {
             let model = spec.model(&scene.physics, &scene.terrain);
             let gait = Arc::clone(&world.worms[w].gait);
             scans.push(scan_period(gait.as_ref(), &model));
+            local_scans.push(local_thresholds(gait.as_ref(), &model));
             let theory = scene.worm_theory_scanned(w, &gait, Some(&scans[w]));
             let mut setup =
                 TrackSetup::new(&gait, &model, spec.rest_length, spec.gait_settle_time());
@@ -191,6 +196,7 @@ impl Session {
             tracks,
             recorder,
             scans,
+            local_scans,
             measured: latest.clone(),
             latest,
             status: Status::Running,
@@ -241,6 +247,22 @@ impl Session {
     ) -> Result<(), SessionError> {
         self.check_worm(w)?;
         self.controls[w].sim.push(controller);
+        Ok(())
+    }
+
+    /// Brakes every spike of worm `w` with the forward sliding friction
+    /// `friction` from the coming step on, in the simulation and in its
+    /// theory, each its own (what a scene's `Brake` does from the start;
+    /// 0 releases it). Refused, with nothing changed, where the worm's
+    /// ground or drive cannot take a brake.
+    pub fn set_brake(&mut self, w: usize, friction: f64) -> Result<(), BrakeError> {
+        self.world.check_brake(w, friction)?;
+        let command = Command {
+            brake_friction: Some(friction),
+            ..Command::default()
+        };
+        self.world.command(w, &command);
+        self.theories[w].set_brake(friction);
         Ok(())
     }
 
@@ -451,6 +473,7 @@ impl Session {
             wall_seconds,
             real_time_factor: simulated / wall_seconds.max(f64::MIN_POSITIVE),
             worms,
+            local_thresholds: self.local_scans.clone(),
         }
     }
 }

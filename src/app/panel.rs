@@ -277,16 +277,18 @@ fn run_controls(
 fn status(ui: &mut egui::Ui, sim: &Simulation) {
     let session = sim.session();
     for (w, worm) in session.scene.worms.iter().enumerate() {
-        let scan = &session.scans[w];
+        // On a curve the thresholds are on the local Γ* (the constant
+        // loads' scan, Assumption 2.34), compared with the Γ* here.
+        let scan = session.local_scans[w].as_ref().unwrap_or(&session.scans[w]);
         ui.label(egui::RichText::new(format!("worm `{}`", worm.name)).strong());
         ui.label(format!(
             "theory: {}",
-            session.scene.theory_model(w, scan.sigma_min)
+            session.scene.theory_model(w, session.scans[w].sigma_min)
         ));
         if let Some((sigma, skid)) = session.theories[w].central() {
             ui.label(format!("σ(t) = {sigma:.4}   w = {skid:.4}"));
         }
-        terrain_under(ui, session, w);
+        let local_load = terrain_under(ui, session, w);
         if let Some(log) = session.controls[w].cycles() {
             // Its gait changes every cycle: the scene's gait's σ and
             // thresholds below would describe a gait it is not running.
@@ -297,8 +299,13 @@ fn status(ui: &mut egui::Ui, sim: &Simulation) {
             // σ and the spike thresholds are the theory of spikes only.
             continue;
         }
+        // σ here is Γ* − Γ0 on a curve.
+        let (sigma_min, on) = match local_load {
+            Some(load) => (load - scan.no_skid_load, "on the local Γ* here"),
+            None => (scan.sigma_min, "for the scene's constant loads"),
+        };
         ui.label(format!(
-            "no-skid threshold Γ0 = {:.4} (for the scene's constant loads)",
+            "no-skid threshold Γ0 = {:.4} ({on})",
             scan.no_skid_load
         ));
         ui.label(format!(
@@ -309,10 +316,10 @@ fn status(ui: &mut egui::Ui, sim: &Simulation) {
             "kinematic mean speed {:.5}",
             scan.kinematic_mean_speed
         ));
-        if scan.sigma_min < 0.0 {
+        if sigma_min < 0.0 {
             ui.colored_label(
                 egui::Color32::from_rgb(255, 190, 60),
-                format!("Infeasible: σ_min = {:.3} < 0: the gait is infeasible without skidding; raise Γ* above {:.3} or throttle down", scan.sigma_min, scan.no_skid_load),
+                format!("Infeasible: σ_min = {:.3} < 0: the gait is infeasible without skidding; raise Γ* above {:.3} or throttle down", sigma_min, scan.no_skid_load),
             );
         } else {
             ui.colored_label(
@@ -325,12 +332,13 @@ fn status(ui: &mut egui::Ui, sim: &Simulation) {
 
 /// The terrain under worm `w` now: the inclination under its centre and
 /// Γ*, the mean load on its points where they are (its constant loads
-/// plus, on a hill, m g sin β(s_i) of every point).
-fn terrain_under(ui: &mut egui::Ui, session: &crate::session::Session, w: usize) {
+/// plus, on a hill, m g sin β(s_i) of every point), which it returns on a
+/// curved terrain.
+fn terrain_under(ui: &mut egui::Ui, session: &crate::session::Session, w: usize) -> Option<f64> {
     let scene = &session.scene;
     let latest = &session.latest[w];
     if latest.positions.is_empty() {
-        return;
+        return None;
     }
     let model = scene.worms[w].model(&scene.physics, &scene.terrain);
     let loads = model.loads_at(&latest.positions);
@@ -340,6 +348,12 @@ fn terrain_under(ui: &mut egui::Ui, session: &crate::session::Session, w: usize)
     ui.label(format!(
         "at s* = {centre:.3}: inclination {beta:.2}°, Γ* = {mean_load:.4}"
     ));
+    scene
+        .terrain
+        .shape
+        .straight_inclination()
+        .is_none()
+        .then_some(mean_load)
 }
 
 /// The cycle a controller runs now: its gear, stroke (throttled or not)

@@ -23,6 +23,10 @@ pub struct Report {
     pub real_time_factor: f64,
     /// One report per worm, in scene order.
     pub worms: Vec<WormReport>,
+    /// On a curved terrain, every worm's σ thresholds on the local load
+    /// Γ(s*) at the centre, which the table prints; not part of report.json.
+    #[serde(skip)]
+    pub local_thresholds: Vec<Option<PeriodScan>>,
 }
 
 /// One worm: simulation, theory and their difference.
@@ -406,10 +410,20 @@ impl Report {
                 );
             }
         }
-        for w in &self.worms {
+        for (k, w) in self.worms.iter().enumerate() {
             let spiky =
                 w.theory.model.starts_with("spiky") || w.theory.model.starts_with("finite-spikes");
-            if spiky {
+            let local = self.local_thresholds.get(k).copied().flatten();
+            if spiky && let Some(local) = local {
+                out += &format!(
+                    "{}: Γ* = {:.4} (constant loads; the terrain adds m g sin β(s)), on the local load Γ(s*): no-skid threshold Γ0 = {:.4}, spike strength needed λ̂ ≥ {:.4} at Γ(s*) = Γ*, max Σλ = {:.4}\n",
+                    w.name,
+                    w.theory.mean_load,
+                    local.no_skid_load,
+                    local.spike_strength_bound,
+                    w.sim.max_spike_force_sum,
+                );
+            } else if spiky {
                 out += &format!(
                     "{}: Γ* = {:.4}, no-skid threshold Γ0 = {:.4} ({}), spike strength needed λ̂ ≥ {:.4}, max Σλ = {:.4}\n",
                     w.name,
