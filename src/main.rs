@@ -13,15 +13,15 @@ use rayon::prelude::*;
 
 use vermis::animate::{self, Cast};
 use vermis::optimize;
+use vermis::optimize::command::{Optimization, OptimizeError};
 use vermis::plugin::headless::run_headless;
 use vermis::report::plot::plot_worm;
 use vermis::report::prediction::{TheoryReport, predict};
 use vermis::report::write::{check_writable, slug, write_report, write_trajectory};
 use vermis::report::{Recorder, Report};
-use vermis::scene::overrides::set_number;
 use vermis::scene::{Scene, ValidScene};
-use vermis::sweep::shard::{self, Manifest};
-use vermis::sweep::{Shard, csv as sweep_csv, grid, plot as plot_sweep, run_sweep};
+use vermis::sweep::Shard;
+use vermis::sweep::command::Sweep;
 
 #[derive(Parser)]
 #[command(
@@ -216,6 +216,15 @@ struct OptimizeArgs {
     /// Output directory (default: out/<scene name>).
     #[arg(long)]
     out: Option<PathBuf>,
+}
+
+impl From<OptimizeError> for Failure {
+    fn from(error: OptimizeError) -> Self {
+        match error {
+            OptimizeError::BadInput(e) => Failure::BadInput(e),
+            OptimizeError::Verification(e) => Failure::Simulation(e),
+        }
+    }
 }
 
 /// A failure and the exit code it maps to.
@@ -446,110 +455,57 @@ fn sweep(
     shard: Option<&str>,
 ) -> Result<(), Failure> {
     let scene = load(path, duration)?;
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Failure::BadInput(format!("{}: {e}", path.display())))?;
-    let params = vermis::sweep::parse_params(specs).map_err(Failure::BadInput)?;
-    let shard = shard
-        .map_or(Ok(Shard::WHOLE), Shard::parse)
-        .map_err(Failure::BadInput)?;
-    vermis::sweep::check_size(&params, &scene).map_err(Failure::BadInput)?;
-    // A path that names no number is an error of the command, not of one grid point.
-    for p in &params {
-        set_number(&text, &p.path, p.values[0])
-            .map_err(|e| Failure::BadInput(format!("--param {}: {e}", p.path)))?;
-    }
+    let sweep = Sweep::new(path, specs, duration, shard).map_err(Failure::BadInput)?;
     let out = output_dir(&scene, out)?;
-    let runs = (1..=grid(&params).len()).filter(|r| shard.owns(*r)).count() as u64;
-    let bar = progress_bar(runs, "{bar:40} {pos}/{len} runs, ETA {eta}");
-    let rows = run_sweep(&text, path, &params, duration, shard, &|| bar.inc(1));
+    let runs = sweep.runs();
+    let bar = progress_bar(runs as u64, "{bar:40} {pos}/{len} runs, ETA {eta}");
+    let written = sweep.run(&out, &|| bar.inc(1)).map_err(Failure::BadInput)?;
     bar.finish_and_clear();
-    let manifest = Manifest::new(path, &text, &params, duration, shard);
-    let written = write_sweep(&out, &manifest, &rows, shard == Shard::WHOLE)?;
-    let failed = rows.iter().filter(|r| r.result.is_err()).count();
+    let failed = written.rows.iter().filter(|r| r.result.is_err()).count();
     emit(&format!(
-        "{runs} runs ({failed} rows with errors) on {} threads; wrote {written}\n",
+        "{runs} runs ({failed} rows with errors) on {} threads; wrote {}\n",
         rayon::current_num_threads(),
+        shown(&written.files),
     ));
     Ok(())
 }
 
 /// `vermis sweep-merge`: the shards' rows in grid order, and the plot.
 fn sweep_merge(out: &Path, shards: &[PathBuf]) -> Result<(), Failure> {
-    shard::check_output(out, shards).map_err(Failure::BadInput)?;
-    let (manifest, rows) = vermis::sweep::shard::merge(shards).map_err(Failure::BadInput)?;
-    std::fs::create_dir_all(out).map_err(write_error(out))?;
-    let whole = Manifest {
-        shard: Shard::WHOLE,
-        ..manifest
-    };
-    let written = write_sweep(out, &whole, &rows, true)?;
+    let written = vermis::sweep::command::merge(out, shards).map_err(Failure::BadInput)?;
     emit(&format!(
-        "merged {} shards, {} rows; wrote {written}\n",
+        "merged {} shards, {} rows; wrote {}\n",
         shards.len(),
-        rows.len()
+        written.rows.len(),
+        shown(&written.files)
     ));
     Ok(())
 }
 
-/// Writes sweep.csv and sweep.json into `out`, and with `plot` sweep.png;
-/// returns the files written, for the message.
-fn write_sweep(
-    out: &Path,
-    manifest: &Manifest,
-    rows: &[vermis::sweep::SweepRow],
-    plot: bool,
-) -> Result<String, Failure> {
-    let params = manifest.sweep_params();
-    let csv_path = out.join(shard::ROWS_FILE);
-    let csv = sweep_csv(&params, rows);
-    std::fs::write(&csv_path, &csv).map_err(write_error(&csv_path))?;
-    // Written after the rows and sealed with them: a merge refuses rows
-    // that are not these.
-    let json_path = out.join(shard::MANIFEST_FILE);
-    let sealed = manifest.clone().sealed(&csv, rows.len());
-    let json = shard::manifest_json(&sealed).map_err(Failure::BadInput)?;
-    std::fs::write(&json_path, json).map_err(write_error(&json_path))?;
-    let mut written = vec![
-        csv_path.display().to_string(),
-        json_path.display().to_string(),
-    ];
-    if plot {
-        let png_path = out.join("sweep.png");
-        let (text, file) = (&manifest.scene_text, &manifest.scene_file);
-        plot_sweep(text, file, &params, manifest.duration, rows, &png_path)
-            .map_err(write_error(&png_path))?;
-        written.push(png_path.display().to_string());
-    }
-    Ok(written.join(", "))
+/// Files written, for a message.
+fn shown(files: &[PathBuf]) -> String {
+    let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+    names.join(", ")
 }
 
 /// `vermis optimize`: the arguments checked, the restarts run, the files written.
 fn optimize(args: &OptimizeArgs) -> Result<(), Failure> {
     let scene = load(&args.scene, args.duration)?;
-    let manifest = optimize_manifest(args)?;
-    let problem = manifest.problem().map_err(Failure::BadInput)?;
-    let settings = manifest.settings().map_err(Failure::BadInput)?;
-    optimize::search::check_budget(&problem, &settings).map_err(Failure::BadInput)?;
-    problem.probe().map_err(Failure::BadInput)?;
+    let search = Optimization::new(optimize_manifest(args)?).map_err(Failure::from)?;
     let out = output_dir(&scene, args.out.clone())?;
-    let started = std::time::Instant::now();
-    let owned = (1..=settings.restarts).filter(|r| settings.shard.owns(*r));
-    let total: usize = owned
-        .map(|r| optimize::search::restart_budget(&settings, r))
-        .sum();
-    let bar = progress_bar(total as u64, "{bar:40} {pos}/{len} evaluations, ETA {eta}");
-    let rows = optimize::optimize(&problem, &settings, &|n| bar.inc(n as u64));
+    let bar = progress_bar(
+        search.evaluations() as u64,
+        "{bar:40} {pos}/{len} evaluations, ETA {eta}",
+    );
+    let written = search
+        .run(&out, args.verify, &|n| bar.inc(n as u64))
+        .map_err(Failure::from)?;
     bar.finish_and_clear();
-    let best = optimize::output::best(&rows, problem.minimize);
-    let verify = match (args.verify, best) {
-        (true, Some(row)) => Some(optimize::verify(&problem, row).map_err(Failure::Simulation)?),
-        _ => None,
-    };
-    let whole = settings.shard == Shard::WHOLE;
-    let timing = (started.elapsed().as_secs_f64(), verify);
-    let written = optimize::output::write_all(&out, &manifest, &problem, &rows, timing, whole)
-        .map_err(Failure::BadInput)?;
-    emit(&optimize_message(&problem, &rows, &written));
+    emit(&optimize_message(
+        &written.problem,
+        &written.rows,
+        &written.files,
+    ));
     Ok(())
 }
 
@@ -581,14 +537,13 @@ fn optimize_manifest(args: &OptimizeArgs) -> Result<optimize::Manifest, Failure>
 
 /// `vermis optimize-merge`: the shards' rows in restart order, the best of all.
 fn optimize_merge(out: &Path, shards: &[PathBuf]) -> Result<(), Failure> {
-    shard::check_output(out, shards).map_err(Failure::BadInput)?;
-    let (manifest, rows, wall) = optimize::shard::merge(shards).map_err(Failure::BadInput)?;
-    let problem = manifest.problem().map_err(Failure::BadInput)?;
-    std::fs::create_dir_all(out).map_err(write_error(out))?;
-    let written = optimize::output::write_all(out, &manifest, &problem, &rows, (wall, None), true)
-        .map_err(Failure::BadInput)?;
+    let written = vermis::optimize::command::merge(out, shards).map_err(Failure::from)?;
     emit(&format!("merged {} shards; ", shards.len()));
-    emit(&optimize_message(&problem, &rows, &written));
+    emit(&optimize_message(
+        &written.problem,
+        &written.rows,
+        &written.files,
+    ));
     Ok(())
 }
 

@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 
 mod arrays;
 mod batch;
+mod commands;
 mod errors;
 mod run;
 mod scene;
@@ -23,6 +24,10 @@ fn _vermis(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<simulation::Simulation>()?;
     m.add_class::<batch::Batch>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
+    m.add_function(wrap_pyfunction!(commands::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(commands::sweep_merge, m)?)?;
+    m.add_function(wrap_pyfunction!(commands::optimize, m)?)?;
+    m.add_function(wrap_pyfunction!(commands::optimize_merge, m)?)?;
     m.add("BOOK_WORM", scene::BOOK_WORM)?;
     Ok(())
 }

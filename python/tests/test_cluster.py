@@ -12,6 +12,7 @@ import os
 import re
 import shutil
 import subprocess
+import sys
 import time
 
 import pytest
@@ -138,3 +139,17 @@ def test_a_cancelled_task_is_named_and_its_resubmission_restores_the_run(cli, tm
     alone = unsharded(cli, "sweep", SWEEP_ARGS, tmp_path / "alone") / "sweep.csv"
     wall = ("real_time_factor",)
     assert rows(out / "merged" / "sweep.csv", wall) == rows(alone, wall)
+
+
+def test_python_fans_a_sweep_out_through_submitit_on_slurm(cli, tmp_path):
+    example = ROOT / "python" / "examples" / "cluster_sweep.py"
+    done = subprocess.run(
+        [sys.executable, str(example), "--shards", str(SHARDS), "--out", str(tmp_path / "py")],
+        capture_output=True, text=True, check=True,
+    )
+    # submitit warns on stdout that this cluster keeps no accounting (sacct).
+    last = done.stdout.strip().splitlines()[-1]
+    assert last.startswith(f"slurm: {SHARDS} shards, 8 grid points"), done.stdout + done.stderr
+    alone = unsharded(cli, "sweep", SWEEP_ARGS, tmp_path / "alone") / "sweep.csv"
+    wall = ("real_time_factor",)
+    assert rows(tmp_path / "py" / "merged" / "sweep.csv", wall) == rows(alone, wall)

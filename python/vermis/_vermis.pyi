@@ -50,6 +50,35 @@ class Scene:
     @property
     def points(self) -> list[int]: ...
 
+def sweep(scene: str, param: list[str], out: str, duration: Optional[float] = None, shard: Optional[str] = None) -> str:
+    """`vermis sweep`; the path of the sweep.csv written."""
+
+def sweep_merge(out: str, shards: list[str]) -> str:
+    """`vermis sweep-merge`; the path of the merged sweep.csv."""
+
+def optimize(
+    scene: str,
+    param: list[str],
+    objective: str,
+    out: str,
+    minimize: bool = False,
+    require: list[str] = ...,
+    budget: int = 200,
+    seed: int = 1,
+    population: Optional[int] = None,
+    model: str = "sim",
+    verify: bool = False,
+    over: list[str] = ...,
+    worst: bool = False,
+    restarts: int = 1,
+    shard: Optional[str] = None,
+    duration: Optional[float] = None,
+) -> str:
+    """`vermis optimize`; the path of the optimize.csv written."""
+
+def optimize_merge(out: str, shards: list[str]) -> str:
+    """`vermis optimize-merge`; the path of the merged optimize.csv."""
+
 def run(scene: Scene) -> dict[str, Any]:
     """report.json's content, with the samples as numpy arrays under
     "trajectory" ({"t": (samples,), "worms": {name: {"x", "v", "lambda",

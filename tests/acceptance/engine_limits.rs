@@ -94,7 +94,7 @@ fn a_force_of_1e300_is_reported_not_dropped() {
 fn a_forward_load_of_a_million_is_a_blow_up_not_a_capped_speed() {
     // Theory 1999999.999998; rapier capped the simulation at 400 and the
     // run exited 0.
-    let dir = tempfile::tempdir().expect("temporary directory");
+    let dir = crate::support::tempdir().expect("temporary directory");
     let file = dir.path().join("pushed.ron");
     std::fs::write(&file, book_worm().edit("load: 19.792", "load: -1e6")).expect("scene");
     let out = vermis(&[
