@@ -202,11 +202,18 @@ fn take_screenshot(
             }
         }
         let path = plan.path.clone();
+        // A window that shows an error is saved (to be looked at), but the
+        // run it was asked for did not happen: the app says so and exits 1.
+        let shown_error = state.error.clone();
         commands.spawn(Screenshot::primary_window()).observe(
             move |shot: On<ScreenshotCaptured>, mut exit: MessageWriter<AppExit>| {
-                match save_png(&shot.image, &path) {
-                    Ok(()) => exit.write(AppExit::Success),
-                    Err(e) => {
+                match (save_png(&shot.image, &path), &shown_error) {
+                    (Ok(()), None) => exit.write(AppExit::Success),
+                    (Ok(()), Some(shown)) => {
+                        error!("the window shows an error: {shown}");
+                        exit.write(AppExit::error())
+                    }
+                    (Err(e), _) => {
                         error!("{}: the screenshot was not written: {e}", path.display());
                         exit.write(AppExit::error())
                     }

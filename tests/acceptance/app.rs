@@ -274,3 +274,13 @@ fn the_debug_plugin_draws_modes_theory_and_terrain_in_a_users_window() {
     let ghost = picture.count(all.0, (0, 380), |[r, g, b]| r > 150 && g > 150 && b > 150);
     assert!(ghost > 300, "ghost pixels {ghost}");
 }
+
+#[test]
+fn the_app_opens_a_scene_on_a_csv_profile_without_an_error() {
+    // The panel's error line (a profile read from the wrong folder, as the
+    // app's scene watcher once did) makes a screenshot run exit 1.
+    let out = crate::support::tempdir().expect("temp dir");
+    let shot = out.path().join("bump.png");
+    run_app("scenes/surveyed_bump.ron", "0.5", &shot, &[]);
+    assert!(shot.exists());
+}
