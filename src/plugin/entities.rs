@@ -172,7 +172,7 @@ pub struct Point {
 
 /// Only the plugin makes a point, so that its indices name a point of its
 /// simulation (a copy edited through reflection is refused where it is
-/// used, see [`apply_point_forces`]).
+/// used, see the plugin's `apply_point_forces`).
 impl Point {
     /// The simulation entity.
     pub fn simulation(&self) -> Entity {

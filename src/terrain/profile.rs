@@ -16,7 +16,7 @@
 use super::expression::{Formula, FormulaError};
 
 /// Intervals a formula is sampled with per unit of x, at least: a short
-/// interval gets [`MIN_FORMULA_INTERVALS`] (finer), and one that would
+/// interval gets `MIN_FORMULA_INTERVALS` (finer), and one that would
 /// need more than [`MAX_FORMULA_INTERVALS`] is refused
 /// ([`ProfileError::TooLong`]), never sampled more coarsely.
 pub const FORMULA_INTERVALS_PER_UNIT: f64 = 200.0;

@@ -5,7 +5,7 @@
 //! m ẍ_i = −k0 ẋ_i − Γ_i + μ_i − μ_{i+1} + g_i,    μ_j = c (l_j − l0) + k00 l̇_j + u_j(t)   (2.57)–(2.59)
 //! ```
 //!
-//! with the ground force g_i of each point's [`GroundLaw`](super::ground::GroundLaw) (ratchet, finite
+//! with the ground force g_i of each point's [`GroundLaw`] (ratchet, finite
 //! spike, Coulomb). Under a dynamic drive every point is its own degree of
 //! freedom, so there is no central equation; the reference solution is the
 //! exact non-smooth time stepping of spec 02 §7 (the method behind the
