@@ -143,13 +143,21 @@ fn editing_a_scenes_csv_profile_reloads_the_scene() {
 /// The app's scene watcher on `dir/scene.ron`, without a window.
 #[cfg(feature = "gui")]
 fn watching_app(dir: &Path, text: &str) -> App {
+    let file = dir.join("scene.ron");
+    std::fs::write(&file, text).expect("scene");
+    app_on(&file, true)
+}
+
+/// The app's scene watcher (its asset root the scene's folder, as the app
+/// sets it) on the scene `file`, without a window.
+#[cfg(feature = "gui")]
+fn app_on(file: &Path, watch: bool) -> App {
     use vermis::app::{
         AppState, controls::Restart, panel::EditForm, scene_asset::SceneAssetPlugin,
     };
-    let file = dir.join("scene.ron");
-    std::fs::write(&file, text).expect("scene");
+    let file = file.to_path_buf();
     let scene = Scene::load(&file).unwrap_or_else(|e| panic!("{e}"));
-    let mut app = asset_app(dir, true);
+    let mut app = asset_app(file.parent().expect("a folder"), watch);
     app.add_plugins(SceneAssetPlugin)
         .add_message::<Restart>()
         .insert_resource(AppState {
@@ -168,15 +176,10 @@ fn watching_app(dir: &Path, text: &str) -> App {
 #[test]
 fn the_apps_hot_reload_shows_a_non_ascii_error_in_the_panel() {
     use vermis::app::AppState;
-    use vermis::app::scene_asset::WatchedScene;
     let dir = crate::support::tempdir().expect("temp dir");
     let text = std::fs::read_to_string("scenes/gait_n7_a4.ron").expect("scene");
     let mut app = watching_app(dir.path(), &text);
-    update_until(&mut app, |app| {
-        let watched = app.world().get_resource::<WatchedScene>().map(|w| w.0.id());
-        let server = app.world().resource::<AssetServer>();
-        watched.is_some_and(|id| server.is_loaded_with_dependencies(id))
-    });
+    update_until(&mut app, watched_loaded);
     let broken = text.replacen("mass: 1.0", "mass: \u{2212}1.0", 1);
     std::fs::write(dir.path().join("scene.ron"), &broken).expect("edit");
     update_until(&mut app, |app| {
@@ -198,4 +201,27 @@ fn the_apps_hot_reload_shows_a_non_ascii_error_in_the_panel() {
         error.contains("worms[0].mass") && error.contains("U+2212"),
         "{error}"
     );
+}
+
+/// Whether the app's watched scene has loaded, with its dependencies.
+#[cfg(feature = "gui")]
+fn watched_loaded(app: &mut App) -> bool {
+    use vermis::app::scene_asset::WatchedScene;
+    let watched = app.world().get_resource::<WatchedScene>().map(|w| w.0.id());
+    let server = app.world().resource::<AssetServer>();
+    watched.is_some_and(|id| server.is_loaded_with_dependencies(id))
+}
+
+#[cfg(feature = "gui")]
+#[test]
+fn the_apps_scene_watcher_opens_every_shipped_scene_without_an_error() {
+    use vermis::app::AppState;
+    for file in crate::support::shipped_scenes() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join(&file);
+        let mut app = app_on(&root, false);
+        update_until(&mut app, watched_loaded);
+        app.update();
+        let error = &app.world().resource::<AppState>().error;
+        assert!(error.is_none(), "{}: {error:?}", file.display());
+    }
 }
