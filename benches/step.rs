@@ -68,6 +68,15 @@ fn assert_app_running(app: &mut bevy::app::App) {
         .for_each(|sim| assert_running(sim.session()));
 }
 
+/// A duration long enough never to finish under criterion, within the run
+/// limits (the steps of one run, and its estimated wall time) for `points`
+/// points in all.
+fn bench_duration(points: usize, dt: f64) -> f64 {
+    use vermis::scene::limits::{MAX_RUN_SECONDS, MAX_STEPS, SECONDS_PER_POINT_STEP};
+    let affordable = MAX_RUN_SECONDS / (SECONDS_PER_POINT_STEP * points as f64);
+    0.5 * MAX_STEPS.min(affordable) * dt
+}
+
 /// `worms` constructed worms of `points` points (a = points/2 or 1), kinematic
 /// load, period `period`.
 fn scene_with_period(worms: usize, points: usize, dt: f64, period: f64) -> Scene {
@@ -79,8 +88,7 @@ fn scene_with_period(worms: usize, points: usize, dt: f64, period: f64) -> Scene
         )
     };
     let list: Vec<String> = (0..worms).map(worm).collect();
-    // Long enough never to finish under criterion, within the run limits.
-    let duration = 0.5 * vermis::scene::limits::MAX_STEPS * dt;
+    let duration = bench_duration(worms * points, dt);
     let text = format!(
         "(name: \"bench\", duration: {duration}, physics: (dt: {dt}), worms: [{}], output: (sample_every: {}))",
         list.join(","),
@@ -294,7 +302,7 @@ fn scaling(c: &mut Criterion) {
 /// Example 2.32's wave on a body of `cells` cells (M = 1, l0 = 1, Γ = 0.6 per length).
 fn earthworm(cells: usize) -> Scene {
     let (m, dt) = (1.0 / cells as f64, 1e-3);
-    let duration = 0.5 * vermis::scene::limits::MAX_STEPS * dt;
+    let duration = bench_duration(cells, dt);
     let text = format!(
         "(name: \"bench\", duration: {duration}, output: (sample_every: {}),
           worms: [(name: \"w\", points: {cells}, mass: {m}, rest_length: {m}, load: {},

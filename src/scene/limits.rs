@@ -133,11 +133,11 @@ pub const MAX_RUN_SECONDS: f64 = 3600.0;
 /// Seconds of one point's fixed step, simulation and theory together,
 /// on one core of the 2-core reference machine (the step benchmark's 7-point
 /// worm, rounded up).
-const SECONDS_PER_POINT_STEP: f64 = 2e-6;
+pub const SECONDS_PER_POINT_STEP: f64 = 2e-6;
 
 /// Seconds of one point looking through one patch in one step (measured
 /// with 100 000 patches, rounded up).
-const SECONDS_PER_PATCH_LOOKUP: f64 = 4e-8;
+pub const SECONDS_PER_PATCH_LOOKUP: f64 = 4e-8;
 
 /// The wall time a run of `scene` with `points` points in all is expected
 /// to take on one core: every point pays its step and its patch look-ups.
