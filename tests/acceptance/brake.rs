@@ -8,7 +8,7 @@ use std::path::Path;
 
 use vermis::physics::BrakeError;
 use vermis::report::WormReport;
-use vermis::scene::{Scene, SceneError};
+use vermis::scene::Scene;
 use vermis::session::Session;
 
 use crate::support::{Edit, assert_rel};
@@ -197,16 +197,7 @@ fn set_brake_is_the_scenes_brake_and_refuses_what_cannot_brake() {
 
 #[test]
 fn a_brake_with_a_bad_friction_or_on_ground_without_dry_friction_is_refused_where_written() {
-    let refused = |scene: &str| match Scene::parse(scene, Path::new("brake.ron")) {
-        Err(SceneError::Invalid {
-            line,
-            column,
-            field,
-            reason,
-            ..
-        }) => (line, column, field, reason),
-        other => panic!("expected a located error, got {other:?}"),
-    };
+    let refused = |scene: &str| crate::support::refusal(scene, Path::new("brake.ron"));
     for (friction, reason) in [("-0.5", "must not be negative"), ("inf", "finite")] {
         let (line, column, field, why) =
             refused(&braked_finite(0.0).edit("friction: 0)", &format!("friction: {friction})")));

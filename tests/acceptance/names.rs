@@ -6,8 +6,8 @@
 use std::path::Path;
 
 use vermis::checksum::fnv1a64;
+use vermis::scene::Scene;
 use vermis::scene::names::{plot_file, slug};
-use vermis::scene::{Scene, SceneError};
 
 /// One worm per line (line 4 + k, its `name` key at column 10), named NAME.
 const WORM: &str = "(name: \"NAME\", points: 2, mass: 1.0, rest_length: 1.0, load: 5.0, gait: Links([Sine(mean: 1.25, amplitude: 0.25, period: 1.0, phase: -1.5707963267948966)]))";
@@ -23,16 +23,8 @@ fn scene(name: &str, worms: &[&str]) -> String {
 
 /// The located error of `text`: field, line, column and reason.
 fn refused(text: &str) -> (String, usize, usize, String) {
-    match Scene::parse(text, Path::new("names.ron")) {
-        Err(SceneError::Invalid {
-            field,
-            line,
-            column,
-            reason,
-            ..
-        }) => (field, line, column, reason),
-        other => panic!("expected a located error, got {other:?}\n{text}"),
-    }
+    let (line, column, field, reason) = crate::support::refusal(text, Path::new("names.ron"));
+    (field, line, column, reason)
 }
 
 #[test]

@@ -6,8 +6,8 @@
 
 use std::path::{Path, PathBuf};
 
+use vermis::scene::Scene;
 use vermis::scene::locate::line_column;
-use vermis::scene::{Scene, SceneError};
 
 const WORM: &str = "(name: \"w\", points: 3, mass: 1.0, rest_length: 1.0, gait: Constructed(resting: 1, amplitude: 0.1, period: 1.0))";
 
@@ -18,19 +18,7 @@ fn scene_text(start: &str, shape: &str) -> String {
     )
 }
 
-/// The error of `text` as (line, column, field, reason).
-fn refusal(text: &str, file: &Path) -> (usize, usize, String, String) {
-    match Scene::parse(text, file) {
-        Err(SceneError::Invalid {
-            line,
-            column,
-            field,
-            reason,
-            ..
-        }) => (line, column, field, reason),
-        other => panic!("expected a located error, got {other:?}"),
-    }
-}
+use crate::support::refusal;
 
 /// 1-based line and column (in characters) of the first `needle` in `text`.
 fn place(text: &str, needle: &str) -> (usize, usize) {

@@ -238,3 +238,18 @@ pub fn tempdir() -> std::io::Result<TempDir> {
         }
     }
 }
+
+/// The located error of scene `text` named `file`, as (line, column,
+/// field, reason); panics if the text parses or fails in another way.
+pub fn refusal(text: &str, file: &std::path::Path) -> (usize, usize, String, String) {
+    match vermis::scene::Scene::parse(text, file) {
+        Err(vermis::scene::SceneError::Invalid {
+            line,
+            column,
+            field,
+            reason,
+            ..
+        }) => (line, column, field, reason),
+        other => panic!("expected a located error, got {other:?}\n{text}"),
+    }
+}
