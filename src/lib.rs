@@ -2,7 +2,7 @@
 //! checked against the analytic theory of worm locomotion (Steigenberger &
 //! Behn, *Worm-like Locomotion Systems*, 2012; see the repository's spec).
 //!
-//! Layers (DESIGN.md "Layers"), each depending only on those before it:
+//! Layers (the guide's source map, docs/src/introduction.md), each depending only on those before it:
 //! [`time`], [`terrain`] → [`theory`] → [`gait`] → [`control`] → [`scene`]
 //! → [`picture`] → [`physics`] → [`report`] → [`session`] → [`run`],
 //! [`animate`], `plugin` (feature `plugin`), [`sweep`], [`optimize`] → the

@@ -1,4 +1,4 @@
-//! The `vermis` command (DESIGN.md "CLI" contract).
+//! The `vermis` command (docs/src/cli.md).
 //!
 //! Exit codes: 0 ok, 1 bad input (scene file, arguments, output directory),
 //! 2 simulation failure (blow-up detected).

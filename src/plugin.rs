@@ -1,4 +1,4 @@
-//! The Bevy plugin: scenes simulated as entities (DESIGN.md "The plugin").
+//! The Bevy plugin: scenes simulated as entities (docs/src/plugin.md).
 //!
 //! Spawn an entity with a [`Simulation`] (a scene file, or a scene built in
 //! code with [`crate::scene::builder`]); the plugin gives it a child entity

@@ -1,6 +1,6 @@
 //! One simulation run: the rapier world, the theory beside it and the
-//! recorder, advanced together one fixed step at a time (DESIGN.md "Data flow
-//! of one fixed step"). The Bevy plugin calls the three phases from its
+//! recorder, advanced together one fixed step at a time (the data flow of one
+//! fixed step). The Bevy plugin calls the three phases from its
 //! system sets; tests and benchmarks may call [`Session::advance`] directly.
 //! Before every step the worms' controllers ([`WormControllers`]) read the
 //! last state and set the drive for the step.

@@ -11,7 +11,7 @@
 //! changes branch) and where the hold t_e + t_d ends, so a crossing between
 //! two samples is located by linear interpolation and t_e is that instant.
 //! The simulation observes once per step of dt, the reference once per
-//! sub-step: the same law on two feedbacks, as DESIGN.md's `control` layer
+//! sub-step: the same law on two feedbacks, as the `control` layer
 //! asks. The reference integrator reads the loop through the theory's
 //! [`ClosedLoop`], which [`Tracking`] implements.
 

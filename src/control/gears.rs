@@ -1,7 +1,7 @@
 //! One controller instance on one worm's gait: at the start of every cycle
 //! it decides the cycle's gear (and stroke) from the centre's arc length at
 //! that moment, and keeps the log. The simulation and the theory each run
-//! one on their own state (DESIGN.md layer `control`).
+//! one on their own state (the `control` layer).
 
 use std::sync::Arc;
 

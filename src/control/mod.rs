@@ -1,4 +1,4 @@
-//! Controllers that close a loop (DESIGN.md layer `control`): they read a
+//! Controllers that close a loop (the `control` layer): they read a
 //! worm's state and choose what its drive does next, the next cycle's gait
 //! (gear shift) or the links' input forces (λ-tracking). The simulation and
 //! the theory each run their own instance on their own state, so the

@@ -351,7 +351,7 @@ impl PhysicsWorld {
     }
 
     /// Drive: motor targets for t + dt or input forces, friction bounds,
-    /// loads and drag (DESIGN.md data flow, step 1–2).
+    /// loads and drag (steps 1–2 of a fixed step).
     pub fn apply_drives(&mut self) {
         let t_next = (self.steps + 1) as f64 * self.dt;
         let middle = t_next - 0.5 * self.dt;

@@ -1,6 +1,6 @@
 //! Simulation against theory: per-step comparison statistics, trajectory
-//! samples, and the `report.json` / `trajectory.csv` writers of DESIGN.md's
-//! contracts. No Bevy: the plugin feeds it, tests read it directly.
+//! samples, and the `report.json` / `trajectory.csv` writers of the
+//! contracts in docs/src/cli.md. No Bevy: the plugin feeds it, tests read it directly.
 //!
 //! - [`track`]: the per-worm accumulators updated every step (mean speed over
 //!   whole periods, back-slip, tracking error, resting set, spike forces).

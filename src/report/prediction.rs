@@ -634,7 +634,7 @@ impl WormPrediction {
     }
 }
 
-/// `vermis theory SCENE --json` (DESIGN.md): report.json's shape with only
+/// `vermis theory SCENE --json` (docs/src/cli.md): report.json's shape with only
 /// the theory's parts, `worms[].theory` carrying the fields a prediction
 /// alone determines.
 #[derive(Clone, Debug, serde::Serialize, PartialEq)]

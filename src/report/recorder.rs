@@ -12,7 +12,7 @@ use crate::scene::Recording;
 use crate::theory::FeedbackSample;
 use crate::theory::WormTheory;
 
-/// What the terrain adds to `trajectory.csv` (DESIGN.md): nothing on
+/// What the terrain adds to `trajectory.csv` (docs/src/cli.md): nothing on
 /// Flat; on a Slope `s<i>` (= the `x<i>` along it, as ever) and the height
 /// `y<i>`; on a curved terrain `x<i>` is the plane's x of each point's foot
 /// and `s<i>`, `y<i>` its arc length and height.

@@ -1,4 +1,4 @@
-//! The `report.json` contract (DESIGN.md) and the summary table.
+//! The `report.json` contract (docs/src/cli.md) and the summary table.
 
 use serde::Serialize;
 
@@ -92,7 +92,7 @@ pub struct SimSummary {
     pub adaptive: Option<FeedbackSummary>,
 }
 
-/// The cycles a controller chose (`report.json`'s `control`, DESIGN.md).
+/// The cycles a controller chose (`report.json`'s `control`, docs/src/cli.md).
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct ControlSummary {
     /// Every cycle: start time, centre's arc length, a, ε, B.

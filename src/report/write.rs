@@ -1,4 +1,4 @@
-//! `report.json` and `trajectory.csv` (DESIGN.md contracts).
+//! `report.json` and `trajectory.csv` (the contracts of docs/src/cli.md).
 
 use std::io::Write as _;
 use std::path::Path;

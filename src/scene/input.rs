@@ -14,7 +14,7 @@ use std::path::Path;
 pub const MAX_SCENE_BYTES: u64 = 8 << 20;
 
 /// Brackets (`(`, `[`, `{`) open at once. The deepest shipped scene nests
-/// 6 levels; the field locator's memory grows with the square of the depth.
+/// 7 levels; the field locator's memory grows with the square of the depth.
 pub const MAX_NESTING: usize = 32;
 
 /// Why a file could not be taken as text.

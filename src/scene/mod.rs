@@ -1,4 +1,5 @@
-//! Scene files (RON): the schema of DESIGN.md's "Scene file" contract, its
+//! Scene files (RON): the schema of the scene reference
+//! (docs/src/scenes.md), its
 //! defaults, and validation with errors that name file, line, column and field.
 //!
 //! Loading is two passes. [`schema`] deserialises with unknown fields refused

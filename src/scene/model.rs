@@ -248,7 +248,7 @@ impl Shape {
 }
 
 impl Terrain {
-    /// The profile of `shape`, built once and shared (DESIGN.md: nothing
+    /// The profile of `shape`, built once and shared (nothing
     /// re-derives it). Validation has built it already; a shape changed
     /// in code since is rebuilt, and one that is invalid (a scene that was
     /// never validated) falls back to flat ground.

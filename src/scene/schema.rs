@@ -131,7 +131,7 @@ pub enum Shape {
         /// The vertices, x increasing.
         points: Vec<(f64, f64)>,
     },
-    /// The profile y = h(x) on [from, to], h a formula in x (DESIGN.md:
+    /// The profile y = h(x) on [from, to], h a formula in x (docs/src/scenes.md:
     /// `+ − * / ^`, parentheses, `sin cos tan exp ln sqrt abs`, `pi`).
     Function {
         /// h(x).

@@ -1,4 +1,4 @@
-//! Sharded sweeps (DESIGN.md, CLI): `--shard I/N` runs grid points I, I+N,
+//! Sharded sweeps (docs/src/cli.md, docs/src/cluster.md): `--shard I/N` runs grid points I, I+N,
 //! I+2N, … of a sweep, and `sweep-merge` joins the shards' rows in grid
 //! order. Each shard directory holds its `sweep.csv` and a `sweep.json`
 //! manifest naming the sweep (the scene's text, the parameters, the

@@ -36,7 +36,7 @@ pub struct FormulaError {
 pub struct Formula(FlatEx<f64>);
 
 impl Formula {
-    /// Parses `text`, a formula in x (DESIGN.md, scene contract).
+    /// Parses `text`, a formula in x (docs/src/scenes.md).
     pub fn parse(text: &str) -> Result<Self, FormulaError> {
         let rewritten = check_tokens(text)?;
         exmex::parse::<f64>(&rewritten)

@@ -1,4 +1,4 @@
-//! The ground as geometry (DESIGN.md layer `terrain`): a profile y = h(x)
+//! The ground as geometry (the `terrain` layer): a profile y = h(x)
 //! parametrised by arc length s, with height, tangent, inclination β(s) and
 //! curvature, built once per scene from `Flat`, `Slope`, `Polyline` or
 //! `Function` and shared by physics, theory, controllers and the app.

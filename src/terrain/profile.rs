@@ -11,7 +11,7 @@
 //!   interpolated linearly between them.
 //!
 //! The arc-length origin s = 0 is at x = 0 when the profile covers it, else
-//! at its first vertex: a worm's `start` is the head's s (DESIGN.md).
+//! at its first vertex: a worm's `start` is the head's s (docs/src/scenes.md).
 
 use super::expression::{Formula, FormulaError};
 

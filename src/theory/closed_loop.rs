@@ -1,9 +1,9 @@
 //! The input of a closed-loop reference. Under λ-tracking (spec 03 §2–§3)
 //! the reference integrator's link inputs u_j come from a controller that
 //! reads the integrator's own state after every sub-step. Controllers live
-//! in the `control` layer, above the theory (DESIGN.md "Layers": "a
-//! closed-loop reference takes its input through a small trait that
-//! `control` implements"): the theory drives one through [`ClosedLoop`]
+//! in the `control` layer, above the theory (a closed-loop reference
+//! takes its input through a small trait that `control` implements): the
+//! theory drives one through [`ClosedLoop`]
 //! and never names it, and the layer that builds the worm (the scene's
 //! factory) hands it a fresh instance.
 

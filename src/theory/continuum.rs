@@ -12,7 +12,7 @@
 //! mass points: the discrete theory and the simulation of the same worm are
 //! checked against it, and converge to it as cells are added. It reads the
 //! field through [`StrainField`], which the gait layer's strain-wave gaits
-//! implement, so the theory names no gait (DESIGN.md "Layers").
+//! implement, so the theory names no gait (the layers of [`crate`]).
 
 /// What the continuum theory reads of a strain wave ε(ξ, t) (spec 02
 /// §1.5), as [`LinkProgram`](super::LinkProgram) is what the discrete

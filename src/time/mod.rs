@@ -1,4 +1,4 @@
-//! Plain functions of time (DESIGN.md layer `time`, the bottom one): data
+//! Plain functions of time (the `time` layer, the bottom one): data
 //! that change at given instants, read alike by the gait's drives, the
 //! theory's integrators, the controllers and the simulation. They are data,
 //! not controllers, so they sit below every layer that reads them. Plain

@@ -1,4 +1,4 @@
-//! The `vermis` command end to end: the CLI contract of DESIGN.md.
+//! The `vermis` command end to end: the contract of docs/src/cli.md.
 
 use std::path::Path;
 use std::process::Command;
@@ -307,7 +307,7 @@ fn a_herd_gets_sixteen_plots_and_every_worm_in_the_csv() {
 
 #[test]
 fn theory_json_is_report_json_with_only_the_theory() {
-    // DESIGN.md: `vermis theory SCENE --json` is shaped like report.json with
+    // docs/src/cli.md: `vermis theory SCENE --json` is shaped like report.json with
     // only `worms[].theory`; its fields equal the run's (the closed forms
     // exactly, the integrated mean speed to the theories' 1e-8 difference in
     // sub-step alignment).

@@ -292,7 +292,7 @@ fn mutate_text(rng: &mut Rng, text: &str) -> String {
     out
 }
 
-/// Cases of the text mutations: ~5 s on two cores.
+/// Cases of the text mutations: ~10 s on the busy 2-core machine.
 const TEXT_CASES: u64 = 5_000;
 
 #[test]

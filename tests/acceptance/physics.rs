@@ -1,7 +1,7 @@
 //! The rapier worm against the theory.
 //!
-//! Tolerances are the product's targets (issue "Foundation", DESIGN.md
-//! "Physics mapping"); the measured values sit 10–1000× inside them (see the
+//! Tolerances are the product's targets (the physics mapping
+//! of docs/src/model.md); the measured values sit 10–1000× inside them (see the
 //! closing note / README table), so a regression in the contact law, the
 //! motor model or the solver set-up fails these tests long before users see it.
 
