@@ -364,6 +364,29 @@ impl GroundJoint {
     }
 }
 
+impl GroundJoint {
+    /// The force a supporting joint's locked normal row put on its body over
+    /// the last step, in the world's frame (zero for a joint that does not
+    /// support its body).
+    pub fn support_force(
+        &self,
+        joints: &ImpulseJointSet,
+        params: &IntegrationParameters,
+    ) -> Vector {
+        let dt = impulse_interval(params);
+        match (self.support, joints.get(self.joint)) {
+            // The row acts along the joint's y axis, the normal of the
+            // tangent it was turned onto; like the motor's, a positive
+            // impulse pushes body 2 back along it.
+            (Some(_), Some(joint)) => {
+                let normal = Vector::new(-self.tangent.y, self.tangent.x);
+                -joint.impulses[1] / dt * normal
+            }
+            _ => Vector::ZERO,
+        }
+    }
+}
+
 /// The time a motor impulse is spent over: rapier's solver iterations are
 /// substeps, and the joint keeps the last one's impulse.
 fn impulse_interval(params: &IntegrationParameters) -> f64 {

@@ -29,6 +29,11 @@ pub struct WormMeasurement {
     pub sliding_back: Vec<bool>,
     /// The λ-tracking loop's gain, errors and inputs, under an adaptive input.
     pub feedback: Option<crate::theory::FeedbackSample>,
+    /// The work every force did over the step, measured in the plane
+    /// ([`super::work`]).
+    pub work: crate::theory::dynamic::Work,
+    /// The kinetic energy at the step's start and end, in the plane.
+    pub kinetic: (f64, f64),
 }
 
 impl WormMeasurement {

@@ -20,6 +20,7 @@ pub mod drive;
 pub mod ground;
 pub mod measure;
 pub mod terrain;
+pub mod work;
 pub mod world;
 pub mod worm;
 

@@ -8,8 +8,10 @@ use rapier2d::prelude::*;
 use super::chain::{ChainPoint, ChainSolver, MIN_LINK_COSINE, rest_tolerance};
 use super::drive::{Feedback, ImpressedForces, LinkDrive, drive_actuators, input_forces};
 use super::ground::GroundHooks;
+use super::ground::GroundJoint;
 use super::measure::{MeasuredWorld, WormMeasurement};
 use super::terrain::Frame;
+use super::work::StepForces;
 use super::worm::{
     LinkMotor, WormBodies, WormLayout, aim_links, build, build_ground, centre_height,
 };
@@ -18,6 +20,7 @@ use crate::control::{Command, LinkFeedback};
 use crate::gait::{Drive, Gait};
 use crate::scene::Scene;
 use crate::terrain::{NO_SEGMENT, Place};
+use crate::theory::dynamic::Work;
 use crate::theory::ground::{GroundLaw, Slip, slip_of};
 use crate::theory::{LinkProgram, LinkState};
 use crate::time::{Scheduled, SpikeFailures};
@@ -159,6 +162,21 @@ pub struct SimWorm {
     lengths: Vec<f64>,
     /// The program's L_j at the measurement (for the link errors).
     program: Vec<LinkState>,
+    /// The step's velocities and forces for its work.
+    work: WorkBuffers,
+}
+
+/// What a worm's step work is computed from, kept from step to step.
+#[derive(Default)]
+struct WorkBuffers {
+    /// Every point's velocity at the step's start, in the world's frame.
+    start_velocities: Vec<Vector>,
+    /// Its velocity at the measurement.
+    end_velocities: Vec<Vector>,
+    /// Its support force over the step.
+    supports: Vec<Vector>,
+    /// Its load Γ_i over the step.
+    loads: Vec<f64>,
 }
 
 /// A rapier world with worms on the ground and the Vermis hooks.
@@ -281,6 +299,7 @@ impl PhysicsWorld {
                     feet: Vec::new(),
                     lengths: Vec::new(),
                     program: Vec::new(),
+                    work: WorkBuffers::default(),
                 }
             })
             .collect::<Vec<_>>();
@@ -465,6 +484,12 @@ impl PhysicsWorld {
             if !worm.measure_chords(&self.bodies) {
                 continue;
             }
+            let velocity =
+                |h: &RigidBodyHandle| self.bodies.get(*h).map_or(Vector::NAN, |b| b.linvel());
+            refill(
+                &mut worm.work.start_velocities,
+                worm.bodies.points.iter().map(velocity),
+            );
             // A chain's drive aims its links as it steers them.
             if curved && worm.chain.is_none() {
                 aim_links(&worm.bodies, &worm.chords, &mut self.joints);
@@ -557,6 +582,12 @@ impl PhysicsWorld {
                 *mu += c;
             }
         }
+        (m.work, m.kinetic) = worm.step_work(
+            self.gravity,
+            (t, self.dt),
+            m,
+            (&self.bodies, &self.joints, &self.params),
+        );
         if worm.follows_gait {
             worm.gait.links(t, &mut worm.program);
             let lengths = m.positions.windows(2).map(|p| p[0] - p[1]);
@@ -835,6 +866,49 @@ impl SimWorm {
             }
         }
         impress_links(&self.bodies.points, &self.chords, &solution.links, bodies);
+    }
+
+    /// The work every force did over the step that ended at `t`, from the
+    /// measured link and ground forces `m`, and the kinetic energy before
+    /// and after it ([`super::work`]); nothing before the first step.
+    fn step_work(
+        &mut self,
+        gravity: Vector,
+        (t, dt): (f64, f64),
+        m: &WormMeasurement,
+        (bodies, joints, params): (&RigidBodySet, &ImpulseJointSet, &IntegrationParameters),
+    ) -> (Work, (f64, f64)) {
+        let b = &mut self.work;
+        if b.start_velocities.len() != self.bodies.points.len() {
+            return Default::default();
+        }
+        let velocity = |h: &RigidBodyHandle| bodies.get(*h).map_or(Vector::NAN, |b| b.linvel());
+        refill(
+            &mut b.end_velocities,
+            self.bodies.points.iter().map(velocity),
+        );
+        let support = |g: &Option<GroundJoint>| {
+            g.as_ref()
+                .map_or(Vector::ZERO, |g| g.support_force(joints, params))
+        };
+        refill(&mut b.supports, self.bodies.friction.iter().map(support));
+        let change = self.load_change.mean_over(t - dt, t);
+        refill(&mut b.loads, self.loads.iter().map(|l| l + change));
+        StepForces {
+            dt,
+            mass: self.mass,
+            gravity,
+            drag: self.drag,
+            velocities: (&b.start_velocities, &b.end_velocities),
+            tangents: &self.tangents,
+            chords: &self.chords,
+            links: &m.link_forces,
+            inputs: &self.inputs,
+            loads: &b.loads,
+            ground: &m.spike_forces,
+            supports: &b.supports,
+        }
+        .work()
     }
 
     /// The unit chord of every link, rear point to front one, into

@@ -250,20 +250,15 @@ impl<'a> Tally<'a> {
             self.theory.velocities_into(&mut self.after);
             self.theory.positions_into(&mut self.positions);
             let end = t + (k + 1) as f64 * chunk;
+            let velocities = (self.before.as_slice(), self.after.as_slice());
             let work = self.theory.last_work().unwrap_or_else(|| {
-                let velocities = (self.before.as_slice(), self.after.as_slice());
-                Work::of_step(
-                    self.setup,
-                    (end, chunk),
-                    &self.positions,
-                    velocities.0,
-                    velocities.1,
-                    None,
-                    &[],
-                )
+                Work::closing_step(self.setup, (end, chunk), &self.positions, velocities)
             });
-            self.power
-                .add(self.setup, chunk, work, &self.before, &self.after);
+            let kinetic = (
+                self.setup.kinetic_energy(velocities.0),
+                self.setup.kinetic_energy(velocities.1),
+            );
+            self.power.add(chunk, work, kinetic);
         }
     }
 }

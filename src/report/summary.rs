@@ -188,21 +188,25 @@ pub struct PowerSummary {
     pub load: f64,
     /// ⟨−Σ g_i ẋ_i⟩, dissipated by the ground law (0 for ideal spikes).
     pub ground: f64,
+    /// Lost to the terrain's normal reaction: 0 on straight ground; on a
+    /// curve the share a discrete path gives it, of first order in dt.
+    pub support: f64,
     /// Change of kinetic energy over the window, per time.
     pub kinetic: f64,
-    /// |actuator − drag − load − ground − kinetic| over the largest of these
-    /// and the mean absolute actuator power.
+    /// |actuator − drag − load − ground − support − kinetic| over the
+    /// largest of these and the mean absolute actuator power.
     pub imbalance: f64,
 }
 
 impl From<&PowerTally> for PowerSummary {
     fn from(tally: &PowerTally) -> Self {
-        let [actuator, drag, load, ground, kinetic] = tally.means();
+        let [actuator, drag, load, ground, support, kinetic] = tally.means();
         Self {
             actuator,
             drag,
             load,
             ground,
+            support,
             kinetic,
             imbalance: tally.imbalance(),
         }
@@ -439,8 +443,14 @@ impl Report {
                 );
             }
             let p = &w.sim.power;
+            // The support works only on a curve's discrete path.
+            let support = if p.support == 0.0 {
+                String::new()
+            } else {
+                format!(" + support {:.5}", p.support)
+            };
             out += &format!(
-                "{}: power ⟨P_a⟩ = {:.5} = drag {:.5} + loads {:.5} + ground {:.5} + ΔE/T {:.5} (imbalance {:.2e}); theory ⟨P_a⟩ = {:.5}\n",
+                "{}: power ⟨P_a⟩ = {:.5} = drag {:.5} + loads {:.5} + ground {:.5}{support} + ΔE/T {:.5} (imbalance {:.2e}); theory ⟨P_a⟩ = {:.5}\n",
                 w.name,
                 p.actuator,
                 p.drag,

@@ -120,26 +120,19 @@ struct LastStep {
 pub use crate::theory::dynamic::Work;
 
 impl Work {
-    /// The work of a step of `dt` ending at `t` from velocities `before` to `after`, with
-    /// link forces `mu` and ground forces `g` over the step. Every force is
-    /// multiplied by the step's mean velocity (v_k + v_{k+1})/2: with
-    /// impulses constant over a step that is exactly their share of the
-    /// kinetic-energy change (m Δv · v̄ = Δ(m v²/2)), so the balance holds
-    /// step by step, impacts included (the velocity rapier moves the point
-    /// with, v_{k+1}, would overcount the work by F² dt²/2m per step).
-    /// Without `mu` (kinematic drive, where μ is a reaction the theory does
-    /// not compute) the actuator's work is what the balance leaves for it.
-    pub fn of_step(
+    /// A theory's work over a step of `dt` ending at `t`, from velocities
+    /// `before` to `after`, for a theory that does not tally its own: every
+    /// force times the step's mean velocity (v_k + v_{k+1})/2, and the
+    /// actuators' work what the balance leaves for them (μ is a reaction
+    /// the kinematic theory does not compute). The simulation measures its
+    /// own in the plane (`physics::work`).
+    pub fn closing_step(
         setup: &TrackSetup,
         (t, dt): (f64, f64),
         positions: &[f64],
-        before: &[f64],
-        after: &[f64],
-        mu: Option<&[f64]>,
-        g: &[f64],
+        (before, after): (&[f64], &[f64]),
     ) -> Self {
         let mid = |i: usize| 0.5 * (before[i] + after[i]);
-        // The drag is the implicit damper −k0 v_{k+1} (physics::worm).
         let drag = setup.drag * (0..after.len()).map(|i| after[i] * mid(i)).sum::<f64>() * dt;
         let change = setup.load_change.at(t - 0.5 * dt);
         let terrain = |s: f64| change + setup.terrain.as_ref().map_or(0.0, |load| (load.0)(s));
@@ -147,30 +140,21 @@ impl Work {
             .map(|(i, (l, s))| (l + terrain(*s)) * mid(i))
             .sum::<f64>()
             * dt;
-        let ground = -g.iter().enumerate().map(|(i, g)| g * mid(i)).sum::<f64>() * dt;
-        let actuator = match mu {
-            Some(mu) => {
-                -mu.iter()
-                    .enumerate()
-                    .map(|(j, mu)| mu * (mid(j) - mid(j + 1)))
-                    .sum::<f64>()
-                    * dt
-            }
-            None => {
-                drag + load + ground + kinetic_energy(setup, after) - kinetic_energy(setup, before)
-            }
-        };
+        let actuator = drag + load + setup.kinetic_energy(after) - setup.kinetic_energy(before);
         Self {
             actuator,
             drag,
             load,
-            ground,
+            ..Self::default()
         }
     }
 }
 
-fn kinetic_energy(setup: &TrackSetup, v: &[f64]) -> f64 {
-    0.5 * setup.mass * v.iter().map(|v| v * v).sum::<f64>()
+impl TrackSetup {
+    /// The kinetic energy of points moving at `v` along the ground.
+    pub fn kinetic_energy(&self, v: &[f64]) -> f64 {
+        0.5 * self.mass * v.iter().map(|v| v * v).sum::<f64>()
+    }
 }
 
 /// Work over the averaging window, for the power balance (spec 01 §3.4,
@@ -190,17 +174,19 @@ pub struct PowerTally {
 }
 
 impl PowerTally {
-    /// Adds a step of `dt` that did `work` and ended with velocities `v`.
-    pub fn add(&mut self, setup: &TrackSetup, dt: f64, work: Work, before: &[f64], after: &[f64]) {
-        let (start, _) = self.kinetic.unwrap_or((kinetic_energy(setup, before), 0.0));
-        self.kinetic = Some((start, kinetic_energy(setup, after)));
+    /// Adds a step of `dt` that did `work` and took the kinetic energy
+    /// from `kinetic.0` to `kinetic.1`.
+    pub fn add(&mut self, dt: f64, work: Work, kinetic: (f64, f64)) {
+        let (start, _) = self.kinetic.unwrap_or((kinetic.0, 0.0));
+        self.kinetic = Some((start, kinetic.1));
         self.actuator_magnitude += work.actuator.abs();
         self.work.add(work);
         self.time += dt;
     }
 
-    /// Period means: (actuator, drag, load, ground, kinetic-energy change rate).
-    pub fn means(&self) -> [f64; 5] {
+    /// Period means: (actuator, drag, load, ground, support, kinetic-energy
+    /// change rate).
+    pub fn means(&self) -> [f64; 6] {
         let t = self.time.max(f64::MIN_POSITIVE);
         let (start, end) = self.kinetic.unwrap_or_default();
         let w = &self.work;
@@ -209,20 +195,21 @@ impl PowerTally {
             w.drag / t,
             w.load / t,
             w.ground / t,
+            w.support / t,
             (end - start) / t,
         ]
     }
 
     /// |⟨P_a⟩ − ⟨dissipation⟩ − ΔE_kin/T| relative to the largest term or ⟨|P_a|⟩.
     pub fn imbalance(&self) -> f64 {
-        let [a, d, l, g, k] = self.means();
+        let [a, d, l, g, s, k] = self.means();
         let magnitude = self.actuator_magnitude / self.time.max(f64::MIN_POSITIVE);
-        let scale = [a, d, l, g, k, magnitude]
+        let scale = [a, d, l, g, s, k, magnitude]
             .iter()
             .map(|x| x.abs())
             .fold(0.0, f64::max);
         if scale > 0.0 {
-            (a - d - l - g - k).abs() / scale
+            (a - d - l - g - s - k).abs() / scale
         } else {
             0.0
         }
@@ -430,33 +417,17 @@ impl WormTrack {
         theory: &WormTheory,
         (positions, after): (&[f64], &[f64]),
     ) {
-        let (sim_before, theory_before) = &self.previous.velocities;
-        let sim = Work::of_step(
-            &self.setup,
-            (t, dt),
-            &m.positions,
-            sim_before,
-            &m.velocities,
-            Some(&m.link_forces),
-            &m.spike_forces,
+        let theory_before = &self.previous.velocities.1;
+        self.power.0.add(dt, m.work, m.kinetic);
+        let velocities = (theory_before.as_slice(), after);
+        let work = theory
+            .last_work()
+            .unwrap_or_else(|| Work::closing_step(&self.setup, (t, dt), positions, velocities));
+        let kinetic = (
+            self.setup.kinetic_energy(velocities.0),
+            self.setup.kinetic_energy(after),
         );
-        self.power
-            .0
-            .add(&self.setup, dt, sim, sim_before, &m.velocities);
-        let work = theory.last_work().unwrap_or_else(|| {
-            Work::of_step(
-                &self.setup,
-                (t, dt),
-                positions,
-                theory_before,
-                after,
-                None,
-                &[],
-            )
-        });
-        self.power
-            .1
-            .add(&self.setup, dt, work, theory_before, after);
+        self.power.1.add(dt, work, kinetic);
     }
 
     fn compare_resting(&mut self, t: f64, dt: f64, m: &WormMeasurement, theory_v: &[f64]) {

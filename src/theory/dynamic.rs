@@ -140,6 +140,10 @@ pub struct Work {
     pub load: f64,
     /// ∫ −Σ g_i ẋ_i: dissipated by the ground (impacts, sliding friction).
     pub ground: f64,
+    /// Lost to the terrain's normal reaction: none in the theory's
+    /// continuous motion; a simulation's discrete path over a curve gives it
+    /// a share of first order in the step.
+    pub support: f64,
 }
 
 impl Work {
@@ -149,6 +153,7 @@ impl Work {
         self.drag += other.drag;
         self.load += other.load;
         self.ground += other.ground;
+        self.support += other.support;
     }
 
     /// Every term times `factor` (a period's work repeated, or taken away).
@@ -158,6 +163,7 @@ impl Work {
             drag: factor * self.drag,
             load: factor * self.load,
             ground: factor * self.ground,
+            support: factor * self.support,
         }
     }
 }

@@ -324,29 +324,54 @@ fn spikes_slightly_above_the_strength_bound_hold_and_clearly_below_give_way() {
     );
 }
 
+/// The share of ⟨P_a⟩ the terrain's support takes on each curved shipped
+/// scene, at most 3× what it measured (the comment): first order in dt on
+/// a smooth profile, the plastic turns at the vertices on a polyline.
+const SUPPORT_SHARES: [(&str, f64); 10] = [
+    ("example_2_35", 1.1e-5),                   // 3.65e-6
+    ("example_2_37", 1.8e-6),                   // -5.86e-7
+    ("example_2_39", 1.5e-6),                   // -4.95e-7
+    ("hill_2_36_gentle", 5.1e-6),               // -1.71e-6
+    ("hilly_2_over_a_crest", 7.2e-6),           // -2.39e-6
+    ("hilly_2_throttle", 6.5e-5),               // -2.17e-5
+    ("hilly_gear_shift_gentle", 9.3e-6),        // -3.10e-6
+    ("hilly_gear_shift_strong_spikes", 3.6e-5), // -1.19e-5
+    ("incline_polyline_n7_a4", 9.2e-10),        // 3.06e-10
+    ("surveyed_bump", 2.6e-4),                  // 8.65e-5
+];
+
 #[test]
 fn the_power_balance_closes_over_whole_periods_v16() {
-    // ⟨P_a⟩ = ⟨k0 Σẋ²⟩ + ⟨Σ Γ ẋ⟩ + ⟨ground⟩ + ΔE/T in every shipped scene.
-    // Over the solver's own impulses the discrete balance is an identity,
-    // so its imbalance (≤ 1.2e-12 measured) checks the bookkeeping: that no
-    // force is left out of the tally. The physics is checked below, where
-    // the actuators' power meets the theory's, which knows nothing of
-    // rapier's impulses.
+    // ⟨P_a⟩ = ⟨k0 Σẋ²⟩ + ⟨Σ Γ ẋ⟩ + ⟨ground⟩ + ⟨support⟩ + ΔE/T in every
+    // shipped scene. Over the solver's own impulses, each force times its
+    // point's mean velocity in the plane, the discrete balance is an
+    // identity, so its imbalance (≤ 1.4e-12 measured) checks the
+    // bookkeeping: that no force is left out of the tally. The physics is
+    // checked below, where the actuators' power meets the theory's, which
+    // knows nothing of rapier's impulses.
     for file in crate::support::shipped_scenes() {
         let name = file.display().to_string();
         let scene = vermis::scene::Scene::load(&file).expect("a shipped scene");
-        if scene.terrain.shape.straight_inclination().is_none() {
-            // In the plane the balance along the terrain leaves out the
-            // normal motion's share: `hills` holds it to 5e-3.
-            continue;
-        }
+        let straight = scene.terrain.shape.straight_inclination().is_some();
         let kinematic = scene.worms[0].drive == vermis::scene::Drive::Kinematic;
         let w = &run(scene).worms[0];
+        let power = &w.sim.power;
         assert!(
-            w.sim.power.imbalance < 4e-12,
+            power.imbalance < 4e-12,
             "{name}: imbalance {:.2e}",
-            w.sim.power.imbalance
+            power.imbalance
         );
+        // A lock holds the points on straight ground: no force, no work.
+        let share = (power.support / power.actuator).abs();
+        let bound = SUPPORT_SHARES
+            .iter()
+            .find(|(stem, _)| file.file_stem().is_some_and(|f| f == *stem))
+            .map(|&(_, bound)| bound);
+        match bound {
+            _ if straight => assert_eq!(power.support, 0.0, "{name}"),
+            Some(bound) => assert!(share <= bound, "{name}: support {share:.2e} of ⟨P_a⟩"),
+            None => panic!("{name}: curved, with no support share in SUPPORT_SHARES"),
+        }
         // Where the spikes give way the loads drag the worm back and the
         // actuators absorb power; elsewhere they deliver the theory's: to
         // 2.2e-4 under kinematic drive, 200 cells included, 3.4e-3 under

@@ -59,9 +59,9 @@ fn a_worm_bends_over_a_gentle_hill_as_hillys_theory_says() {
     // Radius of curvature ≥ 10.5 l0, inclinations 3°–63°. Measured, the
     // points held on the profile by their ground joints: speed 3.1e-7
     // relative (a = 6) and 2.8e-7 (a = 4), Σλ against N λ* 5e-6 and 1.4e-5
-    // RMS, backslip < 1e-10, no step skidding, power imbalance 2.6e-5 and
-    // 5.2e-5. (Resting on the terrain's polyline collider, a = 6 measured
-    // 6.1e-6 and 0.04 % RMS.)
+    // RMS, backslip < 1e-10, no step skidding, power imbalance 9e-15 with
+    // the support's share (1.7e-6 of ⟨P_a⟩). (Resting on the terrain's
+    // polyline collider, a = 6 measured 6.1e-6 and 0.04 % RMS.)
     for resting in [6, 4] {
         let text = std::fs::read_to_string("scenes/hill_2_36_gentle.ron")
             .expect("scene")
@@ -81,9 +81,10 @@ fn a_worm_bends_over_a_gentle_hill_as_hillys_theory_says() {
             w.sim.max_backslip < 1e-8 && w.sim.skid_fraction < 1e-4,
             "a = {resting}: {w:?}"
         );
-        // Gravity's work along the terrain is the load's.
+        // Gravity's work in the plane is the load's, and the support's
+        // first-order share closes the balance.
         assert!(
-            w.sim.power.imbalance < 2e-4,
+            w.sim.power.imbalance < 4e-12,
             "a = {resting}: {:?}",
             w.sim.power
         );
