@@ -69,8 +69,8 @@ impl StepForces<'_> {
         let mean = |i: usize| 0.5 * (start[i] + end[i]);
         let along = |i: usize| self.tangents[i].dot(mean(i));
         let mut work = Work::default();
-        for i in 0..end.len() {
-            work.drag += self.drag * end[i].dot(mean(i));
+        for (i, v) in end.iter().enumerate() {
+            work.drag += self.drag * v.dot(mean(i));
             work.load += self.loads[i] * along(i) - self.mass * self.gravity.dot(mean(i));
             work.ground -= self.ground[i] * along(i);
             work.support -= self.supports[i].dot(mean(i));

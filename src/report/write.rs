@@ -81,6 +81,15 @@ pub fn csv_header(recorder: &Recorder) -> String {
 /// Writes `trajectory.csv`, one row per sample.
 pub fn write_trajectory(recorder: &Recorder, path: &Path) -> std::io::Result<()> {
     let mut file = std::io::BufWriter::new(std::fs::File::create(path)?);
+    write_trajectory_to(recorder, &mut file)?;
+    file.flush()
+}
+
+/// The bytes of `trajectory.csv` into `out`.
+pub fn write_trajectory_to(
+    recorder: &Recorder,
+    file: &mut (impl std::io::Write + Send),
+) -> std::io::Result<()> {
     writeln!(file, "{}", csv_header(recorder))?;
     // Formatting the numbers is most of the cost (a 1000-worm herd writes
     // 360 MB): rows are formatted in parallel, a block at a time, and
@@ -95,14 +104,13 @@ pub fn write_trajectory(recorder: &Recorder, path: &Path) -> std::io::Result<()>
     loop {
         let next = blocks.next();
         let (written, following) =
-            rayon::join(|| write_lines(&mut file, &formatted), || next.map(format));
+            rayon::join(|| write_lines(file, &formatted), || next.map(format));
         written?;
         match following {
             Some(lines) => formatted = lines,
-            None => break,
+            None => return Ok(()),
         }
     }
-    file.flush()
 }
 
 /// Writes `lines`, each ended by a newline.

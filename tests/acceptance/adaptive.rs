@@ -37,6 +37,9 @@ struct Run {
     reference: LoopSamples,
     /// Every sample (every 0.01).
     samples: Vec<Sample>,
+    /// The hashes of its `report.json` and `trajectory.csv`
+    /// ([`crate::golden`]).
+    fingerprint: (u64, u64),
 }
 
 /// One side's loop at every sample: t, k, ‖e‖.
@@ -109,6 +112,7 @@ impl Run {
             sim,
             reference,
             samples,
+            fingerprint: crate::golden::fingerprint(&session),
         }
     }
 
@@ -452,6 +456,14 @@ fn the_reference_reproduces_v8_the_failing_actuator() {
         0.01,
         "RMS(u − u_mimic) on [40, 50]",
     );
+}
+
+#[test]
+fn every_adaptive_scene_writes_its_golden_outputs() {
+    let fingerprints = runs()
+        .iter()
+        .map(|r| (format!("scenes/adaptive/{}.ron", r.name), r.fingerprint));
+    crate::golden::check("adaptive", fingerprints.collect());
 }
 
 #[test]

@@ -20,6 +20,7 @@ mod exact_ground;
 mod exits;
 mod friction;
 mod gait;
+mod golden;
 mod herds;
 mod hills;
 mod hilly;

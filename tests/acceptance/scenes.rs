@@ -60,6 +60,7 @@ fn bound(file: &Path) -> f64 {
 fn every_shipped_scene_loads_and_matches_its_theory() {
     let files = shipped_scenes();
     assert!(files.len() >= 15, "scenes/ lost files: {files:?}");
+    let mut fingerprints = std::collections::BTreeMap::new();
     for file in files {
         let scene = Scene::load(&file).unwrap_or_else(|e| panic!("{e}"));
         let curved = scene.terrain.shape.straight_inclination().is_none();
@@ -67,6 +68,8 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
         session
             .run_to_end()
             .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+        let fingerprint = crate::golden::fingerprint(&session);
+        fingerprints.insert(file.display().to_string(), fingerprint);
         let periods: Vec<f64> = session
             .scene
             .worms
@@ -110,6 +113,7 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
             );
         }
     }
+    crate::golden::check("scenes", fingerprints);
 }
 
 /// (file, line, column, field, words the reason must contain).
