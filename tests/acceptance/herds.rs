@@ -10,6 +10,13 @@ use vermis::scene::Scene;
 /// `worms` copies of the shipped N = 7 worm at dt = 1/60, spread along the
 /// ground, each with its own load so that their speeds differ.
 fn herd(worms: usize, one_world: bool) -> Scene {
+    Scene::parse(&herd_text(worms, one_world), Path::new("herd.ron"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .into_scene()
+}
+
+/// The scene text of [`herd`].
+fn herd_text(worms: usize, one_world: bool) -> String {
     let worm = |w: usize| {
         format!(
             "(name: \"w{w}\", points: 7, mass: 1.0, rest_length: 1.0, start: {start}, load: {load},
@@ -20,14 +27,72 @@ fn herd(worms: usize, one_world: bool) -> Scene {
         )
     };
     let list: Vec<String> = (0..worms).map(worm).collect();
-    let text = format!(
+    format!(
         "(name: \"herd\", duration: 4.0, physics: (dt: 0.016666666666666666, one_world: {one_world}),
           terrain: (shape: Flat, ground: Spikes), worms: [{}], output: (sample_every: 0.1))",
         list.join(",")
+    )
+}
+
+#[test]
+fn a_herd_runs_bit_for_bit_alike_on_one_core_and_on_all() {
+    // The plugin steps a herd's simulations in parallel on Bevy's compute
+    // pool, one task per simulation, as many threads as the process may
+    // use: `vermis run` pinned to one core against the same run on every
+    // core (two in CI) writes the same trajectory and report.
+    let dir = crate::support::tempdir().expect("temp dir");
+    let scene = dir.path().join("herd.ron");
+    std::fs::write(&scene, herd_text(3 * WORMS_PER_SIMULATION + 4, false)).expect("scene");
+    let run = |cores: Option<&str>, out: &str| {
+        let out = dir.path().join(out);
+        let mut command = match cores {
+            Some(cores) => {
+                let mut taskset = std::process::Command::new("taskset");
+                taskset.args(["-c", cores, env!("CARGO_BIN_EXE_vermis")]);
+                taskset
+            }
+            None => std::process::Command::new(env!("CARGO_BIN_EXE_vermis")),
+        };
+        let status = command
+            .args([
+                "run",
+                &scene.display().to_string(),
+                "--out",
+                &out.display().to_string(),
+            ])
+            .output()
+            .expect("vermis runs");
+        assert!(
+            status.status.success(),
+            "{}",
+            String::from_utf8_lossy(&status.stderr)
+        );
+        let report: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(out.join("report.json")).expect("report"),
+        )
+        .expect("json");
+        let mut report = report.as_object().expect("an object").clone();
+        report.remove("wall_seconds");
+        report.remove("real_time_factor");
+        (
+            report,
+            std::fs::read(out.join("trajectory.csv")).expect("trajectory"),
+        )
+    };
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    assert!(
+        cores >= 2,
+        "the comparison needs two cores, the machine has {cores}"
     );
-    Scene::parse(&text, Path::new("herd.ron"))
-        .unwrap_or_else(|e| panic!("{e}"))
-        .into_scene()
+    let (one, all) = (run(Some("0"), "one"), run(None, "all"));
+    assert!(
+        one.0 == all.0,
+        "report.json differs between one core and {cores}"
+    );
+    assert!(
+        one.1 == all.1,
+        "trajectory.csv differs between one core and {cores}"
+    );
 }
 
 #[test]
