@@ -38,7 +38,8 @@
 //! **Your own rapier bodies** go into a simulation's world
 //! (`Simulation::session_mut().world`): a payload jointed to a worm's tail,
 //! an obstacle on the ground. The ground admits every collision group;
-//! Vermis's hook turns only spike–ground contacts into ratchets.
+//! Vermis's hook turns only spike–ground contacts into ratchets. Your own
+//! rapier hooks run after it ([`VermisPlugin::with_hooks`]).
 
 #[cfg(feature = "debug-draw")]
 pub mod debug;
@@ -63,6 +64,11 @@ pub use entities::{
 };
 pub use messages::{BlowUp, BrakeChanged, GearShifted, RunFinished, SpikeFailed, SpikeFailure};
 
+use std::sync::Arc;
+
+use rapier2d::prelude::PhysicsHooks;
+
+use crate::physics::hooks::UserHooks;
 use crate::scene::ValidScene;
 use crate::session::Session;
 
@@ -159,6 +165,7 @@ pub enum VermisSystems {
 /// Simulates every [`Simulation`] entity, one step per run of its schedule.
 pub struct VermisPlugin {
     schedule: Interned<dyn ScheduleLabel>,
+    hooks: Option<UserHooks>,
 }
 
 impl Default for VermisPlugin {
@@ -174,7 +181,31 @@ impl VermisPlugin {
     pub fn in_schedule(schedule: impl ScheduleLabel) -> Self {
         Self {
             schedule: schedule.intern(),
+            hooks: None,
         }
+    }
+
+    /// The plugin with your rapier `hooks` in every simulation's world, run
+    /// after Vermis's ground hooks in each step (contact filters and
+    /// modifiers for your own bodies; see [`crate::physics::hooks`]).
+    pub fn with_hooks(mut self, hooks: impl PhysicsHooks + Send + Sync + 'static) -> Self {
+        self.hooks = Some(Arc::new(hooks));
+        self
+    }
+}
+
+/// The hooks [`VermisPlugin::with_hooks`] installs in every simulation.
+#[derive(Resource)]
+struct PluginHooks(UserHooks);
+
+/// Installs the plugin's user hooks in a new simulation's world.
+fn install_hooks(
+    add: On<Add, Simulation>,
+    hooks: Res<PluginHooks>,
+    mut sims: Query<&mut Simulation>,
+) {
+    if let Ok(mut sim) = sims.get_mut(add.entity) {
+        sim.session_mut().world.set_hooks(Arc::clone(&hooks.0));
     }
 }
 
@@ -219,6 +250,10 @@ impl Plugin for VermisPlugin {
                         .in_set(Writeback),
                 ),
             );
+        if let Some(hooks) = &self.hooks {
+            app.insert_resource(PluginHooks(Arc::clone(hooks)))
+                .add_observer(install_hooks);
+        }
     }
 }
 

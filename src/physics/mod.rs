@@ -18,6 +18,7 @@
 pub mod chain;
 pub mod drive;
 pub mod ground;
+pub mod hooks;
 pub mod measure;
 pub mod terrain;
 pub mod work;

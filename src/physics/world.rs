@@ -9,6 +9,7 @@ use super::chain::{ChainPoint, ChainSolver, MIN_LINK_COSINE, rest_tolerance};
 use super::drive::{Feedback, ImpressedForces, LinkDrive, drive_actuators, input_forces};
 use super::ground::GroundHooks;
 use super::ground::GroundJoint;
+use super::hooks::{ChainedHooks, UserHooks};
 use super::measure::{MeasuredWorld, WormMeasurement};
 use super::terrain::Frame;
 use super::work::StepForces;
@@ -208,6 +209,8 @@ pub struct PhysicsWorld {
     soft_bodies: SoftBodySet,
     ccd: CCDSolver,
     hooks: GroundHooks,
+    /// A user's hooks, run after Vermis's ([`Self::set_hooks`]).
+    user_hooks: Option<UserHooks>,
     dt: f64,
     speed_bound: f64,
     steps: u64,
@@ -340,6 +343,7 @@ impl PhysicsWorld {
             soft_bodies: SoftBodySet::new(),
             ccd: CCDSolver::new(),
             hooks: GroundHooks::on(ground_map, frame.clone()),
+            user_hooks: None,
             frame,
             dt: scene.physics.dt,
             speed_bound: MAX_TRAVEL_PER_STEP * length_unit / scene.physics.dt,
@@ -471,10 +475,23 @@ impl PhysicsWorld {
         }
     }
 
-    /// Step: one rapier step with the ground hooks.
+    /// Runs `hooks` in every step after Vermis's ground hooks (see
+    /// [`super::hooks`]): a user's contact filters and modifiers for their
+    /// own bodies. They replace any hooks set before.
+    pub fn set_hooks(&mut self, hooks: UserHooks) {
+        self.user_hooks = Some(hooks);
+    }
+
+    /// Step: one rapier step with the ground hooks, then a user's.
     pub fn step(&mut self) {
-        let hooks = self.hooks.clone();
-        self.step_with(&hooks);
+        let ground = self.hooks.clone();
+        match self.user_hooks.clone() {
+            Some(user) => self.step_with(&ChainedHooks {
+                ground: &ground,
+                user: user.as_ref(),
+            }),
+            None => self.step_with(&ground),
+        }
     }
 
     /// One rapier step with other hooks (benchmarks compare with `&()`).

@@ -25,6 +25,7 @@ mod herds;
 mod hills;
 mod hilly;
 mod hilly_2;
+mod hooks;
 mod hostile;
 mod names;
 mod optimize;
