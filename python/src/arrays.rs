@@ -35,3 +35,18 @@ pub fn flat(
     }
     Ok(values)
 }
+
+/// The stepper's session now as an RGB image, shape (height, width, 3),
+/// uint8: the frame `vermis run --animate` would draw of it.
+pub fn frame<'py>(
+    py: Python<'py>,
+    stepper: &mut crate::stepper::Stepper,
+    (width, height): (u32, u32),
+) -> PyResult<Bound<'py, PyArrayDyn<u8>>> {
+    let rgb = py.detach(|| stepper.frame((width, height))).map_err(|_| {
+        PyValueError::new_err(format!(
+            "render: a frame of {width}x{height} pixels; width and height must be from 16 to 4096"
+        ))
+    })?;
+    shaped(py, rgb, &[height as usize, width as usize, 3])
+}

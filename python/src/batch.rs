@@ -219,6 +219,31 @@ impl Batch {
         self.errors.clone()
     }
 
+    /// Each one's actuator energy since the last call, J (∫ Σ_j |μ_j l̇_j| dt),
+    /// shape (n,).
+    fn take_energy<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let values = self.steppers.iter_mut().map(|s| s.take_energy(0)).collect();
+        shaped(py, values, &[self.steppers.len()])
+    }
+
+    /// Simulation `e` now as an RGB image, shape (height, width, 3), uint8
+    /// (`Simulation.render`'s frame).
+    #[pyo3(signature = (e, width = 640, height = 360))]
+    fn render<'py>(
+        &mut self,
+        py: Python<'py>,
+        e: usize,
+        width: u32,
+        height: u32,
+    ) -> PyResult<Bound<'py, PyArrayDyn<u8>>> {
+        let n = self.steppers.len();
+        let stepper = self
+            .steppers
+            .get_mut(e)
+            .ok_or_else(|| PyIndexError::new_err(format!("no simulation {e} in a batch of {n}")))?;
+        crate::arrays::frame(py, stepper, (width, height))
+    }
+
     /// Each one's actuator work since the last call, J (∫ −Σ μ_j l̇_j dt),
     /// shape (n,).
     fn take_work<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {

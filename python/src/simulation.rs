@@ -250,6 +250,49 @@ impl Simulation {
         shaped(py, values, &[worms])
     }
 
+    /// Each worm's actuator energy since the last call, J (∫ Σ_j |μ_j l̇_j| dt
+    /// over the steps: what the links spend pushing or braking, none of it
+    /// recovered), shape (worms,).
+    fn take_energy<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let worms = self.stepper.points.len();
+        let values = (0..worms).map(|w| self.stepper.take_energy(w)).collect();
+        shaped(py, values, &[worms])
+    }
+
+    /// The link rates, m/s, shape (worms, points − 1), that take every
+    /// kinematic worm's links from their lengths now to those of the
+    /// scene's own gait `span` s later: that gait's mean rates over the
+    /// span, as `set_link_rates` takes them (NaN for a dynamic drive's
+    /// worm). ValueError for a span that is not positive and finite.
+    fn gait_rates<'py>(&self, py: Python<'py>, span: f64) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        if !(span.is_finite() && span > 0.0) {
+            return Err(PyValueError::new_err(format!(
+                "gait_rates: span {span} must be a positive number of seconds"
+            )));
+        }
+        let [worms, width] = self.links_shape();
+        let mut values = vec![f64::NAN; worms * width];
+        for w in (0..worms).filter(|&w| self.stepper.is_kinematic(w)) {
+            let rates = self.stepper.gait_rates(w, span);
+            values[w * width..w * width + rates.len()].copy_from_slice(&rates);
+        }
+        shaped(py, values, &[worms, width])
+    }
+
+    /// The simulation now as an RGB image of `width` × `height` pixels,
+    /// shape (height, width, 3), uint8, drawn as `vermis run --animate`
+    /// draws its frames (the first worm centred; the scale never shrinks
+    /// between this simulation's frames).
+    #[pyo3(signature = (width = 640, height = 360))]
+    fn render<'py>(
+        &mut self,
+        py: Python<'py>,
+        width: u32,
+        height: u32,
+    ) -> PyResult<Bound<'py, PyArrayDyn<u8>>> {
+        crate::arrays::frame(py, &mut self.stepper, (width, height))
+    }
+
     /// What each worm's own drive does over a period, per link: the largest
     /// rate |l̇| of any of its links (kinematic drive, m/s; the same for all)
     /// or each link's largest |u_j| (dynamic, N), shape (worms, points − 1):

@@ -5,6 +5,8 @@
 use std::sync::Arc;
 use std::time::Instant;
 
+use vermis::animate::AnimateError;
+use vermis::animate::still::Stills;
 use vermis::gait::{CommandedLinks, Drive, Gait};
 use vermis::physics::PhysicsError;
 use vermis::physics::drive::input_forces;
@@ -29,6 +31,13 @@ pub struct Stepper {
     inputs: Vec<f64>,
     /// ∫ −Σ μ_j l̇_j dt of every worm since it was last taken.
     work: Vec<f64>,
+    /// ∫ Σ |μ_j l̇_j| dt of every worm since it was last taken.
+    energy: Vec<f64>,
+    /// Every worm's gait as the scene gives it, kept when commanded rates
+    /// replace it.
+    own_gaits: Vec<Arc<Gait>>,
+    /// The frames drawn so far (none before the first).
+    stills: Option<Stills>,
     /// Every worm's velocities before the step (the work takes the step's
     /// mean velocity, as the report's power balance does).
     before: Vec<Vec<f64>>,
@@ -103,8 +112,14 @@ impl Stepper {
         let worms = points.len();
         let session = Session::new(scene);
         let bounds = (0..worms).map(|w| DriveBounds::of(&session, w)).collect();
+        let own_gaits = (session.world.worms.iter())
+            .map(|worm| Arc::clone(&worm.gait))
+            .collect();
         Self {
             session,
+            own_gaits,
+            stills: None,
+            energy: vec![0.0; worms],
             bounds,
             points,
             width,
@@ -155,8 +170,10 @@ impl Stepper {
         session.measure();
         if session.is_running() || session.status == Status::Finished {
             let dt = session.world.dt();
-            for (w, work) in self.work.iter_mut().enumerate() {
-                *work += dt * actuator_power(&session.latest[w], &self.before[w]);
+            for (w, (work, energy)) in self.work.iter_mut().zip(&mut self.energy).enumerate() {
+                let (net, spent) = actuator_power(&session.latest[w], &self.before[w]);
+                *work += dt * net;
+                *energy += dt * spent;
             }
         }
     }
@@ -219,6 +236,37 @@ impl Stepper {
         std::mem::take(&mut self.work[w])
     }
 
+    /// Worm `w`'s actuator energy since the last call (∫ Σ |μ_j l̇_j| dt):
+    /// what the links spend, pushing or braking, none of it recovered.
+    pub fn take_energy(&mut self, w: usize) -> f64 {
+        std::mem::take(&mut self.energy[w])
+    }
+
+    /// The link rates that take worm `w`'s links from their lengths now to
+    /// the lengths of the scene's own gait `span` seconds later (its mean
+    /// rates over the coming span, while the links follow it); the scene's
+    /// own gait's are followed as long as no rates were commanded.
+    pub fn gait_rates(&self, w: usize, span: f64) -> Vec<f64> {
+        let now = self.session.world.time();
+        let current = &self.session.world.worms[w].gait;
+        let own = &self.own_gaits[w];
+        (0..own.link_count())
+            .map(|j| (own.link(j, now + span).length - current.link(j, now).length) / span)
+            .collect()
+    }
+
+    /// The session now as an RGB frame of `size` pixels (height × width
+    /// × 3 bytes), drawn as `vermis run --animate` draws its frames; the
+    /// scale never shrinks within one stepper's frames of one size.
+    pub fn frame(&mut self, size: (u32, u32)) -> Result<Vec<u8>, AnimateError> {
+        let stills = match self.stills.take() {
+            Some(stills) if stills.size() == size => stills,
+            _ => Stills::new(size)?,
+        };
+        let stills = self.stills.insert(stills);
+        Ok(stills.draw(&self.session))
+    }
+
     /// Fills `out` (`width` per worm, NaN past a worm's points) with
     /// `value(w, i)`.
     pub fn fill(&self, out: &mut Vec<f64>, value: impl Fn(usize, usize) -> f64) {
@@ -261,13 +309,12 @@ impl Stepper {
     }
 }
 
-/// −Σ μ_j l̇_j over a step of a worm's latest measurement, with l̇_j from
-/// the step's mean velocities (v_k + v_{k+1})/2: with impulses constant
-/// over a step that is exactly their share of the kinetic energy's change
-/// (tension positive, l_j = x_j − x_{j+1} 0-based).
-fn actuator_power(m: &vermis::physics::measure::WormMeasurement, before: &[f64]) -> f64 {
+/// −Σ μ_j l̇_j and Σ |μ_j l̇_j| over a step of a worm's latest
+/// measurement, with l̇_j from the step's mean velocities (v_k + v_{k+1})/2:
+/// with impulses constant over a step that is exactly their share of the
+/// kinetic energy's change (tension positive, l_j = x_j − x_{j+1} 0-based).
+fn actuator_power(m: &vermis::physics::measure::WormMeasurement, before: &[f64]) -> (f64, f64) {
     let mid = |i: usize| 0.5 * (before[i] + m.velocities[i]);
-    -(m.link_forces.iter().enumerate())
-        .map(|(j, mu)| mu * (mid(j) - mid(j + 1)))
-        .sum::<f64>()
+    let powers = (m.link_forces.iter().enumerate()).map(|(j, mu)| -mu * (mid(j) - mid(j + 1)));
+    powers.fold((0.0, 0.0), |(net, spent), p| (net + p, spent + p.abs()))
 }

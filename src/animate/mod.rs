@@ -8,13 +8,15 @@
 //! - [`camera`]: where each frame looks;
 //! - [`raster`]: a frame's pixels, stroked through the picture's pen;
 //! - [`palette`]: the fixed 256 colours every frame is reduced to;
-//! - [`encode`]: the GIF and APNG writers.
+//! - [`encode`]: the GIF and APNG writers;
+//! - [`still`]: single frames of a running session (an environment's render).
 
 pub mod camera;
 pub mod cast;
 pub mod encode;
 pub mod palette;
 pub mod raster;
+pub mod still;
 
 use std::path::{Path, PathBuf};
 

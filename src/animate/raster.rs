@@ -33,7 +33,7 @@ pub fn draw_batch(
 }
 
 /// Sample `k` of the run as an RGB frame of `size` pixels, aimed by `aim`.
-fn draw_frame(
+pub(super) fn draw_frame(
     cast: &Cast,
     recorder: &Recorder,
     camera: &Camera,
