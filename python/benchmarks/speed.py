@@ -8,6 +8,10 @@
    actions, with the default two physics steps per action and with one,
    against `vermis.run` of the same n worms as one herd scene (the Rust
    session's groups of ten worms, stepped in parallel).
+3. Gymnasium's own measures (`gymnasium.utils.performance`) of the
+   default task, vermis/Worm-v1 (the book's worm at dt = 1e-3, 36 physics
+   steps per action): `benchmark_step` of one WormEnv and
+   `benchmark_vector_step` of WormVectorEnv(n), in env steps per second.
 """
 
 import argparse
@@ -83,6 +87,17 @@ def rust_herd(n, seconds):
     return seconds / (time.perf_counter() - start)
 
 
+def gymnasium_benchmarks(n, seconds):
+    """Env steps per second of one WormEnv and of WormVectorEnv(n), as
+    Gymnasium's benchmarks count them (autoresets included)."""
+    import gymnasium
+    from gymnasium.utils.performance import benchmark_step, benchmark_vector_step
+
+    single = benchmark_step(gymnasium.make("vermis/Worm-v1").unwrapped, target_duration=seconds, seed=0)
+    vector = gymnasium.make_vec("vermis/Worm-v1", n, vectorization_mode="vector_entry_point")
+    return single, benchmark_vector_step(vector, target_duration=seconds, seed=0)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--envs", type=int, default=1000)
@@ -94,6 +109,9 @@ def main():
         vector, k = vector_env(args.envs, args.seconds, frame_skip)
         print(f"WormVectorEnv({args.envs}) at dt = 1/60, {k} step(s) per action: {vector:.2f}x real time")
     print(f"the Rust herd of {args.envs} (vermis.run): {rust_herd(args.envs, args.seconds):.2f}x real time")
+    single, vector = gymnasium_benchmarks(args.envs, args.seconds)
+    print(f"gymnasium benchmark_step, WormEnv (Worm-v1): {single:.0f} env steps/s")
+    print(f"gymnasium benchmark_vector_step, WormVectorEnv({args.envs}) (Worm-v1): {vector:.0f} env steps/s")
 
 
 if __name__ == "__main__":

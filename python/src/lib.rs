@@ -29,5 +29,6 @@ fn _vermis(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(commands::optimize, m)?)?;
     m.add_function(wrap_pyfunction!(commands::optimize_merge, m)?)?;
     m.add("BOOK_WORM", scene::BOOK_WORM)?;
+    m.add("HILL_CLIMB", scene::HILL_CLIMB)?;
     Ok(())
 }

@@ -15,6 +15,11 @@ use crate::errors::{Located, from_scene_error, scene_error};
 /// the Gymnasium environment's default scene.
 pub const BOOK_WORM: &str = include_str!("../../scenes/gait_n7_a4.ron");
 
+/// HILLY 1 with gear shifts on the stretched hill of Example 2.36 (strong
+/// spikes): the hill-climb environment's scene, its controller's run the
+/// baseline.
+pub const HILL_CLIMB: &str = include_str!("../../scenes/hilly_gear_shift_strong_spikes.ron");
+
 /// A scene: validated, with the text it was read from.
 ///
 /// Scene.load(path) reads a scene file; Scene.from_str(text) parses text.

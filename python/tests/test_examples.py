@@ -1,4 +1,4 @@
-"""Both examples run (small budgets), and say what they found."""
+"""The examples run (small budgets), and say what they found."""
 
 import subprocess
 import sys
@@ -33,3 +33,19 @@ def test_search_reports_against_the_constructed_gait():
     )
     assert "constructed gait (a = 4):  0.3" in done.stdout
     assert ("beats" in done.stdout) != ("does not beat" in done.stdout)
+
+
+def test_record_video_writes_the_gaits_video(tmp_path):
+    """RecordVideo needs moviepy, which CI does not install; the frames
+    themselves are tested in test_gym_conventions.py."""
+    pytest.importorskip("gymnasium")
+    pytest.importorskip("moviepy")
+    done = subprocess.run(
+        [sys.executable, str(EXAMPLES / "record_video.py"), "--out", str(tmp_path), "--seconds", "2"],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+    video = tmp_path / "book-gait-episode-0.mp4"
+    assert video.stat().st_size > 10_000
+    assert "the book's gait earned" in done.stdout

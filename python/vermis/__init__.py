@@ -8,7 +8,8 @@
 - :func:`sweep`, :func:`optimize` and their merges — the command line's
   sweeps and optimisations (shards included), returning their tables.
 - :mod:`vermis.gym` — Gymnasium environments (``WormEnv``,
-  ``WormVectorEnv``, registered as ``vermis/Worm-v0``); needs ``gymnasium``.
+  ``WormVectorEnv``, registered as ``vermis/Worm-v1``, the default task,
+  ``vermis/Worm-v0`` and ``vermis/WormHill-v0``); needs ``gymnasium``.
 """
 
 import csv as _csv
@@ -16,6 +17,7 @@ import csv as _csv
 from . import _vermis
 from ._vermis import (
     BOOK_WORM,
+    HILL_CLIMB,
     Batch,
     Scene,
     SceneError,
@@ -26,6 +28,7 @@ from ._vermis import (
 
 __all__ = [
     "BOOK_WORM",
+    "HILL_CLIMB",
     "Batch",
     "Scene",
     "SceneError",

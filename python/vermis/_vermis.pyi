@@ -11,6 +11,8 @@ F64 = npt.NDArray[np.float64]
 
 #: The book's seven-point worm (a = 4, ideal spikes), as scene text.
 BOOK_WORM: str
+#: HILLY 1's gear-shifting climb of the stretched Example 2.36 hill, as scene text.
+HILL_CLIMB: str
 
 class SceneError(ValueError):
     """A scene refused; str() is the command line's message."""
@@ -143,6 +145,13 @@ class Simulation:
         """Forward sliding friction F+ ≥ 0 added to every spike, N, from the next step on."""
     def take_work(self) -> F64:
         """Actuator work since the last call, J, (worms,)."""
+    def take_energy(self) -> F64:
+        """Actuator energy since the last call, J (∫ Σ |μ_j l̇_j| dt), (worms,)."""
+    def gait_rates(self, span: float) -> F64:
+        """Rates, m/s, (worms, points − 1), that bring the links to the
+        scene's own gait's lengths span s from now (NaN: dynamic drive)."""
+    def render(self, width: int = 640, height: int = 360) -> npt.NDArray[np.uint8]:
+        """The simulation now as an RGB image, (height, width, 3)."""
     def report(self) -> dict[str, Any]:
         """report.json's content so far."""
 
@@ -166,3 +175,5 @@ class Batch:
     @property
     def errors(self) -> list[Optional[str]]: ...
     def take_work(self) -> F64: ...
+    def take_energy(self) -> F64: ...
+    def render(self, e: int, width: int = 640, height: int = 360) -> npt.NDArray[np.uint8]: ...

@@ -5,8 +5,10 @@ friction).
 - :class:`WormEnv` — one worm. Registered (when this module is imported;
   ``gymnasium.make("vermis.gym:vermis/Worm-v1")`` imports it for you) as
   ``vermis/Worm-v1``, the default task: forward speed minus the actuators'
-  power (the task card in the guide's Python page), and ``vermis/Worm-v0``,
-  forward speed alone (kept as it was; random shaking wins it).
+  power (the task card in the guide's Python page); ``vermis/Worm-v0``,
+  forward speed alone (kept as it was; random shaking wins it); and
+  ``vermis/WormHill-v0``, HILLY 1's hill climb (:func:`hill_env`), with the
+  gear-shifting controller's climb as its baseline.
 - :class:`WormVectorEnv` — n worms stepped in parallel in Rust, through
   Gymnasium's ``VectorEnv`` API, with every autoreset mode; what
   ``gymnasium.make_vec(id, n, vectorization_mode="vector_entry_point")``
@@ -33,9 +35,9 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 
-from ._vermis import BOOK_WORM, Batch, Scene, Simulation, SimulationError
+from ._vermis import BOOK_WORM, HILL_CLIMB, Batch, Scene, Simulation, SimulationError
 
-__all__ = ["WormEnv", "WormVectorEnv", "POWER_COST", "RENDER_SIZE"]
+__all__ = ["WormEnv", "WormVectorEnv", "POWER_COST", "HILL_POWER_COST", "RENDER_SIZE", "hill_scenes", "hill_env", "hill_vector_env"]
 
 REWARDS = ("speed", "efficiency", "speed_minus_power")
 #: m/J: the weight of the actuators' power in ``speed_minus_power`` (Worm-v1).
@@ -43,6 +45,10 @@ REWARDS = ("speed", "efficiency", "speed_minus_power")
 #: the book worm's load alone takes 139 J/m, its constructed gait spends
 #: 197 J/m and uniform random actions 303 J/m (the task card).
 POWER_COST = 0.004
+#: m/J: the power's weight on the hill (WormHill-v0), where no load pulls
+#: back and climbing costs far less: moving pays below 33 J per metre; the
+#: gear-shifting controller spends 25 J/m, random actions 46 J/m.
+HILL_POWER_COST = 0.03
 #: (width, height) of a rendered frame, pixels.
 RENDER_SIZE = (640, 360)
 RENDER_MODES = ["rgb_array"]
@@ -63,6 +69,7 @@ class _Task:
         power_cost: float,
         render_mode: str | None,
         render_size: tuple[int, int],
+        baseline_scene: Scene | None,
     ):
         if scene is None:
             scene = Scene.from_str(BOOK_WORM, "book_worm.ron")
@@ -83,6 +90,7 @@ class _Task:
             raise ValueError(f"render_size: {render_size}; width and height must be from 16 to 4096 pixels")
         self.render_mode, self.render_size = render_mode, (int(width), int(height))
         self.scene = scene.copy()
+        self.baseline_scene = (baseline_scene or scene).copy()
         self.randomize = dict(randomize or {})
         for path, (lo, hi) in self.randomize.items():
             if not lo <= hi:
@@ -172,6 +180,7 @@ def _task(scene, options: dict[str, Any]) -> _Task:
         options.pop("power_cost", POWER_COST),
         options.pop("render_mode", None),
         options.pop("render_size", RENDER_SIZE),
+        options.pop("baseline_scene", None),
     )
     if options:
         raise TypeError(f"unknown options: {sorted(options)}")
@@ -202,6 +211,8 @@ class WormEnv(gymnasium.Env):
         render_mode: None or "rgb_array" (``render()`` returns the worm now
             as a (height, width, 3) uint8 image).
         render_size: (width, height) of a frame, pixels.
+        baseline_scene: the scene whose own run :meth:`baseline_return`
+            scores (default: ``scene``, driven by its own gait).
 
     Each step's info holds ``t`` (s), ``speed`` (m/s) and ``power`` (W), and
     ``error`` when a blow-up terminates the episode.
@@ -262,8 +273,28 @@ class WormEnv(gymnasium.Env):
         task = self._task
         if task.kind == "inputs":
             return np.zeros(task.action_space.shape)
-        rates = self.simulation.gait_rates(task.span)[0]
+        sim = self.simulation
+        # The run's last step may be shorter than the others.
+        span = min(task.frame_skip, sim.total_steps - sim.steps) * task.dt
+        if span <= 0:
+            return np.zeros(task.action_space.shape)
+        rates = sim.gait_rates(span)[0]
         return np.clip(rates / task.scale, -1.0, 1.0)
+
+    def baseline_return(self) -> float:
+        """The return of an episode in which the baseline scene drives
+        itself (its own gait and controllers, no actions, no random
+        fields), scored with this environment's steps and reward: what a
+        policy has to beat. SimulationError if it blows up."""
+        task = self._task
+        sim = Simulation(task.baseline_scene)
+        total = 0.0
+        while sim.running:
+            before = sim.positions[0].mean()
+            sim.step(task.frame_skip)
+            moved = np.array([sim.positions[0].mean() - before])
+            total += float(task.outcome(moved, sim.take_work(), sim.take_energy())[0][0])
+        return total
 
     def render(self):
         """The worm now as an RGB image (height, width, 3), uint8, under
@@ -463,6 +494,41 @@ class WormVectorEnv(VectorEnv):
         return self._task.observe(batch.positions, batch.velocities, batch.modes)
 
 
+def hill_scenes() -> tuple[Scene, Scene]:
+    """HILLY 1's climb of the stretched Example 2.36 hill (strong spikes,
+    the book's data): without its controller, for an agent to drive, and
+    with it (the gear-shifting controller choosing a per cycle by the
+    book's (2.93)), the baseline."""
+    controlled = Scene.from_str(HILL_CLIMB, "hill_climb.ron")
+    control = "        control: Hilly(gear_shift: true),\n"
+    if control not in HILL_CLIMB:
+        raise RuntimeError("the hill climb's scene has lost its controller")
+    return Scene.from_str(HILL_CLIMB.replace(control, ""), "hill_climb.ron"), controlled
+
+
+def _hill_options(options: dict[str, Any]) -> dict[str, Any]:
+    free, controlled = hill_scenes()
+    if "scene" in options:
+        raise TypeError("the hill climb has its own scene; use WormEnv(scene, ...) for another")
+    defaults = {"reward": "speed_minus_power", "power_cost": HILL_POWER_COST, "baseline_scene": controlled}
+    return {"scene": free, **defaults, **options}
+
+
+def hill_env(**options: Any) -> WormEnv:
+    """vermis/WormHill-v0: the hill climb as a WormEnv (WormEnv's options)."""
+    return WormEnv(**_hill_options(options))
+
+
+def hill_vector_env(num_envs: int, **options: Any) -> WormVectorEnv:
+    """vermis/WormHill-v0's vector env: WormVectorEnv's options."""
+    return WormVectorEnv(num_envs, **_hill_options(options))
+
+
+gymnasium.register(
+    id="vermis/WormHill-v0",
+    entry_point="vermis.gym:hill_env",
+    vector_entry_point="vermis.gym:hill_vector_env",
+)
 gymnasium.register(
     id="vermis/Worm-v0",
     entry_point="vermis.gym:WormEnv",
