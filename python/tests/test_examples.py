@@ -49,3 +49,20 @@ def test_record_video_writes_the_gaits_video(tmp_path):
     video = tmp_path / "book-gait-episode-0.mp4"
     assert video.stat().st_size > 10_000
     assert "the book's gait earned" in done.stdout
+
+
+def test_train_ppo_draws_its_learning_curve(tmp_path):
+    """A tiny budget where stable-baselines3 is installed (not in CI); the
+    real run's numbers are in the guide's Python page."""
+    pytest.importorskip("stable_baselines3")
+    pytest.importorskip("matplotlib")
+    out = tmp_path / "ppo.png"
+    done = subprocess.run(
+        [sys.executable, str(EXAMPLES / "train_ppo.py"), "--timesteps", "1024", "--envs", "2", "--every", "512", "--out", str(out)],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+    assert out.stat().st_size > 10_000
+    assert "the book's gait (gait_action): 37.69" in done.stdout
+    assert ("beats" in done.stdout.splitlines()[-2]) or ("does not beat" in done.stdout.splitlines()[-2])

@@ -165,6 +165,10 @@ def test_check_env_passes(version, render_mode):
     check_env(env.unwrapped)
 
 
+def test_check_env_passes_on_the_hill():
+    check_env(gymnasium.make("vermis/WormHill-v0", render_mode="rgb_array").unwrapped)
+
+
 def test_bad_render_arguments_are_refused():
     with pytest.raises(ValueError, match="render_mode: 'human'"):
         vermis.gym.WormEnv(render_mode="human")
