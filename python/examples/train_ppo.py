@@ -22,14 +22,19 @@ from stable_baselines3.common.callbacks import BaseCallback
 from vermis.sb3 import WormVecEnv
 
 
-def episode_return(env, policy) -> float:
+def episode(env, policy) -> tuple[float, float, float]:
+    """One whole episode's return, mean speed (m/s) and mean power (W)."""
     obs, _ = env.reset(seed=0)
-    total = 0.0
+    total, speed, power, steps = 0.0, 0.0, 0.0, 0
     while True:
-        obs, reward, terminated, truncated, _ = env.step(policy(obs))
-        total += reward
+        obs, reward, terminated, truncated, info = env.step(policy(obs))
+        total, speed, power, steps = total + reward, speed + info["speed"], power + info["power"], steps + 1
         if terminated or truncated:
-            return total
+            return total, speed / steps, power / steps
+
+
+def episode_return(env, policy) -> float:
+    return episode(env, policy)[0]
 
 
 class Curve(BaseCallback):
@@ -62,9 +67,9 @@ def main():
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     single = gymnasium.make("vermis/Worm-v1").unwrapped
-    gait = episode_return(single, lambda obs: single.gait_action())
+    gait, gait_speed, gait_power = episode(single, lambda obs: single.gait_action())
     zero = episode_return(single, lambda obs: np.zeros(single.action_space.shape))
-    print(f"the book's gait (gait_action): {gait:.2f}; zero actions: {zero:.2f}")
+    print(f"the book's gait (gait_action): {gait:.2f} at {gait_speed:.3f} m/s for {gait_power:.1f} W; zero actions: {zero:.2f}")
     env = WormVecEnv(args.envs, reward="speed_minus_power")
     env.seed(args.seed)
     model = PPO(
@@ -80,9 +85,10 @@ def main():
     )
     curve = Curve(args.every)
     model.learn(args.timesteps, callback=curve)
-    final = episode_return(single, lambda obs: model.predict(obs, deterministic=True)[0])
+    final, speed, power = episode(single, lambda obs: model.predict(obs, deterministic=True)[0])
     wall = time.perf_counter() - curve.start
     curve.points.append((model.num_timesteps, final, wall))
+    print(f"PPO's policy crawls at {speed:.3f} m/s for {power:.1f} W ({power / max(speed, 1e-9):.0f} J/m)")
     verdict = "beats" if final > gait else "does not beat"
     print(f"PPO after {model.num_timesteps} steps ({wall:.0f} s): return {final:.2f}, {verdict} the gait's {gait:.2f}")
     plot(curve.points, gait, zero, wall, args)

@@ -65,4 +65,5 @@ def test_train_ppo_draws_its_learning_curve(tmp_path):
     )
     assert out.stat().st_size > 10_000
     assert "the book's gait (gait_action): 37.69" in done.stdout
-    assert ("beats" in done.stdout.splitlines()[-2]) or ("does not beat" in done.stdout.splitlines()[-2])
+    verdict = done.stdout.splitlines()[-2]
+    assert verdict.startswith("PPO after") and (" beats " in verdict) != ("does not beat" in verdict)

@@ -176,3 +176,7 @@ def test_bad_render_arguments_are_refused():
         vermis.gym.WormEnv(render_size=(8, 8))
     with pytest.raises(ValueError, match="autoreset_mode: 'Sometimes'"):
         vermis.gym.WormVectorEnv(2, autoreset_mode="Sometimes")
+    with pytest.raises(ValueError, match=r"unknown options \['mask'\]"):
+        vermis.gym.WormEnv().reset(options={"mask": 1})
+    with pytest.raises(ValueError, match=r"unknown options \['mask'\]"):
+        vermis.gym.WormVectorEnv(2).reset(options={"mask": 1})

@@ -237,6 +237,8 @@ class WormEnv(gymnasium.Env):
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
+        if options:
+            raise ValueError(f"reset: unknown options {sorted(options)} (a WormEnv takes none)")
         self._sim = Simulation(self._task.sample_scene(self.np_random))
         return self._observation(), {"t": self._sim.t}
 
