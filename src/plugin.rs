@@ -43,6 +43,7 @@
 
 #[cfg(feature = "debug-draw")]
 pub mod debug;
+pub mod diagnostics;
 pub mod entities;
 pub mod headless;
 pub mod messages;
@@ -58,6 +59,7 @@ use bevy::ecs::intern::Interned;
 use bevy::ecs::schedule::{ScheduleLabel, SingleThreadedExecutor};
 use bevy::prelude::*;
 
+pub use diagnostics::VermisDiagnosticsPlugin;
 pub use entities::{
     AlongGround, Gear, Point, PointForce, PointMode, PointPosition, PointVelocity, TheoryMotion,
     TheoryPoint, Worm, WormMode, WormMotion,

@@ -6,6 +6,7 @@
 //! last state and set the drive for the step.
 
 use std::sync::Arc;
+use std::time::Instant;
 
 use rapier2d::prelude::RigidBodyHandle;
 
@@ -14,6 +15,7 @@ pub use crate::scene::control::WormControl;
 use crate::control::{Command, Controller, CycleLog, Feedback};
 use crate::gait::Gait;
 use crate::physics::measure::WormMeasurement;
+use crate::physics::timing::{StepTimes, timed};
 use crate::physics::{BrakeError, PhysicsError, PhysicsWorld};
 use crate::report::feedback::{FeedbackStats, TrackedLoops, steady_window};
 use crate::report::recorder::TerrainColumns;
@@ -100,6 +102,8 @@ pub struct Session {
     /// The theory's positions and velocities, as its controllers read them.
     theory_state: (Vec<f64>, Vec<f64>),
     total_steps: u64,
+    /// The phases' times since last taken, if asked for ([`Self::time_steps`]).
+    times: Option<StepTimes>,
 }
 
 /// The controllers of one worm: the simulation's on its measurement, the
@@ -204,6 +208,7 @@ impl Session {
             command: Command::default(),
             theory_state: Default::default(),
             total_steps,
+            times: None,
         }
     }
 
@@ -295,14 +300,45 @@ impl Session {
     /// what the drive does in the coming step; that state is recorded.
     pub fn control(&mut self) {
         if self.is_running() {
+            let started = self.clock();
             self.close_loops(self.world.dt());
+            self.add_time(started);
         }
     }
 
     /// Phase 1: motor targets, loads and drag for the coming step.
     pub fn drive(&mut self) {
         if self.is_running() {
+            let started = self.clock();
             self.world.apply_drives();
+            self.add_time(started);
+        }
+    }
+
+    /// Times every phase from now on (`false`: no longer), for
+    /// [`Self::take_step_times`]: a diagnostics display's numbers.
+    pub fn time_steps(&mut self, on: bool) {
+        self.times = on.then(StepTimes::default);
+        self.world.time_steps(on);
+    }
+
+    /// Where the steps' time went since the last call, if
+    /// [`Self::time_steps`] is on.
+    pub fn take_step_times(&mut self) -> Option<StepTimes> {
+        let mut times = self.times.as_mut().map(std::mem::take)?;
+        times.add(self.world.take_step_times().unwrap_or_default());
+        Some(times)
+    }
+
+    /// The start of a timed phase, if phases are timed.
+    fn clock(&self) -> Option<Instant> {
+        self.times.is_some().then(Instant::now)
+    }
+
+    /// Adds a phase that began at `started` to the total.
+    fn add_time(&mut self, started: Option<Instant>) {
+        if let (Some(started), Some(times)) = (started, &mut self.times) {
+            times.total += started.elapsed();
         }
     }
 
@@ -318,7 +354,9 @@ impl Session {
             }
         }
         if self.recorder.wants(self.world.steps()) {
-            self.recorder.push(t, &self.latest, &self.theories);
+            timed(self.times.as_mut().map(|t| &mut t.recorder), || {
+                self.recorder.push(t, &self.latest, &self.theories);
+            });
         }
     }
 
@@ -375,16 +413,24 @@ impl Session {
     /// Phase 2: one rapier step.
     pub fn step(&mut self) {
         if self.is_running() {
+            let started = self.clock();
             self.world.step();
+            self.add_time(started);
         }
     }
 
     /// Phase 3: measure, check for blow-up, advance the theory; after the
     /// last step the controllers' final reading, and the record.
     pub fn measure(&mut self) {
-        if !self.is_running() {
-            return;
+        if self.is_running() {
+            let started = self.clock();
+            self.measure_step();
+            self.add_time(started);
         }
+    }
+
+    /// [`Self::measure`] of a running session.
+    fn measure_step(&mut self) {
         let t = self.world.time();
         let dt = self.world.dt();
         if let Err(error) = self.world.check_bodies() {
@@ -397,7 +443,9 @@ impl Session {
                 self.status = Status::Failed(error);
                 return;
             }
-            self.theories[w].advance(dt);
+            timed(self.times.as_mut().map(|t| &mut t.theory), || {
+                self.theories[w].advance(dt);
+            });
             self.tracks[w].record(t, m, &self.theories[w]);
         }
         // The step's measurements become the latest; the old ones' buffers

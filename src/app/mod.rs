@@ -39,7 +39,7 @@ use bevy::prelude::*;
 use bevy::window::WindowResolution;
 use bevy_egui::{EguiPlugin, EguiPrimaryContextPass};
 
-use crate::plugin::{VermisPlugin, single_threaded_fixed_schedules};
+use crate::plugin::{VermisDiagnosticsPlugin, VermisPlugin, single_threaded_fixed_schedules};
 use crate::scene::{Scene, ValidScene};
 
 /// How the app was asked to start.
@@ -121,27 +121,31 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
                 ..default()
             }),
     )?;
-    app.add_plugins((EguiPlugin::default(), VermisPlugin::default()))
-        // The app owns its clock: one fixed step per scene dt is real time.
-        .insert_resource(Time::<Fixed>::from_seconds(scene.physics.dt))
-        .insert_resource(ClearColor(view::to_color(crate::picture::BACKGROUND)))
-        .insert_resource(AppState {
-            edit: panel::EditForm::from_scene(&scene),
-            scene_path,
-            scene,
-            error: None,
-            paused: false,
-            follow: true,
-            time_scale: 1.0,
-        })
-        .add_plugins((
-            scene_asset::SceneAssetPlugin,
-            view::ViewPlugin,
-            controls::ControlsPlugin::new(options.screenshot),
-            export::ExportPlugin,
-        ))
-        .insert_resource(export::ExportFolder(options.out))
-        .add_systems(EguiPrimaryContextPass, panel::panels);
+    app.add_plugins((
+        EguiPlugin::default(),
+        VermisPlugin::default(),
+        VermisDiagnosticsPlugin,
+    ))
+    // The app owns its clock: one fixed step per scene dt is real time.
+    .insert_resource(Time::<Fixed>::from_seconds(scene.physics.dt))
+    .insert_resource(ClearColor(view::to_color(crate::picture::BACKGROUND)))
+    .insert_resource(AppState {
+        edit: panel::EditForm::from_scene(&scene),
+        scene_path,
+        scene,
+        error: None,
+        paused: false,
+        follow: true,
+        time_scale: 1.0,
+    })
+    .add_plugins((
+        scene_asset::SceneAssetPlugin,
+        view::ViewPlugin,
+        controls::ControlsPlugin::new(options.screenshot),
+        export::ExportPlugin,
+    ))
+    .insert_resource(export::ExportFolder(options.out))
+    .add_systems(EguiPrimaryContextPass, panel::panels);
     single_threaded_fixed_schedules(&mut app);
     match app.run() {
         AppExit::Success => Ok(()),

@@ -4,6 +4,8 @@
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
+use bevy::diagnostic::DiagnosticsStore;
+use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, egui};
 
@@ -13,7 +15,7 @@ use super::controls::{Restart, SHORTCUTS, StepOnce};
 use super::export::Export;
 use super::scene_asset::WatchedScene;
 use crate::control::AdaptiveLaw;
-use crate::plugin::Simulation;
+use crate::plugin::{Simulation, VermisDiagnosticsPlugin};
 use crate::scene::ValidScene;
 use crate::scene::{Drive, GaitSpec, GroundLaw, Input, Load, Scene, WaveSpec, WormSpec};
 
@@ -139,11 +141,18 @@ impl SceneList {
 }
 
 /// What the panel's buttons ask of the run.
-#[derive(bevy::ecs::system::SystemParam)]
+#[derive(SystemParam)]
 pub struct Requests<'w> {
     restart: MessageWriter<'w, Restart>,
     export: MessageWriter<'w, Export>,
     step: MessageWriter<'w, StepOnce>,
+}
+
+/// The scene files the panel picks from and watches.
+#[derive(SystemParam)]
+pub struct SceneFiles<'w> {
+    assets: Res<'w, AssetServer>,
+    watched: ResMut<'w, WatchedScene>,
 }
 
 /// The app's egui layout: plots at the bottom, the panel on the right.
@@ -151,10 +160,10 @@ pub fn panels(
     mut contexts: EguiContexts,
     mut state: ResMut<AppState>,
     sim: Single<&Simulation>,
-    assets: Res<AssetServer>,
-    mut watched: ResMut<WatchedScene>,
+    mut files: SceneFiles,
     mut requests: Requests,
     mut list: Local<SceneList>,
+    diagnostics: Option<Res<DiagnosticsStore>>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?;
     let mut viewport = egui::Ui::new(
@@ -176,9 +185,12 @@ pub fn panels(
                     ui.colored_label(egui::Color32::from_rgb(255, 110, 90), error);
                     ui.separator();
                 }
-                scene_picker(ui, &mut state, &assets, &mut watched, &mut list);
+                scene_picker(ui, &mut state, &files.assets, &mut files.watched, &mut list);
                 ui.separator();
                 run_controls(ui, &mut state, &sim, &mut requests);
+                if let Some(store) = &diagnostics {
+                    step_costs(ui, store);
+                }
                 ui.separator();
                 status(ui, &sim);
                 super::terrain_map::whole_terrain(ui, &sim);
@@ -271,6 +283,25 @@ fn run_controls(
         session.world.time(),
         session.scene.duration,
         session.world.dt()
+    ));
+}
+
+/// What a step costs and where its time goes, from the diagnostics plugin
+/// (averages over its history).
+fn step_costs(ui: &mut egui::Ui, store: &DiagnosticsStore) {
+    let ms = |path| {
+        store
+            .get(path)
+            .and_then(|d| d.average())
+            .unwrap_or(f64::NAN)
+    };
+    ui.label(format!(
+        "step {:.4} ms: chain solve {:.4}, rapier {:.4}, theory {:.4}, recorder {:.4}",
+        ms(&VermisDiagnosticsPlugin::STEP_TIME),
+        ms(&VermisDiagnosticsPlugin::CHAIN_SOLVE_TIME),
+        ms(&VermisDiagnosticsPlugin::ENGINE_TIME),
+        ms(&VermisDiagnosticsPlugin::THEORY_TIME),
+        ms(&VermisDiagnosticsPlugin::RECORDER_TIME),
     ));
 }
 

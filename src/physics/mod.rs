@@ -21,6 +21,7 @@ pub mod ground;
 pub mod hooks;
 pub mod measure;
 pub mod terrain;
+pub mod timing;
 pub mod work;
 pub mod world;
 pub mod worm;

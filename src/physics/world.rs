@@ -12,6 +12,7 @@ use super::ground::GroundJoint;
 use super::hooks::{ChainedHooks, UserHooks};
 use super::measure::{MeasuredWorld, WormMeasurement};
 use super::terrain::Frame;
+use super::timing::{StepTimes, timed};
 use super::work::StepForces;
 use super::worm::{
     LinkMotor, WormBodies, WormLayout, aim_links, build, build_ground, centre_height,
@@ -211,6 +212,8 @@ pub struct PhysicsWorld {
     hooks: GroundHooks,
     /// A user's hooks, run after Vermis's ([`Self::set_hooks`]).
     user_hooks: Option<UserHooks>,
+    /// The steps' times since last taken, if asked for ([`Self::time_steps`]).
+    times: Option<StepTimes>,
     dt: f64,
     speed_bound: f64,
     steps: u64,
@@ -344,6 +347,7 @@ impl PhysicsWorld {
             ccd: CCDSolver::new(),
             hooks: GroundHooks::on(ground_map, frame.clone()),
             user_hooks: None,
+            times: None,
             frame,
             dt: scene.physics.dt,
             speed_bound: MAX_TRAVEL_PER_STEP * length_unit / scene.physics.dt,
@@ -482,6 +486,17 @@ impl PhysicsWorld {
         self.user_hooks = Some(hooks);
     }
 
+    /// Times the chain solve and rapier's step of every step from now on
+    /// (`false`: no longer), for [`Self::take_step_times`].
+    pub fn time_steps(&mut self, on: bool) {
+        self.times = on.then(StepTimes::default);
+    }
+
+    /// The steps' times since the last call, if [`Self::time_steps`] is on.
+    pub fn take_step_times(&mut self) -> Option<StepTimes> {
+        self.times.as_mut().map(std::mem::take)
+    }
+
     /// Step: one rapier step with the ground hooks, then a user's.
     pub fn step(&mut self) {
         let ground = self.hooks.clone();
@@ -496,6 +511,43 @@ impl PhysicsWorld {
 
     /// One rapier step with other hooks (benchmarks compare with `&()`).
     pub fn step_with(&mut self, hooks: &dyn PhysicsHooks) {
+        let mut times = self.times.take();
+        timed(times.as_mut().map(|t| &mut t.chain_solve), || {
+            self.share_loads()
+        });
+        timed(times.as_mut().map(|t| &mut t.engine), || {
+            self.pipeline.step(
+                self.gravity,
+                &self.params,
+                &mut self.islands,
+                &mut self.broad_phase,
+                &mut self.narrow_phase,
+                &mut self.bodies,
+                &mut self.colliders,
+                &mut self.joints,
+                &mut self.multibody_joints,
+                &mut self.soft_bodies,
+                &mut self.ccd,
+                hooks,
+                &(),
+            );
+        });
+        self.times = times.map(|t| StepTimes {
+            steps: t.steps + 1,
+            ..t
+        });
+        for worm in &mut self.worms {
+            for ground in worm.bodies.friction.iter_mut().flatten() {
+                ground.finish(&self.bodies, &self.joints, &self.params);
+            }
+        }
+        self.steps += 1;
+    }
+
+    /// Before rapier steps: every worm's chords and velocities at the
+    /// step's start, its links aimed along its chords on a curve, and a
+    /// kinematic worm's chain solved and its forces impressed.
+    fn share_loads(&mut self) {
         let curved = self.frame.is_curved();
         for worm in &mut self.worms {
             if !worm.measure_chords(&self.bodies) {
@@ -513,27 +565,6 @@ impl PhysicsWorld {
             }
             worm.share_load(self.gravity, self.dt, &mut self.bodies, &mut self.joints);
         }
-        self.pipeline.step(
-            self.gravity,
-            &self.params,
-            &mut self.islands,
-            &mut self.broad_phase,
-            &mut self.narrow_phase,
-            &mut self.bodies,
-            &mut self.colliders,
-            &mut self.joints,
-            &mut self.multibody_joints,
-            &mut self.soft_bodies,
-            &mut self.ccd,
-            hooks,
-            &(),
-        );
-        for worm in &mut self.worms {
-            for ground in worm.bodies.friction.iter_mut().flatten() {
-                ground.finish(&self.bodies, &self.joints, &self.params);
-            }
-        }
-        self.steps += 1;
     }
 
     /// Measure: the state of worm `w` after the last step.

@@ -344,3 +344,59 @@ fn the_plugin_steps_in_the_schedule_it_is_given() {
     }
     assert_eq!(single_session(&mut app).world.steps(), 7);
 }
+
+#[test]
+fn the_diagnostics_plugin_puts_the_steps_times_and_counts_into_bevys_store() {
+    use bevy::diagnostic::DiagnosticsStore;
+    use vermis::plugin::{VermisDiagnosticsPlugin as D, VermisPlugin};
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, VermisPlugin::default(), D));
+    app.finish();
+    let valid = crate::support::valid(scene());
+    let [kept, broken] =
+        [(); 2].map(|_| app.world_mut().spawn(Simulation::new(valid.clone())).id());
+    use bevy::diagnostic::{Diagnostic, DiagnosticPath};
+    fn read(app: &App, path: &DiagnosticPath, how: fn(&Diagnostic) -> Option<f64>) -> f64 {
+        let store = app.world().resource::<DiagnosticsStore>();
+        store.get(path).and_then(how).unwrap_or(f64::NAN)
+    }
+    fn average(app: &App, path: &DiagnosticPath) -> f64 {
+        read(app, path, Diagnostic::average)
+    }
+    let counts = |app: &App| {
+        let latest = |path| read(app, path, Diagnostic::value);
+        (latest(&D::WORMS), latest(&D::BLOW_UPS))
+    };
+    for _ in 0..20 {
+        app.world_mut().run_schedule(FixedUpdate);
+    }
+    // Each of two simulations of one kinematic worm: every part took time
+    // (the recorder's samples, every tenth step, in the steps' average),
+    // and the parts fit in the step.
+    let step = average(&app, &D::STEP_TIME);
+    let parts: Vec<f64> = [
+        &D::CHAIN_SOLVE_TIME,
+        &D::ENGINE_TIME,
+        &D::THEORY_TIME,
+        &D::RECORDER_TIME,
+    ]
+    .map(|p| average(&app, p))
+    .to_vec();
+    assert!(parts.iter().all(|p| *p > 0.0), "{parts:?}");
+    assert!(
+        parts.iter().sum::<f64>() < step,
+        "{parts:?} in a step of {step} ms"
+    );
+    assert_eq!(counts(&app), (2.0, 0.0));
+    // One simulation blows up: one worm runs on.
+    let mut sim = app
+        .world_mut()
+        .get_mut::<Simulation>(broken)
+        .expect("spawned");
+    let session = sim.session_mut();
+    let body = session.point_body(0, 1).expect("point 1");
+    session.world.bodies[body].set_linvel(rapier2d::prelude::Vector::new(f64::NAN, 0.0), true);
+    app.world_mut().run_schedule(FixedUpdate);
+    assert_eq!(counts(&app), (1.0, 1.0));
+    assert!(app.world().get::<Simulation>(kept).is_some());
+}
