@@ -131,6 +131,9 @@ fn from_scans(
             theory: TheorySummary {
                 model: scene.theory_model(w, scan.sigma_min),
                 mean_speed: speed(w, scan),
+                // Not computed by the scan: null.
+                steady_speed: None,
+                steady_window: None,
                 point_speeds: vec![speed(w, scan); spec.points],
                 // Not computed by the scan: written as null.
                 distance: f64::NAN,

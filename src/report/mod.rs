@@ -6,6 +6,7 @@
 //!   whole periods, back-slip, tracking error, resting set, spike forces).
 //! - [`feedback`]: a λ-tracking loop's history and its judgement.
 //! - [`recorder`]: samples every `output.sample_every` for the CSV.
+//! - [`steady`]: the steady mean speed over the last whole periods.
 //! - [`summary`]: the report types (serde) built from the tracks.
 //! - [`mod@write`]: the files.
 
@@ -13,6 +14,7 @@ pub mod feedback;
 pub mod plot;
 pub mod prediction;
 pub mod recorder;
+pub mod steady;
 pub mod summary;
 pub mod track;
 pub mod write;

@@ -7,7 +7,8 @@ use std::sync::Arc;
 
 use crate::control::{CycleLog, GearController};
 use crate::gait::Gait;
-use crate::report::summary::TheorySummary;
+use crate::report::steady::{Steady, steady};
+use crate::report::summary::{STILL_SPEED, TheorySummary};
 use crate::report::track::{PowerTally, TrackSetup, Work};
 use crate::scene::control::WormControl;
 use crate::scene::{Scene, limits};
@@ -32,6 +33,9 @@ pub struct WormPrediction {
     pub mean_speed: f64,
     /// The averaging window [from, to].
     pub window: (f64, f64),
+    /// The steady mean speed over the last whole periods, if the transient
+    /// died out ([`crate::report::steady`]).
+    pub steady: Option<Steady>,
     /// Closed forms of spec 01 §4.4 for constructed gaits.
     pub closed_form: Option<ClosedForm>,
     /// The theory's name, as in `report.json`.
@@ -151,6 +155,7 @@ pub fn predict(scene: &Scene) -> Vec<WormPrediction> {
                 scan,
                 mean_speed: motion.mean_speed,
                 window: motion.window,
+                steady: motion.steady,
                 closed_form,
                 model: scene.theory_model(w, scan.sigma_min),
                 has_gait: spec.gait.is_some() && scene.terrain.spiky(),
@@ -188,6 +193,8 @@ pub struct TheoryMotion {
     pub mean_speed: f64,
     /// The averaging window [from, to].
     pub window: (f64, f64),
+    /// The steady mean speed over the last whole periods of the window.
+    pub steady: Option<Steady>,
     /// The centre's displacement over the whole run.
     pub distance: f64,
     /// Fraction of the run with no point at rest.
@@ -293,7 +300,10 @@ fn theory_motion(
     tally.skip(settle);
     let (from, skidded) = (tally.theory.positions(), tally.skidding);
     let settled = tally.theory.centre_of_mass() - start;
-    let moved = periodic_distance(&mut tally, period, periods as usize, settle);
+    let mut moves = Vec::new();
+    let (moved, repeats) =
+        periodic_distance(&mut tally, period, periods as usize, settle, &mut moves);
+    let floor = STILL_SPEED * spec.rest_length / period;
     let points = tally.theory.positions();
     let window_skid = (tally.skidding - skidded) / span;
     // The tail after the window (after a repeated period the theory's
@@ -314,6 +324,7 @@ fn theory_motion(
     TheoryMotion {
         mean_speed: moved / span,
         window,
+        steady: steady(&moves, repeats, settle, period, floor),
         distance: settled + moved + tail,
         skid_fraction: tally.skidding / scene.duration,
         actuator_power: tally.power.means()[0],
@@ -332,8 +343,16 @@ fn theory_motion(
 /// rounding). The rest is counted, not integrated, which agrees with
 /// integrating every period to the sub-steps' own error (7.5e-8 on the
 /// skidding N = 7 worm): `vermis theory` and the optimiser's theory then
-/// cost a few periods whatever the duration.
-fn periodic_distance(tally: &mut Tally<'_>, period: f64, periods: usize, t: f64) -> f64 {
+/// cost a few periods whatever the duration. Each integrated period's
+/// move is pushed to `moves`; returned with the distance is the number of
+/// periods counted after them, each moving as the last.
+fn periodic_distance(
+    tally: &mut Tally<'_>,
+    period: f64,
+    periods: usize,
+    t: f64,
+    moves: &mut Vec<f64>,
+) -> (f64, usize) {
     let start = tally.theory.centre_of_mass();
     let chunk = period / SAMPLES_PER_PERIOD;
     let chunks = SAMPLES_PER_PERIOD as usize;
@@ -350,6 +369,7 @@ fn periodic_distance(tally: &mut Tally<'_>, period: f64, periods: usize, t: f64)
         let from = tally.theory.centre_of_mass();
         let (work, skidding) = (tally.power.work, tally.skidding);
         tally.sample(t + (done - 1) as f64 * period, chunk, chunks);
+        moves.push(tally.theory.centre_of_mass() - from);
         let w = skid(tally);
         let repeats_itself = (w - before).abs() <= 1e-15 * w.abs().max(before.abs());
         if repeats_itself && repeatable && done < periods {
@@ -360,11 +380,11 @@ fn periodic_distance(tally: &mut Tally<'_>, period: f64, periods: usize, t: f64)
             tally.power.time += repeats * period;
             tally.skidding += repeats * (tally.skidding - skidding);
             let now = tally.theory.centre_of_mass();
-            return now - start + repeats * (now - from);
+            return (now - start + repeats * (now - from), periods - done);
         }
         before = w;
     }
-    tally.theory.centre_of_mass() - start
+    (tally.theory.centre_of_mass() - start, 0)
 }
 
 /// Runs a controlled worm's theory with its controller, step by step at
@@ -391,6 +411,8 @@ fn controlled_motion(
     let first = tally.theory.centre_of_mass();
     let mut start = first;
     let mut end = first;
+    let per_period = steps(period);
+    let mut marks = Vec::new();
     for step in 0..last {
         let t = step as f64 * dt;
         if let Some(cycle) = control.before_step(t, dt, tally.theory.centre_of_mass()) {
@@ -406,13 +428,25 @@ fn controlled_motion(
         if step + 1 == settle_step {
             start = tally.theory.centre_of_mass();
         }
+        let boundary = step + 1 >= settle_step && (step + 1 - settle_step) % per_period.max(1) == 0;
+        if boundary && step < end_step {
+            marks.push(tally.theory.centre_of_mass());
+        }
         if step + 1 == end_step {
             end = tally.theory.centre_of_mass();
         }
     }
+    let floor = STILL_SPEED * spec.rest_length / period;
     let motion = TheoryMotion {
         mean_speed: (end - start) / (window.1 - window.0),
         window,
+        steady: steady(
+            &crate::report::steady::moves(marks.into_iter()),
+            0,
+            window.0,
+            period,
+            floor,
+        ),
         distance: tally.theory.centre_of_mass() - first,
         skid_fraction: tally.skidding / scene.duration,
         actuator_power: tally.power.means()[0],
@@ -671,6 +705,8 @@ impl WormPrediction {
         TheorySummary {
             model: self.model.clone(),
             mean_speed: self.mean_speed,
+            steady_speed: self.steady.map(|s| s.speed),
+            steady_window: self.steady.map(|s| s.window),
             point_speeds,
             distance: self.distance,
             kinematic_mean_speed: self.scan.kinematic_mean_speed,

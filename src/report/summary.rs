@@ -3,6 +3,7 @@
 use serde::Serialize;
 
 use super::feedback::FeedbackSummary;
+use super::steady::{Steady, moves, steady};
 use super::track::{PowerTally, WormTrack};
 use crate::theory::thresholds::PeriodScan;
 
@@ -51,6 +52,12 @@ pub struct WormReport {
 pub struct SimSummary {
     /// Centre-of-mass speed averaged over whole gait periods after the first.
     pub mean_speed: f64,
+    /// The steady mean speed (the book's v∞): the mean over the last whole
+    /// periods once the transient has died out ([`super::steady`]); null
+    /// if it has not.
+    pub steady_speed: Option<f64>,
+    /// [t0, t1] of `steady_speed`.
+    pub steady_window: Option<[f64; 2]>,
     /// Every point's mean speed over the same periods (they differ under
     /// prescribed forces, where the points drift apart).
     pub point_speeds: Vec<f64>,
@@ -217,6 +224,10 @@ pub struct TheorySummary {
     pub model: String,
     /// Mean speed of the centre of mass over whole periods.
     pub mean_speed: f64,
+    /// The theory's steady mean speed, as `sim.steady_speed`.
+    pub steady_speed: Option<f64>,
+    /// [t0, t1] of `steady_speed`.
+    pub steady_window: Option<[f64; 2]>,
     /// Every point's mean speed over the same periods.
     pub point_speeds: Vec<f64>,
     /// Distance travelled by the centre of mass.
@@ -291,11 +302,14 @@ impl WormReport {
         let (sim_speed, theory_speed) = track.mean_speeds().unwrap_or((f64::NAN, f64::NAN));
         let (sim_skid, theory_skid) = track.skid_fractions();
         let l0 = track.setup().rest_length;
+        let (sim_steady, theory_steady) = steady_speeds(track);
         Self {
             name: name.to_string(),
             points: track.setup().spiked.len(),
             sim: SimSummary {
                 mean_speed: sim_speed,
+                steady_speed: sim_steady.map(|s| s.speed),
+                steady_window: sim_steady.map(|s| s.window),
                 point_speeds: sim_points,
                 distance: track.last().0 - track.first.0,
                 max_backslip: track.max_backslip,
@@ -316,6 +330,8 @@ impl WormReport {
             theory: TheorySummary {
                 model,
                 mean_speed: theory_speed,
+                steady_speed: theory_steady.map(|s| s.speed),
+                steady_window: theory_steady.map(|s| s.window),
                 point_speeds: theory_points,
                 distance: track.last().1 - track.first.1,
                 kinematic_mean_speed: scan.kinematic_mean_speed,
@@ -336,6 +352,38 @@ impl WormReport {
                 STILL_SPEED * l0 / track.setup().period,
             ),
         }
+    }
+}
+
+/// The steady states (sim, theory) of a finished track, from the centre's
+/// positions at its period marks.
+fn steady_speeds(track: &WormTrack) -> (Option<Steady>, Option<Steady>) {
+    let setup = track.setup();
+    let floor = STILL_SPEED * setup.rest_length / setup.period;
+    let of = |x: fn(&(f64, f64)) -> f64| {
+        let moves = moves(track.marks.iter().map(x));
+        steady(&moves, 0, setup.settle, setup.period, floor)
+    };
+    (of(|m| m.0), of(|m| m.1))
+}
+
+/// The summary's line on a worm's steady state.
+fn steady_line(w: &WormReport) -> String {
+    match (
+        w.sim.steady_speed,
+        w.sim.steady_window,
+        w.theory.steady_speed,
+    ) {
+        (Some(sim), Some([t0, t1]), theory) => format!(
+            "{}: steady speed (v∞) {sim:.6}, theory {}, over t ∈ [{t0}, {t1}]\n",
+            w.name,
+            theory.map_or("not steady".to_string(), |v| format!("{v:.6}")),
+        ),
+        _ => format!(
+            "{}: no steady speed: the last whole periods' means still differ by more than {:.0e}\n",
+            w.name,
+            super::steady::STEADY_TOLERANCE
+        ),
     }
 }
 
@@ -438,6 +486,7 @@ impl Report {
                     w.sim.max_spike_force_sum,
                 );
             }
+            out += &steady_line(w);
             let p = &w.sim.power;
             out += &format!(
                 "{}: power ⟨P_a⟩ = {:.5} = drag {:.5} + loads {:.5} + ground {:.5} + ΔE/T {:.5} (imbalance {:.2e}); theory ⟨P_a⟩ = {:.5}\n",

@@ -13,10 +13,18 @@ use crate::support::shipped_scenes;
 /// to (straight kinematic ones: [`crate::support::KINEMATIC_TOLERANCE`]),
 /// at most 3× what it measured (the comment); a first-order error in dt
 /// under dynamic drives and skidding, round-off on the exact ones.
-const BOUNDS: [(&str, f64); 25] = [
+const BOUNDS: [(&str, f64); 34] = [
+    ("appendix_e_program_1", 5.8e-4),           // 1.93e-04
+    ("example_2_7", 1.3e-3),                    // 4.35e-04
     ("example_2_35", 7.7e-6),                   // 2.66e-06
+    ("example_2_36", 1.0e-5),                   // 3.41e-06
     ("example_2_37", 1.9e-6),                   // 6.86e-07
     ("example_2_39", 1.2e-7),                   // 4.27e-08
+    ("fig_2_16_drag_1", 1.5e-4),                // 5.15e-05
+    ("fig_2_16_drag_10", 7.8e-4),               // 2.60e-04
+    ("fig_2_16_drag_2pi", 8.5e-4),              // 2.86e-04
+    ("fig_2_16_drag_pi", 6.4e-4),               // 2.16e-04
+    ("fig_2_17_downhill", 4.4e-5),              // 1.48e-05
     ("force_n3", 1.9e-5),                       // 6.58e-06
     ("force_n3_drag", 5.7e-4),                  // 1.99e-04
     ("gait_n7_a4_skidding", 2.3e-4),            // 7.95e-05
@@ -36,6 +44,7 @@ const BOUNDS: [(&str, f64); 25] = [
     ("incline_polyline_n7_a4", 3.4e-8),         // 1.18e-08
     ("patches", 5.3e-10),                       // 1.86e-10
     ("stoky_n1", 1.7e-4),                       // 5.94e-05
+    ("stoky_example_3_17", 1.5e-4),             // 5.15e-05
     ("stoky_n2", 1.2e-4),                       // 4.23e-05
     ("surveyed_bump", 1.2e-4),                  // 4.36e-05
     ("two_point_skidding", 2.1e-5),             // 7.51e-06
