@@ -1,7 +1,7 @@
-//! The book's HILLY examples 2.35, 2.37 and 2.39 on reconstructed hills
-//! (the book gives no vertices or coefficients): the simulation's and the
-//! theory's own controllers choose the same cycles, and each example does
-//! what the book's does.
+//! The book's HILLY examples: 2.36 on the book's own hill, 2.35, 2.37 and
+//! 2.39 on reconstructed hills (the book gives no vertices or
+//! coefficients): the simulation's and the theory's own controllers choose
+//! the same cycles, and each example does what the book's does.
 
 use std::path::Path;
 
@@ -28,6 +28,15 @@ fn agreeing(file: &str) -> WormReport {
     }
     assert_eq!(w.sim.overload_fraction, 0.0, "{file}: no spike gives way");
     w
+}
+
+#[test]
+fn example_2_36_on_the_books_own_hill_shifts_the_books_gears() {
+    // y = x + 0.95 sin x, s*_0 = −0.15: the book's 19 gears in the
+    // simulation and the theory alike (centres to 1e-4), speed to 3.4e-6.
+    let w = agreeing("scenes/example_2_36.ron");
+    assert!(w.relative_error < 1e-5, "{w:?}");
+    assert_eq!(w.sim.control.unwrap().gears(), "6666555566645566666");
 }
 
 #[test]

@@ -52,9 +52,10 @@ fn example_2_36_reproduces_the_books_gears() {
 }
 
 #[test]
-fn the_feasible_windows_of_each_gear_are_the_books_table() {
-    // spec 02 §2.4's table [D]: F and the Γ window of each a; the table's
-    // three decimals allow 5e-4.
+fn the_feasible_windows_of_each_gear_follow_from_2_93() {
+    // F and the Γ window of each a by (2.93), as a reference evaluation
+    // tabulated them (the book prints no such table; its three decimals
+    // allow 5e-4).
     type Windows = &'static [(usize, Option<(f64, f64)>)];
     let cases: [(HillyWorm, f64, Windows); 4] = [
         (
@@ -108,7 +109,7 @@ fn the_feasible_windows_of_each_gear_are_the_books_table() {
                 ),
                 (None, None) => {}
                 _ => panic!(
-                    "N = {}, a = {a}: window {got:?}, book {window:?}",
+                    "N = {}, a = {a}: window {got:?}, expected {window:?}",
                     worm.points
                 ),
             }
@@ -118,26 +119,35 @@ fn the_feasible_windows_of_each_gear_are_the_books_table() {
 
 #[test]
 fn the_mean_speed_of_a_cycle_sequence_is_the_sum_of_its_strokes() {
-    // [D] ε l0 Σ (N − a)/(L T): Example 2.39's printed sequence gives 0.1815.
-    let gears = "999999777997788879887777788";
-    let log = CycleLog {
-        cycles: gears
-            .chars()
-            .enumerate()
-            .map(|(k, a)| vermis::control::Cycle {
-                t: 4.0 * k as f64,
-                s: 0.0,
-                resting: a.to_digit(10).unwrap() as usize,
-                amplitude: 0.35,
-                brake: 0.0,
-                throttle: None,
-            })
-            .collect(),
-        stopped: None,
+    // ε l0 Σ (N − a)/(L T) at the nominal ε (throttling only lowers it).
+    let speed_of = |gears: &str, points: usize, period: f64| {
+        let log = CycleLog {
+            cycles: gears
+                .chars()
+                .enumerate()
+                .map(|(k, a)| vermis::control::Cycle {
+                    t: period * k as f64,
+                    s: 0.0,
+                    resting: a.to_digit(10).unwrap() as usize,
+                    amplitude: 0.35,
+                    brake: 0.0,
+                    throttle: None,
+                })
+                .collect(),
+            stopped: None,
+        };
+        log.mean_speed(points, 1.0, period)
     };
-    // The book prints 0.1815 (four digits: ±5e-5).
-    let speed = log.mean_speed(10, 1.0, 4.0);
-    assert!((speed - 0.1815).abs() < 5e-5, "{speed}");
+    // Example 2.39's printed sequence: 0.35 · 56/(27 · 4) = 0.181481; the
+    // book prints 0.182.
+    let speed = speed_of("999999777997788879887777788", 10, 4.0);
+    assert!((speed - 0.35 * 56.0 / 108.0).abs() < 1e-15, "{speed}");
+    assert!((speed - 0.182).abs() < 6e-4, "{speed}");
+    // Example 2.37's printed sequence gives at most 0.35 · 49/(30 · 4) =
+    // 0.142917, below the book's 0.147: sequence and speed cannot both hold.
+    let speed = speed_of("233223333323322322232223313211", 4, 4.0);
+    assert!((speed - 0.35 * 49.0 / 120.0).abs() < 1e-15, "{speed}");
+    assert!(speed < 0.147 - 4e-3, "{speed}");
     // And a forecast's chain moves its centre by exactly that.
     let run = example_2_36(19, -0.15, GEAR_SHIFT);
     let (first, last) = (run.cycles[0], run.cycles[18]);

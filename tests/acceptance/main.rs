@@ -6,6 +6,7 @@ mod allocations;
 mod animate;
 #[cfg(all(feature = "gui", feature = "cli"))]
 mod app;
+mod book;
 mod book_hills;
 mod brake;
 #[cfg(feature = "cli")]
