@@ -363,6 +363,61 @@ fn the_rest_band_2_66_at_l1_other_than_l0_has_the_sign_of_the_spike_forces() {
     assert!(lambda1 > 0.3, "both spikes hold: λ_1 = {lambda1}");
 }
 
+#[test]
+fn example_3_8s_printed_peaks_are_the_exact_ones_plus_half_the_sliding_friction() {
+    // The book smooths the forward sliding friction F+ = 2.5 as
+    // −F+ · ½ (1 + tanh(A v)): −F+/2 on a resting point, which its spike
+    // holds too. Measured peaks (1 ms samples): λ_0 6.4791, λ_1 6.1756;
+    // plus 1.25: 7.7291 and 7.4256 against the printed 7.7341 and 7.4276.
+    let text = std::fs::read_to_string("scenes/inchworm_spikes_sliding.ron")
+        .expect("scene")
+        .edit(
+            "duration: 8.0,",
+            "duration: 8.0, output: (sample_every: 0.001),",
+        );
+    let mut session = Session::new(crate::support::valid(scene(&text)));
+    session.run_to_end().unwrap_or_else(|e| panic!("{e}"));
+    let peak = |i: usize| {
+        (session.recorder.worm(0))
+            .map(|(_, s)| s.spike_forces()[i])
+            .fold(0.0, f64::max)
+    };
+    for (i, printed) in [(0, 7.7341), (1, 7.4276)] {
+        eprintln!("λ_{i}: peak {}", peak(i));
+        assert_rel(peak(i) + 2.5 / 2.0, printed, 2e-3, &format!("λ_{i} + F+/2"));
+    }
+}
+
+#[test]
+fn the_stoky_power_is_not_the_books_one_half_minus_k() {
+    // Example 3.15: k0 = 1.1, a0 = π/4, k = 0.40909. The book's p̄a = ½ − k
+    // gives 2 k0 a0² (½ − k) = 0.12337; averaging with w̄∞ < 1 gives 0.26631,
+    // which the simulation's periodic state delivers (measured 0.26617).
+    use vermis::theory::stoky;
+    let k = stoky::anisotropy(2.0, 0.2);
+    let a0 = std::f64::consts::FRAC_PI_4;
+    let books = 2.0 * 1.1 * a0 * a0 * (0.5 - k);
+    assert_abs(books, 0.12337, 5e-6, "the book's formula");
+    let derived = stoky::asymptotic_actuator_power(k, 1.1, a0);
+    assert_abs(derived, 0.26631, 5e-6, "the consistent average");
+    // The report's ⟨P_a⟩ is over [1, D]: the work over [20, 30] is the
+    // difference of two runs' (the periodic state starts by t ≈ 13).
+    let work = |duration: f64| {
+        let text = std::fs::read_to_string("scenes/stoky_n1.ron")
+            .expect("scene")
+            .edit(
+                "duration: 40.0,",
+                &format!("duration: {duration}, output: (record: Summary),"),
+            );
+        let w = run(scene(&text)).worms.remove(0);
+        w.sim.power.actuator * (duration - 1.0)
+    };
+    let periodic = (work(30.0) - work(20.0)) / 10.0;
+    eprintln!("⟨P_a⟩ over [20, 30]: {periodic}");
+    assert_rel(periodic, derived, 1.6e-3, "the simulation's periodic state");
+    assert!(periodic > 2.0 * books);
+}
+
 /// Every `` `name` `` in a markdown text that looks like a scene file or a
 /// test, `module::function`.
 fn named(markdown: &str) -> (BTreeSet<String>, BTreeSet<String>) {
