@@ -327,8 +327,9 @@ fn spikes_slightly_above_the_strength_bound_hold_and_clearly_below_give_way() {
 /// The share of ⟨P_a⟩ the terrain's support takes on each curved shipped
 /// scene, at most 3× what it measured (the comment): first order in dt on
 /// a smooth profile, the plastic turns at the vertices on a polyline.
-const SUPPORT_SHARES: [(&str, f64); 10] = [
+const SUPPORT_SHARES: [(&str, f64); 11] = [
     ("example_2_35", 1.1e-5),                   // 3.65e-6
+    ("example_2_36", 3.9e-5),                   // 1.31e-5
     ("example_2_37", 1.8e-6),                   // -5.86e-7
     ("example_2_39", 1.5e-6),                   // -4.95e-7
     ("hill_2_36_gentle", 5.1e-6),               // -1.71e-6
