@@ -138,8 +138,11 @@ impl Simulation {
         let mut out = Vec::with_capacity(worms * width * 2);
         for (w, &n) in self.stepper.points.iter().enumerate() {
             for i in 0..width {
+                let world = &self.stepper.session.world;
                 let (centre, _) = match i < n {
-                    true => self.stepper.session.world.point_in_plane(w, i),
+                    // A point of the worm: its body is in the world.
+                    true => (world.point_in_plane(w, i))
+                        .map_err(|e| PyValueError::new_err(e.to_string()))?,
                     false => Default::default(),
                 };
                 out.extend([centre.x, centre.y].map(|c| if i < n { c } else { f64::NAN }));

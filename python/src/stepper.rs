@@ -10,6 +10,7 @@ use vermis::animate::still::Stills;
 use vermis::gait::{CommandedLinks, Drive, Gait};
 use vermis::physics::PhysicsError;
 use vermis::physics::drive::input_forces;
+use vermis::physics::point::PointError;
 use vermis::scene::{Recording, ValidScene};
 use vermis::session::{Session, SessionError, Status};
 use vermis::theory::LinkProgram;
@@ -158,8 +159,17 @@ impl Stepper {
         let session = &mut self.session;
         session.control();
         session.drive();
-        if !self.forces.is_empty() || !self.inputs.is_empty() {
-            self.push_forces();
+        if (!self.forces.is_empty() || !self.inputs.is_empty())
+            && let Err(gone) = self.push_forces()
+        {
+            // A worm without one of its bodies has left the model.
+            let session = &mut self.session;
+            session.status = Status::Failed(PhysicsError::BlowUp {
+                t: session.world.time(),
+                worm: session.scene.worms[gone.worm()].name.clone(),
+                what: gone.to_string(),
+            });
+            return;
         }
         let session = &mut self.session;
         for (before, m) in self.before.iter_mut().zip(&session.latest) {
@@ -178,8 +188,9 @@ impl Stepper {
         }
     }
 
-    /// Adds the forces set from Python to the points for the coming step.
-    fn push_forces(&mut self) {
+    /// Adds the forces set from Python to the points for the coming step;
+    /// the point whose body a user removed, if one did.
+    fn push_forces(&mut self) -> Result<(), PointError> {
         let width = self.width;
         for (w, &n) in self.points.iter().enumerate() {
             for i in 0..n {
@@ -192,9 +203,10 @@ impl Stepper {
                 }
                 self.session
                     .world
-                    .add_point_force_along_ground(w, i, (along, 0.0));
+                    .add_point_force_along_ground(w, i, (along, 0.0))?;
             }
         }
+        Ok(())
     }
 
     /// Forces along the ground on every point from now on (`width` per

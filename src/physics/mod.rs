@@ -20,6 +20,7 @@ pub mod drive;
 pub mod ground;
 pub mod hooks;
 pub mod measure;
+pub mod point;
 pub mod terrain;
 pub mod timing;
 pub mod work;

@@ -11,6 +11,7 @@ use super::ground::GroundHooks;
 use super::ground::GroundJoint;
 use super::hooks::{ChainedHooks, UserHooks};
 use super::measure::{MeasuredWorld, WormMeasurement};
+use super::point::PointError;
 use super::terrain::Frame;
 use super::timing::{StepTimes, timed};
 use super::work::StepForces;
@@ -423,9 +424,32 @@ impl PhysicsWorld {
         }
     }
 
-    /// The rapier body of point `i` (head 0) of worm `w`.
-    pub fn point_body(&self, w: usize, i: usize) -> RigidBodyHandle {
-        self.worms[w].bodies.points[i]
+    /// The rapier body of point `i` (head 0) of worm `w`, or the index out
+    /// of range.
+    pub fn point_body(&self, w: usize, i: usize) -> Result<RigidBodyHandle, PointError> {
+        let worms = self.worms.len();
+        let worm = self
+            .worms
+            .get(w)
+            .ok_or(PointError::NoWorm { worm: w, worms })?;
+        let points = worm.bodies.points.len();
+        (worm.bodies.points.get(i).copied()).ok_or(PointError::NoPoint {
+            worm: w,
+            point: i,
+            points,
+        })
+    }
+
+    /// The body of point `i` of worm `w` and its handle, if the index and
+    /// the body exist.
+    fn point(&self, w: usize, i: usize) -> Result<(RigidBodyHandle, &RigidBody), PointError> {
+        let handle = self.point_body(w, i)?;
+        let gone = PointError::BodyGone {
+            worm: w,
+            point: i,
+            body: handle,
+        };
+        Ok((handle, self.bodies.get(handle).ok_or(gone)?))
     }
 
     /// Adds a force on point `i` of worm `w` for the coming step, on top of
@@ -433,17 +457,23 @@ impl PhysicsWorld {
     /// the world's frame: the line's on a straight terrain (x along it),
     /// the plane on a curve; see [`Self::add_point_force_in_plane`] and
     /// [`Self::add_point_force_along_ground`].
-    pub fn add_point_force(&mut self, w: usize, i: usize, force: Vector) {
-        let handle = self.point_body(w, i);
+    pub fn add_point_force(&mut self, w: usize, i: usize, force: Vector) -> Result<(), PointError> {
+        let (handle, _) = self.point(w, i)?;
         if let Some(body) = self.bodies.get_mut(handle) {
             body.add_force(force, false);
         }
+        Ok(())
     }
 
     /// [`Self::add_point_force`] of a force given in the plane (x right, y up).
-    pub fn add_point_force_in_plane(&mut self, w: usize, i: usize, force: Vector) {
+    pub fn add_point_force_in_plane(
+        &mut self,
+        w: usize,
+        i: usize,
+        force: Vector,
+    ) -> Result<(), PointError> {
         let force = self.frame.from_plane(force);
-        self.add_point_force(w, i, force);
+        self.add_point_force(w, i, force)
     }
 
     /// [`Self::add_point_force`] of a force `along` the ground's forward
@@ -455,28 +485,23 @@ impl PhysicsWorld {
         w: usize,
         i: usize,
         (along, normal): (f64, f64),
-    ) {
-        let found = self.worms[w].tangents.get(i).copied();
-        let Some(tangent) = found.or_else(|| {
-            let body = self.bodies.get(self.point_body(w, i))?;
-            Some(Vector::from(self.frame.foot(body.translation()).tangent))
-        }) else {
-            return;
+    ) -> Result<(), PointError> {
+        let (_, body) = self.point(w, i)?;
+        let tangent = match self.worms[w].tangents.get(i) {
+            Some(&tangent) => tangent,
+            None => Vector::from(self.frame.foot(body.translation()).tangent),
         };
         let outward = Vector::new(-tangent.y, tangent.x);
-        self.add_point_force(w, i, along * tangent + normal * outward);
+        self.add_point_force(w, i, along * tangent + normal * outward)
     }
 
-    /// Point `i` of worm `w` in the plane: its centre and velocity (NaN if
-    /// its body is gone).
-    pub fn point_in_plane(&self, w: usize, i: usize) -> (Vector, Vector) {
-        match self.bodies.get(self.point_body(w, i)) {
-            Some(body) => (
-                self.frame.to_plane(body.translation()),
-                self.frame.to_plane(body.linvel()),
-            ),
-            None => (Vector::NAN, Vector::NAN),
-        }
+    /// Point `i` of worm `w` in the plane: its centre and velocity.
+    pub fn point_in_plane(&self, w: usize, i: usize) -> Result<(Vector, Vector), PointError> {
+        let (_, body) = self.point(w, i)?;
+        Ok((
+            self.frame.to_plane(body.translation()),
+            self.frame.to_plane(body.linvel()),
+        ))
     }
 
     /// Runs `hooks` in every step after Vermis's ground hooks (see

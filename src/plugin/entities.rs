@@ -383,7 +383,12 @@ impl TheoryBuffers {
 fn point_state(session: &Session, theory: &TheoryBuffers, point: &Point) -> PointState {
     let m = &session.latest[point.worm];
     let i = point.index;
-    let (centre, velocity) = session.world.point_in_plane(point.worm, i);
+    // A point whose body a user removed is drawn nowhere.
+    let nowhere = (Vector::NAN, Vector::NAN);
+    let (centre, velocity) = session
+        .world
+        .point_in_plane(point.worm, i)
+        .unwrap_or(nowhere);
     let setup = session.tracks[point.worm].setup();
     let mode = PointMode::from(setup.foot(i, m.velocities[i]));
     (
@@ -427,10 +432,14 @@ pub(crate) fn apply_point_forces(
             continue;
         }
         let world = &mut sim.session_mut().world;
-        match *force {
-            PointForce::None => {}
+        // A point whose body a user removed from the world takes no force.
+        let applied = match *force {
+            PointForce::None => Ok(()),
             PointForce::Plane(f) => world.add_point_force_in_plane(w, i, Vector::new(f.x, f.y)),
             PointForce::AlongGround(f) => world.add_point_force_along_ground(w, i, (f.x, f.y)),
+        };
+        if let Err(e) = applied {
+            refuse_force(&mut commands, entity, e.to_string());
         }
     }
 }

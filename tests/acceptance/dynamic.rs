@@ -341,51 +341,52 @@ const SUPPORT_SHARES: [(&str, f64); 11] = [
     ("surveyed_bump", 2.6e-4),                  // 8.65e-5
 ];
 
-#[test]
-fn the_power_balance_closes_over_whole_periods_v16() {
-    // ⟨P_a⟩ = ⟨k0 Σẋ²⟩ + ⟨Σ Γ ẋ⟩ + ⟨ground⟩ + ⟨support⟩ + ΔE/T in every
-    // shipped scene. Over the solver's own impulses, each force times its
-    // point's mean velocity in the plane, the discrete balance is an
-    // identity, so its imbalance (≤ 1.4e-12 measured) checks the
-    // bookkeeping: that no force is left out of the tally. The physics is
-    // checked below, where the actuators' power meets the theory's, which
-    // knows nothing of rapier's impulses.
-    for file in crate::support::shipped_scenes() {
-        let name = file.display().to_string();
-        let scene = vermis::scene::Scene::load(&file).expect("a shipped scene");
-        let straight = scene.terrain.shape.straight_inclination().is_some();
-        let kinematic = scene.worms[0].drive == vermis::scene::Drive::Kinematic;
-        let w = &run(scene).worms[0];
-        let power = &w.sim.power;
+/// The power balance of a shipped scene's first worm `w` (the scene
+/// `file`, on straight ground or not, its drive kinematic or not), checked
+/// in the shipped-scene test's own run of every scene
+/// (`scenes::every_shipped_scene_loads_and_matches_its_theory`).
+///
+/// ⟨P_a⟩ = ⟨k0 Σẋ²⟩ + ⟨Σ Γ ẋ⟩ + ⟨ground⟩ + ⟨support⟩ + ΔE/T. Over the
+/// solver's own impulses, each force times its point's mean velocity in
+/// the plane, the discrete balance is an identity, so its imbalance
+/// (≤ 1.4e-12 measured) checks the bookkeeping: that no force is left out
+/// of the tally. The physics is checked below, where the actuators' power
+/// meets the theory's, which knows nothing of rapier's impulses.
+pub fn assert_the_power_balance_closes(
+    file: &std::path::Path,
+    (straight, kinematic): (bool, bool),
+    w: &vermis::report::WormReport,
+) {
+    let name = file.display().to_string();
+    let power = &w.sim.power;
+    assert!(
+        power.imbalance < 4e-12,
+        "{name}: imbalance {:.2e}",
+        power.imbalance
+    );
+    // A lock holds the points on straight ground: no force, no work.
+    let share = (power.support / power.actuator).abs();
+    let bound = SUPPORT_SHARES
+        .iter()
+        .find(|(stem, _)| file.file_stem().is_some_and(|f| f == *stem))
+        .map(|&(_, bound)| bound);
+    match bound {
+        _ if straight => assert_eq!(power.support, 0.0, "{name}"),
+        Some(bound) => assert!(share <= bound, "{name}: support {share:.2e} of ⟨P_a⟩"),
+        None => panic!("{name}: curved, with no support share in SUPPORT_SHARES"),
+    }
+    // Where the spikes give way the loads drag the worm back and the
+    // actuators absorb power; elsewhere they deliver the theory's: to
+    // 2.2e-4 under kinematic drive, 200 cells included, 3.4e-3 under
+    // dynamic drives and on friction ground (the O(dt) of their speeds),
+    // limits 3× that.
+    if w.sim.overload_fraction == 0.0 && w.theory.actuator_power.abs() > 1e-9 {
+        let limit = if kinematic { 7e-4 } else { 1.1e-2 };
         assert!(
-            power.imbalance < 4e-12,
-            "{name}: imbalance {:.2e}",
-            power.imbalance
+            w.sim.power.actuator > 0.0,
+            "{name}: the actuators must deliver power"
         );
-        // A lock holds the points on straight ground: no force, no work.
-        let share = (power.support / power.actuator).abs();
-        let bound = SUPPORT_SHARES
-            .iter()
-            .find(|(stem, _)| file.file_stem().is_some_and(|f| f == *stem))
-            .map(|&(_, bound)| bound);
-        match bound {
-            _ if straight => assert_eq!(power.support, 0.0, "{name}"),
-            Some(bound) => assert!(share <= bound, "{name}: support {share:.2e} of ⟨P_a⟩"),
-            None => panic!("{name}: curved, with no support share in SUPPORT_SHARES"),
-        }
-        // Where the spikes give way the loads drag the worm back and the
-        // actuators absorb power; elsewhere they deliver the theory's: to
-        // 2.2e-4 under kinematic drive, 200 cells included, 3.4e-3 under
-        // dynamic drives and on friction ground (the O(dt) of their
-        // speeds), limits 3× that.
-        if w.sim.overload_fraction == 0.0 && w.theory.actuator_power.abs() > 1e-9 {
-            let limit = if kinematic { 7e-4 } else { 1.1e-2 };
-            assert!(
-                w.sim.power.actuator > 0.0,
-                "{name}: the actuators must deliver power"
-            );
-            assert_rel(w.sim.power.actuator, w.theory.actuator_power, limit, &name);
-        }
+        assert_rel(w.sim.power.actuator, w.theory.actuator_power, limit, &name);
     }
 }
 

@@ -31,7 +31,8 @@ fn pushed(push: f64) -> (Vec<(f64, f64)>, Status) {
         for i in 0..7 {
             session
                 .world
-                .add_point_force_along_ground(0, i, (push, 0.0));
+                .add_point_force_along_ground(0, i, (push, 0.0))
+                .expect("a point of the worm");
         }
         session.step();
         session.measure();
@@ -156,8 +157,10 @@ fn a_force_along_the_ground_before_the_first_step_follows_the_ground() {
     let text = std::fs::read_to_string("scenes/incline_polyline_n7_a4.ron").expect("scene file");
     let mut session = Session::new(crate::support::valid(scene(&text)));
     let world = &mut session.world;
-    world.add_point_force_along_ground(0, 0, (2.0, 0.0));
-    let force = world.bodies[world.point_body(0, 0)].user_force();
+    world
+        .add_point_force_along_ground(0, 0, (2.0, 0.0))
+        .expect("the head");
+    let force = world.bodies[world.point_body(0, 0).expect("the head")].user_force();
     let beta = 30f64.to_radians();
     assert!(
         (force - 2.0 * Vector::new(beta.cos(), beta.sin())).length() <= 1e-12,

@@ -96,6 +96,53 @@ fn worm_and_point_indices_out_of_range_are_errors_that_name_them() {
 }
 
 #[test]
+fn the_worlds_point_calls_refuse_indices_out_of_range_and_removed_bodies() {
+    // They panicked on an index out of range, and a force on a removed
+    // body vanished in silence.
+    use vermis::physics::point::PointError;
+    let mut session = Session::new(crate::support::valid(scene(7, 0.5)));
+    let world = &mut session.world;
+    let push = rapier2d::prelude::Vector::new(1.0, 0.0);
+    assert_eq!(
+        world.add_point_force(1, 0, push),
+        Err(PointError::NoWorm { worm: 1, worms: 1 })
+    );
+    let no_point = PointError::NoPoint {
+        worm: 0,
+        point: 7,
+        points: 7,
+    };
+    assert_eq!(
+        world.add_point_force_along_ground(0, 7, (1.0, 0.0)),
+        Err(no_point)
+    );
+    assert_eq!(world.point_in_plane(0, 7), Err(no_point));
+    let tail = world.point_body(0, 6).expect("the tail");
+    assert!(world.add_point_force(0, 6, push).is_ok());
+    world.bodies.remove(
+        tail,
+        &mut rapier2d::prelude::IslandManager::new(),
+        &mut world.colliders,
+        &mut world.joints,
+        &mut rapier2d::prelude::MultibodyJointSet::new(),
+        &mut rapier2d::prelude::SoftBodySet::new(),
+        true,
+    );
+    let gone = world
+        .add_point_force_in_plane(0, 6, push)
+        .expect_err("a removed body");
+    assert_eq!(
+        gone,
+        PointError::BodyGone {
+            worm: 0,
+            point: 6,
+            body: tail
+        }
+    );
+    assert!(gone.to_string().contains("was removed"), "{gone}");
+}
+
+#[test]
 fn a_force_on_a_point_its_simulation_lacks_is_removed_and_the_run_goes_on() {
     let mut app = headless_app(crate::support::valid(scene(3, 0.5)), 100);
     app.update();

@@ -73,6 +73,7 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
     for file in files {
         let scene = Scene::load(&file).unwrap_or_else(|e| panic!("{e}"));
         let curved = scene.terrain.shape.straight_inclination().is_none();
+        let kinematic = scene.worms[0].drive == vermis::scene::Drive::Kinematic;
         let mut session = Session::new(crate::support::valid(scene));
         session
             .run_to_end()
@@ -85,7 +86,9 @@ fn every_shipped_scene_loads_and_matches_its_theory() {
             .iter()
             .map(|s| vermis::theory::LinkProgram::period(&s.gait()))
             .collect();
-        for (w, period) in session.report(1.0).worms.into_iter().zip(periods) {
+        let reports = session.report(1.0).worms;
+        crate::dynamic::assert_the_power_balance_closes(&file, (!curved, kinematic), &reports[0]);
+        for (w, period) in reports.into_iter().zip(periods) {
             if w.theory.spikes_hold == Some(false) {
                 // Spikes too weak for the gait: the theory of ideal spikes no
                 // longer applies, the report must say so.
