@@ -15,6 +15,7 @@ pub use crate::scene::control::WormControl;
 use crate::control::{Command, Controller, CycleLog, Feedback};
 use crate::gait::Gait;
 use crate::physics::measure::WormMeasurement;
+use crate::physics::point::PointError;
 use crate::physics::timing::{StepTimes, timed};
 use crate::physics::{BrakeError, PhysicsError, PhysicsWorld};
 use crate::report::feedback::{FeedbackStats, TrackedLoops, steady_window};
@@ -41,24 +42,9 @@ pub enum Status {
 /// its worm: a call with such input changes nothing.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum SessionError {
-    /// A worm index past the scene's worms.
-    #[error("worm {worm}: the scene has {worms} worm(s), indices from 0")]
-    NoWorm {
-        /// The index asked for.
-        worm: usize,
-        /// The worms the scene has.
-        worms: usize,
-    },
-    /// A point index past the worm's points.
-    #[error("point {point} of worm {worm}: the worm has {points} points, indices from 0 (head)")]
-    NoPoint {
-        /// The worm.
-        worm: usize,
-        /// The index asked for.
-        point: usize,
-        /// The points the worm has.
-        points: usize,
-    },
+    /// A worm or point index past the scene's worms or the worm's points.
+    #[error(transparent)]
+    Point(#[from] PointError),
     /// A gait with another number of links than the worm.
     #[error("a gait of {links} link(s) for worm {worm}, which has {expected}")]
     GaitLinks {
@@ -224,22 +210,13 @@ impl Session {
 
     /// Worm `w`'s index checked against the scene.
     fn check_worm(&self, w: usize) -> Result<(), SessionError> {
-        match self.world.worms.len() {
-            worms if w >= worms => Err(SessionError::NoWorm { worm: w, worms }),
-            _ => Ok(()),
-        }
+        Ok(self.world.check_worm(w)?)
     }
 
     /// The rapier body of point `i` (head 0) of worm `w`: the handle to
     /// joint your own bodies to, or an error naming the index out of range.
     pub fn point_body(&self, w: usize, i: usize) -> Result<RigidBodyHandle, SessionError> {
-        self.check_worm(w)?;
-        let points = &self.world.worms[w].bodies.points;
-        points.get(i).copied().ok_or(SessionError::NoPoint {
-            worm: w,
-            point: i,
-            points: points.len(),
-        })
+        Ok(self.world.point_body(w, i)?)
     }
 
     /// Adds a controller of worm `w` on the simulation's feedback: it runs

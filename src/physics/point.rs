@@ -6,8 +6,8 @@ use rapier2d::prelude::RigidBodyHandle;
 /// removed from it: a call with such an index changes nothing.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum PointError {
-    /// A worm index past the world's worms.
-    #[error("worm {worm}: the world has {worms} worm(s), indices from 0")]
+    /// A worm index past the world's (the scene's) worms.
+    #[error("worm {worm}: the scene has {worms} worm(s), indices from 0")]
     NoWorm {
         /// The index asked for.
         worm: usize,

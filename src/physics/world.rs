@@ -427,17 +427,22 @@ impl PhysicsWorld {
     /// The rapier body of point `i` (head 0) of worm `w`, or the index out
     /// of range.
     pub fn point_body(&self, w: usize, i: usize) -> Result<RigidBodyHandle, PointError> {
-        let worms = self.worms.len();
-        let worm = self
-            .worms
-            .get(w)
-            .ok_or(PointError::NoWorm { worm: w, worms })?;
+        self.check_worm(w)?;
+        let worm = &self.worms[w];
         let points = worm.bodies.points.len();
         (worm.bodies.points.get(i).copied()).ok_or(PointError::NoPoint {
             worm: w,
             point: i,
             points,
         })
+    }
+
+    /// Whether the world has worm `w`, or the index out of range.
+    pub fn check_worm(&self, w: usize) -> Result<(), PointError> {
+        match self.worms.len() {
+            worms if w >= worms => Err(PointError::NoWorm { worm: w, worms }),
+            _ => Ok(()),
+        }
     }
 
     /// The body of point `i` of worm `w` and its handle, if the index and

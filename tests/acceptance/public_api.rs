@@ -9,6 +9,7 @@ use bevy::prelude::*;
 use bevy::reflect::structs::GetField;
 
 use vermis::control::{Command, Controller, Feedback};
+use vermis::physics::point::PointError;
 use vermis::plugin::headless::headless_app;
 use vermis::prelude::*;
 use vermis::scene::GaitSpec;
@@ -57,7 +58,10 @@ fn a_gait_of_another_number_of_links_is_refused_and_the_worm_keeps_its_own() {
     );
     assert_eq!(
         session.set_gait(1, short),
-        Err(SessionError::NoWorm { worm: 1, worms: 1 })
+        Err(SessionError::Point(PointError::NoWorm {
+            worm: 1,
+            worms: 1
+        }))
     );
     session.run_to_end().expect("no blow-up");
     assert!(
@@ -70,19 +74,28 @@ fn a_gait_of_another_number_of_links_is_refused_and_the_worm_keeps_its_own() {
 fn worm_and_point_indices_out_of_range_are_errors_that_name_them() {
     let mut session = Session::new(crate::support::valid(scene(7, 0.5)));
     let no_worm = session.add_controller(1, Box::new(Idle));
-    assert_eq!(no_worm, Err(SessionError::NoWorm { worm: 1, worms: 1 }));
+    assert_eq!(
+        no_worm,
+        Err(SessionError::Point(PointError::NoWorm {
+            worm: 1,
+            worms: 1
+        }))
+    );
     assert_eq!(
         session.point_body(2, 0),
-        Err(SessionError::NoWorm { worm: 2, worms: 1 })
+        Err(SessionError::Point(PointError::NoWorm {
+            worm: 2,
+            worms: 1
+        }))
     );
     let no_point = session.point_body(0, 7).expect_err("points 0 to 6");
     assert_eq!(
         no_point,
-        SessionError::NoPoint {
+        SessionError::Point(PointError::NoPoint {
             worm: 0,
             point: 7,
             points: 7
-        }
+        })
     );
     assert!(
         no_point.to_string().contains("point 7 of worm 0"),
@@ -99,7 +112,6 @@ fn worm_and_point_indices_out_of_range_are_errors_that_name_them() {
 fn the_worlds_point_calls_refuse_indices_out_of_range_and_removed_bodies() {
     // They panicked on an index out of range, and a force on a removed
     // body vanished in silence.
-    use vermis::physics::point::PointError;
     let mut session = Session::new(crate::support::valid(scene(7, 0.5)));
     let world = &mut session.world;
     let push = rapier2d::prelude::Vector::new(1.0, 0.0);
